@@ -1,0 +1,61 @@
+"""graphsim: simulate a ROS 2 computational graph in one process, in simulated time.
+
+The public API; see README.md for a tour.
+"""
+
+from graphsim._version import __version__
+from graphsim.errors import CallbackError, GraphsimError, GraphsimInternalError, InvalidNameError, QoSError
+from graphsim.executor.costs import Exponential, Normal, Uniform
+from graphsim.executor.executor import Executor, MultiThreadedExecutor, SingleThreadedExecutor
+from graphsim.executor.groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from graphsim.executor.sleep import sleep
+from graphsim.node import Node
+from graphsim.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    LivelinessPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    check_compatibility,
+    qos_profile_sensor_data,
+    qos_profile_services_default,
+    qos_profile_system_default,
+)
+from graphsim.timebase import Duration, Time
+from graphsim.transport.events import PublisherEventCallbacks, SubscriptionEventCallbacks
+from graphsim.transport.link import Link
+from graphsim.world import World
+
+__all__ = [
+    "__version__",
+    "CallbackError",
+    "Duration",
+    "DurabilityPolicy",
+    "Executor",
+    "Exponential",
+    "GraphsimError",
+    "GraphsimInternalError",
+    "HistoryPolicy",
+    "InvalidNameError",
+    "Link",
+    "LivelinessPolicy",
+    "MultiThreadedExecutor",
+    "MutuallyExclusiveCallbackGroup",
+    "Node",
+    "Normal",
+    "PublisherEventCallbacks",
+    "QoSError",
+    "QoSProfile",
+    "ReentrantCallbackGroup",
+    "ReliabilityPolicy",
+    "SingleThreadedExecutor",
+    "SubscriptionEventCallbacks",
+    "Time",
+    "Uniform",
+    "World",
+    "check_compatibility",
+    "qos_profile_sensor_data",
+    "qos_profile_services_default",
+    "qos_profile_system_default",
+    "sleep",
+]

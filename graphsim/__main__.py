@@ -1,0 +1,3 @@
+from graphsim.tools.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,52 @@
+"""Layer 2: the exception hierarchy.
+
+Every error names the entity, the bad value and the fix. GraphsimError is the
+root; ValueError/TypeError are mixed in where Python users expect them.
+"""
+
+from __future__ import annotations
+
+from graphsim.kernel import KernelError
+
+
+class GraphsimError(KernelError):
+    """Root of graphsim's own errors."""
+
+
+class GraphsimInternalError(GraphsimError):
+    """A bug in graphsim itself, not in the simulated program: please report it."""
+
+
+class InvalidNameError(GraphsimError, ValueError):
+    """A node, namespace or topic name breaks the ROS 2 naming rules (H8)."""
+
+    def __init__(self, what: str, name: str, index: int, rule: str) -> None:
+        self.name = name
+        self.index = index
+        caret = " " * (index + 2) + "^"
+        super().__init__(f"invalid {what} {name!r} at index {index}: {rule}\n '{name}'\n{caret}")
+
+
+class QoSError(GraphsimError, ValueError):
+    """A QoS profile or policy value that cannot be used."""
+
+
+class MessageFieldError(GraphsimError, TypeError, AssertionError):
+    """A message field was given a value of the wrong type (rclpy raises AssertionError)."""
+
+
+class CallbackError(GraphsimError):
+    """A user callback raised; the run stopped at that simulated time."""
+
+    def __init__(self, node: str, entity: str, t_ns: int, exc: BaseException) -> None:
+        self.node = node
+        self.entity = entity
+        self.t_ns = t_ns
+        super().__init__(
+            f"callback of {entity} on node {node} raised {type(exc).__name__}: {exc} "
+            f"at t={t_ns / 1e9:.9f} s (pass on_exception='crash' to create_node to let the rest run on)"
+        )
+
+
+class DestroyedEntityError(GraphsimError):
+    """An operation on an entity (or node) that was already destroyed."""

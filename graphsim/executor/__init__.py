@@ -1,0 +1,1 @@
+"""Layer 4: executors, callback groups, cost models and cooperative sleep."""

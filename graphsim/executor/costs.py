@@ -1,0 +1,101 @@
+"""Layer 4: callback cost models: how long a callback occupies its worker.
+
+A cost is seconds (a number), a callable(msg) -> seconds (msg is None for a
+timer), or a seeded distribution below. graphsim's model: the cost elapses
+first, then the callback body runs, so what the body publishes or logs is
+stamped when the work is done.
+
+    >>> Uniform(0.1, 0.2)
+    Uniform(low=0.1, high=0.2)
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from graphsim.errors import GraphsimError
+from graphsim.kernel import NS_PER_S, seconds_to_ns
+
+
+class CostError(GraphsimError, ValueError):
+    pass
+
+
+class Distribution:
+    """A seeded distribution of seconds; bound to the entity's own RNG stream."""
+
+    def sampler(self, rng: random.Random) -> Callable[[], float]:
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Uniform(Distribution):
+    low: float
+    high: float
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.low <= self.high:
+            raise CostError(f"Uniform cost needs 0 <= low <= high, got low={self.low}, high={self.high}")
+
+    def sampler(self, rng: random.Random) -> Callable[[], float]:
+        return lambda: rng.uniform(self.low, self.high)
+
+
+@dataclass(frozen=True)
+class Exponential(Distribution):
+    mean: float
+
+    def __post_init__(self) -> None:
+        if not self.mean > 0:
+            raise CostError(f"Exponential cost needs mean > 0 seconds, got {self.mean}")
+
+    def sampler(self, rng: random.Random) -> Callable[[], float]:
+        rate = 1 / self.mean
+        return lambda: rng.expovariate(rate)
+
+
+@dataclass(frozen=True)
+class Normal(Distribution):
+    """Normal, truncated at zero (a callback cannot take negative time)."""
+
+    mean: float
+    stddev: float
+
+    def __post_init__(self) -> None:
+        if self.mean < 0 or self.stddev < 0:
+            raise CostError(f"Normal cost needs mean >= 0 and stddev >= 0, got {self.mean}, {self.stddev}")
+
+    def sampler(self, rng: random.Random) -> Callable[[], float]:
+        return lambda: max(0.0, rng.gauss(self.mean, self.stddev))
+
+
+CostSpec = float | int | Callable[[Any], float] | Distribution | None
+
+
+def compile_cost(cost: CostSpec, *, what: str, rng: Callable[[], random.Random]) -> int | Callable[[Any], int]:
+    """An int of nanoseconds, or a callable(msg) -> nanoseconds that validates each value."""
+    if cost is None:
+        return 0
+    if isinstance(cost, Distribution):
+        draw = cost.sampler(rng())
+        return lambda _msg: round(draw() * NS_PER_S)
+    if isinstance(cost, (int, float)) and not isinstance(cost, bool):
+        return seconds_to_ns(cost, what=f"cost of {what}")
+    if callable(cost):
+        fn = cost
+
+        def checked(msg: Any) -> int:
+            value = fn(msg)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+                raise CostError(f"cost function of {what} returned {value!r}; it must return seconds >= 0")
+            return round(value * NS_PER_S)
+
+        return checked
+    raise TypeError(
+        f"cost of {what} must be seconds, a callable(msg) -> seconds or a graphsim distribution "
+        f"(Uniform, Exponential, Normal), got {type(cost).__name__} {cost!r}"
+    )

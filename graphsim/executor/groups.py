@@ -1,0 +1,41 @@
+"""Layer 4: callback groups (ROS2-BEHAVIOUR C4)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+
+class CallbackGroup:
+    """Base of the two group kinds; counts callbacks of the group now running."""
+
+    __slots__ = ("running",)
+
+    def __init__(self) -> None:
+        self.running = 0
+
+    def can_execute(self, entity: Any = None) -> bool:
+        raise NotImplementedError
+
+    def beginning_execution(self, entity: Any = None) -> None:
+        self.running += 1
+
+    def ending_execution(self, entity: Any = None) -> None:
+        self.running -= 1
+
+
+class MutuallyExclusiveCallbackGroup(CallbackGroup):
+    """At most one callback of the group runs at a time (every node's default group)."""
+
+    __slots__ = ()
+
+    def can_execute(self, entity: Any = None) -> bool:
+        return self.running == 0
+
+
+class ReentrantCallbackGroup(CallbackGroup):
+    """No limit: callbacks, even of the same entity, may overlap."""
+
+    __slots__ = ()
+
+    def can_execute(self, entity: Any = None) -> bool:
+        return True

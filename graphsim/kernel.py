@@ -1,0 +1,155 @@
+"""Layer 1: the simulation kernel.
+
+The Kernel owns the simpy.Environment (composition, never a subclass), keeps
+time as integer nanoseconds, hands out named random streams, runs simulated
+threads of control (greenlets the event loop resumes) and forwards trace
+events to the attached instruments. Everything else is built on top of it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import random
+from collections.abc import Callable
+from typing import Any, Protocol
+
+import simpy
+from greenlet import getcurrent, greenlet
+
+NS_PER_S = 1_000_000_000
+
+
+class KernelError(Exception):
+    """Misuse of the kernel (the errors module subclasses it for users)."""
+
+
+def seconds_to_ns(seconds: float, *, what: str, allow_zero: bool = True) -> int:
+    """Convert seconds at the API edge to integer nanoseconds, validating."""
+    if isinstance(seconds, bool) or not isinstance(seconds, (int, float)):
+        raise TypeError(f"{what} must be a number of seconds, got {type(seconds).__name__} {seconds!r}")
+    if not math.isfinite(seconds) or seconds < 0 or (seconds == 0 and not allow_zero):
+        bound = ">= 0" if allow_zero else "> 0"
+        raise ValueError(f"{what} must be a finite number of seconds {bound}, got {seconds!r}")
+    return round(seconds * NS_PER_S)
+
+
+def ns_to_seconds(ns: int) -> float:
+    return ns / NS_PER_S
+
+
+class Instrument(Protocol):
+    """Receives every trace event. `fields` is None or a dict of JSON scalars."""
+
+    def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None: ...
+
+
+class SimThread(greenlet):  # type: ignore[misc]
+    """A simulated thread of control: an executor worker or a program's main.
+
+    It runs only when the kernel's event loop resumes it, and gives control back
+    whenever it blocks on a simulated event, so exactly one runs at a time.
+    """
+
+    def __init__(self, kernel: Kernel, name: str, run: Callable[[], None]) -> None:
+        super().__init__(run)
+        self.kernel = kernel
+        self.name = name
+
+
+def current_thread() -> SimThread | None:
+    g = getcurrent()
+    return g if isinstance(g, SimThread) else None
+
+
+class Kernel:
+    """Simulated time, named randomness, threads and the instrument bus."""
+
+    def __init__(self, seed: int = 0) -> None:
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise ValueError(f"seed must be an int >= 0, got {seed!r}")
+        self.env = simpy.Environment()
+        self.seed = seed
+        self._streams: dict[str, random.Random] = {}
+        self._instruments: list[Instrument] = []
+        self._ids: dict[str, int] = {}
+        # Checked on the hot path before building an event; False = stats only.
+        self.tracing = False
+
+    # -- time -------------------------------------------------------------
+    @property
+    def now(self) -> int:
+        """Current simulated time in integer nanoseconds."""
+        return self.env.now  # type: ignore[no-any-return]
+
+    def call_at(self, t_ns: int, fn: Callable[[simpy.Event], None]) -> simpy.Event:
+        """Run fn(event) in the event loop at absolute time t_ns (>= now)."""
+        ev = self.env.timeout(max(0, t_ns - self.env.now))
+        ev.callbacks.append(fn)
+        return ev
+
+    def run(self, until_ns: int) -> None:
+        if until_ns < self.env.now:
+            raise ValueError(
+                f"until={until_ns / NS_PER_S} s is before the current time {self.env.now / NS_PER_S} s; "
+                "pass an absolute time later than world.now"
+            )
+        self.env.run(until=until_ns)
+
+    def next_id(self, kind: str) -> int:
+        """1, 2, 3... per kind, per kernel (never global, so worlds do not interfere)."""
+        n = self._ids.get(kind, 0) + 1
+        self._ids[kind] = n
+        return n
+
+    # -- randomness ---------------------------------------------------------
+    def rng(self, name: str) -> random.Random:
+        """The random stream named `name`, derived from (seed, name) only.
+
+        Adding an entity never shifts another entity's draws, because each
+        stream's state depends on nothing but the seed and its own name.
+        """
+        stream = self._streams.get(name)
+        if stream is None:
+            digest = hashlib.sha256(f"{self.seed}\x00{name}".encode()).digest()
+            stream = self._streams[name] = random.Random(int.from_bytes(digest[:8], "big"))
+        return stream
+
+    # -- threads -------------------------------------------------------------
+    def spawn(self, name: str, run: Callable[[], None]) -> SimThread:
+        """Start `run` on a new simulated thread at the current time."""
+        thread = SimThread(self, name, run)
+
+        def start(_: simpy.Event) -> None:
+            thread.parent = getcurrent()  # the event loop's greenlet
+            thread.switch()
+
+        self.call_at(self.env.now, start)
+        return thread
+
+    def block(self, event: simpy.Event) -> Any:
+        """Suspend the calling simulated thread until `event` is processed."""
+        me = getcurrent()
+        if not isinstance(me, SimThread):
+            raise KernelError(
+                "a blocking call (graphsim.sleep, a cost, a wait) was made outside a simulated "
+                "callback or program; call it from a callback, or advance time with world.run(until=...)"
+            )
+        if event.processed:
+            return event.value
+        event.callbacks.append(me.switch)
+        me.parent.switch()
+        return event.value
+
+    def sleep_ns(self, ns: int) -> None:
+        self.block(self.env.timeout(ns))
+
+    # -- instruments ---------------------------------------------------------
+    def add_instrument(self, instrument: Instrument) -> None:
+        self._instruments.append(instrument)
+        self.tracing = True
+
+    def emit(self, kind: str, node: str, entity: str, fields: dict[str, Any] | None = None) -> None:
+        t = self.env.now
+        for inst in self._instruments:
+            inst.record(t, kind, node, entity, fields)

@@ -1,0 +1,213 @@
+"""Layer 2: message types: typed, slotted classes built from ROS field specs.
+
+A type is declared as rclpy generates it, from field names and ROS types:
+
+    >>> Point = define_message("demo/msg/Point", {"x": "float64", "y": "float64"})
+    >>> Point(x=1.0)
+    demo.msg.Point(x=1.0, y=0.0)
+
+Assignments are checked (wrong type -> MessageFieldError naming the field and
+the expected type) and every instance has a CDR size estimate that the link
+bandwidth model uses.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from typing import Any, ClassVar
+
+from graphsim.errors import MessageFieldError
+
+_INT_RANGES = {
+    "int8": (-(2**7), 2**7 - 1),
+    "uint8": (0, 2**8 - 1),
+    "byte": (0, 2**8 - 1),
+    "char": (0, 2**8 - 1),
+    "int16": (-(2**15), 2**15 - 1),
+    "uint16": (0, 2**16 - 1),
+    "int32": (-(2**31), 2**31 - 1),
+    "uint32": (0, 2**32 - 1),
+    "int64": (-(2**63), 2**63 - 1),
+    "uint64": (0, 2**64 - 1),
+}
+_SIZES = {"bool": 1, "int8": 1, "uint8": 1, "byte": 1, "char": 1, "int16": 2, "uint16": 2,
+          "int32": 4, "uint32": 4, "int64": 8, "uint64": 8, "float32": 4, "float64": 8}
+_SEQ = re.compile(r"^sequence<(.+?)(?:, ?\d+)?>$")
+_ARRAY = re.compile(r"^(.+)\[(\d*)\]$")
+
+_REGISTRY: dict[str, type[Message]] = {}
+
+
+def lookup_type(name: str) -> type[Message]:
+    """A registered message type by its full name, e.g. 'std_msgs/msg/String'."""
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise LookupError(f"unknown message type {name!r}; define it with define_message() first") from None
+
+
+class Message:
+    """Base of every message type. Subclasses come from define_message()."""
+
+    __slots__ = ()
+    _type: ClassVar[str] = ""
+    _fields_and_field_types: ClassVar[dict[str, str]] = {}
+    _checks: ClassVar[dict[str, Callable[[Any], Any]]] = {}
+    _defaults: ClassVar[dict[str, Callable[[], Any]]] = {}
+
+    def __init__(self, **kwargs: Any) -> None:
+        for name in kwargs:
+            if name not in self._fields_and_field_types:
+                fields = ", ".join(self._fields_and_field_types) or "none"
+                raise TypeError(f"{self._type} has no field {name!r}; its fields are: {fields}")
+        for name, make in self._defaults.items():
+            if name in kwargs:
+                setattr(self, name, kwargs[name])
+            else:
+                object.__setattr__(self, name, make())
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        check = self._checks.get(name)
+        if check is None:
+            raise AttributeError(f"{self._type} has no field {name!r}")
+        object.__setattr__(self, name, check(value))
+
+    @classmethod
+    def get_fields_and_field_types(cls) -> dict[str, str]:
+        return dict(cls._fields_and_field_types)
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not type(self):
+            return NotImplemented
+        return all(getattr(self, f) == getattr(other, f) for f in self._fields_and_field_types)
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, like rclpy's messages
+
+    def __repr__(self) -> str:
+        body = ", ".join(f"{f}={getattr(self, f)!r}" for f in self._fields_and_field_types)
+        return f"{self._type.replace('/', '.')}({body})"
+
+    def serialized_size(self) -> int:
+        """Estimated CDR size in bytes: 4-byte encapsulation header plus fields."""
+        return 4 + _size_of(self, 4) - 4
+
+
+def _align(offset: int, n: int) -> int:
+    return offset + (-offset % n)
+
+
+def _size_of(msg: Message, offset: int) -> int:
+    for name, ros in msg._fields_and_field_types.items():
+        offset = _size_value(getattr(msg, name), ros, offset)
+    return offset
+
+
+def _size_value(value: Any, ros: str, offset: int) -> int:
+    if ros in _SIZES:
+        n = _SIZES[ros]
+        return _align(offset, n) + n
+    if ros in ("string", "wstring") or ros.startswith("string<"):
+        return _align(offset, 4) + 4 + len(str(value).encode()) + 1
+    seq = _SEQ.match(ros)
+    arr = _ARRAY.match(ros)
+    if seq or (arr and not arr.group(2)):
+        inner = seq.group(1) if seq else arr.group(1)  # type: ignore[union-attr]
+        offset = _align(offset, 4) + 4
+        for item in value:
+            offset = _size_value(item, inner, offset)
+        return offset
+    if arr:
+        for item in value:
+            offset = _size_value(item, arr.group(1), offset)
+        return offset
+    return _size_of(value, offset)
+
+
+def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any], Callable[[], Any]]:
+    """(validate-and-normalise, default factory) for one field."""
+
+    def fail(expected: str, value: Any) -> MessageFieldError:
+        return MessageFieldError(
+            f"The '{field}' field of {msg_type} must be {expected}, got {type(value).__name__} {value!r}"
+        )
+
+    if ros == "bool":
+        def check_bool(v: Any) -> bool:
+            if not isinstance(v, bool):
+                raise fail("of type 'bool'", v)
+            return v
+        return check_bool, lambda: False
+    if ros in _INT_RANGES:
+        lo, hi = _INT_RANGES[ros]
+
+        def check_int(v: Any) -> int:
+            if isinstance(v, bool) or not isinstance(v, int):
+                raise fail("of type 'int'", v)
+            if not lo <= v <= hi:
+                raise fail(f"an integer in [{lo}, {hi}] ({ros})", v)
+            return v
+        return check_int, lambda: 0
+    if ros in ("float32", "float64"):
+        def check_float(v: Any) -> float:
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise fail("of type 'float'", v)
+            return float(v)
+        return check_float, lambda: 0.0
+    if ros in ("string", "wstring") or ros.startswith("string<"):
+        def check_str(v: Any) -> str:
+            if not isinstance(v, str):
+                raise fail("of type 'str'", v)
+            return v
+        return check_str, lambda: ""
+    seq = _SEQ.match(ros)
+    arr = _ARRAY.match(ros)
+    if seq or arr:
+        inner = seq.group(1) if seq else arr.group(1)  # type: ignore[union-attr]
+        size = int(arr.group(2)) if arr and arr.group(2) else None
+        item_check, item_default = _checker(msg_type, field + "[]", inner)
+
+        def check_seq(v: Any) -> list[Any]:
+            if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
+                raise fail(f"a sequence of {inner}", v)
+            items = [item_check(x) for x in v]
+            if size is not None and len(items) != size:
+                raise fail(f"a sequence of exactly {size} {inner}", v)
+            return items
+        return check_seq, (lambda: [item_default() for _ in range(size)]) if size else list
+    nested = lookup_type(ros if "/msg/" in ros else ros.replace("/", "/msg/", 1))
+
+    def check_nested(v: Any) -> Message:
+        if not isinstance(v, nested):
+            raise fail(f"of type '{nested._type}'", v)
+        return v
+    return check_nested, nested
+
+
+def define_message(type_name: str, fields: dict[str, str], *, module: str | None = None) -> type[Message]:
+    """Create (and register) a message class named like 'pkg/msg/Name'."""
+    pkg, kind, short = type_name.split("/")
+    checks: dict[str, Callable[[Any], Any]] = {}
+    defaults: dict[str, Callable[[], Any]] = {}
+    for name, ros in fields.items():
+        checks[name], defaults[name] = _checker(type_name, name, ros)
+    cls = type(
+        short,
+        (Message,),
+        {
+            "__slots__": tuple(fields),
+            "__module__": module or f"{pkg}.{kind}",
+            "__qualname__": short,
+            "_type": type_name,
+            "_fields_and_field_types": dict(fields),
+            "_checks": checks,
+            "_defaults": defaults,
+        },
+    )
+    _REGISTRY[type_name] = cls
+    return cls
+
+
+def type_name_of(msg_type: type) -> str:
+    """'std_msgs/msg/String' for a registered type (or the class name)."""
+    return getattr(msg_type, "_type", "") or msg_type.__name__

@@ -1,0 +1,337 @@
+"""Layer 5: Node, with rclpy's create_*/destroy_* factories.
+
+A thin front: names are validated and expanded here, then the work is
+delegated to the transport (topics, timers) and the executor layers.
+"""
+
+from __future__ import annotations
+
+import traceback
+from collections.abc import Callable, Iterable, Sequence
+from typing import TYPE_CHECKING, Any
+
+from graphsim.errors import DestroyedEntityError, GraphsimError
+from graphsim.executor.costs import CostSpec, compile_cost
+from graphsim.executor.executor import Dispatchable, Executor
+from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
+from graphsim.kernel import seconds_to_ns
+from graphsim.logs import Logger
+from graphsim.names import Remapping, expand_topic_name, fully_qualified_node_name, validate_namespace, validate_node_name
+from graphsim.qos import QoSProfile, qos_from
+from graphsim.stats import NodeStatistics
+from graphsim.timebase import Clock
+from graphsim.transport.events import EventQueue, PublisherEventCallbacks, SubscriptionEventCallbacks
+from graphsim.transport.timers import Timer
+from graphsim.transport.topics import Publisher, Subscription
+
+if TYPE_CHECKING:
+    from graphsim.world import World
+
+ON_EXCEPTION = ("raise", "crash")
+
+
+class Node:
+    """A ROS 2 node in a simulated World. Create it with world.create_node()."""
+
+    def __init__(
+        self,
+        world: World,
+        name: str,
+        namespace: str = "",
+        *,
+        on_exception: str = "raise",
+        remappings: Iterable[tuple[str, str]] | Sequence[str] = (),
+    ) -> None:
+        if on_exception not in ON_EXCEPTION:
+            raise GraphsimError(f"on_exception must be 'raise' or 'crash', got {on_exception!r}")
+        self._world = world
+        self._kernel = world.kernel
+        self._name = validate_node_name(name)
+        self._namespace = validate_namespace(namespace)
+        self._fqn = fully_qualified_node_name(self._name, self._namespace)
+        self._remap = Remapping(remappings)
+        self.on_exception = on_exception
+        self.crashed = False
+        self._destroyed = False
+        logger_name = ".".join([*self._namespace.strip("/").split("/"), self._name]).lstrip(".")
+        self._logger = Logger(logger_name, world)
+        self._clock = Clock(world.kernel)
+        self.default_callback_group: CallbackGroup = MutuallyExclusiveCallbackGroup()
+        self._executor: Executor | None = None
+        self._private_executor: Executor | None = None
+        self._publishers: list[Publisher] = []
+        self._subscriptions: list[Subscription] = []
+        self._timers: list[Timer] = []
+        self._guards: list[Dispatchable] = []
+        self._clients: list[Dispatchable] = []
+        self._services: list[Dispatchable] = []
+        self._event_queues: list[EventQueue] = []
+        self._ids: dict[str, int] = {}
+
+    # -- identity --------------------------------------------------------------------
+    @property
+    def fqn(self) -> str:
+        return self._fqn
+
+    def get_name(self) -> str:
+        return self._name
+
+    def get_namespace(self) -> str:
+        return self._namespace
+
+    def get_fully_qualified_name(self) -> str:
+        return self._fqn
+
+    def get_logger(self) -> Logger:
+        return self._logger
+
+    def get_clock(self) -> Clock:
+        return self._clock
+
+    @property
+    def executor(self) -> Executor | None:
+        return self._executor
+
+    def __repr__(self) -> str:
+        return f"<Node {self._fqn}>"
+
+    def resolve_topic_name(self, topic: str, *, only_expand: bool = False) -> str:
+        fqn = expand_topic_name(topic, self._name, self._namespace)
+        return fqn if only_expand or not self._remap else self._remap.apply(fqn, self._name, self._namespace)
+
+    # -- factories ---------------------------------------------------------------------
+    def create_publisher(
+        self,
+        msg_type: type,
+        topic: str,
+        qos_profile: QoSProfile | int,
+        *,
+        callback_group: CallbackGroup | None = None,
+        event_callbacks: PublisherEventCallbacks | None = None,
+    ) -> Publisher:
+        self._check_alive()
+        name = self.resolve_topic_name(topic)
+        qos = qos_from(qos_profile)
+        group = callback_group or self.default_callback_group
+        pub = Publisher(self._world.topics, self, msg_type, name, qos, self._entity_id("pub", name),
+                        event_callbacks=event_callbacks, callback_group=group)
+        self._publishers.append(pub)
+        self._add_events(pub.events)
+        self._world.topics.add_publisher(pub)
+        self._trace_create(pub.entity_id, "publisher", pub.type_name, pub.qos_profile, pub.gid)
+        return pub
+
+    def create_subscription(
+        self,
+        msg_type: type,
+        topic: str,
+        callback: Callable[[Any], Any],
+        qos_profile: QoSProfile | int,
+        *,
+        callback_group: CallbackGroup | None = None,
+        event_callbacks: SubscriptionEventCallbacks | None = None,
+        cost: CostSpec = None,
+    ) -> Subscription:
+        self._check_alive()
+        if not callable(callback):
+            raise TypeError(f"subscription callback on {topic!r} must be callable, got {callback!r}")
+        name = self.resolve_topic_name(topic)
+        qos = qos_from(qos_profile)
+        entity_id = self._entity_id("sub", name)
+        compiled = compile_cost(cost, what=f"{entity_id} on {self._fqn}",
+                                rng=lambda: self._world.rng(f"cost {self._fqn}/{entity_id}"))
+        sub = Subscription(self._world.topics, self, msg_type, name, callback, qos, entity_id,
+                           callback_group=callback_group or self.default_callback_group, cost=compiled,
+                           event_callbacks=event_callbacks)
+        self._subscriptions.append(sub)
+        self._add_events(sub.events)
+        self._world.topics.add_subscription(sub)
+        self._trace_create(sub.entity_id, "subscription", sub.type_name, sub.qos_profile, sub.gid)
+        return sub
+
+    def create_timer(
+        self,
+        timer_period_sec: float,
+        callback: Callable[[], Any],
+        callback_group: CallbackGroup | None = None,
+        *,
+        autostart: bool = True,
+        cost: CostSpec = None,
+    ) -> Timer:
+        self._check_alive()
+        if not callable(callback):
+            raise TypeError(f"timer callback must be callable, got {callback!r}")
+        period = seconds_to_ns(timer_period_sec, what="timer period")
+        entity_id = self._entity_id("timer", str(len(self._timers)))
+        compiled = compile_cost(cost, what=f"{entity_id} on {self._fqn}",
+                                rng=lambda: self._world.rng(f"cost {self._fqn}/{entity_id}"))
+        timer = Timer(self._kernel, self, period, callback, entity_id,
+                      callback_group=callback_group or self.default_callback_group,
+                      autostart=autostart, cost=compiled)
+        self._timers.append(timer)
+        if self._kernel.tracing:
+            self._kernel.emit("create", self._fqn, entity_id, {"what": "timer", "period": period})
+        return timer
+
+    def destroy_publisher(self, publisher: Publisher) -> bool:
+        if publisher not in self._publishers:
+            return False
+        self._publishers.remove(publisher)
+        publisher._destroy()
+        self._remove_events(publisher.events)
+        self._world.topics.remove(publisher)
+        self._trace_destroy(publisher.entity_id)
+        return True
+
+    def destroy_subscription(self, subscription: Subscription) -> bool:
+        if subscription not in self._subscriptions:
+            return False
+        self._subscriptions.remove(subscription)
+        subscription._kill("destroyed")
+        self._remove_events(subscription.events)
+        self._world.topics.remove(subscription)
+        self._trace_destroy(subscription.entity_id)
+        return True
+
+    def destroy_timer(self, timer: Timer) -> bool:
+        if timer not in self._timers:
+            return False
+        self._timers.remove(timer)
+        timer._destroy()
+        self._trace_destroy(timer.entity_id)
+        return True
+
+    def destroy_node(self) -> None:
+        if self._destroyed:
+            return
+        for pub in list(self._publishers):
+            self.destroy_publisher(pub)
+        for sub in list(self._subscriptions):
+            self.destroy_subscription(sub)
+        for timer in list(self._timers):
+            self.destroy_timer(timer)
+        if self._executor is not None:
+            self._executor.remove_node(self)
+        self._destroyed = True
+        self._world._forget_node(self)
+        if self._kernel.tracing:
+            self._kernel.emit("destroy", self._fqn, "node")
+
+    # -- graph queries -------------------------------------------------------------------
+    @property
+    def publishers(self) -> list[Publisher]:
+        return list(self._publishers)
+
+    @property
+    def subscriptions(self) -> list[Subscription]:
+        return list(self._subscriptions)
+
+    @property
+    def timers(self) -> list[Timer]:
+        return list(self._timers)
+
+    def count_publishers(self, topic_name: str) -> int:
+        topic = self._world.topics.topics.get(self.resolve_topic_name(topic_name))
+        return len(topic.publishers) if topic else 0
+
+    def count_subscribers(self, topic_name: str) -> int:
+        """Every subscription on the topic, compatible or not (B2)."""
+        topic = self._world.topics.topics.get(self.resolve_topic_name(topic_name))
+        return len(topic.subscriptions) if topic else 0
+
+    def get_topic_names_and_types(self) -> list[tuple[str, list[str]]]:
+        return [
+            (name, [t.type_name])
+            for name, t in sorted(self._world.topics.topics.items())
+            if t.publishers or t.subscriptions
+        ]
+
+    def get_node_names(self) -> list[str]:
+        return [n.get_name() for n in self._world.nodes]
+
+    def get_node_names_and_namespaces(self) -> list[tuple[str, str]]:
+        return [(n.get_name(), n.get_namespace()) for n in self._world.nodes]
+
+    # -- what the transport and the executor call ------------------------------------------
+    def wake(self) -> None:
+        ex = self._executor
+        if ex is not None:
+            ex.notify()
+
+    def warn(self, text: str) -> None:
+        self._logger.warn(text)
+
+    def _waitables(self) -> list[EventQueue]:
+        return self._event_queues
+
+    def _dispatch_lists(self) -> tuple[list[Any], ...]:
+        return (self._timers, self._subscriptions, self._guards, self._clients, self._services)
+
+    def _attach_executor(self, executor: Executor | None) -> None:
+        if executor is not None and self._executor is not None and self._executor is not executor:
+            if self._executor is not self._private_executor:
+                raise GraphsimError(
+                    f"node {self._fqn} is already in executor {self._executor.name}; "
+                    "call remove_node() on that executor first"
+                )
+            private, self._private_executor = self._private_executor, None
+            self._executor = None
+            assert private is not None
+            private.remove_node(self)
+        self._executor = executor
+
+    def _callback_failed(self, entity: Dispatchable, exc: Exception) -> bool:
+        """True if the failure is absorbed (the node crashes, the rest runs on)."""
+        if self.on_exception != "crash":
+            return False
+        self.crashed = True
+        text = "".join(traceback.format_exception_only(type(exc), exc)).strip()
+        if self._kernel.tracing:
+            self._kernel.emit("node_crashed", self._fqn, entity.entity_id, {"error": text})
+        self._logger.error(f"node crashed: callback of {entity.entity_id} raised {text}")
+        for timer in self._timers:
+            timer.cancel()
+        for sub in self._subscriptions:
+            sub._kill("node_crashed")
+        for q in self._event_queues:
+            q.clear()
+        return True
+
+    # -- helpers ---------------------------------------------------------------------------
+    def _check_alive(self) -> None:
+        if self._destroyed:
+            raise DestroyedEntityError(f"node {self._fqn} was destroyed; create a new node")
+
+    def _entity_id(self, kind: str, name: str) -> str:
+        base = f"{kind}:{name}"
+        n = self._ids.get(base, 0) + 1
+        self._ids[base] = n
+        return base if n == 1 else f"{base}#{n}"
+
+    def _add_events(self, q: EventQueue | None) -> None:
+        if q is not None:
+            self._event_queues.append(q)
+
+    def _remove_events(self, q: EventQueue | None) -> None:
+        if q is not None and q in self._event_queues:
+            self._event_queues.remove(q)
+
+    def _trace_create(self, entity_id: str, what: str, type_name: str, qos: QoSProfile, gid: int) -> None:
+        if self._kernel.tracing:
+            self._kernel.emit("create", self._fqn, entity_id,
+                              {"what": what, "type": type_name, "qos": qos.short(), "gid": gid})
+
+    def _trace_destroy(self, entity_id: str) -> None:
+        if self._kernel.tracing:
+            self._kernel.emit("destroy", self._fqn, entity_id)
+
+    def statistics(self) -> NodeStatistics:
+        entities: list[Any] = [*self._timers, *self._subscriptions, *self._event_queues]
+        return NodeStatistics(
+            node=self._fqn,
+            crashed=self.crashed,
+            callbacks=sum(e.runs for e in entities),
+            busy_ns=sum(e.busy_ns for e in entities),
+            published=sum(p.published for p in self._publishers),
+            taken=sum(s.taken for s in self._subscriptions),
+        )

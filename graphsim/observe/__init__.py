@@ -1,0 +1,1 @@
+"""Layer 6: observation: the trace recorder and graph introspection."""

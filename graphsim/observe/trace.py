@@ -1,0 +1,122 @@
+"""Layer 6: the trace: every event of a run, as JSON Lines.
+
+Line 1 of a trace file is a header {"format": 1, "graphsim", "scenario",
+"params", "seed", "until"}; every other line is one event {"seq", "t" (int
+ns), "kind", "node", "entity", ...}. The digest is sha256 over the canonical
+event lines (compact JSON, sorted keys, one '\\n' after each); the header is
+not part of it. Traces are data: they are parsed with json, never eval'd or
+unpickled.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO, Any
+
+from graphsim._version import __version__
+from graphsim.errors import GraphsimError
+
+TRACE_FORMAT = 1
+_RESERVED = ("seq", "t", "kind", "node", "entity")
+
+Event = tuple[int, str, str, str, dict[str, Any] | None]
+
+
+def canonical_line(seq: int, event: Event) -> str:
+    t, kind, node, entity, fields = event
+    obj: dict[str, Any] = {"seq": seq, "t": t, "kind": kind, "node": node, "entity": entity}
+    if fields:
+        obj.update(fields)
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+
+
+class Recorder:
+    """An Instrument that keeps every event (as compact tuples) and can stream it.
+
+    With `stream`, each event is written as a line when it happens and the
+    digest is computed on the way; with keep=False nothing stays in memory.
+    """
+
+    def __init__(self, *, keep: bool = True, stream: IO[str] | None = None) -> None:
+        self._keep = keep
+        self._events: list[Event] = []
+        self._stream = stream
+        self._hash = hashlib.sha256() if stream is not None else None
+        self._count = 0
+
+    def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None:
+        event = (t, kind, node, entity, fields)
+        if self._keep:
+            self._events.append(event)
+        if self._stream is not None:
+            line = canonical_line(self._count, event) + "\n"
+            self._stream.write(line)
+            self._hash.update(line.encode())  # type: ignore[union-attr]
+        self._count += 1
+
+    def __len__(self) -> int:
+        return self._count
+
+    def lines(self) -> Iterator[str]:
+        self._require_kept()
+        for seq, event in enumerate(self._events):
+            yield canonical_line(seq, event)
+
+    def events(self) -> list[dict[str, Any]]:
+        """Every event as a dict (the parsed form of its line)."""
+        return [json.loads(line) for line in self.lines()]
+
+    def digest(self) -> str:
+        if self._hash is not None:
+            return self._hash.hexdigest()
+        h = hashlib.sha256()
+        for line in self.lines():
+            h.update(line.encode())
+            h.update(b"\n")
+        return h.hexdigest()
+
+    def write_jsonl(self, path: str | Path, header: dict[str, Any]) -> None:
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(json.dumps(make_header(**header), sort_keys=True) + "\n")
+            for line in self.lines():
+                f.write(line + "\n")
+
+    def _require_kept(self) -> None:
+        if not self._keep:
+            raise GraphsimError("this Recorder was made with keep=False; read the streamed file instead")
+
+
+def make_header(*, scenario: str | None, params: dict[str, Any], seed: int, until: float, **extra: Any) -> dict[str, Any]:
+    return {"format": TRACE_FORMAT, "graphsim": __version__, "scenario": scenario, "params": params,
+            "seed": seed, "until": until, **extra}
+
+
+def read_jsonl(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """(header, events) of a trace file, validated."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise GraphsimError(f"cannot read trace {str(p)!r}: {exc.strerror}") from None
+    lines = text.splitlines()
+    if not lines:
+        raise GraphsimError(f"trace {str(p)!r} is empty; a trace starts with a header line")
+    try:
+        header = json.loads(lines[0])
+        events = [json.loads(line) for line in lines[1:] if line]
+    except json.JSONDecodeError as exc:
+        raise GraphsimError(f"trace {str(p)!r} is not JSON Lines: line {exc.lineno}: {exc.msg}") from None
+    if not isinstance(header, dict) or header.get("format") != TRACE_FORMAT:
+        raise GraphsimError(f"trace {str(p)!r} has no format-{TRACE_FORMAT} header; was it written by graphsim?")
+    return header, events
+
+
+def digest_of_events(events: list[dict[str, Any]]) -> str:
+    h = hashlib.sha256()
+    for ev in events:
+        h.update(json.dumps(ev, sort_keys=True, separators=(",", ":"), ensure_ascii=False).encode())
+        h.update(b"\n")
+    return h.hexdigest()

@@ -1,0 +1,134 @@
+"""Layer 2: statistics snapshots (frozen dataclasses) that entities return.
+
+Counters live on the entities themselves, so they are exact whatever the
+trace level; statistics() freezes them into these records.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+# Why a sample was discarded. Every drop is counted and traced with one of these.
+DROP_REASONS = (
+    "queue_full",  # a KEEP_LAST reader history was full: its oldest sample was discarded
+    "resource_limit",  # a BEST_EFFORT KEEP_ALL reader hit max_samples: the new sample was refused
+    "lifespan_expired",  # older than the QoS lifespan when delivered or taken
+    "link_loss",  # lost on a lossy link (BEST_EFFORT; RELIABLE retransmits instead)
+    "incompatible_type",  # a subscription on the topic with another message type
+    "incompatible_qos",  # a subscription on the topic whose QoS does not match the publisher's
+    "no_subscribers",  # a VOLATILE publish with nobody to receive it
+    "node_crashed",  # the receiving node had crashed
+    "destroyed",  # the subscription was destroyed with the sample still queued or in flight
+)
+
+
+def percentile(sorted_values: Sequence[int], q: float) -> int | None:
+    """Nearest-rank percentile of an ascending sequence (None if empty)."""
+    if not sorted_values:
+        return None
+    k = max(0, min(len(sorted_values) - 1, int(round(q / 100 * len(sorted_values) + 0.5)) - 1))
+    return sorted_values[k]
+
+
+@dataclass(frozen=True)
+class PublisherStatistics:
+    node: str
+    topic: str
+    published: int
+    sent: int  # copies handed to matched subscriptions
+    dropped_by_reason: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def dropped(self) -> int:
+        return sum(self.dropped_by_reason.values())
+
+
+@dataclass(frozen=True)
+class SubscriptionStatistics:
+    node: str
+    topic: str
+    depth: int | None  # None for KEEP_ALL
+    sent: int  # copies sent to it by matched publishers
+    delivered: int  # samples that entered its reader history
+    taken: int  # samples handed to its callback
+    queued: int  # still in the reader history
+    in_flight: int  # on a link or backed up behind a full KEEP_ALL history
+    high_water: int
+    dropped_by_reason: dict[str, int]
+    latency_p50_ns: int | None  # publish -> callback start
+    latency_p99_ns: int | None
+    callbacks: int
+    busy_ns: int
+
+    @property
+    def dropped(self) -> int:
+        return sum(self.dropped_by_reason.values())
+
+    @property
+    def conserved(self) -> bool:
+        """sent = taken + dropped on the way + still queued + still in flight."""
+        return self.sent == self.taken + self.dropped + self.queued + self.in_flight
+
+
+@dataclass(frozen=True)
+class TimerStatistics:
+    node: str
+    period_ns: int
+    calls: int
+    busy_ns: int
+
+
+@dataclass(frozen=True)
+class TopicStatistics:
+    topic: str
+    type: str
+    publishers: int
+    subscriptions: int
+    published: int
+    delivered: int  # samples handed to subscription callbacks (taken)
+    dropped_by_reason: dict[str, int]
+
+    @property
+    def dropped(self) -> int:
+        return sum(self.dropped_by_reason.values())
+
+
+@dataclass(frozen=True)
+class NodeStatistics:
+    node: str
+    crashed: bool
+    callbacks: int
+    busy_ns: int
+    published: int
+    taken: int
+
+
+@dataclass(frozen=True)
+class ExecutorStatistics:
+    name: str
+    threads: int
+    callbacks: int
+    busy_ns: int
+    nodes: tuple[str, ...]
+
+
+def merge_counts(into: dict[str, int], more: dict[str, int]) -> None:
+    for k, v in more.items():
+        into[k] = into.get(k, 0) + v
+
+
+@dataclass(frozen=True)
+class WorldStatistics:
+    now_ns: int
+    topics: dict[str, TopicStatistics]
+    publishers: tuple[PublisherStatistics, ...]
+    subscriptions: tuple[SubscriptionStatistics, ...]
+    nodes: tuple[NodeStatistics, ...]
+    executors: tuple[ExecutorStatistics, ...]
+
+    def subscription(self, node: str, topic: str) -> SubscriptionStatistics:
+        for s in self.subscriptions:
+            if s.node == node and s.topic == topic:
+                return s
+        raise KeyError(f"no subscription of node {node} on {topic}")

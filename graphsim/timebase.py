@@ -1,0 +1,93 @@
+"""Layer 2: Duration, Time and Clock as rclpy spells them, on integer nanoseconds."""
+
+from __future__ import annotations
+
+from functools import total_ordering
+from typing import TYPE_CHECKING
+
+from graphsim.kernel import NS_PER_S
+
+if TYPE_CHECKING:
+    from graphsim.kernel import Kernel
+
+
+@total_ordering
+class Duration:
+    """A span of time; rclpy's Duration(seconds=..., nanoseconds=...)."""
+
+    __slots__ = ("nanoseconds",)
+
+    def __init__(self, *, seconds: float = 0, nanoseconds: int = 0) -> None:
+        self.nanoseconds = round(seconds * NS_PER_S) + int(nanoseconds)
+
+    @classmethod
+    def from_ns(cls, ns: int) -> Duration:
+        return cls(nanoseconds=ns)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Duration) and other.nanoseconds == self.nanoseconds
+
+    def __lt__(self, other: Duration) -> bool:
+        return self.nanoseconds < other.nanoseconds
+
+    def __hash__(self) -> int:
+        return hash(self.nanoseconds)
+
+    def __repr__(self) -> str:
+        return f"Duration(nanoseconds={self.nanoseconds})"
+
+    def seconds(self) -> float:
+        return self.nanoseconds / NS_PER_S
+
+
+def as_duration(value: Duration | float | int, *, what: str) -> Duration:
+    """Accept a Duration or seconds; 0 means unspecified (infinite) in QoS."""
+    if isinstance(value, Duration):
+        d = value
+    elif isinstance(value, (int, float)) and not isinstance(value, bool):
+        d = Duration(seconds=value)
+    else:
+        raise TypeError(f"{what} must be a Duration or seconds, got {type(value).__name__} {value!r}")
+    if d.nanoseconds < 0:
+        raise ValueError(f"{what} must not be negative, got {d.nanoseconds} ns; use 0 for 'unspecified'")
+    return d
+
+
+@total_ordering
+class Time:
+    """A point on the simulated clock."""
+
+    __slots__ = ("nanoseconds",)
+
+    def __init__(self, *, seconds: float = 0, nanoseconds: int = 0) -> None:
+        self.nanoseconds = round(seconds * NS_PER_S) + int(nanoseconds)
+
+    def seconds_nanoseconds(self) -> tuple[int, int]:
+        return divmod(self.nanoseconds, NS_PER_S)
+
+    def __sub__(self, other: Time) -> Duration:
+        return Duration(nanoseconds=self.nanoseconds - other.nanoseconds)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Time) and other.nanoseconds == self.nanoseconds
+
+    def __lt__(self, other: Time) -> bool:
+        return self.nanoseconds < other.nanoseconds
+
+    def __hash__(self) -> int:
+        return hash(self.nanoseconds)
+
+    def __repr__(self) -> str:
+        return f"Time(nanoseconds={self.nanoseconds})"
+
+
+class Clock:
+    """Every node's clock: the simulated clock (ROS2-BEHAVIOUR D3)."""
+
+    __slots__ = ("_kernel",)
+
+    def __init__(self, kernel: Kernel) -> None:
+        self._kernel = kernel
+
+    def now(self) -> Time:
+        return Time(nanoseconds=self._kernel.now)

@@ -1,0 +1,1 @@
+"""Layer 7: tools: scenarios runner, explanations, CLI."""

@@ -1,0 +1,216 @@
+"""Layer 7: the `graphsim` command line.
+
+Bad input gets one line on stderr and exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from typing import Any, NoReturn
+
+from graphsim.errors import GraphsimError
+
+
+class UsageError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be seconds, e.g. 10 or 2.5, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be seconds > 0, got {text!r}")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}")
+    return value
+
+
+def _param(text: str) -> tuple[str, str]:
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"must be key=value, got {text!r}")
+    key, value = text.split("=", 1)
+    return key.strip(), value.strip()
+
+
+def _parser() -> _Parser:
+    p = _Parser(prog="graphsim", description="Simulate ROS 2 graphs in simulated time.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub.add_parser("list", help="list the scenarios")
+    run = sub.add_parser("run", help="run a scenario and explain what happened")
+    run.add_argument("name")
+    run.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE")
+    run.add_argument("--seed", type=_seed, default=0)
+    run.add_argument("--until", type=_seconds, default=None, metavar="SECONDS")
+    run.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
+    run.add_argument("--json", action="store_true", help="print one JSON object")
+    graph = sub.add_parser("graph", help="show a scenario's computational graph")
+    graph.add_argument("name")
+    graph.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE")
+    graph.add_argument("--format", choices=("text", "dot", "mermaid", "json"), default="text")
+    graph.add_argument("--until", type=_seconds, default=None, metavar="SECONDS")
+    replay = sub.add_parser("replay", help="re-run a trace's scenario and compare (exit 0 identical, 1 diverged)")
+    replay.add_argument("file")
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    try:
+        args = _parser().parse_args(argv)
+        return _dispatch(args)
+    except UsageError as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    except (GraphsimError, ValueError, TypeError, KeyError, LookupError) as exc:
+        text = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
+        print(f"graphsim: error: {text.splitlines()[0] if text else type(exc).__name__}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"graphsim: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
+        return 2
+
+
+def _dispatch(args: argparse.Namespace) -> int:
+    from graphsim.tools import scenario as sc
+
+    if args.command == "list":
+        for name in sc.scenario_names():
+            s = sc.load_scenario(name)
+            print(f"{name:<18} {s.description.strip().splitlines()[0]}")
+        return 0
+    if args.command == "run":
+        return _run(args)
+    if args.command == "graph":
+        from graphsim.observe.graph import render
+
+        result = sc.run_scenario(args.name, dict(args.param), until=args.until, trace="stats")
+        print(render(result.world, args.format))
+        return 0
+    if args.command == "replay":
+        return _replay(args.file)
+    raise AssertionError(args.command)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from graphsim.tools.explain import explain_drops
+    from graphsim.tools.scenario import run_scenario
+
+    result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until)
+    if args.trace:
+        result.write_trace(args.trace)
+    story = explain_drops(result.world)
+    if result.scenario.explain is not None:
+        story += result.scenario.explain(result)
+    if args.json:
+        print(json.dumps(_run_json(result, story), sort_keys=True))
+    else:
+        _print_human(result, story)
+    return 0
+
+
+def _run_json(result: Any, story: list[str]) -> dict[str, Any]:
+    stats = result.statistics
+    return {
+        "scenario": result.scenario.name,
+        "seed": result.seed,
+        "until": result.until,
+        "params": result.params,
+        "trace_digest": result.digest(),
+        "checks": result.checks,
+        "ok": result.ok,
+        "topics": {
+            name: {
+                "type": t.type,
+                "published": t.published,
+                "delivered": t.delivered,
+                "dropped": t.dropped,
+                "dropped_by_reason": t.dropped_by_reason,
+            }
+            for name, t in stats.topics.items()
+        },
+        "subscriptions": [
+            {"node": s.node, "topic": s.topic, "sent": s.sent, "taken": s.taken, "dropped": s.dropped,
+             "queued": s.queued, "in_flight": s.in_flight, "high_water": s.high_water,
+             "latency_p50_ns": s.latency_p50_ns, "latency_p99_ns": s.latency_p99_ns}
+            for s in stats.subscriptions
+        ],
+        "explanations": story,
+    }
+
+
+def _table(rows: list[list[str]]) -> str:
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    return "\n".join("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in rows)
+
+
+def _ms(ns: int | None) -> str:
+    return "-" if ns is None else f"{ns / 1e6:.1f}"
+
+
+def _print_human(result: Any, story: list[str]) -> None:
+    stats = result.statistics
+    params = ", ".join(f"{k}={v}" for k, v in result.params.items())
+    print(f"{result.scenario.name} (seed {result.seed}, until {result.until:g} s; {params})")
+    print(result.scenario.description.strip().splitlines()[0])
+    print()
+    rows = [["topic", "type", "pubs", "subs", "published", "delivered", "dropped", "reasons"]]
+    for name, t in stats.topics.items():
+        reasons = " ".join(f"{k}={v}" for k, v in t.dropped_by_reason.items()) or "-"
+        rows.append([name, t.type, str(t.publishers), str(t.subscriptions), str(t.published),
+                     str(t.delivered), str(t.dropped), reasons])
+    print(_table(rows))
+    if stats.subscriptions:
+        print()
+        rows = [["subscriber", "topic", "sent", "taken", "dropped", "queued", "max queue", "latency p50/p99 ms"]]
+        for s in stats.subscriptions:
+            rows.append([s.node, s.topic, str(s.sent), str(s.taken), str(s.dropped), str(s.queued),
+                         str(s.high_water), f"{_ms(s.latency_p50_ns)}/{_ms(s.latency_p99_ns)}"])
+        print(_table(rows))
+    if story:
+        print("\nWhat happened:")
+        for line in story:
+            print(f"  - {line}")
+    print("\nChecks:")
+    for name, ok in result.checks.items():
+        print(f"  [{'ok' if ok else 'FAILED'}] {name}")
+    print(f"\ntrace digest {result.digest()}")
+
+
+def _replay(path: str) -> int:
+    from graphsim.observe.trace import read_jsonl
+    from graphsim.tools.scenario import run_scenario
+
+    header, events = read_jsonl(path)
+    if not header.get("scenario"):
+        raise GraphsimError(f"trace {path!r} names no scenario, so there is nothing to re-run")
+    result = run_scenario(header["scenario"], header.get("params") or {}, seed=int(header["seed"]),
+                          until=float(header["until"]))
+    fresh = result.trace.events() if result.trace else []
+    for i, (a, b) in enumerate(zip(events, fresh, strict=False)):
+        if a != b:
+            print(f"diverged at event {i} (t={a.get('t')} ns): recorded {json.dumps(a, sort_keys=True)}")
+            print(f"{' ' * len(f'diverged at event {i} ')}now      {json.dumps(b, sort_keys=True)}")
+            return 1
+    if len(events) != len(fresh):
+        print(f"diverged: recorded {len(events)} events, the re-run has {len(fresh)}")
+        return 1
+    print(f"identical: {len(events)} events, digest {result.digest()}")
+    return 0

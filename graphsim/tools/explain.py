@@ -1,0 +1,79 @@
+"""Layer 7: every class of drop in a run, explained in plain words."""
+
+from __future__ import annotations
+
+from graphsim.qos import HistoryPolicy, check_compatibility
+from graphsim.transport.topics import Publisher, Subscription
+from graphsim.world import World
+
+
+def _s(ns: float) -> str:
+    return f"{ns / 1e9:.3g} s"
+
+
+def _history(sub: Subscription) -> str:
+    q = sub.qos_profile
+    return f"KEEP_LAST({q.depth})" if q.history == HistoryPolicy.KEEP_LAST else "KEEP_ALL"
+
+
+def explain_drops(world: World) -> list[str]:
+    """One sentence per (endpoint, reason) with drops, in graph order."""
+    out: list[str] = []
+    now = world.now_ns
+    retired = world.topics.retired
+    subs = [*world.subscriptions(), *(e for e in retired if isinstance(e, Subscription))]
+    pubs = [*world.publishers(), *(e for e in retired if isinstance(e, Publisher))]
+    for sub in subs:
+        node, topic = sub.owner.fqn, sub.topic_name
+        for reason, n in sorted(sub.dropped.items()):
+            if reason == "queue_full":
+                took = sub.busy_ns / sub.runs if sub.runs else 0
+                every = now / sub.sent if sub.sent else 0
+                out.append(
+                    f"{node} lost {n} of {sub.sent} messages on {topic}: its {_history(sub)} history was full "
+                    f"because each callback took {_s(took)} while messages came every {_s(every)} (oldest dropped)"
+                )
+            elif reason == "lifespan_expired":
+                out.append(
+                    f"{node} discarded {n} of {sub.sent} messages on {topic} that outlived their publisher's "
+                    f"lifespan before its callback could take them"
+                )
+            elif reason == "link_loss":
+                out.append(
+                    f"{n} of {sub.sent} messages to {node} on {topic} were lost on a lossy link: the subscription is "
+                    f"BEST_EFFORT, so nothing was retransmitted (RELIABLE would have retried)"
+                )
+            elif reason == "resource_limit":
+                out.append(
+                    f"{node} refused {n} messages on {topic}: its KEEP_ALL history reached max_samples and, being "
+                    f"BEST_EFFORT, it could not push back on the publisher"
+                )
+            elif reason == "node_crashed":
+                out.append(f"{node} crashed, so {n} messages for it on {topic} were discarded")
+            elif reason == "destroyed":
+                out.append(f"{n} messages on {topic} were discarded because {node} destroyed its subscription")
+        if sub.in_flight and not sub._keep_last and sub._reliable:
+            out.append(
+                f"{node} on {topic} was too slow for its RELIABLE KEEP_ALL publishers: {sub.in_flight} messages "
+                f"were still backed up at the end (nothing dropped, but latency grew)"
+            )
+    for pub in pubs:
+        node, topic = pub.owner.fqn, pub.topic_name
+        for reason, n in sorted(pub.dropped.items()):
+            if reason == "no_subscribers":
+                out.append(
+                    f"{node} published {n} messages on {topic} with no subscriber: publish() returned at once "
+                    f"without error and each VOLATILE sample was gone"
+                )
+            elif reason == "incompatible_qos":
+                policies = sorted({check_compatibility(pub.qos_profile, s.qos_profile).policy
+                                   for s, r in pub._incompatible if r == reason})
+                subs_n = sum(1 for _, r in pub._incompatible if r == reason)
+                out.append(
+                    f"{n} message copies from {node} on {topic} never reached {subs_n} subscription(s) with "
+                    f"incompatible QoS (last incompatible policy: {', '.join(policies) or 'unknown'}); ROS only "
+                    f"logs a warning when the endpoints discover each other"
+                )
+            elif reason == "incompatible_type":
+                out.append(f"{n} message copies from {node} on {topic} never reached subscriptions of another type")
+    return out

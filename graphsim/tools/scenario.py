@@ -1,0 +1,197 @@
+"""Layer 7: named scenarios: typed parameters, build, check, run.
+
+A scenario is a module scenarios/<name>.py exposing `description`, `params`
+(name -> Param), `until` (default seconds), `build(world, **params)` and
+`check(result) -> {lesson: bool}`; optionally `explain(result) -> [str]`.
+CLI names use dashes: slow-subscriber is scenarios/slow_subscriber.py.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import pkgutil
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from graphsim.errors import GraphsimError
+from graphsim.observe.trace import Recorder, make_header
+from graphsim.stats import WorldStatistics
+from graphsim.world import World
+
+Value = int | float | str | bool
+
+
+class ScenarioError(GraphsimError, ValueError):
+    """Unknown scenario or parameter, or a parameter value that cannot be used."""
+
+
+@dataclass(frozen=True)
+class Param:
+    """A typed scenario parameter: its type is its default's type."""
+
+    default: Value
+    help: str = ""
+    minimum: float | None = None
+    maximum: float | None = None
+    choices: tuple[str, ...] | None = None
+
+    @property
+    def type(self) -> type:
+        return type(self.default)
+
+    def parse(self, scenario: str, name: str, text: str) -> Value:
+        kind = self.type
+        try:
+            if kind is bool:
+                low = text.strip().lower()
+                if low not in ("true", "false", "1", "0", "yes", "no"):
+                    raise ValueError
+                value: Value = low in ("true", "1", "yes")
+            elif kind is int:
+                value = int(text)
+            elif kind is float:
+                value = float(text)
+            else:
+                value = text
+        except ValueError:
+            raise ScenarioError(
+                f"parameter {name} of {scenario} must be {kind.__name__}, got {text!r}; e.g. -p {name}={self.default}"
+            ) from None
+        return self.validate(scenario, name, value)
+
+    def validate(self, scenario: str, name: str, value: Any) -> Value:
+        kind = self.type
+        if kind is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if type(value) is not kind:
+            raise ScenarioError(
+                f"parameter {name} of {scenario} must be {kind.__name__}, got {type(value).__name__} {value!r}"
+            )
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ScenarioError(f"parameter {name} of {scenario} must be finite, got {value!r}")
+        if self.minimum is not None and value < self.minimum:
+            raise ScenarioError(f"parameter {name} of {scenario} must be >= {self.minimum:g}, got {value!r}")
+        if self.maximum is not None and value > self.maximum:
+            raise ScenarioError(f"parameter {name} of {scenario} must be <= {self.maximum:g}, got {value!r}")
+        if self.choices is not None and value not in self.choices:
+            raise ScenarioError(
+                f"parameter {name} of {scenario} must be one of {', '.join(self.choices)}, got {value!r}"
+            )
+        return value  # type: ignore[no-any-return]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    description: str
+    params: dict[str, Param]
+    until: float
+    build: Callable[..., Any]
+    check: Callable[[ScenarioResult], dict[str, bool]]
+    explain: Callable[[ScenarioResult], list[str]] | None
+    module: ModuleType
+
+    def resolve_params(self, given: Mapping[str, Any]) -> dict[str, Value]:
+        values: dict[str, Value] = {}
+        for key in given:
+            if key not in self.params:
+                known = ", ".join(self.params) or "none"
+                raise ScenarioError(f"scenario {self.name} has no parameter {key!r}; its parameters: {known}")
+        for key, p in self.params.items():
+            if key in given:
+                raw = given[key]
+                values[key] = p.parse(self.name, key, raw) if isinstance(raw, str) and p.type is not str \
+                    else p.validate(self.name, key, raw)
+            else:
+                values[key] = p.default
+        return values
+
+
+@dataclass
+class ScenarioResult:
+    scenario: Scenario
+    params: dict[str, Value]
+    seed: int
+    until: float
+    world: World
+    trace: Recorder | None
+    built: Any
+    statistics: WorldStatistics
+    checks: dict[str, bool] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return all(self.checks.values())
+
+    def digest(self) -> str | None:
+        return self.trace.digest() if self.trace is not None else None
+
+    def header(self) -> dict[str, Any]:
+        return make_header(scenario=self.scenario.name, params=self.params, seed=self.seed, until=self.until)
+
+    def write_trace(self, path: str | Path) -> None:
+        if self.trace is None:
+            raise GraphsimError("this run kept no trace; run with trace='full' to write one")
+        self.trace.write_jsonl(path, self.header())
+
+
+def _module_name(name: str) -> str:
+    return name.replace("-", "_")
+
+
+def scenario_names() -> list[str]:
+    import scenarios
+
+    found = [m.name for m in pkgutil.iter_modules(scenarios.__path__) if not m.name.startswith("_")]
+    return sorted(n.replace("_", "-") for n in found)
+
+
+def load_scenario(name: str) -> Scenario:
+    if not isinstance(name, str) or name not in scenario_names():
+        names = ", ".join(scenario_names())
+        raise ScenarioError(f"unknown scenario {name!r}; choose one of: {names}")
+    module = importlib.import_module(f"scenarios.{_module_name(name)}")
+    for attr in ("description", "params", "build", "check"):
+        if not hasattr(module, attr):
+            raise ScenarioError(f"scenario module {module.__name__} lacks {attr!r}; see graphsim/tools/scenario.py")
+    return Scenario(
+        name=name,
+        description=module.description,
+        params=dict(module.params),
+        until=float(getattr(module, "until", 10.0)),
+        build=module.build,
+        check=module.check,
+        explain=getattr(module, "explain", None),
+        module=module,
+    )
+
+
+def run_scenario(
+    scenario: str | Scenario,
+    params: Mapping[str, Any] | None = None,
+    *,
+    seed: int = 0,
+    until: float | None = None,
+    trace: str = "full",
+) -> ScenarioResult:
+    """Build and run a scenario; trace='full' keeps every event, 'stats' only counters."""
+    sc = load_scenario(scenario) if isinstance(scenario, str) else scenario
+    values = sc.resolve_params(params or {})
+    if trace not in ("full", "stats"):
+        raise ScenarioError(f"trace must be 'full' or 'stats', got {trace!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ScenarioError(f"seed must be an int >= 0, got {seed!r}")
+    horizon = sc.until if until is None else until
+    if isinstance(horizon, bool) or not isinstance(horizon, (int, float)) or not math.isfinite(horizon) or horizon <= 0:
+        raise ScenarioError(f"until must be seconds > 0, got {horizon!r}")
+    recorder = Recorder() if trace == "full" else None
+    world = World(seed=seed, instruments=[recorder] if recorder is not None else [])
+    built = sc.build(world, **values)
+    world.run(until=float(horizon))
+    result = ScenarioResult(sc, values, seed, float(horizon), world, recorder, built, world.statistics())
+    result.checks = dict(sc.check(result))
+    return result

@@ -1,0 +1,1 @@
+"""Layer 3: transport: topics, links, QoS events, timers."""

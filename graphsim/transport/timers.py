@@ -1,0 +1,120 @@
+"""Layer 3: timers on the simulated clock (ROS2-BEHAVIOUR D1, D2).
+
+The first call is due at creation + period. Each call moves the next due time
+one period on; if that is still not after now, it jumps to the first grid
+point after now, so missed ticks collapse into one late call and the grid is
+kept. cancel() stops calls; reset() restarts from now (and un-cancels).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from graphsim.errors import DestroyedEntityError
+from graphsim.kernel import Kernel
+
+
+class Timer:
+    def __init__(
+        self,
+        kernel: Kernel,
+        owner: Any,
+        period_ns: int,
+        callback: Callable[[], Any],
+        entity_id: str,
+        *,
+        callback_group: Any,
+        autostart: bool = True,
+        cost: int | Callable[[Any], int] = 0,
+    ) -> None:
+        self._kernel = kernel
+        self.owner = owner
+        self._wake = owner.wake
+        self._period = period_ns
+        self.callback = callback
+        self.entity_id = entity_id
+        self.callback_group = callback_group
+        self._cost = cost
+        self._next = kernel.now + period_ns
+        self._cancelled = not autostart
+        self._destroyed = False
+        self._gen = 0
+        self.calls = 0
+        self.runs = 0
+        self.busy_ns = 0
+        if autostart:
+            self._arm()
+
+    # -- rclpy surface ----------------------------------------------------------
+    @property
+    def timer_period_ns(self) -> int:
+        return self._period
+
+    @timer_period_ns.setter
+    def timer_period_ns(self, value: int) -> None:
+        self._period = int(value)
+        self.reset()
+
+    def is_canceled(self) -> bool:
+        return self._cancelled
+
+    def cancel(self) -> None:
+        self._cancelled = True
+        self._gen += 1
+
+    def reset(self) -> None:
+        if self._destroyed:
+            raise DestroyedEntityError(f"{self.entity_id} was destroyed; create a new timer")
+        self._cancelled = False
+        self._next = self._kernel.now + self._period
+        self._arm()
+
+    def is_ready(self, now: int | None = None) -> bool:
+        if now is None:
+            now = self._kernel.now
+        return not self._cancelled and now >= self._next
+
+    def time_until_next_call(self) -> int | None:
+        """Nanoseconds until the next call (negative if overdue), None if cancelled."""
+        if self._cancelled:
+            return None
+        return self._next - self._kernel.now
+
+    @property
+    def next_call_ns(self) -> int:
+        return self._next
+
+    @property
+    def handle(self) -> Timer:
+        return self
+
+    # -- executor side ------------------------------------------------------------
+    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+        now = self._kernel.now
+        if self._cancelled or now < self._next:
+            return None
+        period = self._period
+        nxt = self._next + period
+        if nxt <= now and period:
+            nxt += ((now - nxt) // period + 1) * period
+        elif not period:
+            nxt = now
+        self._next = nxt
+        self.calls += 1
+        self._arm()
+        cost = self._cost
+        return self.callback, (), cost if cost.__class__ is int else cost(None)  # type: ignore[operator]
+
+    def _arm(self) -> None:
+        self._gen += 1
+        gen = self._gen
+        self._kernel.call_at(self._next, lambda _: self._fire(gen))
+
+    def _fire(self, gen: int) -> None:
+        if gen == self._gen and not self._cancelled:
+            self._wake()
+
+    def _destroy(self) -> None:
+        self.cancel()
+        self._destroyed = True

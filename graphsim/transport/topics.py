@@ -1,0 +1,592 @@
+"""Layer 3: topics: publishers (writer histories), subscriptions (reader histories),
+connections between them, QoS matching, durability, deadline and lifespan.
+
+A sample travels as one tuple `(t_pub, expires_at, pub_gid, n, msg)`; with an
+ideal link it is put into every matched reader history inside publish(), so
+the hot path allocates no event and no process per message.
+"""
+
+from __future__ import annotations
+
+from array import array
+from collections import deque
+from collections.abc import Callable
+from typing import Any, Protocol
+
+from graphsim.errors import DestroyedEntityError, GraphsimError
+from graphsim.kernel import Kernel
+from graphsim.msgs import type_name_of
+from graphsim.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    check_compatibility,
+    resolve_offered,
+    resolve_requested,
+)
+from graphsim.stats import PublisherStatistics, SubscriptionStatistics, TopicStatistics, merge_counts, percentile
+from graphsim.transport.events import (
+    EventQueue,
+    PublisherEventCallbacks,
+    QoSOfferedDeadlineMissedInfo,
+    QoSOfferedIncompatibleQoSInfo,
+    QoSRequestedDeadlineMissedInfo,
+    QoSRequestedIncompatibleQoSInfo,
+    SubscriptionEventCallbacks,
+)
+from graphsim.transport.link import Link, LinkRule, LinkState
+
+Entry = tuple[int, int, int, int, Any]  # (t_pub, expires_at or 0, pub_gid, n, msg)
+CostFn = Callable[[Any], int]
+
+
+class EndpointOwner(Protocol):
+    """What an endpoint needs from its node (implemented by graphsim.node.Node)."""
+
+    @property
+    def fqn(self) -> str: ...
+
+    def wake(self) -> None: ...
+
+    def warn(self, text: str) -> None: ...
+
+
+class DeadlineMonitor:
+    """Counts deadline periods in which nothing happened (A6)."""
+
+    __slots__ = ("_kernel", "period", "last", "total", "_on_miss", "stopped")
+
+    def __init__(self, kernel: Kernel, period: int, on_miss: Callable[[int], None]) -> None:
+        self._kernel = kernel
+        self.period = period
+        self.last = kernel.now
+        self.total = 0
+        self._on_miss = on_miss
+        self.stopped = False
+        kernel.call_at(self.last + period, self._check)
+
+    def _check(self, _: object) -> None:
+        if self.stopped:
+            return
+        now = self._kernel.now
+        due = self.last + self.period
+        if due > now:
+            self._kernel.call_at(due, self._check)
+            return
+        self.total += 1
+        self.last = now
+        self._on_miss(self.total)
+        self._kernel.call_at(now + self.period, self._check)
+
+
+class Topic:
+    __slots__ = ("name", "type_name", "publishers", "subscriptions")
+
+    def __init__(self, name: str, type_name: str) -> None:
+        self.name = name
+        self.type_name = type_name
+        self.publishers: list[Publisher] = []
+        self.subscriptions: list[Subscription] = []
+
+    def statistics(self) -> TopicStatistics:
+        dropped: dict[str, int] = {}
+        published = 0
+        taken = 0
+        for pub in self.publishers:
+            published += pub.published
+            merge_counts(dropped, pub.dropped)
+        for sub in self.subscriptions:
+            taken += sub.taken
+            merge_counts(dropped, sub.dropped)
+        return TopicStatistics(
+            topic=self.name,
+            type=self.type_name,
+            publishers=len(self.publishers),
+            subscriptions=len(self.subscriptions),
+            published=published,
+            delivered=taken,
+            dropped_by_reason=dict(sorted(dropped.items())),
+        )
+
+
+class TopicGraph:
+    """Every topic of a World, its endpoints, and the link rules between them."""
+
+    def __init__(self, kernel: Kernel, *, max_samples: int = 5000) -> None:
+        self.kernel = kernel
+        self.max_samples = max_samples
+        self.topics: dict[str, Topic] = {}
+        # Endpoints keep their stats after they are destroyed or their topic empties.
+        self.retired: list[Publisher | Subscription] = []
+        self._link_rules: list[LinkRule] = []
+        self._next_gid = 1
+
+    def new_gid(self) -> int:
+        gid = self._next_gid
+        self._next_gid += 1
+        return gid
+
+    def _topic(self, name: str, type_name: str) -> Topic:
+        topic = self.topics.get(name)
+        if topic is None:
+            topic = self.topics[name] = Topic(name, type_name)
+        return topic
+
+    # -- links ---------------------------------------------------------------
+    def add_link_rule(self, rule: LinkRule) -> None:
+        self._link_rules.append(rule)
+        for topic in self.topics.values():
+            for pub in topic.publishers:
+                for conn in pub._connections:
+                    conn.link = self._link_state(conn.pub, conn.sub)
+                pub._refresh_size_need()
+
+    def _link_state(self, pub: Publisher, sub: Subscription) -> LinkState | None:
+        link: Link | None = None
+        for rule in reversed(self._link_rules):
+            if rule.matches(pub.topic_name, pub.owner.fqn, sub.owner.fqn):
+                link = rule.link
+                break
+        if link is None or link.ideal:
+            return None
+        name = f"link {pub.topic_name} {pub.owner.fqn}/{pub.entity_id} -> {sub.owner.fqn}/{sub.entity_id}"
+        return LinkState(link, self.kernel.rng(name))
+
+    # -- endpoints -----------------------------------------------------------
+    def add_publisher(self, pub: Publisher) -> None:
+        topic = self._topic(pub.topic_name, pub.type_name)
+        topic.publishers.append(pub)
+        for sub in topic.subscriptions:
+            self._match(pub, sub, late_subscriber=False)
+
+    def add_subscription(self, sub: Subscription) -> None:
+        topic = self._topic(sub.topic_name, sub.type_name)
+        sub.qos_profile = resolve_requested(sub.qos_profile, [p.qos_profile for p in topic.publishers])
+        sub._configure()
+        topic.subscriptions.append(sub)
+        for pub in topic.publishers:
+            self._match(pub, sub, late_subscriber=True)
+
+    def remove(self, endpoint: Publisher | Subscription) -> None:
+        topic = self.topics[endpoint.topic_name]
+        if isinstance(endpoint, Publisher):
+            topic.publishers.remove(endpoint)
+            for conn in endpoint._connections:
+                conn.sub._connections.remove(conn)
+        else:
+            topic.subscriptions.remove(endpoint)
+            for pub in topic.publishers:
+                pub._connections = [c for c in pub._connections if c.sub is not endpoint]
+                pub._incompatible = [(s, r) for s, r in pub._incompatible if s is not endpoint]
+                pub._refresh_size_need()
+        self.retired.append(endpoint)
+
+    def _match(self, pub: Publisher, sub: Subscription, *, late_subscriber: bool) -> None:
+        k = self.kernel
+        if pub.type_name != sub.type_name:
+            pub._incompatible.append((sub, "incompatible_type"))
+            text = (
+                f"New endpoint discovered on topic '{pub.topic_name}' with type '{{}}' while this one uses "
+                f"'{{}}'; they will not connect"
+            )
+            pub.owner.warn(text.format(sub.type_name, pub.type_name))
+            sub.owner.warn(text.format(pub.type_name, sub.type_name))
+            if k.tracing:
+                k.emit("incompatible", sub.owner.fqn, sub.entity_id, {"pub": pub.gid, "sub": sub.gid, "policy": "TYPE"})
+            return
+        compat = check_compatibility(pub.qos_profile, sub.qos_profile)
+        if not compat.compatible:
+            pub._incompatible.append((sub, "incompatible_qos"))
+            sub._on_incompatible(compat.policy)
+            pub._on_incompatible(compat.policy)
+            if k.tracing:
+                k.emit(
+                    "incompatible",
+                    sub.owner.fqn,
+                    sub.entity_id,
+                    {"pub": pub.gid, "sub": sub.gid, "policy": compat.policy, "reason": compat.reason},
+                )
+            return
+        conn = Connection(pub, sub, self._link_state(pub, sub))
+        pub._connections.append(conn)
+        sub._connections.append(conn)
+        pub._refresh_size_need()
+        if k.tracing:
+            k.emit("match", sub.owner.fqn, sub.entity_id, {"pub": pub.gid, "sub": sub.gid})
+        # A5: a late-joining TRANSIENT_LOCAL subscription gets the writer's history first.
+        if late_subscriber and pub._writer is not None and sub.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL:
+            now = k.now
+            for entry in pub._writer:
+                size = entry[4].serialized_size() if pub._needs_size else 0
+                conn.send(now, entry, size)
+
+
+class Connection:
+    """A matched publisher -> subscription pair (per-pair order is kept, B3)."""
+
+    __slots__ = ("pub", "sub", "link", "reliable", "_flight")
+
+    def __init__(self, pub: Publisher, sub: Subscription, link: LinkState | None) -> None:
+        self.pub = pub
+        self.sub = sub
+        self.link = link
+        self.reliable = sub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+        self._flight: deque[Entry] = deque()
+
+    def send(self, now: int, entry: Entry, size: int) -> None:
+        sub = self.sub
+        sub.sent += 1
+        link = self.link
+        if link is None:
+            sub._arrive(entry)
+            return
+        t = link.arrival(now, size, self.reliable)
+        if t is None:
+            sub._drop("link_loss", entry)
+            return
+        sub.in_flight += 1
+        self._flight.append(entry)
+        ev = sub._kernel.env.timeout(t - now)
+        ev.callbacks.append(self._land)
+
+    def _land(self, _: object) -> None:
+        sub = self.sub
+        sub.in_flight -= 1
+        sub._arrive(self._flight.popleft())
+
+
+class Publisher:
+    """A topic's writer: publish(), its writer history, its matched readers."""
+
+    def __init__(
+        self,
+        graph: TopicGraph,
+        owner: EndpointOwner,
+        msg_type: type,
+        topic_name: str,
+        qos_profile: QoSProfile,
+        entity_id: str,
+        *,
+        event_callbacks: PublisherEventCallbacks | None = None,
+        callback_group: Any = None,
+    ) -> None:
+        self._graph = graph
+        self._kernel = graph.kernel
+        self.owner = owner
+        self.msg_type = msg_type
+        self.type_name = type_name_of(msg_type)
+        self.topic_name = topic_name
+        self.qos_profile = resolve_offered(qos_profile)
+        self.entity_id = entity_id
+        self.gid = graph.new_gid()
+        self.published = 0
+        self.sent_count = 0
+        self.dropped: dict[str, int] = {}
+        self._connections: list[Connection] = []
+        self._incompatible: list[tuple[Subscription, str]] = []
+        self._incompatible_count = 0
+        self._needs_size = False
+        self._destroyed = False
+        qos = self.qos_profile
+        self._lifespan = qos.lifespan.nanoseconds
+        self._writer: deque[Entry] | None = None
+        if qos.durability == DurabilityPolicy.TRANSIENT_LOCAL:
+            keep = qos.depth if qos.history == HistoryPolicy.KEEP_LAST else graph.max_samples
+            self._writer = deque(maxlen=keep)
+        self.events: EventQueue | None = None
+        if event_callbacks is not None:
+            self.events = EventQueue(owner, entity_id, event_callbacks, callback_group)
+        self._deadline: DeadlineMonitor | None = None
+        if qos.deadline.nanoseconds:
+            self._deadline = DeadlineMonitor(self._kernel, qos.deadline.nanoseconds, self._on_deadline_missed)
+        self.last_liveliness_assert = self._kernel.now
+
+    # -- rclpy surface ----------------------------------------------------------
+    def publish(self, msg: Any) -> None:
+        if self._destroyed:
+            raise DestroyedEntityError(f"publisher on {self.topic_name} was destroyed; create a new one to publish")
+        if not isinstance(msg, self.msg_type):
+            raise TypeError(
+                f"publisher on {self.topic_name} expects {self.type_name}, got {type(msg).__name__} {msg!r}"
+            )
+        k = self._kernel
+        now = k.env.now
+        self.published += 1
+        n = self.published
+        entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg)
+        if k.tracing:
+            k.emit("publish", self.owner.fqn, self.entity_id, {"pub": self.gid, "n": n})
+        if self._deadline is not None:
+            self._deadline.last = now
+        if self._writer is not None:
+            self._writer.append(entry)
+        conns = self._connections
+        if conns:
+            size = msg.serialized_size() if self._needs_size else 0
+            self.sent_count += len(conns)
+            for conn in conns:
+                conn.send(now, entry, size)
+        elif not self._incompatible and self._writer is None:
+            self._count_drop("no_subscribers", n, None)
+        for sub, reason in self._incompatible:
+            self._count_drop(reason, n, sub)
+
+    def get_subscription_count(self) -> int:
+        """Only QoS-compatible matches count (B2)."""
+        return len(self._connections)
+
+    def assert_liveliness(self) -> None:
+        self.last_liveliness_assert = self._kernel.now
+
+    @property
+    def handle(self) -> Publisher:
+        return self
+
+    # -- internals ---------------------------------------------------------------
+    def _count_drop(self, reason: str, n: int, sub: Subscription | None) -> None:
+        self.dropped[reason] = self.dropped.get(reason, 0) + 1
+        k = self._kernel
+        if k.tracing:
+            fields: dict[str, Any] = {"reason": reason, "pub": self.gid, "n": n}
+            if sub is not None:
+                fields["sub"] = sub.gid
+            k.emit("drop", self.owner.fqn, self.entity_id, fields)
+
+    def _refresh_size_need(self) -> None:
+        self._needs_size = any(c.link is not None and c.link.bandwidth for c in self._connections)
+
+    def _on_incompatible(self, policy: str) -> None:
+        self._incompatible_count += 1
+        info = QoSOfferedIncompatibleQoSInfo(self._incompatible_count, 1, policy)
+        if self.events is not None and self.events.wants("incompatible_qos"):
+            self.events.push("incompatible_qos", info)
+        else:
+            self.owner.warn(
+                f"New subscription discovered on topic '{self.topic_name}', requesting incompatible QoS. "
+                f"No messages will be sent to it. Last incompatible policy: {policy}"
+            )
+
+    def _on_deadline_missed(self, total: int) -> None:
+        k = self._kernel
+        if k.tracing:
+            k.emit("qos_event", self.owner.fqn, self.entity_id,
+                   {"event": "offered_deadline_missed", "total_count": total, "total_count_change": 1})
+        if self.events is not None:
+            self.events.push("deadline", QoSOfferedDeadlineMissedInfo(total, 1))
+
+    @property
+    def deadline_missed_count(self) -> int:
+        return self._deadline.total if self._deadline else 0
+
+    def _destroy(self) -> None:
+        self._destroyed = True
+        if self._deadline is not None:
+            self._deadline.stopped = True
+
+    def statistics(self) -> PublisherStatistics:
+        return PublisherStatistics(
+            node=self.owner.fqn,
+            topic=self.topic_name,
+            published=self.published,
+            sent=self.sent_count,
+            dropped_by_reason=dict(sorted(self.dropped.items())),
+        )
+
+
+class Subscription:
+    """A topic's reader: its reader history, taken by the executor one sample at a time."""
+
+    def __init__(
+        self,
+        graph: TopicGraph,
+        owner: EndpointOwner,
+        msg_type: type,
+        topic_name: str,
+        callback: Callable[[Any], Any],
+        qos_profile: QoSProfile,
+        entity_id: str,
+        *,
+        callback_group: Any,
+        cost: int | CostFn = 0,
+        event_callbacks: SubscriptionEventCallbacks | None = None,
+    ) -> None:
+        self._graph = graph
+        self._kernel = graph.kernel
+        self.owner = owner
+        self.msg_type = msg_type
+        self.type_name = type_name_of(msg_type)
+        self.topic_name = topic_name
+        self.callback = callback
+        self.callback_group = callback_group
+        self.qos_profile = qos_profile
+        self.entity_id = entity_id
+        self.gid = graph.new_gid()
+        self._cost = cost
+        self._history: deque[Entry] = deque()
+        self._backlog: deque[Entry] = deque()  # RELIABLE + KEEP_ALL: backed up, not dropped
+        self._connections: list[Connection] = []
+        self._incompatible_count = 0
+        self._dead_reason = ""  # "destroyed" or "node_crashed" once it takes nothing more
+        self.sent = 0
+        self.delivered = 0
+        self.taken = 0
+        self.in_flight = 0
+        self.high_water = 0
+        self.dropped: dict[str, int] = {}
+        self.latencies = array("q")
+        self.runs = 0
+        self.busy_ns = 0
+        self._event_callbacks = event_callbacks
+        self.events: EventQueue | None = None
+        if event_callbacks is not None:
+            self.events = EventQueue(owner, entity_id, event_callbacks, callback_group)
+        self._deadline: DeadlineMonitor | None = None
+        self._limit = 0
+        self._keep_last = True
+        self._wake = owner.wake
+
+    def _configure(self) -> None:
+        """Called once the profile is resolved (BEST_AVAILABLE needs the publishers)."""
+        qos = self.qos_profile
+        self._keep_last = qos.history == HistoryPolicy.KEEP_LAST
+        self._limit = qos.depth if self._keep_last else self._graph.max_samples
+        self._reliable = qos.reliability == ReliabilityPolicy.RELIABLE
+        if qos.deadline.nanoseconds:
+            self._deadline = DeadlineMonitor(self._kernel, qos.deadline.nanoseconds, self._on_deadline_missed)
+
+    # -- rclpy surface ----------------------------------------------------------
+    def get_publisher_count(self) -> int:
+        return len(self._connections)
+
+    @property
+    def handle(self) -> Subscription:
+        return self
+
+    # -- the hot path ------------------------------------------------------------
+    def _arrive(self, entry: Entry) -> None:
+        if self._dead_reason:
+            self._drop(self._dead_reason, entry)
+            return
+        k = self._kernel
+        now = k.env.now
+        if entry[1] and now > entry[1]:
+            self._drop("lifespan_expired", entry)
+            return
+        if self._deadline is not None:
+            self._deadline.last = now
+        hist = self._history
+        if len(hist) >= self._limit or self._backlog:
+            if self._keep_last:
+                self._drop("queue_full", hist.popleft())
+            elif self._reliable:
+                self._backlog.append(entry)
+                self.in_flight += 1
+                return
+            else:
+                self._drop("resource_limit", entry)
+                return
+        hist.append(entry)
+        self.delivered += 1
+        if len(hist) > self.high_water:
+            self.high_water = len(hist)
+        if k.tracing:
+            k.emit("deliver", self.owner.fqn, self.entity_id, {"pub": entry[2], "n": entry[3]})
+        self._wake()
+
+    def _drop(self, reason: str, entry: Entry) -> None:
+        self.dropped[reason] = self.dropped.get(reason, 0) + 1
+        k = self._kernel
+        if k.tracing:
+            k.emit("drop", self.owner.fqn, self.entity_id, {"reason": reason, "pub": entry[2], "n": entry[3]})
+
+    def is_ready(self, now: int) -> bool:
+        return bool(self._history)
+
+    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+        """Take the oldest live sample: (callback, (msg,), cost_ns), or None."""
+        hist = self._history
+        k = self._kernel
+        now = k.env.now
+        while hist:
+            entry = hist.popleft()
+            if self._backlog:
+                self._refill()
+            if entry[1] and now > entry[1]:
+                self._drop("lifespan_expired", entry)
+                continue
+            self.taken += 1
+            self.latencies.append(now - entry[0])
+            if k.tracing:
+                k.emit("take", self.owner.fqn, self.entity_id, {"pub": entry[2], "n": entry[3]})
+            msg = entry[4]
+            cost = self._cost
+            return self.callback, (msg,), cost if cost.__class__ is int else cost(msg)  # type: ignore[operator]
+        return None
+
+    def _refill(self) -> None:
+        entry = self._backlog.popleft()
+        self.in_flight -= 1
+        self._history.append(entry)
+        self.delivered += 1
+        if self._kernel.tracing:
+            self._kernel.emit("deliver", self.owner.fqn, self.entity_id, {"pub": entry[2], "n": entry[3]})
+
+    # -- events and lifecycle ------------------------------------------------------
+    def _on_incompatible(self, policy: str) -> None:
+        self._incompatible_count += 1
+        info = QoSRequestedIncompatibleQoSInfo(self._incompatible_count, 1, policy)
+        if self.events is not None and self.events.wants("incompatible_qos"):
+            self.events.push("incompatible_qos", info)
+        else:
+            self.owner.warn(
+                f"New publisher discovered on topic '{self.topic_name}', offering incompatible QoS. "
+                f"No messages will be received from it. Last incompatible policy: {policy}"
+            )
+
+    def _on_deadline_missed(self, total: int) -> None:
+        k = self._kernel
+        if k.tracing:
+            k.emit("qos_event", self.owner.fqn, self.entity_id,
+                   {"event": "requested_deadline_missed", "total_count": total, "total_count_change": 1})
+        if self.events is not None:
+            self.events.push("deadline", QoSRequestedDeadlineMissedInfo(total, 1))
+
+    @property
+    def deadline_missed_count(self) -> int:
+        return self._deadline.total if self._deadline else 0
+
+    def _kill(self, reason: str) -> None:
+        """Take nothing more: drop what is queued or backed up, and all later arrivals."""
+        if self._dead_reason:
+            return
+        self._dead_reason = reason
+        while self._history:
+            self._drop(reason, self._history.popleft())
+        while self._backlog:
+            self.in_flight -= 1
+            self._drop(reason, self._backlog.popleft())
+        if self._deadline is not None:
+            self._deadline.stopped = True
+
+    def statistics(self) -> SubscriptionStatistics:
+        lat = sorted(self.latencies)
+        return SubscriptionStatistics(
+            node=self.owner.fqn,
+            topic=self.topic_name,
+            depth=self.qos_profile.depth if self._keep_last else None,
+            sent=self.sent,
+            delivered=self.delivered,
+            taken=self.taken,
+            queued=len(self._history),
+            in_flight=self.in_flight,
+            high_water=self.high_water,
+            dropped_by_reason=dict(sorted(self.dropped.items())),
+            latency_p50_ns=percentile(lat, 50),
+            latency_p99_ns=percentile(lat, 99),
+            callbacks=self.runs,
+            busy_ns=self.busy_ns,
+        )
+
+
+__all__ = ["Publisher", "Subscription", "Topic", "TopicGraph", "Connection", "GraphsimError"]

@@ -1,0 +1,210 @@
+"""Layer 5: the World: the simulated ROS 2 graph and its clock.
+
+    >>> from graphsim.msgs.std_msgs import String
+    >>> world = World(seed=0)
+    >>> talker = world.create_node("talker")
+    >>> pub = talker.create_publisher(String, "chatter", 10)
+    >>> tick = talker.create_timer(0.5, lambda: pub.publish(String(data="hi")))
+    >>> heard = []
+    >>> sub = world.create_node("listener").create_subscription(String, "chatter", heard.append, 10)
+    >>> world.run(until=2.0)
+    >>> len(heard), world.now
+    (3, 2.0)
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Iterable, Sequence
+from typing import IO
+
+import simpy
+
+from graphsim.errors import GraphsimError
+from graphsim.executor.executor import Executor, SingleThreadedExecutor
+from graphsim.kernel import Instrument, Kernel, ns_to_seconds, seconds_to_ns
+from graphsim.logs import LoggingSeverity, LogRecord
+from graphsim.node import Node
+from graphsim.stats import WorldStatistics
+from graphsim.transport.link import Link, LinkRule
+from graphsim.transport.topics import Publisher, Subscription, TopicGraph
+
+
+class World:
+    """Owns the kernel (and through it the simpy.Environment), the nodes and the topics.
+
+    Time is simulated: `run(until=seconds)` advances it; nothing waits on the
+    wall clock. Same code, parameters and seed -> the same trace.
+    """
+
+    def __init__(
+        self,
+        seed: int = 0,
+        *,
+        instruments: Iterable[Instrument] = (),
+        log_stream: IO[str] | None = None,
+        max_samples: int = 5000,
+    ) -> None:
+        self.kernel = Kernel(seed)
+        if isinstance(max_samples, bool) or not isinstance(max_samples, int) or max_samples < 1:
+            raise GraphsimError(f"max_samples must be an int >= 1, got {max_samples!r}")
+        self.topics = TopicGraph(self.kernel, max_samples=max_samples)
+        self._nodes: list[Node] = []
+        self._executors: list[Executor] = []
+        self.logs: list[LogRecord] = []
+        self._log_stream = log_stream
+        self._failure: BaseException | None = None
+        for inst in instruments:
+            self.add_instrument(inst)
+
+    # -- kernel passthroughs -----------------------------------------------------------
+    @property
+    def seed(self) -> int:
+        return self.kernel.seed
+
+    @property
+    def env(self) -> simpy.Environment:
+        return self.kernel.env
+
+    @property
+    def now(self) -> float:
+        """Simulated seconds since the start."""
+        return ns_to_seconds(self.kernel.now)
+
+    @property
+    def now_ns(self) -> int:
+        return self.kernel.now
+
+    def rng(self, name: str) -> object:
+        """The named random stream (random.Random) for your own entities."""
+        return self.kernel.rng(name)
+
+    def add_instrument(self, instrument: Instrument) -> None:
+        self.kernel.add_instrument(instrument)
+
+    # -- nodes and executors -----------------------------------------------------------
+    def create_node(
+        self,
+        node_name: str,
+        *,
+        namespace: str = "",
+        executor: Executor | None = None,
+        on_exception: str = "raise",
+        remappings: Iterable[tuple[str, str]] | Sequence[str] = (),
+    ) -> Node:
+        """A node; by default spun by an executor of its own, like one `ros2 run` process."""
+        node = Node(self, node_name, namespace, on_exception=on_exception, remappings=remappings)
+        if any(n.fqn == node.fqn for n in self._nodes):
+            raise GraphsimError(
+                f"a node named {node.fqn} already exists; give each node a unique name or namespace"
+            )
+        self._nodes.append(node)
+        if self.kernel.tracing:
+            self.kernel.emit("create", node.fqn, "node", {"what": "node"})
+        if executor is None:
+            executor = SingleThreadedExecutor(self, name=node.fqn)
+            node._private_executor = executor
+        self._track_executor(executor)
+        executor.add_node(node)
+        return node
+
+    def _track_executor(self, executor: Executor) -> None:
+        if executor not in self._executors:
+            self._executors.append(executor)
+
+    def _forget_node(self, node: Node) -> None:
+        self._nodes.remove(node)
+
+    @property
+    def nodes(self) -> list[Node]:
+        return list(self._nodes)
+
+    def node(self, fqn: str) -> Node:
+        for n in self._nodes:
+            if n.fqn == fqn:
+                return n
+        names = ", ".join(n.fqn for n in self._nodes) or "none"
+        raise KeyError(f"no node {fqn!r}; nodes: {names}")
+
+    # -- links ------------------------------------------------------------------------
+    def set_link(
+        self,
+        link: Link | None = None,
+        *,
+        topic: str | None = None,
+        publisher: str | None = None,
+        subscriber: str | None = None,
+        latency: float = 0.0,
+        jitter: float = 0.0,
+        loss: float = 0.0,
+        bandwidth: float | None = None,
+        retransmit: float | None = None,
+    ) -> Link:
+        """Model the connections matching topic / publisher node / subscriber node (globs).
+
+        The most recent matching rule wins; existing connections follow at once.
+        """
+        if link is None:
+            link = Link(latency=latency, jitter=jitter, loss=loss, bandwidth=bandwidth, retransmit=retransmit)
+        self.topics.add_link_rule(LinkRule(link, topic=topic, publisher=publisher, subscriber=subscriber))
+        return link
+
+    # -- running ---------------------------------------------------------------------
+    def call_at(self, t: float, fn: Callable[[], object]) -> None:
+        """Run fn() at simulated time t (absolute seconds, >= now): a scripted action.
+
+        It runs in the event loop, not on an executor, so it may not block; use a
+        timer callback when you need graphsim.sleep.
+        """
+        t_ns = seconds_to_ns(t, what="call_at time")
+        if t_ns < self.kernel.now:
+            raise GraphsimError(f"call_at time {t} s is in the past (now {self.now} s); pass a later time")
+        self.kernel.call_at(t_ns, lambda _: fn())
+
+    def run(self, until: float) -> None:
+        """Advance simulated time to `until` seconds (absolute); events at `until` itself wait."""
+        if self._failure is not None:
+            raise GraphsimError(
+                f"this world stopped at t={self.now:.9f} s because of {type(self._failure).__name__}; "
+                "build a new World to run again"
+            )
+        until_ns = seconds_to_ns(until, what="until")
+        try:
+            self.kernel.run(until_ns)
+        except BaseException as exc:
+            self._failure = exc
+            raise
+
+    # -- the log sink (rosout) ----------------------------------------------------------
+    def log(self, severity: LoggingSeverity, name: str, text: str) -> None:
+        record = LogRecord(self.kernel.now, severity, name, text)
+        self.logs.append(record)
+        if self.kernel.tracing:
+            self.kernel.emit("log", name, "rosout", {"level": severity.name, "text": text})
+        if self._log_stream is not None:
+            print(record.line(), file=self._log_stream)
+
+    def echo_logs(self, stream: IO[str] | None = None) -> None:
+        """Print log lines as they happen, rclpy style (to stdout by default)."""
+        self._log_stream = stream or sys.stdout
+
+    # -- statistics ------------------------------------------------------------------
+    def publishers(self) -> list[Publisher]:
+        return [p for t in self.topics.topics.values() for p in t.publishers]
+
+    def subscriptions(self) -> list[Subscription]:
+        return [s for t in self.topics.topics.values() for s in t.subscriptions]
+
+    def statistics(self) -> WorldStatistics:
+        topics = self.topics.topics
+        retired = self.topics.retired
+        pubs = [*self.publishers(), *(e for e in retired if isinstance(e, Publisher))]
+        subs = [*self.subscriptions(), *(e for e in retired if isinstance(e, Subscription))]
+        return WorldStatistics(
+            now_ns=self.kernel.now,
+            topics={name: topics[name].statistics() for name in sorted(topics)},
+            publishers=tuple(p.statistics() for p in pubs),
+            subscriptions=tuple(s.statistics() for s in subs),
+            nodes=tuple(n.statistics() for n in self._nodes),
+            executors=tuple(e.statistics() for e in self._executors),
+        )

@@ -1,0 +1,46 @@
+"""Self-Assessment Q2: what happens when a publisher has no subscribers?"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from graphsim import DurabilityPolicy, QoSProfile, World
+from graphsim.msgs.std_msgs import String
+from graphsim.tools.scenario import Param, ScenarioResult
+
+description = "Publishing with nobody listening: no error, no queue; the message is simply gone."
+params = {
+    "rate_hz": Param(2.0, "publisher rate", minimum=0.01, maximum=100_000),
+    "durability": Param("volatile", "publisher durability", choices=("volatile", "transient_local")),
+}
+until = 5.0
+
+
+def build(world: World, *, rate_hz: float, durability: str) -> dict[str, Any]:
+    node = world.create_node("lonely_publisher")
+    dur = DurabilityPolicy.VOLATILE if durability == "volatile" else DurabilityPolicy.TRANSIENT_LOCAL
+    pub = node.create_publisher(String, "announcements", QoSProfile(depth=10, durability=dur))
+    errors: list[BaseException] = []
+
+    def tick() -> None:
+        try:
+            pub.publish(String(data="anyone there?"))
+        except Exception as exc:  # the lesson: this never happens
+            errors.append(exc)
+
+    node.create_timer(1.0 / rate_hz, tick)
+    return {"errors": errors, "publisher": pub}
+
+
+def check(result: ScenarioResult) -> dict[str, bool]:
+    topic = result.statistics.topics["/announcements"]
+    volatile = result.params["durability"] == "volatile"
+    kept = len(result.built["publisher"]._writer or ())
+    return {
+        "publish() returns without error": not result.built["errors"] and topic.published > 0,
+        "nobody receives anything": topic.delivered == 0,
+        "every VOLATILE message is dropped as no_subscribers (traced, not silent)":
+            topic.dropped_by_reason.get("no_subscribers", 0) == (topic.published if volatile else 0),
+        "a TRANSIENT_LOCAL publisher keeps its last depth messages for late joiners":
+            volatile or kept == min(10, topic.published),
+    }
