@@ -27,10 +27,9 @@ from graphsim.transport.link import Link
 from graphsim.world import World
 
 __all__ = [
-    "__version__",
     "CallbackError",
-    "Duration",
     "DurabilityPolicy",
+    "Duration",
     "Executor",
     "Exponential",
     "GraphsimError",
@@ -53,6 +52,7 @@ __all__ = [
     "Time",
     "Uniform",
     "World",
+    "__version__",
     "check_compatibility",
     "qos_profile_sensor_data",
     "qos_profile_services_default",

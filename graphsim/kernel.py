@@ -68,7 +68,8 @@ class Kernel:
     def __init__(self, seed: int = 0) -> None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise ValueError(f"seed must be an int >= 0, got {seed!r}")
-        self.env = simpy.Environment()
+        # simpy types time as int | float; graphsim only schedules integer ns, so now stays an int.
+        self.env: Any = simpy.Environment()
         self.seed = seed
         self._streams: dict[str, random.Random] = {}
         self._instruments: list[Instrument] = []
@@ -80,11 +81,12 @@ class Kernel:
     @property
     def now(self) -> int:
         """Current simulated time in integer nanoseconds."""
-        return self.env.now  # type: ignore[no-any-return]
+        now: int = self.env.now
+        return now
 
     def call_at(self, t_ns: int, fn: Callable[[simpy.Event], None]) -> simpy.Event:
         """Run fn(event) in the event loop at absolute time t_ns (>= now)."""
-        ev = self.env.timeout(max(0, t_ns - self.env.now))
+        ev: simpy.Event = self.env.timeout(max(0, t_ns - self.env.now))
         ev.callbacks.append(fn)
         return ev
 

@@ -39,7 +39,7 @@ class LogSink(Protocol):
 class Logger:
     """rclpy's RcutilsLogger surface: debug/info/warn/error/fatal, set_level."""
 
-    __slots__ = ("name", "_sink", "_level")
+    __slots__ = ("_level", "_sink", "name")
 
     def __init__(self, name: str, sink: LogSink, level: LoggingSeverity = LoggingSeverity.INFO) -> None:
         self.name = name

@@ -16,7 +16,13 @@ from graphsim.executor.executor import Dispatchable, Executor
 from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
 from graphsim.kernel import seconds_to_ns
 from graphsim.logs import Logger
-from graphsim.names import Remapping, expand_topic_name, fully_qualified_node_name, validate_namespace, validate_node_name
+from graphsim.names import (
+    Remapping,
+    expand_topic_name,
+    fully_qualified_node_name,
+    validate_namespace,
+    validate_node_name,
+)
 from graphsim.qos import QoSProfile, qos_from
 from graphsim.stats import NodeStatistics
 from graphsim.timebase import Clock
@@ -117,8 +123,8 @@ class Node:
                         event_callbacks=event_callbacks, callback_group=group)
         self._publishers.append(pub)
         self._add_events(pub.events)
-        self._world.topics.add_publisher(pub)
         self._trace_create(pub.entity_id, "publisher", pub.type_name, pub.qos_profile, pub.gid)
+        self._world.topics.add_publisher(pub)
         return pub
 
     def create_subscription(
@@ -145,8 +151,9 @@ class Node:
                            event_callbacks=event_callbacks)
         self._subscriptions.append(sub)
         self._add_events(sub.events)
-        self._world.topics.add_subscription(sub)
+        self._world.topics.resolve_subscription(sub)
         self._trace_create(sub.entity_id, "subscription", sub.type_name, sub.qos_profile, sub.gid)
+        self._world.topics.add_subscription(sub)
         return sub
 
     def create_timer(

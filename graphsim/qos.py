@@ -53,15 +53,15 @@ class QoSProfile:
     """
 
     __slots__ = (
-        "history",
-        "depth",
-        "reliability",
-        "durability",
+        "avoid_ros_namespace_conventions",
         "deadline",
+        "depth",
+        "durability",
+        "history",
         "lifespan",
         "liveliness",
         "liveliness_lease_duration",
-        "avoid_ros_namespace_conventions",
+        "reliability",
     )
 
     def __init__(

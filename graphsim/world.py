@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import random
 import sys
 from collections.abc import Callable, Iterable, Sequence
 from typing import IO
@@ -64,7 +65,8 @@ class World:
 
     @property
     def env(self) -> simpy.Environment:
-        return self.kernel.env
+        env: simpy.Environment = self.kernel.env
+        return env
 
     @property
     def now(self) -> float:
@@ -75,7 +77,7 @@ class World:
     def now_ns(self) -> int:
         return self.kernel.now
 
-    def rng(self, name: str) -> object:
+    def rng(self, name: str) -> random.Random:
         """The named random stream (random.Random) for your own entities."""
         return self.kernel.rng(name)
 
@@ -159,7 +161,10 @@ class World:
         t_ns = seconds_to_ns(t, what="call_at time")
         if t_ns < self.kernel.now:
             raise GraphsimError(f"call_at time {t} s is in the past (now {self.now} s); pass a later time")
-        self.kernel.call_at(t_ns, lambda _: fn())
+        def fire(_: object) -> None:
+            fn()
+
+        self.kernel.call_at(t_ns, fire)
 
     def run(self, until: float) -> None:
         """Advance simulated time to `until` seconds (absolute); events at `until` itself wait."""

@@ -89,7 +89,9 @@ class Recorder:
             raise GraphsimError("this Recorder was made with keep=False; read the streamed file instead")
 
 
-def make_header(*, scenario: str | None, params: dict[str, Any], seed: int, until: float, **extra: Any) -> dict[str, Any]:
+def make_header(
+    *, scenario: str | None, params: dict[str, Any], seed: int, until: float, **extra: Any
+) -> dict[str, Any]:
     return {"format": TRACE_FORMAT, "graphsim": __version__, "scenario": scenario, "params": params,
             "seed": seed, "until": until, **extra}
 

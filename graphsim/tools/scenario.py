@@ -63,14 +63,15 @@ class Param:
             ) from None
         return self.validate(scenario, name, value)
 
-    def validate(self, scenario: str, name: str, value: Any) -> Value:
+    def validate(self, scenario: str, name: str, given: Any) -> Value:
         kind = self.type
-        if kind is float and isinstance(value, int) and not isinstance(value, bool):
-            value = float(value)
-        if type(value) is not kind:
+        if kind is float and type(given) is int:
+            given = float(given)
+        if type(given) is not kind:
             raise ScenarioError(
-                f"parameter {name} of {scenario} must be {kind.__name__}, got {type(value).__name__} {value!r}"
+                f"parameter {name} of {scenario} must be {kind.__name__}, got {type(given).__name__} {given!r}"
             )
+        value: Any = given  # now known to be of the parameter's type
         if isinstance(value, float) and not math.isfinite(value):
             raise ScenarioError(f"parameter {name} of {scenario} must be finite, got {value!r}")
         if self.minimum is not None and value < self.minimum:
@@ -81,7 +82,8 @@ class Param:
             raise ScenarioError(
                 f"parameter {name} of {scenario} must be one of {', '.join(self.choices)}, got {value!r}"
             )
-        return value  # type: ignore[no-any-return]
+        checked: Value = value
+        return checked
 
 
 @dataclass(frozen=True)

@@ -81,7 +81,7 @@ class PublisherEventCallbacks:
 class EventQueue:
     """Undelivered QoS events of one endpoint, dispatched by its executor."""
 
-    __slots__ = ("owner", "entity_id", "callbacks", "callback_group", "_pending", "_wake", "runs", "busy_ns")
+    __slots__ = ("_pending", "_wake", "busy_ns", "callback_group", "callbacks", "entity_id", "owner", "runs")
 
     def __init__(
         self,

@@ -75,7 +75,7 @@ class LinkRule:
 class LinkState:
     """Per-connection link state: the compiled model plus order and occupancy."""
 
-    __slots__ = ("latency", "jitter", "loss", "bandwidth", "rto", "rng", "free_at", "last_arrival")
+    __slots__ = ("bandwidth", "free_at", "jitter", "last_arrival", "latency", "loss", "rng", "rto")
 
     def __init__(self, link: Link, rng: random.Random) -> None:
         self.latency = seconds_to_ns(link.latency, what="link latency")

@@ -55,7 +55,7 @@ class EndpointOwner(Protocol):
 class DeadlineMonitor:
     """Counts deadline periods in which nothing happened (A6)."""
 
-    __slots__ = ("_kernel", "period", "last", "total", "_on_miss", "stopped")
+    __slots__ = ("_kernel", "_on_miss", "last", "period", "stopped", "total")
 
     def __init__(self, kernel: Kernel, period: int, on_miss: Callable[[int], None]) -> None:
         self._kernel = kernel
@@ -81,7 +81,7 @@ class DeadlineMonitor:
 
 
 class Topic:
-    __slots__ = ("name", "type_name", "publishers", "subscriptions")
+    __slots__ = ("name", "publishers", "subscriptions", "type_name")
 
     def __init__(self, name: str, type_name: str) -> None:
         self.name = name
@@ -160,10 +160,15 @@ class TopicGraph:
         for sub in topic.subscriptions:
             self._match(pub, sub, late_subscriber=False)
 
-    def add_subscription(self, sub: Subscription) -> None:
-        topic = self._topic(sub.topic_name, sub.type_name)
-        sub.qos_profile = resolve_requested(sub.qos_profile, [p.qos_profile for p in topic.publishers])
+    def resolve_subscription(self, sub: Subscription) -> None:
+        """Fix the subscription's effective QoS (BEST_AVAILABLE looks at the publishers there now)."""
+        topic = self.topics.get(sub.topic_name)
+        sub.qos_profile = resolve_requested(sub.qos_profile, [p.qos_profile for p in topic.publishers] if topic else [])
         sub._configure()
+
+    def add_subscription(self, sub: Subscription) -> None:
+        """Connect a resolved subscription to the topic's publishers."""
+        topic = self._topic(sub.topic_name, sub.type_name)
         topic.subscriptions.append(sub)
         for pub in topic.publishers:
             self._match(pub, sub, late_subscriber=True)
@@ -215,17 +220,21 @@ class TopicGraph:
         if k.tracing:
             k.emit("match", sub.owner.fqn, sub.entity_id, {"pub": pub.gid, "sub": sub.gid})
         # A5: a late-joining TRANSIENT_LOCAL subscription gets the writer's history first.
-        if late_subscriber and pub._writer is not None and sub.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL:
+        wants_history = sub.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+        if late_subscriber and pub._writer is not None and wants_history:
             now = k.now
             for entry in pub._writer:
+                if entry[1] and now > entry[1]:
+                    continue  # outlived its lifespan in the writer history (A6)
                 size = entry[4].serialized_size() if pub._needs_size else 0
+                pub.sent_count += 1
                 conn.send(now, entry, size)
 
 
 class Connection:
     """A matched publisher -> subscription pair (per-pair order is kept, B3)."""
 
-    __slots__ = ("pub", "sub", "link", "reliable", "_flight")
+    __slots__ = ("_flight", "link", "pub", "reliable", "sub")
 
     def __init__(self, pub: Publisher, sub: Subscription, link: LinkState | None) -> None:
         self.pub = pub
@@ -274,7 +283,7 @@ class Publisher:
         self._graph = graph
         self._kernel = graph.kernel
         self.owner = owner
-        self.msg_type = msg_type
+        self.msg_type: type[Any] = msg_type
         self.type_name = type_name_of(msg_type)
         self.topic_name = topic_name
         self.qos_profile = resolve_offered(qos_profile)
@@ -589,4 +598,4 @@ class Subscription:
         )
 
 
-__all__ = ["Publisher", "Subscription", "Topic", "TopicGraph", "Connection", "GraphsimError"]
+__all__ = ["Connection", "GraphsimError", "Publisher", "Subscription", "Topic", "TopicGraph"]

@@ -1,0 +1,157 @@
+"""Layer 7: testing helpers: random graph specs, invariants, and replay.
+
+A spec is plain JSON, so a failing property prints a one-line command that
+rebuilds exactly that graph:
+
+    python -m graphsim.tools.testing '<spec json>'
+
+hypothesis is imported only by graph_specs(), so this module works without it.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from typing import Any
+
+from graphsim.executor.executor import MultiThreadedExecutor
+from graphsim.executor.groups import ReentrantCallbackGroup
+from graphsim.msgs.std_msgs import Int64
+from graphsim.observe.trace import Recorder
+from graphsim.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from graphsim.world import World
+
+Spec = dict[str, Any]
+_STRIDE = 1_000_000  # a sample carries pub_gid * _STRIDE + its number, so receivers can name it
+_REL = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
+_DUR = {"volatile": DurabilityPolicy.VOLATILE, "transient_local": DurabilityPolicy.TRANSIENT_LOCAL}
+
+
+def graph_specs(*, max_nodes: int = 4, max_topics: int = 3) -> Any:
+    """A hypothesis strategy of random graph specs (publishers, subscriptions, links, executors)."""
+    from hypothesis import strategies as st
+
+    if max_nodes < 1 or max_topics < 1:
+        raise ValueError(f"max_nodes and max_topics must be >= 1, got {max_nodes}, {max_topics}")
+    nodes = st.integers(0, max_nodes - 1)
+    topics = st.integers(0, max_topics - 1)
+    rel = st.sampled_from(sorted(_REL))
+    dur = st.sampled_from(sorted(_DUR))
+    pub = st.fixed_dictionaries({
+        "node": nodes, "topic": topics, "period": st.sampled_from([0.01, 0.03, 0.05, 0.1]),
+        "burst": st.integers(1, 4), "depth": st.integers(1, 8), "reliability": rel, "durability": dur,
+        "start": st.sampled_from([0.0, 0.05, 0.2]),
+    })
+    sub = st.fixed_dictionaries({
+        "node": nodes, "topic": topics, "depth": st.integers(1, 8),
+        "history": st.sampled_from(["keep_last", "keep_all"]), "reliability": rel, "durability": dur,
+        "cost": st.sampled_from([0.0, 0.005, 0.02, 0.08]), "join": st.sampled_from([0.0, 0.15, 0.4]),
+    })
+    link = st.fixed_dictionaries({
+        "topic": topics, "latency": st.sampled_from([0.0, 0.001, 0.01]),
+        "jitter": st.sampled_from([0.0, 0.005, 0.03]), "loss": st.sampled_from([0.0, 0.2, 0.5]),
+    })
+    return st.fixed_dictionaries({
+        "seed": st.integers(0, 2**16),
+        "until": st.sampled_from([0.5, 1.0, 2.0]),
+        "max_samples": st.integers(2, 30),
+        "multi_threaded": st.lists(st.booleans(), min_size=max_nodes, max_size=max_nodes),
+        "publishers": st.lists(pub, min_size=1, max_size=5),
+        "subscriptions": st.lists(sub, min_size=1, max_size=5),
+        "links": st.lists(link, max_size=2),
+    })
+
+
+def build(spec: Spec) -> tuple[World, Recorder, dict[int, list[tuple[int, int]]]]:
+    """The World of a spec (not yet run), its recorder, and what each subscription will see."""
+    rec = Recorder()
+    world = World(seed=spec["seed"], instruments=[rec], max_samples=spec["max_samples"])
+    nodes = []
+    for i, multi in enumerate(spec["multi_threaded"]):
+        ex = MultiThreadedExecutor(world, 2, name=f"ex{i}") if multi else None
+        nodes.append(world.create_node(f"n{i}", executor=ex))
+    groups = {i: ReentrantCallbackGroup() for i, multi in enumerate(spec["multi_threaded"]) if multi}
+    for link in spec["links"]:
+        world.set_link(topic=f"/t{link['topic']}", latency=link["latency"], jitter=link["jitter"], loss=link["loss"])
+    for p in spec["publishers"]:
+        node = nodes[p["node"]]
+        qos = QoSProfile(depth=p["depth"], reliability=_REL[p["reliability"]], durability=_DUR[p["durability"]])
+        pub = node.create_publisher(Int64, f"t{p['topic']}", qos)
+        counter = [0]
+
+        def fire(pub: Any = pub, counter: list[int] = counter, burst: int = p["burst"]) -> None:
+            for _ in range(burst):
+                counter[0] += 1
+                pub.publish(Int64(data=pub.gid * _STRIDE + counter[0]))
+
+        def start(node: Any = node, period: float = p["period"], fire: Any = fire) -> None:
+            node.create_timer(period, fire)
+
+        world.call_at(p["start"], start)
+    seen: dict[int, list[tuple[int, int]]] = {}
+    for j, s in enumerate(spec["subscriptions"]):
+        node_i = s["node"]
+        hist = HistoryPolicy.KEEP_LAST if s["history"] == "keep_last" else HistoryPolicy.KEEP_ALL
+        qos = QoSProfile(history=hist, depth=s["depth"], reliability=_REL[s["reliability"]],
+                         durability=_DUR[s["durability"]])
+        got = seen.setdefault(j, [])
+
+        def join(node_i: int = node_i, topic: int = s["topic"], qos: QoSProfile = qos, got: list[Any] = got,
+                 cost: float = s["cost"]) -> None:
+            nodes[node_i].create_subscription(
+                Int64, f"t{topic}", lambda m: got.append(divmod(m.data, _STRIDE)), qos,
+                cost=cost, callback_group=groups.get(node_i))
+
+        world.call_at(s["join"], join)
+    return world, rec, seen
+
+
+def violations(world: World, seen: dict[int, list[tuple[int, int]]]) -> list[str]:
+    """Invariants every run must keep; an empty list when all hold."""
+    out: list[str] = []
+    for sub in world.subscriptions():
+        st = sub.statistics()
+        bound = st.depth if st.depth is not None else world.topics.max_samples
+        if st.high_water > bound:
+            out.append(f"queue bound: {st.node} {st.topic} held {st.high_water} > {bound}")
+        if not st.conserved:
+            out.append(f"conservation: {st.node} {st.topic}: sent {st.sent} != taken {st.taken} + dropped "
+                       f"{st.dropped} + queued {st.queued} + in flight {st.in_flight}")
+    for j, got in seen.items():
+        last: dict[int, int] = {}
+        for gid, n in got:
+            if n <= last.get(gid, 0):
+                out.append(f"per-pair order (B3): subscription {j} took #{n} of publisher {gid} after #{last[gid]}")
+                break
+            last[gid] = n
+    sent = sum(p.sent_count for p in world.publishers())
+    received = sum(s.sent for s in world.subscriptions())
+    if sent != received:
+        out.append(f"conservation: publishers sent {sent} copies, subscriptions were sent {received}")
+    return out
+
+
+def run(spec: Spec) -> tuple[World, Recorder, list[str]]:
+    world, rec, seen = build(spec)
+    world.run(until=spec["until"])
+    return world, rec, violations(world, seen)
+
+
+def replay_command(spec: Spec) -> str:
+    return f"python -m graphsim.tools.testing '{json.dumps(spec, sort_keys=True)}'"
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    if len(args) != 1:
+        print("usage: python -m graphsim.tools.testing '<spec json>'", file=sys.stderr)
+        return 2
+    _, rec, bad = run(json.loads(args[0]))
+    for line in bad:
+        print(f"VIOLATED {line}")
+    print(f"{len(rec)} events, digest {rec.digest()}, {len(bad)} violations")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,30 @@
+"""Small builders shared by the tests."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from graphsim import World
+from graphsim.msgs.std_msgs import Int32
+from graphsim.observe.trace import Recorder
+
+
+def traced_world(seed: int = 0, **kw: Any) -> tuple[World, Recorder]:
+    rec = Recorder()
+    return World(seed=seed, instruments=[rec], **kw), rec
+
+
+def publish_at(world: World, pub: Any, times_and_values: list[tuple[float, int]]) -> None:
+    for t, v in times_and_values:
+        world.call_at(t, lambda v=v: pub.publish(Int32(data=v)))
+
+
+def block_node_until(world: World, node: Any, start: float, seconds: float) -> None:
+    """Keep `node`'s single-threaded executor busy from `start` for `seconds` (one-shot)."""
+    from graphsim import sleep
+
+    def busy() -> None:
+        timer.cancel()
+        sleep(seconds)
+
+    timer = node.create_timer(start, busy)

@@ -1,0 +1,85 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from graphsim.tools.cli import main
+
+
+def gs(*args):
+    return subprocess.run([sys.executable, "-m", "graphsim", *args], capture_output=True, text=True)
+
+
+def test_list(capsys):
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    assert out.splitlines()[0].startswith("greeting ") and "slow-subscriber" in out
+
+
+def test_run_human_output_explains_drops(capsys):
+    assert main(["run", "slow-subscriber"]) == 0
+    out = capsys.readouterr().out
+    assert ("/listener lost 49 of 99 messages on /chatter: its KEEP_LAST(10) history was full because each "
+            "callback took 0.25 s while messages came every") in out
+    assert "[ok] conservation" in out and "trace digest a5c63756" in out
+
+
+def test_run_json_contract(capsys, tmp_path):
+    trace = tmp_path / "t.jsonl"
+    assert main(["run", "qos-mismatch", "--seed", "2", "--until", "1", "--json", "--trace", str(trace)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert {"scenario", "seed", "until", "trace_digest", "checks", "topics"} <= doc.keys()
+    assert doc["scenario"] == "qos-mismatch" and doc["seed"] == 2 and doc["until"] == 1.0
+    assert set(doc["topics"]["/scan"]) >= {"published", "delivered", "dropped", "dropped_by_reason"}
+    assert doc["topics"]["/scan"]["dropped_by_reason"] == {"incompatible_qos": 9}
+    assert all(doc["checks"].values())
+    assert trace.read_text().splitlines()[0].startswith('{"format": 1')
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["run", "nope"], "unknown scenario 'nope'"),
+    (["run", "slow-subscriber", "-p", "depth=x"], "must be int, got 'x'"),
+    (["run", "slow-subscriber", "-p", "zzz=1"], "has no parameter 'zzz'"),
+    (["run", "slow-subscriber", "-p", "depth=-4"], "must be >= 1"),
+    (["run", "slow-subscriber", "-p", "novalue"], "must be key=value"),
+    (["run", "greeting", "--until", "soon"], "must be seconds"),
+    (["run", "greeting", "--seed", "-1"], "integer >= 0"),
+    (["frobnicate"], "invalid choice"),
+    (["replay", "/nonexistent.jsonl"], "cannot read trace"),
+    (["graph", "greeting", "--format", "png"], "invalid choice"),
+])
+def test_bad_input_is_one_line_and_exit_2(args, fragment):
+    p = gs(*args)
+    assert p.returncode == 2, p.stderr
+    assert fragment in p.stderr and len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr
+
+
+def test_replay_identical_and_diverged(tmp_path, capsys):
+    path = tmp_path / "t.jsonl"
+    assert main(["run", "slow-subscriber", "--until", "2", "--trace", str(path)]) == 0
+    capsys.readouterr()
+    assert main(["replay", str(path)]) == 0
+    assert capsys.readouterr().out.startswith("identical:")
+    lines = path.read_text().splitlines()
+    ev = json.loads(lines[20])
+    ev["t"] += 1
+    lines[20] = json.dumps(ev)
+    path.write_text("\n".join(lines) + "\n")
+    assert main(["replay", str(path)]) == 1
+    assert "diverged at event 19" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("fmt, marker", [("text", "/scan [std_msgs/msg/String]"), ("dot", "digraph"),
+                                         ("mermaid", "flowchart LR"), ("json", '"edges"')])
+def test_graph_formats(capsys, fmt, marker):
+    assert main(["graph", "qos-mismatch", "--format", fmt]) == 0
+    out = capsys.readouterr().out
+    assert marker in out
+    if fmt == "text":
+        assert "NOT connected to 1" in out
+
+
+def test_python_dash_m_entry_point():
+    p = gs("list")
+    assert p.returncode == 0 and "late-joiner" in p.stdout

@@ -1,0 +1,237 @@
+import pytest
+
+from graphsim import (
+    CallbackError,
+    Exponential,
+    GraphsimError,
+    MultiThreadedExecutor,
+    MutuallyExclusiveCallbackGroup,
+    ReentrantCallbackGroup,
+    SingleThreadedExecutor,
+    Uniform,
+    World,
+    sleep,
+)
+from graphsim.executor.costs import CostError
+from graphsim.msgs.std_msgs import Int32
+from tests.helpers import block_node_until, traced_world
+
+
+def _queued_pair(world, node, order):
+    pa = node.create_publisher(Int32, "a", 10)
+    pb = node.create_publisher(Int32, "b", 10)
+    node.create_subscription(Int32, "a", lambda m: order.append(f"A{m.data}"), 10)
+    node.create_subscription(Int32, "b", lambda m: order.append(f"B{m.data}"), 10)
+    return pa, pb
+
+
+def test_round_robin_between_ready_subscriptions():  # ROS2-BEHAVIOUR C1
+    world = World()
+    node = world.create_node("n")
+    order = []
+    pa, pb = _queued_pair(world, node, order)
+    block_node_until(world, node, 0.01, 1.0)
+
+    def fill():
+        for i in (1, 2, 3):
+            pa.publish(Int32(data=i))
+            pb.publish(Int32(data=i))
+
+    world.call_at(0.5, fill)
+    world.run(until=2.0)
+    assert order == ["A1", "B1", "A2", "B2", "A3", "B3"]
+
+
+def test_ready_timer_runs_before_subscriptions_once_per_cycle():  # ROS2-BEHAVIOUR C1
+    world = World()
+    node = world.create_node("n")
+    order = []
+    pub = node.create_publisher(Int32, "s", 10)
+    node.create_subscription(Int32, "s", lambda m: order.append(f"S{m.data}"), 10)
+
+    def busy():
+        blocker.cancel()
+        for i in (1, 2, 3):
+            pub.publish(Int32(data=i))
+        sleep(1.0)  # while busy the timer below comes due
+
+    blocker = node.create_timer(0.1, busy)
+    node.create_timer(0.5, lambda: order.append("T"))
+    world.run(until=1.2)
+    assert order[:4] == ["T", "S1", "S2", "S3"]
+
+
+def test_nodes_are_served_in_add_order():  # ROS2-BEHAVIOUR C1 (graphsim fixes the order across nodes)
+    world = World()
+    ex = SingleThreadedExecutor(world)
+    order = []
+    nodes = [world.create_node(name, executor=ex) for name in ("zeta", "alpha", "mid")]
+    for node, name in zip(nodes, ("zeta", "alpha", "mid"), strict=True):
+        node.create_timer(1.0, lambda name=name: order.append(name))
+    world.run(until=1.5)
+    assert order == ["zeta", "alpha", "mid"]
+
+
+def test_mutually_exclusive_default_group_serialises():  # ROS2-BEHAVIOUR C4
+    world = World()
+    ex = MultiThreadedExecutor(world, num_threads=4)
+    node = world.create_node("n", executor=ex)
+    spans = []
+
+    def work(name):
+        start = world.now
+        sleep(0.5)
+        spans.append((name, start, world.now))
+
+    node.create_timer(1.0, lambda: work("a"))
+    node.create_timer(1.0, lambda: work("b"))
+    world.run(until=2.1)
+    assert spans == [("a", 1.0, 1.5), ("b", 1.5, 2.0)]  # four threads, yet one at a time
+
+
+def test_reentrant_group_overlaps_even_the_same_subscription():  # ROS2-BEHAVIOUR C4
+    world = World()
+    ex = MultiThreadedExecutor(world, num_threads=3)
+    node = world.create_node("n", executor=ex)
+    group = ReentrantCallbackGroup()
+    starts = []
+
+    def slow(msg):
+        starts.append(world.now)
+        sleep(1.0)
+
+    node.create_subscription(Int32, "t", slow, 10, callback_group=group)
+    pub = world.create_node("p").create_publisher(Int32, "t", 10)
+    world.call_at(0.1, lambda: [pub.publish(Int32(data=i)) for i in range(3)])
+    world.run(until=2.0)
+    assert starts == [0.1, 0.1, 0.1]  # three workers, one subscription, all at once
+
+
+def test_mutually_exclusive_group_shared_across_entities():  # ROS2-BEHAVIOUR C4
+    world = World()
+    ex = MultiThreadedExecutor(world, num_threads=2)
+    node = world.create_node("n", executor=ex)
+    g = MutuallyExclusiveCallbackGroup()
+    other = MutuallyExclusiveCallbackGroup()
+    starts = {}
+
+    def work(name):
+        starts.setdefault(name, world.now)
+        sleep(0.6)
+
+    node.create_timer(1.0, lambda: work("a"), g)
+    node.create_timer(1.0, lambda: work("b"), g)
+    node.create_timer(1.0, lambda: work("c"), other)
+    world.run(until=1.9)
+    assert starts == {"a": 1.0, "c": 1.0, "b": 1.6}
+
+
+def test_callback_exception_stops_the_run_with_context():  # ROS2-BEHAVIOUR C5
+    world = World()
+    node = world.create_node("boom")
+    node.create_timer(0.5, lambda: 1 / 0)
+    with pytest.raises(CallbackError, match=r"timer:0 on node /boom raised ZeroDivisionError.*t=0.500000000 s") as e:
+        world.run(until=2.0)
+    assert isinstance(e.value.__cause__, ZeroDivisionError)
+    with pytest.raises(GraphsimError, match="build a new World"):
+        world.run(until=3.0)
+
+
+def test_crash_policy_isolates_the_node():  # ROS2-BEHAVIOUR C5 (opt-in fault isolation)
+    world, rec = traced_world()
+    bad = world.create_node("bad", on_exception="crash")
+    pub = world.create_node("talker").create_publisher(Int32, "t", 10)
+    calls = []
+
+    def fail(msg):
+        calls.append(msg.data)
+        raise RuntimeError("sensor glitch")
+
+    bad.create_subscription(Int32, "t", fail, 10)
+    ok = []
+    world.create_node("good").create_subscription(Int32, "t", lambda m: ok.append(m.data), 10)
+    for i in range(5):
+        world.call_at(0.1 * (i + 1), lambda i=i: pub.publish(Int32(data=i)))
+    world.run(until=1.0)
+    assert calls == [0] and ok == [0, 1, 2, 3, 4] and bad.crashed
+    st = world.statistics().subscription("/bad", "/t")
+    assert st.dropped_by_reason == {"node_crashed": 4} and st.conserved
+    crash = [e for e in rec.events() if e["kind"] == "node_crashed"]
+    assert crash[0]["error"] == "RuntimeError: sensor glitch" and crash[0]["t"] == 100_000_000
+
+
+def test_single_threaded_long_callback_blocks_its_node():  # ROS2-BEHAVIOUR C6
+    world = World()
+    node = world.create_node("n")
+    calls = []
+    node.create_timer(0.1, lambda: calls.append(world.now))
+    block_node_until(world, node, 0.25, 1.0)
+    world.run(until=1.32)
+    assert calls == [0.1, 0.2, 1.25, 1.3]  # nothing at 0.3 .. 1.2: missed ticks collapse (D1)
+
+
+def test_cost_elapses_before_the_body():
+    world = World()
+    pub = world.create_node("p").create_publisher(Int32, "t", 10)
+    stamps = []
+    world.create_node("s").create_subscription(Int32, "t", lambda m: stamps.append(world.now), 10, cost=0.25)
+    world.call_at(1.0, lambda: pub.publish(Int32()))
+    world.run(until=2.0)
+    assert stamps == [1.25]
+
+
+def test_callable_and_seeded_costs():
+    def make(seed):
+        world = World(seed=seed)
+        pub = world.create_node("p").create_publisher(Int32, "t", 100)
+        s = world.create_node("s").create_subscription(Int32, "t", lambda m: None, 100, cost=Exponential(0.01))
+        t = world.create_node("s2").create_subscription(Int32, "t", lambda m: None, 100,
+                                                        cost=lambda m: 0.001 * m.data)
+        for i in range(20):
+            world.call_at(0.05 * i, lambda i=i: pub.publish(Int32(data=i)))
+        world.run(until=2.0)
+        return s.busy_ns, t.busy_ns
+
+    assert make(1) == make(1) and make(1)[0] != make(2)[0]
+    assert make(1)[1] == sum(round(0.001 * i * 1e9) for i in range(20))
+
+
+def test_bad_costs_are_named():
+    node = World().create_node("n")
+    with pytest.raises(TypeError, match="cost of sub:/t on /n must be seconds"):
+        node.create_subscription(Int32, "t", lambda m: None, 1, cost="slow")
+    with pytest.raises(ValueError, match="must be a finite number of seconds >= 0"):
+        node.create_subscription(Int32, "t", lambda m: None, 1, cost=-1)
+    with pytest.raises(CostError, match="low <= high"):
+        Uniform(2, 1)
+
+
+def test_cost_function_returning_nonsense_fails_clearly():
+    world = World()
+    pub = world.create_node("p").create_publisher(Int32, "t", 1)
+    world.create_node("s").create_subscription(Int32, "t", lambda m: None, 1, cost=lambda m: -2)
+    world.call_at(0.1, lambda: pub.publish(Int32()))
+    with pytest.raises(CostError, match="returned -2; it must return seconds >= 0"):
+        world.run(until=1.0)
+
+
+def test_sleep_outside_a_callback_is_an_error():
+    with pytest.raises(GraphsimError, match="outside a simulated callback"):
+        sleep(1.0)
+
+
+def test_moving_a_node_to_another_executor():
+    world = World()
+    ex = MultiThreadedExecutor(world, 2)
+    node = world.create_node("n")
+    assert ex.add_node(node) and node.executor is ex and not ex.add_node(node)
+    with pytest.raises(GraphsimError, match="already in executor"):
+        SingleThreadedExecutor(world).add_node(node)
+    with pytest.raises(GraphsimError, match="num_threads must be an int >= 1"):
+        MultiThreadedExecutor(world, num_threads=-1)
+    with pytest.raises(TypeError, match="needs the World"):
+        SingleThreadedExecutor("world")
+
+
+def test_multi_threaded_default_thread_count_is_fixed():  # ROS2-BEHAVIOUR C4
+    assert MultiThreadedExecutor(World()).num_threads == 4
