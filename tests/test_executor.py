@@ -14,6 +14,7 @@ from graphsim import (
 )
 from graphsim.executor.costs import CostError
 from graphsim.msgs.std_msgs import Int32
+from graphsim.observe.trace import Recorder
 from tests.helpers import block_node_until, traced_world
 
 
@@ -130,8 +131,11 @@ def test_callback_exception_stops_the_run_with_context():  # ROS2-BEHAVIOUR C5
     world = World()
     node = world.create_node("boom")
     node.create_timer(0.5, lambda: 1 / 0)
+    world.add_instrument(rec := Recorder())
     with pytest.raises(CallbackError, match=r"timer:0 on node /boom raised ZeroDivisionError.*t=0.500000000 s") as e:
         world.run(until=2.0)
+    assert [(ev["kind"], ev["error"]) for ev in rec.events() if ev["kind"] == "callback_error"] == [
+        ("callback_error", "ZeroDivisionError: division by zero")]
     assert isinstance(e.value.__cause__, ZeroDivisionError)
     with pytest.raises(GraphsimError, match="build a new World"):
         world.run(until=3.0)

@@ -64,5 +64,7 @@ def test_destroy_timer_and_bad_period():
     world.call_at(1.2, lambda: node.destroy_timer(t))
     world.run(until=3.0)
     assert calls == [1, 1]
+    st = t.statistics()
+    assert (st.node, st.period_ns, st.calls) == ("/n", 500_000_000, 2)
     with pytest.raises(ValueError, match="timer period must be a finite number of seconds"):
         node.create_timer(-1, lambda: None)

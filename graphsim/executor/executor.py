@@ -193,6 +193,9 @@ class Executor:
         except Exception as exc:
             group.ending_execution(entity)
             if not owner._callback_failed(entity, exc):
+                if kernel.tracing:
+                    kernel.emit("callback_error", owner.fqn, entity.entity_id,
+                                {"error": f"{type(exc).__name__}: {exc}"})
                 raise CallbackError(owner.fqn, entity.entity_id, kernel.env.now, exc) from exc
             self.notify()
             return

@@ -106,9 +106,11 @@ def build(spec: Spec) -> tuple[World, Recorder, dict[int, list[tuple[int, int]]]
     return world, rec, seen
 
 
-def violations(world: World, seen: dict[int, list[tuple[int, int]]]) -> list[str]:
+def violations(world: World, seen: dict[int, list[tuple[int, int]]], rec: Recorder | None = None) -> list[str]:
     """Invariants every run must keep; an empty list when all hold."""
     out: list[str] = []
+    if rec is not None:
+        out += pair_violations(world, rec)
     for sub in world.subscriptions():
         st = sub.statistics()
         bound = st.depth if st.depth is not None else world.topics.max_samples
@@ -131,10 +133,28 @@ def violations(world: World, seen: dict[int, list[tuple[int, int]]]) -> list[str
     return out
 
 
+def pair_violations(world: World, rec: Recorder) -> list[str]:
+    """Per connection: sent = taken + dropped + queued + in flight, from the trace's take/drop events."""
+    fates: dict[tuple[str, str, int], int] = {}
+    for event in rec.events():
+        if event["kind"] in ("take", "drop") and "sub" not in event:
+            key = (event["node"], event["entity"], event["pub"])
+            fates[key] = fates.get(key, 0) + 1
+    out = []
+    for sub in world.subscriptions():
+        for conn in sub._connections:
+            queued, flight = sub.pair_backlog(conn.pub.gid)
+            done = fates.get((sub.owner.fqn, sub.entity_id, conn.pub.gid), 0)
+            if conn.sent != done + queued + flight:
+                out.append(f"pair conservation: {conn.pub.owner.fqn} -> {sub.owner.fqn} on {sub.topic_name}: sent "
+                           f"{conn.sent} != taken/dropped {done} + queued {queued} + in flight {flight}")
+    return out
+
+
 def run(spec: Spec) -> tuple[World, Recorder, list[str]]:
     world, rec, seen = build(spec)
     world.run(until=spec["until"])
-    return world, rec, violations(world, seen)
+    return world, rec, violations(world, seen, rec)
 
 
 def replay_command(spec: Spec) -> str:

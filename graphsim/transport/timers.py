@@ -13,6 +13,7 @@ from typing import Any
 
 from graphsim.errors import DestroyedEntityError
 from graphsim.kernel import Kernel
+from graphsim.stats import TimerStatistics
 
 
 class Timer:
@@ -114,6 +115,9 @@ class Timer:
     def _fire(self, gen: int) -> None:
         if gen == self._gen and not self._cancelled:
             self._wake()
+
+    def statistics(self) -> TimerStatistics:
+        return TimerStatistics(node=self.owner.fqn, period_ns=self._period, calls=self.calls, busy_ns=self.busy_ns)
 
     def _destroy(self) -> None:
         self.cancel()

@@ -234,7 +234,7 @@ class TopicGraph:
 class Connection:
     """A matched publisher -> subscription pair (per-pair order is kept, B3)."""
 
-    __slots__ = ("_flight", "link", "pub", "reliable", "sub")
+    __slots__ = ("_flight", "link", "pub", "reliable", "sent", "sub")
 
     def __init__(self, pub: Publisher, sub: Subscription, link: LinkState | None) -> None:
         self.pub = pub
@@ -242,8 +242,10 @@ class Connection:
         self.link = link
         self.reliable = sub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
         self._flight: deque[Entry] = deque()
+        self.sent = 0
 
     def send(self, now: int, entry: Entry, size: int) -> None:
+        self.sent += 1
         sub = self.sub
         sub.sent += 1
         link = self.link
@@ -467,6 +469,13 @@ class Subscription:
     # -- rclpy surface ----------------------------------------------------------
     def get_publisher_count(self) -> int:
         return len(self._connections)
+
+    def pair_backlog(self, pub_gid: int) -> tuple[int, int]:
+        """(queued, in flight) samples from one publisher: for per-connection conservation."""
+        queued = sum(1 for e in self._history if e[2] == pub_gid)
+        flight = sum(1 for e in self._backlog if e[2] == pub_gid)
+        flight += sum(len(c._flight) for c in self._connections if c.pub.gid == pub_gid)
+        return queued, flight
 
     @property
     def handle(self) -> Subscription:
