@@ -22,16 +22,34 @@ from graphsim.qos import (
     qos_profile_system_default,
 )
 from graphsim.timebase import Duration, Time
+from graphsim.transport.actions import (
+    ActionClient,
+    ActionServer,
+    CancelResponse,
+    ClientGoalHandle,
+    GoalResponse,
+    GoalTransitionError,
+    ServerGoalHandle,
+)
 from graphsim.transport.events import PublisherEventCallbacks, SubscriptionEventCallbacks
+from graphsim.transport.futures import Future
 from graphsim.transport.link import Link
+from graphsim.transport.services import ServiceDeadlockError, ServiceTimeoutError
 from graphsim.world import World
 
 __all__ = [
+    "ActionClient",
+    "ActionServer",
     "CallbackError",
+    "CancelResponse",
+    "ClientGoalHandle",
     "DurabilityPolicy",
     "Duration",
     "Executor",
     "Exponential",
+    "Future",
+    "GoalResponse",
+    "GoalTransitionError",
     "GraphsimError",
     "GraphsimInternalError",
     "HistoryPolicy",
@@ -47,6 +65,9 @@ __all__ = [
     "QoSProfile",
     "ReentrantCallbackGroup",
     "ReliabilityPolicy",
+    "ServerGoalHandle",
+    "ServiceDeadlockError",
+    "ServiceTimeoutError",
     "SingleThreadedExecutor",
     "SubscriptionEventCallbacks",
     "Time",

@@ -55,6 +55,8 @@ class SimThread(greenlet):  # type: ignore[misc]
         super().__init__(run)
         self.kernel = kernel
         self.name = name
+        self.executor: Any = None  # the executor whose worker this is, if any
+        self.entity: Any = None  # the entity whose callback it is running now
 
 
 def current_thread() -> SimThread | None:

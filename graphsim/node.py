@@ -16,6 +16,7 @@ from graphsim.executor.executor import Dispatchable, Executor
 from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
 from graphsim.kernel import seconds_to_ns
 from graphsim.logs import Logger
+from graphsim.msgs import ServiceType
 from graphsim.names import (
     Remapping,
     expand_topic_name,
@@ -23,10 +24,11 @@ from graphsim.names import (
     validate_namespace,
     validate_node_name,
 )
-from graphsim.qos import QoSProfile, qos_from
+from graphsim.qos import QoSProfile, qos_from, qos_profile_services_default
 from graphsim.stats import NodeStatistics
 from graphsim.timebase import Clock
 from graphsim.transport.events import EventQueue, PublisherEventCallbacks, SubscriptionEventCallbacks
+from graphsim.transport.services import Client, Service
 from graphsim.transport.timers import Timer
 from graphsim.transport.topics import Publisher, Subscription
 
@@ -69,9 +71,10 @@ class Node:
         self._subscriptions: list[Subscription] = []
         self._timers: list[Timer] = []
         self._guards: list[Dispatchable] = []
-        self._clients: list[Dispatchable] = []
-        self._services: list[Dispatchable] = []
+        self._clients: list[Client] = []
+        self._services: list[Service] = []
         self._event_queues: list[EventQueue] = []
+        self._action_waitables: list[Any] = []  # action servers and clients
         self._ids: dict[str, int] = {}
 
     # -- identity --------------------------------------------------------------------
@@ -180,6 +183,67 @@ class Node:
             self._kernel.emit("create", self._fqn, entity_id, {"what": "timer", "period": period})
         return timer
 
+    def create_service(
+        self,
+        srv_type: type[ServiceType],
+        srv_name: str,
+        callback: Callable[[Any, Any], Any],
+        *,
+        qos_profile: QoSProfile | int = qos_profile_services_default,
+        callback_group: CallbackGroup | None = None,
+        cost: CostSpec = None,
+    ) -> Service:
+        """A server: callback(request, response) -> response (ROS2-BEHAVIOUR E1)."""
+        self._check_alive()
+        if not callable(callback):
+            raise TypeError(f"service callback for {srv_name!r} must be callable, got {callback!r}")
+        name = self.resolve_topic_name(srv_name)
+        entity_id = self._entity_id("srv", name)
+        compiled = compile_cost(cost, what=f"{entity_id} on {self._fqn}",
+                                rng=lambda: self._world.rng(f"cost {self._fqn}/{entity_id}"))
+        srv = Service(self._world.services, self, srv_type, name, callback, qos_from(qos_profile), entity_id,
+                      callback_group=callback_group or self.default_callback_group, cost=compiled)
+        self._services.append(srv)
+        if self._kernel.tracing:
+            self._kernel.emit("create", self._fqn, entity_id, {"what": "service", "type": srv_type._type})
+        srv._attach()
+        return srv
+
+    def create_client(
+        self,
+        srv_type: type[ServiceType],
+        srv_name: str,
+        *,
+        qos_profile: QoSProfile | int = qos_profile_services_default,
+        callback_group: CallbackGroup | None = None,
+    ) -> Client:
+        self._check_alive()
+        name = self.resolve_topic_name(srv_name)
+        entity_id = self._entity_id("client", name)
+        client = Client(self._world.services, self, srv_type, name, qos_from(qos_profile), entity_id,
+                        callback_group=callback_group or self.default_callback_group)
+        self._clients.append(client)
+        if self._kernel.tracing:
+            self._kernel.emit("create", self._fqn, entity_id, {"what": "client", "type": srv_type._type})
+        client._attach()
+        return client
+
+    def destroy_service(self, service: Service) -> bool:
+        if service not in self._services:
+            return False
+        self._services.remove(service)
+        service._destroy()
+        self._trace_destroy(service.entity_id)
+        return True
+
+    def destroy_client(self, client: Client) -> bool:
+        if client not in self._clients:
+            return False
+        self._clients.remove(client)
+        client._destroy()
+        self._trace_destroy(client.entity_id)
+        return True
+
     def destroy_publisher(self, publisher: Publisher) -> bool:
         if publisher not in self._publishers:
             return False
@@ -217,6 +281,12 @@ class Node:
             self.destroy_subscription(sub)
         for timer in list(self._timers):
             self.destroy_timer(timer)
+        for waitable in list(self._action_waitables):
+            waitable.destroy()
+        for srv in list(self._services):
+            self.destroy_service(srv)
+        for client in list(self._clients):
+            self.destroy_client(client)
         if self._executor is not None:
             self._executor.remove_node(self)
         self._destroyed = True
@@ -268,8 +338,21 @@ class Node:
     def warn(self, text: str) -> None:
         self._logger.warn(text)
 
-    def _waitables(self) -> list[EventQueue]:
-        return self._event_queues
+    def _waitables(self) -> list[Any]:
+        return [*self._action_waitables, *self._event_queues] if self._action_waitables else self._event_queues
+
+    def _add_waitable(self, waitable: Any) -> None:
+        self._check_alive()
+        self._action_waitables.append(waitable)
+        self.wake()
+
+    def _remove_waitable(self, waitable: Any) -> None:
+        if waitable in self._action_waitables:
+            self._action_waitables.remove(waitable)
+
+    def get_service_names_and_types(self) -> list[tuple[str, list[str]]]:
+        topics = self._world.services.requests.topics
+        return [(name, [t.type_name]) for name, t in sorted(topics.items()) if t.subscriptions]
 
     def _dispatch_lists(self) -> tuple[list[Any], ...]:
         return (self._timers, self._subscriptions, self._guards, self._clients, self._services)
@@ -291,18 +374,39 @@ class Node:
         """True if the failure is absorbed (the node crashes, the rest runs on)."""
         if self.on_exception != "crash":
             return False
-        self.crashed = True
         text = "".join(traceback.format_exception_only(type(exc), exc)).strip()
+        self.crash(f"callback of {entity.entity_id} raised {text}", entity=entity.entity_id, error=text)
+        return True
+
+    def crash(self, reason: str = "killed", *, entity: str = "node", error: str | None = None) -> None:
+        """Fault injection: the node's process dies now.
+
+        Its timers stop, its queued and later samples and requests are dropped
+        (node_crashed), and a callback still running finishes with nothing it
+        sends leaving the node. Peers are not told, as in ROS.
+        """
+        if self.crashed:
+            return
+        self.crashed = True
         if self._kernel.tracing:
-            self._kernel.emit("node_crashed", self._fqn, entity.entity_id, {"error": text})
-        self._logger.error(f"node crashed: callback of {entity.entity_id} raised {text}")
+            self._kernel.emit("node_crashed", self._fqn, entity, {"error": error or reason})
+        self._logger.error(f"node crashed: {reason}")
+        for pub in self._publishers:
+            pub._crash()
+        for srv in self._services:
+            srv._replies._crash()
         for timer in self._timers:
             timer.cancel()
         for sub in self._subscriptions:
             sub._kill("node_crashed")
+        for srv in self._services:
+            srv._requests._kill("node_crashed")
+        for client in self._clients:
+            client._replies._kill("node_crashed")
         for q in self._event_queues:
             q.clear()
-        return True
+        for waitable in self._action_waitables:
+            waitable._crash()
 
     # -- helpers ---------------------------------------------------------------------------
     def _check_alive(self) -> None:
@@ -333,7 +437,8 @@ class Node:
             self._kernel.emit("destroy", self._fqn, entity_id)
 
     def statistics(self) -> NodeStatistics:
-        entities: list[Any] = [*self._timers, *self._subscriptions, *self._event_queues]
+        entities: list[Any] = [*self._timers, *self._subscriptions, *self._event_queues, *self._services,
+                               *self._clients, *self._action_waitables]
         return NodeStatistics(
             node=self._fqn,
             crashed=self.crashed,

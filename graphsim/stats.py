@@ -20,6 +20,8 @@ DROP_REASONS = (
     "no_subscribers",  # a VOLATILE publish with nobody to receive it
     "node_crashed",  # the receiving node had crashed
     "destroyed",  # the subscription was destroyed with the sample still queued or in flight
+    "client_gone",  # a service response whose client no longer exists (or never matched back)
+    "unmatched_response",  # a response whose request is no longer pending (timed out or removed)
 )
 
 
@@ -69,6 +71,28 @@ class SubscriptionStatistics:
     def conserved(self) -> bool:
         """sent = taken + dropped on the way + still queued + still in flight."""
         return self.sent == self.taken + self.dropped + self.queued + self.in_flight
+
+
+@dataclass(frozen=True)
+class ServiceStatistics:
+    node: str
+    service: str
+    received: int
+    answered: int
+    queued: int
+    dropped_by_reason: dict[str, int]
+
+
+@dataclass(frozen=True)
+class ClientStatistics:
+    node: str
+    service: str
+    sent: int
+    answered: int
+    pending: int  # still waiting: ROS never tells a client that its server died (E3)
+    timed_out: int  # graphsim's client-side deadline extension
+    round_trip_p50_ns: int | None
+    round_trip_p99_ns: int | None
 
 
 @dataclass(frozen=True)
@@ -126,6 +150,8 @@ class WorldStatistics:
     subscriptions: tuple[SubscriptionStatistics, ...]
     nodes: tuple[NodeStatistics, ...]
     executors: tuple[ExecutorStatistics, ...]
+    services: tuple[ServiceStatistics, ...] = ()
+    clients: tuple[ClientStatistics, ...] = ()
 
     def subscription(self, node: str, topic: str) -> SubscriptionStatistics:
         for s in self.subscriptions:

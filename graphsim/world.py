@@ -28,6 +28,7 @@ from graphsim.logs import LoggingSeverity, LogRecord
 from graphsim.node import Node
 from graphsim.stats import WorldStatistics
 from graphsim.transport.link import Link, LinkRule
+from graphsim.transport.services import ServiceChannels
 from graphsim.transport.topics import Publisher, Subscription, TopicGraph
 
 
@@ -50,6 +51,7 @@ class World:
         if isinstance(max_samples, bool) or not isinstance(max_samples, int) or max_samples < 1:
             raise GraphsimError(f"max_samples must be an int >= 1, got {max_samples!r}")
         self.topics = TopicGraph(self.kernel, max_samples=max_samples)
+        self.services = ServiceChannels(self.kernel, self.topics)
         self._nodes: list[Node] = []
         self._executors: list[Executor] = []
         self.logs: list[LogRecord] = []
@@ -149,6 +151,8 @@ class World:
         if link is None:
             link = Link(latency=latency, jitter=jitter, loss=loss, bandwidth=bandwidth, retransmit=retransmit)
         self.topics.add_link_rule(LinkRule(link, topic=topic, publisher=publisher, subscriber=subscriber))
+        self.services.requests.refresh_links()  # services share the rules (topic = service name)
+        self.services.replies.refresh_links()
         return link
 
     # -- running ---------------------------------------------------------------------
@@ -212,4 +216,6 @@ class World:
             subscriptions=tuple(s.statistics() for s in subs),
             nodes=tuple(n.statistics() for n in self._nodes),
             executors=tuple(e.statistics() for e in self._executors),
+            services=tuple(s.statistics() for n in self._nodes for s in n._services),
+            clients=tuple(c.statistics() for n in self._nodes for c in n._clients),
         )

@@ -18,8 +18,9 @@ from typing import Any, Protocol
 import simpy
 
 from graphsim.errors import CallbackError, GraphsimError
-from graphsim.kernel import Kernel
+from graphsim.kernel import Kernel, current_thread
 from graphsim.stats import ExecutorStatistics
+from graphsim.transport.futures import Future
 
 # Fixed instead of the CPU count so that a run is the same on every machine (C4).
 DEFAULT_NUM_THREADS = 4
@@ -58,11 +59,63 @@ class ExecutableNode(Protocol):
     def _attach_executor(self, executor: Executor | None) -> None: ...
 
 
+class _NoGroup:
+    """Tasks belong to no callback group: they may always start (as in rclpy)."""
+
+    def can_execute(self, entity: Any = None) -> bool:
+        return True
+
+    def beginning_execution(self, entity: Any = None) -> None:
+        pass
+
+    def ending_execution(self, entity: Any = None) -> None:
+        pass
+
+
+NO_GROUP = _NoGroup()
+
+
+class Task(Future):
+    """Work the executor runs at the start of its next wait cycle; a Future of its return value."""
+
+    def __init__(self, owner: Any, entity_id: str, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
+        super().__init__()
+        self.owner = owner
+        self.entity_id = entity_id
+        self.callback_group: Any = NO_GROUP
+        self.runs = 0
+        self.busy_ns = 0
+        self._fn = fn
+        self._args = args
+        self._started = False
+
+    def executing(self) -> bool:
+        return self._started and not self.done()
+
+    def is_ready(self, now: int) -> bool:
+        return not self._started and not getattr(self.owner, "crashed", False)
+
+    def take(self) -> Job | None:
+        if self._started:
+            return None
+        self._started = True
+        return self._run, (), 0
+
+    def _run(self) -> None:
+        try:
+            value = self._fn(*self._args)
+        except Exception as exc:
+            self.set_exception(exc)
+            raise
+        self.set_result(value)
+
+
 class RclpyWaitSetOrder:
     """The dispatch order of ROS2-BEHAVIOUR C1, as a named policy.
 
-    One wait cycle: ready waitables (QoS events, later action servers and
-    clients) of all nodes first; then per node, in the order nodes were added:
+    One wait cycle: tasks not yet started, oldest first; then ready waitables
+    (QoS events, action servers and clients) of all nodes; then per node, in
+    the order nodes were added:
     timers, subscriptions, guard conditions, clients, services, each in
     creation order. Every ready entity yields ONE callback per cycle, so two
     busy subscriptions alternate (round robin, not FIFO). rclpy keeps nodes in
@@ -71,8 +124,8 @@ class RclpyWaitSetOrder:
 
     name = "rclpy"
 
-    def collect(self, nodes: Sequence[ExecutableNode], now: int) -> list[Dispatchable]:
-        ready: list[Dispatchable] = []
+    def collect(self, nodes: Sequence[ExecutableNode], now: int, tasks: Sequence[Task] = ()) -> list[Dispatchable]:
+        ready: list[Dispatchable] = [t for t in tasks if t.is_ready(now)]
         for node in nodes:
             for w in node._waitables():
                 if w.is_ready(now) and w.callback_group.can_execute(w):
@@ -109,12 +162,39 @@ class Executor:
         self._cycle: deque[Dispatchable] = deque()
         self._wake_event: simpy.Event | None = None
         self._started = False
+        self._tasks: list[Task] = []
         self.callbacks = 0
         self.busy_ns = 0
 
     @property
     def num_threads(self) -> int:
         return self._num_threads
+
+    # -- the owner protocol, for tasks made with create_task() --------------------------
+    @property
+    def fqn(self) -> str:
+        return self.name
+
+    crashed = False
+
+    def _callback_failed(self, entity: Any, exc: Exception) -> bool:
+        return False
+
+    # -- tasks ---------------------------------------------------------------------
+    def create_task(self, callback: Callable[..., Any], *args: Any, **kwargs: Any) -> Task:
+        """Run callback(*args, **kwargs) at the start of the next wait cycle; returns its Task (a Future)."""
+        fn = (lambda *a: callback(*a, **kwargs)) if kwargs else callback
+        return self._add_task(Task(self, f"task:{self._kernel.next_id('task')}", fn, args))
+
+    def task_for(self, owner: Any, entity_id: str, fn: Callable[..., Any], *args: Any) -> Task:
+        """A task run on behalf of `owner` (a node): traced as its entity, crashed with it."""
+        return self._add_task(Task(owner, entity_id, fn, args))
+
+    def _add_task(self, task: Task) -> Task:
+        self._tasks.append(task)
+        self._start()
+        self.notify()
+        return task
 
     # -- nodes -------------------------------------------------------------------
     def add_node(self, node: ExecutableNode) -> bool:
@@ -156,8 +236,20 @@ class Executor:
             self._kernel.spawn(f"{self.name}/worker{i}", self._worker)
 
     def _worker(self) -> None:
+        thread = current_thread()
+        assert thread is not None
+        thread.executor = self  # read by client.call() to detect a deadlock (E4)
+        kernel = self._kernel
+        env = kernel.env
         while True:
-            self._execute(self._next_ready())
+            entity = self._next_ready()
+            thread.entity = entity
+            self._execute(entity)
+            thread.entity = None
+            # Executors are parallel processes: if others have work due at this same
+            # instant, let them run before this worker's next callback (fair interleaving).
+            if env.peek() <= env.now:
+                kernel.block(env.timeout(0))
 
     def _next_ready(self) -> Dispatchable:
         kernel = self._kernel
@@ -168,7 +260,9 @@ class Executor:
                 e = cycle.popleft()
                 if e.is_ready(now) and e.callback_group.can_execute(e):
                     return e
-            ready = self._policy.collect(self._nodes, now)
+            if self._tasks:
+                self._tasks = [t for t in self._tasks if not t._started]
+            ready = self._policy.collect(self._nodes, now, self._tasks)
             if ready:
                 cycle.extend(ready)
             else:

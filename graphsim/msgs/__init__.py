@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from graphsim.errors import MessageFieldError
 
@@ -83,6 +83,10 @@ class Message:
         return all(getattr(self, f) == getattr(other, f) for f in self._fields_and_field_types)
 
     __hash__ = None  # type: ignore[assignment]  # mutable, like rclpy's messages
+
+    if TYPE_CHECKING:  # fields are generated per type, so to a type checker every field is Any
+
+        def __getattr__(self, name: str) -> Any: ...
 
     def __repr__(self) -> str:
         body = ", ".join(f"{f}={getattr(self, f)!r}" for f in self._fields_and_field_types)
@@ -175,7 +179,7 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
                 raise fail(f"a sequence of exactly {size} {inner}", v)
             return items
         return check_seq, (lambda: [item_default() for _ in range(size)]) if size else list
-    nested = lookup_type(ros if "/msg/" in ros else ros.replace("/", "/msg/", 1))
+    nested = lookup_type(ros if ros.count("/") == 2 else ros.replace("/", "/msg/", 1))
 
     def check_nested(v: Any) -> Message:
         if not isinstance(v, nested):
@@ -184,7 +188,13 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
     return check_nested, nested
 
 
-def define_message(type_name: str, fields: dict[str, str], *, module: str | None = None) -> type[Message]:
+def define_message(
+    type_name: str,
+    fields: dict[str, str],
+    *,
+    module: str | None = None,
+    constants: dict[str, Any] | None = None,
+) -> type[Message]:
     """Create (and register) a message class named like 'pkg/msg/Name'."""
     pkg, kind, short = type_name.split("/")
     checks: dict[str, Callable[[Any], Any]] = {}
@@ -202,12 +212,66 @@ def define_message(type_name: str, fields: dict[str, str], *, module: str | None
             "_fields_and_field_types": dict(fields),
             "_checks": checks,
             "_defaults": defaults,
+            **(constants or {}),
         },
     )
     _REGISTRY[type_name] = cls
     return cls
 
 
-def type_name_of(msg_type: type) -> str:
+class ServiceType:
+    """A service type: .Request and .Response message classes (rclpy's srv module shape)."""
+
+    _type: str
+    Request: type[Message]
+    Response: type[Message]
+
+
+def define_service(type_name: str, request: dict[str, str], response: dict[str, str], *,
+                   request_constants: dict[str, Any] | None = None,
+                   response_constants: dict[str, Any] | None = None) -> type[ServiceType]:
+    """Create a service type named like 'pkg/srv/Name'."""
+    pkg, _, short = type_name.split("/")
+    req = define_message(f"{type_name}_Request", request, module=f"{pkg}.srv", constants=request_constants)
+    res = define_message(f"{type_name}_Response", response, module=f"{pkg}.srv", constants=response_constants)
+    return type(short, (ServiceType,), {"_type": type_name, "Request": req, "Response": res,
+                                        "__module__": f"{pkg}.srv", "__qualname__": short})
+
+
+class ActionType:
+    """An action type: .Goal, .Result, .Feedback and the internal messages (.Impl)."""
+
+    _type: str
+    Goal: type[Message]
+    Result: type[Message]
+    Feedback: type[Message]
+    Impl: Any
+
+
+def define_action(type_name: str, goal: dict[str, str], result: dict[str, str],
+                  feedback: dict[str, str]) -> type[ActionType]:
+    """Create an action type named like 'pkg/action/Name', with its send-goal and get-result services."""
+    from graphsim.msgs import action_msgs
+
+    pkg, _, short = type_name.split("/")
+    mod = f"{pkg}.action"
+    g = define_message(f"{type_name}_Goal", goal, module=mod)
+    r = define_message(f"{type_name}_Result", result, module=mod)
+    f = define_message(f"{type_name}_Feedback", feedback, module=mod)
+    uuid = "unique_identifier_msgs/msg/UUID"
+    send_goal = define_service(f"{type_name}_SendGoal", {"goal_id": uuid, "goal": g._type},
+                               {"accepted": "bool", "stamp": "builtin_interfaces/msg/Time"})
+    get_result = define_service(f"{type_name}_GetResult", {"goal_id": uuid}, {"status": "int8", "result": r._type})
+    feedback_message = define_message(f"{type_name}_FeedbackMessage", {"goal_id": uuid, "feedback": f._type},
+                                      module=mod)
+    impl = type("Impl", (), {"SendGoalService": send_goal, "GetResultService": get_result,
+                             "FeedbackMessage": feedback_message,
+                             "CancelGoalService": action_msgs.CancelGoal,
+                             "GoalStatusMessage": action_msgs.GoalStatusArray})
+    return type(short, (ActionType,), {"_type": type_name, "Goal": g, "Result": r, "Feedback": f, "Impl": impl,
+                                       "__module__": mod, "__qualname__": short})
+
+
+def type_name_of(msg_type: Any) -> str:
     """'std_msgs/msg/String' for a registered type (or the class name)."""
     return getattr(msg_type, "_type", "") or msg_type.__name__

@@ -113,13 +113,13 @@ class Topic:
 class TopicGraph:
     """Every topic of a World, its endpoints, and the link rules between them."""
 
-    def __init__(self, kernel: Kernel, *, max_samples: int = 5000) -> None:
+    def __init__(self, kernel: Kernel, *, max_samples: int = 5000, link_rules: list[LinkRule] | None = None) -> None:
         self.kernel = kernel
         self.max_samples = max_samples
         self.topics: dict[str, Topic] = {}
         # Endpoints keep their stats after they are destroyed or their topic empties.
         self.retired: list[Publisher | Subscription] = []
-        self._link_rules: list[LinkRule] = []
+        self.link_rules: list[LinkRule] = [] if link_rules is None else link_rules
         self._next_gid = 1
 
     def new_gid(self) -> int:
@@ -135,7 +135,11 @@ class TopicGraph:
 
     # -- links ---------------------------------------------------------------
     def add_link_rule(self, rule: LinkRule) -> None:
-        self._link_rules.append(rule)
+        self.link_rules.append(rule)
+        self.refresh_links()
+
+    def refresh_links(self) -> None:
+        """Re-resolve every connection's link after the (possibly shared) rules changed."""
         for topic in self.topics.values():
             for pub in topic.publishers:
                 for conn in pub._connections:
@@ -144,7 +148,7 @@ class TopicGraph:
 
     def _link_state(self, pub: Publisher, sub: Subscription) -> LinkState | None:
         link: Link | None = None
-        for rule in reversed(self._link_rules):
+        for rule in reversed(self.link_rules):
             if rule.matches(pub.topic_name, pub.owner.fqn, sub.owner.fqn):
                 link = rule.link
                 break
@@ -281,12 +285,13 @@ class Publisher:
         *,
         event_callbacks: PublisherEventCallbacks | None = None,
         callback_group: Any = None,
+        type_name: str | None = None,
     ) -> None:
         self._graph = graph
         self._kernel = graph.kernel
         self.owner = owner
         self.msg_type: type[Any] = msg_type
-        self.type_name = type_name_of(msg_type)
+        self.type_name = type_name or type_name_of(msg_type)
         self.topic_name = topic_name
         self.qos_profile = resolve_offered(qos_profile)
         self.entity_id = entity_id
@@ -299,6 +304,7 @@ class Publisher:
         self._incompatible_count = 0
         self._needs_size = False
         self._destroyed = False
+        self._blocked = False  # destroyed, or its node crashed: checked first on the hot path
         qos = self.qos_profile
         self._lifespan = qos.lifespan.nanoseconds
         self._writer: deque[Entry] | None = None
@@ -315,8 +321,12 @@ class Publisher:
 
     # -- rclpy surface ----------------------------------------------------------
     def publish(self, msg: Any) -> None:
-        if self._destroyed:
-            raise DestroyedEntityError(f"publisher on {self.topic_name} was destroyed; create a new one to publish")
+        if self._blocked:
+            if self._destroyed:
+                raise DestroyedEntityError(f"publisher on {self.topic_name} was destroyed; create a new one")
+            self.published += 1  # a crashed node's code may still be unwinding: nothing leaves it
+            self._count_drop("node_crashed", self.published, None)
+            return
         if not isinstance(msg, self.msg_type):
             raise TypeError(
                 f"publisher on {self.topic_name} expects {self.type_name}, got {type(msg).__name__} {msg!r}"
@@ -342,6 +352,26 @@ class Publisher:
             self._count_drop("no_subscribers", n, None)
         for sub, reason in self._incompatible:
             self._count_drop(reason, n, sub)
+
+    def send_to(self, sub_gid: int, msg: Any) -> None:
+        """Publish to one matched reader only (a service response goes back to its client)."""
+        if self._blocked:
+            self.published += 1
+            self._count_drop("destroyed" if self._destroyed else "node_crashed", self.published, None)
+            return
+        k = self._kernel
+        now = k.env.now
+        self.published += 1
+        n = self.published
+        entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg)
+        if k.tracing:
+            k.emit("publish", self.owner.fqn, self.entity_id, {"pub": self.gid, "n": n, "to": sub_gid})
+        for conn in self._connections:
+            if conn.sub.gid == sub_gid:
+                self.sent_count += 1
+                conn.send(now, entry, msg.serialized_size() if self._needs_size else 0)
+                return
+        self._count_drop("client_gone", n, None)
 
     def get_subscription_count(self) -> int:
         """Only QoS-compatible matches count (B2)."""
@@ -392,6 +422,12 @@ class Publisher:
 
     def _destroy(self) -> None:
         self._destroyed = True
+        self._blocked = True
+        if self._deadline is not None:
+            self._deadline.stopped = True
+
+    def _crash(self) -> None:
+        self._blocked = True
         if self._deadline is not None:
             self._deadline.stopped = True
 
@@ -421,12 +457,13 @@ class Subscription:
         callback_group: Any,
         cost: int | CostFn = 0,
         event_callbacks: SubscriptionEventCallbacks | None = None,
+        type_name: str | None = None,
     ) -> None:
         self._graph = graph
         self._kernel = graph.kernel
         self.owner = owner
         self.msg_type = msg_type
-        self.type_name = type_name_of(msg_type)
+        self.type_name = type_name or type_name_of(msg_type)
         self.topic_name = topic_name
         self.callback = callback
         self.callback_group = callback_group

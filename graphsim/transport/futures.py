@@ -1,0 +1,88 @@
+"""Layer 3: Future, rclpy's shape: done(), result(), exception(), add_done_callback().
+
+Done callbacks run at once, in the order they were added, when the future
+completes (deterministic; rclpy schedules them on its executor). A simulated
+thread can block on a future with wait(): that advances simulated time only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Generator
+from typing import Any
+
+from graphsim.kernel import Kernel
+
+
+class Future:
+    def __init__(self) -> None:
+        self._done = False
+        self._cancelled = False
+        self._result: Any = None
+        self._exception: BaseException | None = None
+        self._callbacks: list[Callable[[Future], Any]] = []
+        self._waiters: list[Any] = []
+
+    def done(self) -> bool:
+        return self._done
+
+    def cancelled(self) -> bool:
+        return self._cancelled
+
+    def result(self) -> Any:
+        """The result, None if not done yet; re-raises the exception if one was set."""
+        if self._exception is not None:
+            raise self._exception
+        return self._result
+
+    def exception(self) -> BaseException | None:
+        return self._exception
+
+    def set_result(self, result: Any) -> None:
+        if self._done:
+            return
+        self._result = result
+        self._complete()
+
+    def set_exception(self, exception: BaseException) -> None:
+        if self._done:
+            return
+        self._exception = exception
+        self._complete()
+
+    def cancel(self) -> None:
+        if not self._done:
+            self._cancelled = True
+            self._complete()
+
+    def add_done_callback(self, callback: Callable[[Future], Any]) -> None:
+        if self._done:
+            callback(self)
+        else:
+            self._callbacks.append(callback)
+
+    def _complete(self) -> None:
+        self._done = True
+        for ev in self._waiters:
+            if not ev.triggered:
+                ev.succeed()
+        self._waiters.clear()
+        callbacks, self._callbacks = self._callbacks, []
+        for cb in callbacks:
+            cb(self)
+
+    def wait(self, kernel: Kernel, timeout_ns: int | None = None) -> bool:
+        """Block the calling simulated thread until done (True) or the timeout (False)."""
+        if self._done:
+            return True
+        ev = kernel.env.event()
+        self._waiters.append(ev)
+        if timeout_ns is None:
+            kernel.block(ev)
+        else:
+            kernel.block(kernel.env.any_of([ev, kernel.env.timeout(timeout_ns)]))
+        return self._done
+
+    def __await__(self) -> Generator[Future, None, Any]:
+        while not self._done:
+            yield self
+        return self.result()

@@ -1,0 +1,317 @@
+"""Layer 3: services: request/response over the core's channels (ROS2-BEHAVIOUR E1-E5).
+
+As in ROS, a service is a request channel and a reply channel. graphsim keeps
+them in two hidden TopicGraphs (so they never show as topics), reusing the
+topic machinery: links, bounded reader queues (services_default depth 10),
+drops and tracing apply to requests and responses alike. A request carries the
+client's reply-reader gid and a sequence number; the server sends its response
+on the one connection back to that client.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import simpy
+
+from graphsim.errors import GraphsimError
+from graphsim.kernel import Kernel, current_thread
+from graphsim.msgs import Message, ServiceType, type_name_of
+from graphsim.qos import QoSProfile
+from graphsim.stats import ClientStatistics, ServiceStatistics, percentile
+from graphsim.transport.futures import Future
+from graphsim.transport.topics import EndpointOwner, Publisher, Subscription, TopicGraph
+
+CostFn = Callable[[Any], int]
+
+
+class ServiceTimeoutError(GraphsimError, TimeoutError):
+    """A graphsim client-side deadline passed without a response (ROS itself never times out)."""
+
+
+class ServiceDeadlockError(GraphsimError, RuntimeError):
+    """client.call() from a callback whose executor could never deliver the response (E4)."""
+
+
+class Envelope:
+    """What travels on a service channel: (reply-reader gid, sequence number, body)."""
+
+    __slots__ = ("body", "client", "sent_at", "seq")
+
+    def __init__(self, client: int, seq: int, body: Message, sent_at: int) -> None:
+        self.client = client
+        self.seq = seq
+        self.body = body
+        self.sent_at = sent_at
+
+    def serialized_size(self) -> int:
+        return 24 + self.body.serialized_size()  # writer guid + sequence number, as rmw's request header
+
+
+class ServiceChannels:
+    """The request and reply graphs of a World; link rules are shared with the topics."""
+
+    def __init__(self, kernel: Kernel, topics: TopicGraph) -> None:
+        self.requests = TopicGraph(kernel, max_samples=topics.max_samples, link_rules=topics.link_rules)
+        self.replies = TopicGraph(kernel, max_samples=topics.max_samples, link_rules=topics.link_rules)
+        self.changed: list[simpy.Event] = []  # woken when a server or client appears
+
+    def notify_changed(self) -> None:
+        waiting, self.changed = self.changed, []
+        for ev in waiting:
+            if not ev.triggered:
+                ev.succeed()
+
+    def servers(self, name: str) -> list[Service]:
+        topic = self.requests.topics.get(name)
+        return [s.service for s in topic.subscriptions] if topic else []  # type: ignore[attr-defined]
+
+
+class Service:
+    """A service server: callback(request, response) -> response, one request per wait cycle."""
+
+    def __init__(
+        self,
+        channels: ServiceChannels,
+        owner: EndpointOwner,
+        srv_type: type[ServiceType],
+        name: str,
+        callback: Callable[[Any, Any], Any],
+        qos_profile: QoSProfile,
+        entity_id: str,
+        *,
+        callback_group: Any,
+        cost: int | CostFn = 0,
+        handler: Callable[[Envelope], None] | None = None,
+    ) -> None:
+        self.owner = owner
+        self.srv_type = srv_type
+        self.srv_name = name
+        self.service_name = name
+        self.callback = callback
+        self.callback_group = callback_group
+        self.entity_id = entity_id
+        self.qos_profile = qos_profile
+        self._channels = channels
+        self._kernel = channels.requests.kernel
+        type_name = type_name_of(srv_type)
+        if cost.__class__ is not int:
+            user_cost: Any = cost
+            cost = lambda env: user_cost(env.body)  # noqa: E731  (costs see the request)
+        self._replies = Publisher(channels.replies, owner, Envelope, name, qos_profile, entity_id, type_name=type_name)
+        self._requests = Subscription(channels.requests, owner, Envelope, name, handler or self._handle, qos_profile,
+                                      entity_id,
+                                      callback_group=callback_group, cost=cost, type_name=type_name)
+        self._requests.service = self  # type: ignore[attr-defined]
+        self.received = 0
+        self.answered = 0
+        self.runs = 0
+        self.busy_ns = 0
+        self._destroyed = False
+
+    def _attach(self) -> None:
+        self._channels.replies.add_publisher(self._replies)
+        self._channels.requests.resolve_subscription(self._requests)
+        self._channels.requests.add_subscription(self._requests)
+        self._channels.notify_changed()
+
+    # -- executor side -------------------------------------------------------------
+    def is_ready(self, now: int) -> bool:
+        return self._requests.is_ready(now)
+
+    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+        return self._requests.take()
+
+    def _handle(self, env: Envelope) -> None:
+        self.received += 1
+        response = self.callback(env.body, self.srv_type.Response())
+        if not isinstance(response, self.srv_type.Response):
+            raise TypeError(
+                f"service {self.srv_name} callback must return a {type_name_of(self.srv_type.Response)}, got "
+                f"{type(response).__name__} {response!r}; return the response object it was given"
+            )
+        self.respond(env, response)
+
+    def respond(self, env: Envelope, response: Message) -> None:
+        """Send `response` back to the client that sent request `env`."""
+        if self._replies._blocked:  # destroyed or crashed mid-request: the client is never told (E3)
+            self._replies.send_to(env.client, response)
+            return
+        self.answered += 1
+        self._replies.send_to(env.client, Envelope(env.client, env.seq, response, self._kernel.now))
+
+    def _destroy(self) -> None:
+        self._destroyed = True
+        self._requests._kill("destroyed")
+        self._replies._destroy()
+        self._channels.replies.remove(self._replies)
+        self._channels.requests.remove(self._requests)
+
+    def statistics(self) -> ServiceStatistics:
+        req = self._requests.statistics()
+        return ServiceStatistics(node=self.owner.fqn, service=self.srv_name, received=self.received,
+                                 answered=self.answered, queued=req.queued,
+                                 dropped_by_reason={**req.dropped_by_reason, **self._replies.dropped})
+
+
+class Client:
+    """A service client: call_async() -> Future, matched to its response by sequence number."""
+
+    def __init__(
+        self,
+        channels: ServiceChannels,
+        owner: EndpointOwner,
+        srv_type: type[ServiceType],
+        name: str,
+        qos_profile: QoSProfile,
+        entity_id: str,
+        *,
+        callback_group: Any,
+    ) -> None:
+        self.owner = owner
+        self.srv_type = srv_type
+        self.srv_name = name
+        self.service_name = name
+        self.callback_group = callback_group
+        self.entity_id = entity_id
+        self.qos_profile = qos_profile
+        self._channels = channels
+        self._kernel = channels.requests.kernel
+        type_name = type_name_of(srv_type)
+        self._requests = Publisher(channels.requests, owner, Envelope, name, qos_profile, entity_id,
+                                   type_name=type_name)
+        self._replies = Subscription(channels.replies, owner, Envelope, name, self._on_reply, qos_profile, entity_id,
+                                     callback_group=callback_group, type_name=type_name)
+        self._replies.service_client = self  # type: ignore[attr-defined]
+        self._seq = 0
+        self._pending: dict[int, tuple[Future, int]] = {}  # seq -> (future, sent at)
+        self.latencies: list[int] = []
+        self.timed_out = 0
+        self.runs = 0
+        self.busy_ns = 0
+
+    def _attach(self) -> None:
+        self._channels.replies.resolve_subscription(self._replies)
+        self._channels.replies.add_subscription(self._replies)
+        self._channels.requests.add_publisher(self._requests)
+        self._channels.notify_changed()
+
+    # -- rclpy surface -------------------------------------------------------------
+    def service_is_ready(self) -> bool:
+        return self._requests.get_subscription_count() > 0 and self._replies.get_publisher_count() > 0
+
+    def wait_for_service(self, timeout_sec: float | None = None) -> bool:
+        """True once a server is there; False after timeout_sec of simulated time (None: forever)."""
+        if self.service_is_ready():
+            return True
+        if timeout_sec is not None and timeout_sec <= 0:
+            return False
+        if current_thread() is None:
+            raise GraphsimError(
+                f"wait_for_service on {self.srv_name} would block outside a simulated callback or program; "
+                "call it from a callback, or check service_is_ready() and use world.run()"
+            )
+        kernel = self._kernel
+        deadline = None if timeout_sec is None else kernel.now + round(timeout_sec * 1e9)
+        while not self.service_is_ready():
+            ev = kernel.env.event()
+            self._channels.changed.append(ev)
+            if deadline is None:
+                kernel.block(ev)
+            else:
+                left = deadline - kernel.now
+                if left <= 0:
+                    return False
+                kernel.block(kernel.env.any_of([ev, kernel.env.timeout(left)]))
+        return True
+
+    def call_async(self, request: Any, *, timeout_sec: float | None = None) -> Future:
+        """Send now, server or not (E3). `timeout_sec` is a graphsim extension: the future then
+        fails with ServiceTimeoutError if no response came in time (ROS would wait forever)."""
+        if not isinstance(request, self.srv_type.Request):
+            raise TypeError(f"client of {self.srv_name} expects a {type_name_of(self.srv_type.Request)}, "
+                            f"got {type(request).__name__} {request!r}")
+        self._seq += 1
+        seq = self._seq
+        future = Future()
+        kernel = self._kernel
+        self._pending[seq] = (future, kernel.now)
+        self._requests.publish(Envelope(self._replies.gid, seq, request, kernel.now))
+        if timeout_sec is not None:
+            if timeout_sec <= 0:
+                raise ValueError(f"timeout_sec must be > 0 seconds, got {timeout_sec!r}")
+
+            def expire(_: object) -> None:
+                if seq in self._pending and self._pending[seq][0] is future:
+                    del self._pending[seq]
+                    self.timed_out += 1
+                    if kernel.tracing:
+                        kernel.emit("request_timeout", self.owner.fqn, self.entity_id, {"seq": seq})
+                    future.set_exception(ServiceTimeoutError(
+                        f"no response from {self.srv_name} within {timeout_sec:g} s (request #{seq}); ROS never "
+                        "tells a client that its server died, so graphsim's deadline gave up"))
+
+            kernel.call_at(kernel.now + round(timeout_sec * 1e9), expire)
+        return future
+
+    def call(self, request: Any, *, timeout_sec: float | None = None) -> Any:
+        """Block until the response arrives (in simulated time) and return it."""
+        thread = current_thread()
+        if thread is None:
+            raise GraphsimError(
+                f"client.call() on {self.srv_name} blocks until the response arrives, so it must run inside a "
+                "callback or program; use call_async() and world.run() instead"
+            )
+        executor: Any = getattr(self.owner, "executor", None)
+        running = thread.entity
+        if executor is not None and thread.executor is executor and (
+            executor.num_threads == 1
+            or (running is not None and running.callback_group is self.callback_group
+                and not self.callback_group.can_execute(self))
+        ):
+            raise ServiceDeadlockError(
+                f"client.call() on {self.srv_name} inside a callback of {self.owner.fqn}'s executor would never "
+                "return: that executor must run the client to deliver the response (ROS2-BEHAVIOUR E4). Use "
+                "call_async() with a done callback, or a MultiThreadedExecutor with the client in another "
+                "callback group"
+            )
+        future = self.call_async(request, timeout_sec=timeout_sec)
+        future.wait(self._kernel)
+        return future.result()
+
+    def remove_pending_request(self, future: Future) -> None:
+        for seq, (f, _) in list(self._pending.items()):
+            if f is future:
+                del self._pending[seq]
+
+    # -- executor side -------------------------------------------------------------
+    def is_ready(self, now: int) -> bool:
+        return self._replies.is_ready(now)
+
+    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+        return self._replies.take()
+
+    def _on_reply(self, env: Envelope) -> None:
+        pending = self._pending.pop(env.seq, None)
+        kernel = self._kernel
+        if pending is None:
+            self._replies.dropped["unmatched_response"] = self._replies.dropped.get("unmatched_response", 0) + 1
+            if kernel.tracing:
+                kernel.emit("drop", self.owner.fqn, self.entity_id, {"reason": "unmatched_response", "seq": env.seq})
+            return
+        future, sent_at = pending
+        self.latencies.append(kernel.now - sent_at)
+        future.set_result(env.body)
+
+    def _destroy(self) -> None:
+        self._replies._kill("destroyed")
+        self._requests._destroy()
+        self._channels.requests.remove(self._requests)
+        self._channels.replies.remove(self._replies)
+
+    def statistics(self) -> ClientStatistics:
+        lat = sorted(self.latencies)
+        return ClientStatistics(node=self.owner.fqn, service=self.srv_name, sent=self._seq,
+                                answered=len(self.latencies), pending=len(self._pending), timed_out=self.timed_out,
+                                round_trip_p50_ns=percentile(lat, 50), round_trip_p99_ns=percentile(lat, 99))
