@@ -14,7 +14,7 @@ def gs(*args):
 def test_list(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
-    assert out.splitlines()[0].startswith("greeting ") and "slow-subscriber" in out
+    assert out.splitlines()[0].startswith("add-two-ints ") and "slow-subscriber" in out and "goal-preempt" in out
 
 
 def test_run_human_output_explains_drops(capsys):

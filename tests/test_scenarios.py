@@ -6,6 +6,12 @@ from graphsim.tools.scenario import ScenarioError, load_scenario, run_scenario, 
 
 # Default parameters, seed 0. A change here must be explained in the commit (trace format or behaviour).
 GOLDEN = {
+    "add-two-ints": "f12b10c41e7f847dfe41acc54872f71340396b0aab5b595b06fcaee2767ce1d2",
+    "cancel-rejected": "7cbd9271c279a6993352370036d58983d91656b48eede28f65095b4c70ee1a84",
+    "fibonacci": "fd5208ae75d824e322b8a474a49fa93f39498ba356dae25a09fe16e53e798302",
+    "goal-preempt": "f469786a96c6ae9a71b4be628ebd20edb0eabef94fdb0bb69ed97407a54de928",
+    "mid-goal-cancel": "07cdd5c4f1965a439aab9847fc85376e74965c2a2b978e00d26b426ac2d3fbe8",
+    "server-gone": "3de61463b2c98f43ed4fc824759f7c1109299919e2133f8fbec151e060ed4f0a",
     "greeting": "d13ad6c36ec1568937fff04e35267a45233ebc7ce32dd841ba3b31168f3aed50",
     "slow-subscriber": "a5c63756771af34eb3fcbf2c52c8372d56245f0cd770fd3d8724e4ec20679325",
     "no-subscriber": "16dc9e7b40084da436d361a7a2ceb72bd236edcc79f0ba540fe2e8cf4dbd2bf4",
@@ -35,6 +41,15 @@ VARIANTS = [
     ("qos-mismatch", {"pub_reliability": "reliable", "sub_reliability": "best_effort"}),
     ("late-joiner", {"pub_durability": "volatile"}),
     ("late-joiner", {"depth": 10, "early": 4}),
+    ("add-two-ints", {"a": -7, "b": 100, "latency_s": 0.02, "cost_s": 0.1}),
+    ("fibonacci", {"order": 8, "step_s": 0.25}),
+    ("mid-goal-cancel", {"cancel_at": 0.2}),
+    ("mid-goal-cancel", {"cancel_at": 30.0, "order": 3}),  # too late: the goal already succeeded
+    ("cancel-rejected", {"threads": 1}),  # answered only after the goal: GOAL_TERMINATED
+    ("server-gone", {"crash_at": 3.0}),  # the server answers first
+    ("server-gone", {"deadline_s": 10.0}),
+    ("goal-preempt", {"second_at": 3.5, "order": 6}),
+    ("goal-preempt", {"second_at": 9.0, "order": 3}),  # no overlap
 ]
 
 
@@ -66,7 +81,7 @@ def test_stats_trace_level_keeps_counters_only():
 
 
 def test_bad_scenario_input():
-    with pytest.raises(ScenarioError, match="unknown scenario 'nope'; choose one of: greeting"):
+    with pytest.raises(ScenarioError, match="unknown scenario 'nope'; choose one of: add-two-ints, cancel-rejected"):
         load_scenario("nope")
     with pytest.raises(ScenarioError, match="has no parameter 'dpth'; its parameters: depth"):
         run_scenario("slow-subscriber", {"dpth": 3})

@@ -55,11 +55,12 @@ def test_bad_trace_files(tmp_path):
             read_jsonl(tmp_path / f"{name}.jsonl")
 
 
-@pytest.mark.parametrize("hashseed", ["0", "12345"])
-def test_digest_is_independent_of_pythonhashseed(hashseed):
-    expected = run_scenario("late-joiner", seed=4).digest()
+@pytest.mark.parametrize("hashseed, scenario", [("0", "late-joiner"), ("12345", "late-joiner"),
+                                               ("777", "mid-goal-cancel"), ("3", "server-gone")])
+def test_digest_is_independent_of_pythonhashseed(hashseed, scenario):
+    expected = run_scenario(scenario, seed=4).digest()
     env = dict(os.environ, PYTHONHASHSEED=hashseed)
-    out = subprocess.run([sys.executable, "-m", "graphsim", "run", "late-joiner", "--seed", "4", "--json"],
+    out = subprocess.run([sys.executable, "-m", "graphsim", "run", scenario, "--seed", "4", "--json"],
                          capture_output=True, text=True, env=env, check=True).stdout
     assert json.loads(out)["trace_digest"] == expected
 

@@ -110,13 +110,13 @@ def _dispatch(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from graphsim.tools.explain import explain_drops
+    from graphsim.tools.explain import explain_run
     from graphsim.tools.scenario import run_scenario
 
     result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until)
     if args.trace:
         result.write_trace(args.trace)
-    story = explain_drops(result.world)
+    story = explain_run(result.world)
     if result.scenario.explain is not None:
         story += result.scenario.explain(result)
     if args.json:
@@ -152,6 +152,12 @@ def _run_json(result: Any, story: list[str]) -> dict[str, Any]:
              "latency_p50_ns": s.latency_p50_ns, "latency_p99_ns": s.latency_p99_ns}
             for s in stats.subscriptions
         ],
+        "clients": [
+            {"node": c.node, "service": c.service, "sent": c.sent, "answered": c.answered, "pending": c.pending,
+             "timed_out": c.timed_out, "round_trip_p50_ns": c.round_trip_p50_ns,
+             "round_trip_p99_ns": c.round_trip_p99_ns}
+            for c in stats.clients
+        ],
         "explanations": story,
     }
 
@@ -176,13 +182,20 @@ def _print_human(result: Any, story: list[str]) -> None:
         reasons = " ".join(f"{k}={v}" for k, v in t.dropped_by_reason.items()) or "-"
         rows.append([name, t.type, str(t.publishers), str(t.subscriptions), str(t.published),
                      str(t.delivered), str(t.dropped), reasons])
-    print(_table(rows))
+    print(_table(rows) if len(rows) > 1 else "(no topics)")
     if stats.subscriptions:
         print()
         rows = [["subscriber", "topic", "sent", "taken", "dropped", "queued", "max queue", "latency p50/p99 ms"]]
         for s in stats.subscriptions:
             rows.append([s.node, s.topic, str(s.sent), str(s.taken), str(s.dropped), str(s.queued),
                          str(s.high_water), f"{_ms(s.latency_p50_ns)}/{_ms(s.latency_p99_ns)}"])
+        print(_table(rows))
+    if stats.clients:
+        print()
+        rows = [["client", "service", "sent", "answered", "pending", "timed out", "round trip p50/p99 ms"]]
+        for c in stats.clients:
+            rows.append([c.node, c.service, str(c.sent), str(c.answered), str(c.pending), str(c.timed_out),
+                         f"{_ms(c.round_trip_p50_ns)}/{_ms(c.round_trip_p99_ns)}"])
         print(_table(rows))
     if story:
         print("\nWhat happened:")

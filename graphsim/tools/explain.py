@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from graphsim.qos import HistoryPolicy, check_compatibility
+from graphsim.transport.actions import STATE_NAMES, ActionServer
 from graphsim.transport.topics import Publisher, Subscription
 from graphsim.world import World
 
@@ -29,9 +30,16 @@ def explain_drops(world: World) -> list[str]:
             if reason == "queue_full":
                 took = sub.busy_ns / sub.runs if sub.runs else 0
                 every = now / sub.sent if sub.sent else 0
+                if took >= every:
+                    why = f"each callback took {_s(took)} while messages came every {_s(every)}"
+                else:
+                    why = (f"more than {sub.qos_profile.depth} arrived at once, before its executor got to them "
+                           "(a burst, not a slow callback)")
+                if topic.endswith("/_action/status"):
+                    why += "; action status is KEEP_LAST(1) by design, only the newest status array matters"
                 out.append(
                     f"{node} lost {n} of {sub.sent} messages on {topic}: its {_history(sub)} history was full "
-                    f"because each callback took {_s(took)} while messages came every {_s(every)} (oldest dropped)"
+                    f"because {why} (oldest dropped)"
                 )
             elif reason == "lifespan_expired":
                 out.append(
@@ -77,3 +85,52 @@ def explain_drops(world: World) -> list[str]:
             elif reason == "incompatible_type":
                 out.append(f"{n} message copies from {node} on {topic} never reached subscriptions of another type")
     return out
+
+
+def explain_services(world: World) -> list[str]:
+    """One sentence per service client that called: answers, round trips, what is still pending."""
+    out: list[str] = []
+    for node in world.nodes:
+        for client in node._clients:
+            st = client.statistics()
+            if not st.sent:
+                continue
+            text = f"{st.node} called {st.service} {st.sent} time(s): {st.answered} answered"
+            if st.round_trip_p50_ns is not None:
+                text += f" (round trip p50 {_s(st.round_trip_p50_ns)}, p99 {_s(st.round_trip_p99_ns or 0)})"
+            if st.timed_out:
+                text += f"; {st.timed_out} gave up at graphsim's deadline (timeout_sec)"
+            if st.pending:
+                text += (f"; {st.pending} still pending at the end: ROS never tells a client that its server is "
+                         "gone (E3)")
+            out.append(text)
+        for srv in node._services:
+            sst = srv.statistics()
+            for reason, n in sst.dropped_by_reason.items():
+                if reason == "queue_full":
+                    out.append(f"{sst.node}'s request queue for {sst.service} overflowed: {n} requests dropped "
+                               "(oldest first); services_default keeps 10")
+                elif reason in ("node_crashed", "destroyed"):
+                    what = "crashed" if reason == "node_crashed" else "destroyed its service"
+                    out.append(f"{sst.node} {what} with requests in hand: {n} requests or responses on "
+                               f"{sst.service} were dropped ({reason}) and their clients were not told")
+                else:
+                    out.append(f"{n} requests or responses on {sst.service} were dropped ({reason})")
+    return out
+
+
+def explain_actions(world: World) -> list[str]:
+    """Every goal's state timeline, e.g. ACCEPTED 0 s -> EXECUTING 0 s -> SUCCEEDED 4 s."""
+    out: list[str] = []
+    for node in world.nodes:
+        for waitable in node._action_waitables:
+            if not isinstance(waitable, ActionServer):
+                continue
+            for handle in waitable.all_goals:
+                steps = " -> ".join(f"{STATE_NAMES[s]} {t / 1e9:.3f} s" for t, s in handle.history)
+                out.append(f"goal {bytes(handle.goal_id.uuid).hex()[:8]} on {waitable.action_name}: {steps}")
+    return out
+
+
+def explain_run(world: World) -> list[str]:
+    return [*explain_drops(world), *explain_services(world), *explain_actions(world)]

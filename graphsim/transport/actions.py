@@ -201,6 +201,7 @@ class ActionServer:
             raise ValueError(f"result_timeout must be >= 0 seconds, got {result_timeout!r}")
         self._result_timeout = round(result_timeout * 1e9)
         self._goals: dict[bytes, ServerGoalHandle] = {}  # insertion order = acceptance order
+        self.all_goals: list[ServerGoalHandle] = []  # every goal ever accepted, expired ones too
         self._expired: list[bytes] = []
         self.runs = 0
         self.busy_ns = 0
@@ -262,6 +263,7 @@ class ActionServer:
             handle = ServerGoalHandle(self, req.goal_id, req.goal, self._kernel.now)
             response.stamp = handle.stamp
             self._goals[key] = handle
+            self.all_goals.append(handle)
         self._trace_goal(req.goal_id, "ACCEPT" if accepted else "REJECT", "",
                          "ACCEPTED" if accepted else "REJECTED")
         self._goal_srv.respond(env, response)

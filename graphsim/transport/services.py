@@ -19,7 +19,7 @@ from graphsim.errors import GraphsimError
 from graphsim.kernel import Kernel, current_thread
 from graphsim.msgs import Message, ServiceType, type_name_of
 from graphsim.qos import QoSProfile
-from graphsim.stats import ClientStatistics, ServiceStatistics, percentile
+from graphsim.stats import ClientStatistics, ServiceStatistics, merge_counts, percentile
 from graphsim.transport.futures import Future
 from graphsim.transport.topics import EndpointOwner, Publisher, Subscription, TopicGraph
 
@@ -150,9 +150,11 @@ class Service:
 
     def statistics(self) -> ServiceStatistics:
         req = self._requests.statistics()
+        dropped = dict(req.dropped_by_reason)
+        merge_counts(dropped, self._replies.dropped)  # requests lost at the server + responses never sent
         return ServiceStatistics(node=self.owner.fqn, service=self.srv_name, received=self.received,
                                  answered=self.answered, queued=req.queued,
-                                 dropped_by_reason={**req.dropped_by_reason, **self._replies.dropped})
+                                 dropped_by_reason=dict(sorted(dropped.items())))
 
 
 class Client:
