@@ -57,6 +57,9 @@ class SimThread(greenlet):  # type: ignore[misc]
         self.name = name
         self.executor: Any = None  # the executor whose worker this is, if any
         self.entity: Any = None  # the entity whose callback it is running now
+        parent = getcurrent()
+        # The simulated process (a launched program) it belongs to: inherited from its creator.
+        self.program: Any = parent.program if isinstance(parent, SimThread) else None
 
 
 def current_thread() -> SimThread | None:
@@ -78,6 +81,8 @@ class Kernel:
         self._ids: dict[str, int] = {}
         # Checked on the hot path before building an event; False = stats only.
         self.tracing = False
+        self.threads: list[SimThread] = []  # kept so none is collected (and unwound) mid-run
+        self.closed = False
 
     # -- time -------------------------------------------------------------
     @property
@@ -123,6 +128,7 @@ class Kernel:
     def spawn(self, name: str, run: Callable[[], None]) -> SimThread:
         """Start `run` on a new simulated thread at the current time."""
         thread = SimThread(self, name, run)
+        self.threads.append(thread)
 
         def start(_: simpy.Event) -> None:
             thread.parent = getcurrent()  # the event loop's greenlet
@@ -141,12 +147,30 @@ class Kernel:
             )
         if event.processed:
             return event.value
+        if self.closed:
+            raise KernelError("the world is closed; nothing can wait any more")
         event.callbacks.append(me.switch)
         me.parent.switch()
         return event.value
 
     def sleep_ns(self, ns: int) -> None:
         self.block(self.env.timeout(ns))
+
+    def close(self) -> None:
+        """Unwind every suspended thread now, in creation order, with tracing off.
+
+        Otherwise the garbage collector would do it later, at an arbitrary moment.
+        """
+        self.closed = True
+        self.tracing = False
+        self._instruments = []
+        for thread in self.threads:
+            if thread and not thread.dead:
+                try:
+                    thread.throw()
+                except BaseException:
+                    pass
+        self.threads.clear()
 
     # -- instruments ---------------------------------------------------------
     def add_instrument(self, instrument: Instrument) -> None:

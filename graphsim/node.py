@@ -28,6 +28,7 @@ from graphsim.qos import QoSProfile, qos_from, qos_profile_services_default
 from graphsim.stats import NodeStatistics
 from graphsim.timebase import Clock
 from graphsim.transport.events import EventQueue, PublisherEventCallbacks, SubscriptionEventCallbacks
+from graphsim.transport.guards import GuardCondition, Rate
 from graphsim.transport.services import Client, Service
 from graphsim.transport.timers import Timer
 from graphsim.transport.topics import Publisher, Subscription
@@ -54,14 +55,14 @@ class Node:
             raise GraphsimError(f"on_exception must be 'raise' or 'crash', got {on_exception!r}")
         self._world = world
         self._kernel = world.kernel
-        self._name = validate_node_name(name)
-        self._namespace = validate_namespace(namespace)
-        self._fqn = fully_qualified_node_name(self._name, self._namespace)
+        self._node_name = validate_node_name(name)
+        self._node_namespace = validate_namespace(namespace)
+        self._fqn = fully_qualified_node_name(self._node_name, self._node_namespace)
         self._remap = Remapping(remappings)
-        self.on_exception = on_exception
+        self._on_exception = on_exception
         self.crashed = False
         self._destroyed = False
-        logger_name = ".".join([*self._namespace.strip("/").split("/"), self._name]).lstrip(".")
+        logger_name = ".".join([*self._node_namespace.strip("/").split("/"), self._node_name]).lstrip(".")
         self._logger = Logger(logger_name, world)
         self._clock = Clock(world.kernel)
         self.default_callback_group: CallbackGroup = MutuallyExclusiveCallbackGroup()
@@ -70,7 +71,7 @@ class Node:
         self._publishers: list[Publisher] = []
         self._subscriptions: list[Subscription] = []
         self._timers: list[Timer] = []
-        self._guards: list[Dispatchable] = []
+        self._guards: list[GuardCondition] = []
         self._clients: list[Client] = []
         self._services: list[Service] = []
         self._event_queues: list[EventQueue] = []
@@ -83,10 +84,10 @@ class Node:
         return self._fqn
 
     def get_name(self) -> str:
-        return self._name
+        return self._node_name
 
     def get_namespace(self) -> str:
-        return self._namespace
+        return self._node_namespace
 
     def get_fully_qualified_name(self) -> str:
         return self._fqn
@@ -105,8 +106,8 @@ class Node:
         return f"<Node {self._fqn}>"
 
     def resolve_topic_name(self, topic: str, *, only_expand: bool = False) -> str:
-        fqn = expand_topic_name(topic, self._name, self._namespace)
-        return fqn if only_expand or not self._remap else self._remap.apply(fqn, self._name, self._namespace)
+        fqn = expand_topic_name(topic, self._node_name, self._node_namespace)
+        return fqn if only_expand or not self._remap else self._remap.apply(fqn, self._node_name, self._node_namespace)
 
     # -- factories ---------------------------------------------------------------------
     def create_publisher(
@@ -244,6 +245,30 @@ class Node:
         self._trace_destroy(client.entity_id)
         return True
 
+    def create_guard_condition(self, callback: Callable[[], Any] | None,
+                               callback_group: CallbackGroup | None = None) -> GuardCondition:
+        self._check_alive()
+        guard = GuardCondition(self, callback, self._entity_id("guard", str(len(self._guards))),
+                               callback_group=callback_group or self.default_callback_group)
+        self._guards.append(guard)
+        return guard
+
+    def destroy_guard_condition(self, guard: GuardCondition) -> bool:
+        if guard not in self._guards:
+            return False
+        self._guards.remove(guard)
+        return True
+
+    def create_rate(self, frequency: float, clock: Any = None) -> Rate:
+        """A Rate ticking at `frequency` Hz; its sleep() needs this node to be spun (I8)."""
+        if isinstance(frequency, bool) or not isinstance(frequency, (int, float)) or not frequency > 0:
+            raise ValueError(f"frequency must be > 0 Hz, got {frequency!r}")  # D4
+        return Rate(self._kernel, self.create_timer(1.0 / frequency, lambda: None))
+
+    def destroy_rate(self, rate: Rate) -> bool:
+        rate.destroy()
+        return True
+
     def destroy_publisher(self, publisher: Publisher) -> bool:
         if publisher not in self._publishers:
             return False
@@ -330,12 +355,12 @@ class Node:
         return [(n.get_name(), n.get_namespace()) for n in self._world.nodes]
 
     # -- what the transport and the executor call ------------------------------------------
-    def wake(self) -> None:
+    def _wake(self) -> None:
         ex = self._executor
         if ex is not None:
             ex.notify()
 
-    def warn(self, text: str) -> None:
+    def _endpoint_warning(self, text: str) -> None:
         self._logger.warn(text)
 
     def _waitables(self) -> list[Any]:
@@ -344,7 +369,7 @@ class Node:
     def _add_waitable(self, waitable: Any) -> None:
         self._check_alive()
         self._action_waitables.append(waitable)
-        self.wake()
+        self._wake()
 
     def _remove_waitable(self, waitable: Any) -> None:
         if waitable in self._action_waitables:
@@ -372,7 +397,7 @@ class Node:
 
     def _callback_failed(self, entity: Dispatchable, exc: Exception) -> bool:
         """True if the failure is absorbed (the node crashes, the rest runs on)."""
-        if self.on_exception != "crash":
+        if self._on_exception != "crash":
             return False
         text = "".join(traceback.format_exception_only(type(exc), exc)).strip()
         self.crash(f"callback of {entity.entity_id} raised {text}", entity=entity.entity_id, error=text)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from functools import total_ordering
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from graphsim.kernel import NS_PER_S
 
@@ -39,6 +39,22 @@ class Duration:
     def seconds(self) -> float:
         return self.nanoseconds / NS_PER_S
 
+    def __add__(self, other: Duration) -> Duration:
+        return Duration(nanoseconds=self.nanoseconds + other.nanoseconds)
+
+    def __sub__(self, other: Duration) -> Duration:
+        return Duration(nanoseconds=self.nanoseconds - other.nanoseconds)
+
+    def to_msg(self) -> Any:
+        from graphsim.msgs.builtin_interfaces import Duration as DurationMsg
+
+        sec, nsec = divmod(self.nanoseconds, NS_PER_S)
+        return DurationMsg(sec=sec, nanosec=nsec)
+
+    @classmethod
+    def from_msg(cls, msg: Any) -> Duration:
+        return cls(nanoseconds=msg.sec * NS_PER_S + msg.nanosec)
+
 
 def as_duration(value: Duration | float | int, *, what: str) -> Duration:
     """Accept a Duration or seconds; 0 means unspecified (infinite) in QoS."""
@@ -57,16 +73,32 @@ def as_duration(value: Duration | float | int, *, what: str) -> Duration:
 class Time:
     """A point on the simulated clock."""
 
-    __slots__ = ("nanoseconds",)
+    __slots__ = ("clock_type", "nanoseconds")
 
-    def __init__(self, *, seconds: float = 0, nanoseconds: int = 0) -> None:
+    def __init__(self, *, seconds: float = 0, nanoseconds: int = 0, clock_type: int = 1) -> None:
         self.nanoseconds = round(seconds * NS_PER_S) + int(nanoseconds)
+        self.clock_type = clock_type  # ROS_TIME
 
     def seconds_nanoseconds(self) -> tuple[int, int]:
         return divmod(self.nanoseconds, NS_PER_S)
 
-    def __sub__(self, other: Time) -> Duration:
+    def __sub__(self, other: Any) -> Any:
+        if isinstance(other, Duration):
+            return Time(nanoseconds=self.nanoseconds - other.nanoseconds)
         return Duration(nanoseconds=self.nanoseconds - other.nanoseconds)
+
+    def __add__(self, other: Duration) -> Time:
+        return Time(nanoseconds=self.nanoseconds + other.nanoseconds)
+
+    def to_msg(self) -> Any:
+        from graphsim.msgs.builtin_interfaces import Time as TimeMsg
+
+        sec, nsec = divmod(self.nanoseconds, NS_PER_S)
+        return TimeMsg(sec=sec, nanosec=nsec)
+
+    @classmethod
+    def from_msg(cls, msg: Any, clock_type: int = 1) -> Time:
+        return cls(nanoseconds=msg.sec * NS_PER_S + msg.nanosec, clock_type=clock_type)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Time) and other.nanoseconds == self.nanoseconds
@@ -84,10 +116,19 @@ class Time:
 class Clock:
     """Every node's clock: the simulated clock (ROS2-BEHAVIOUR D3)."""
 
-    __slots__ = ("_kernel",)
+    __slots__ = ("_kernel", "clock_type")
 
-    def __init__(self, kernel: Kernel) -> None:
+    def __init__(self, kernel: Kernel, clock_type: int = 1) -> None:
         self._kernel = kernel
+        self.clock_type = clock_type
 
     def now(self) -> Time:
-        return Time(nanoseconds=self._kernel.now)
+        return Time(nanoseconds=self._kernel.now, clock_type=self.clock_type)
+
+    def sleep_for(self, rel_time: Duration) -> bool:
+        self._kernel.sleep_ns(max(0, rel_time.nanoseconds))
+        return True
+
+    def sleep_until(self, until: Time) -> bool:
+        self._kernel.sleep_ns(max(0, until.nanoseconds - self._kernel.now))
+        return True

@@ -98,19 +98,25 @@ class World:
     ) -> Node:
         """A node; by default spun by an executor of its own, like one `ros2 run` process."""
         node = Node(self, node_name, namespace, on_exception=on_exception, remappings=remappings)
-        if any(n.fqn == node.fqn for n in self._nodes):
-            raise GraphsimError(
-                f"a node named {node.fqn} already exists; give each node a unique name or namespace"
-            )
-        self._nodes.append(node)
-        if self.kernel.tracing:
-            self.kernel.emit("create", node.fqn, "node", {"what": "node"})
+        self._register_node(node)
         if executor is None:
             executor = SingleThreadedExecutor(self, name=node.fqn)
             node._private_executor = executor
         self._track_executor(executor)
         executor.add_node(node)
         return node
+
+    def _register_node(self, node: Node, *, allow_duplicate: bool = False) -> None:
+        if any(n.fqn == node.fqn for n in self._nodes):
+            if not allow_duplicate:
+                raise GraphsimError(
+                    f"a node named {node.fqn} already exists; give each node a unique name or namespace"
+                )
+            node.get_logger().warn(f"there is more than one node named {node.fqn}; ROS allows it, but its tools "
+                                   "cannot tell them apart")
+        self._nodes.append(node)
+        if self.kernel.tracing:
+            self.kernel.emit("create", node.fqn, "node", {"what": "node"})
 
     def _track_executor(self, executor: Executor) -> None:
         if executor not in self._executors:
@@ -184,8 +190,14 @@ class World:
             self._failure = exc
             raise
 
+    def close(self) -> None:
+        """End the world: unwind suspended callbacks and programs now (deterministically)."""
+        self.kernel.close()
+
     # -- the log sink (rosout) ----------------------------------------------------------
     def log(self, severity: LoggingSeverity, name: str, text: str) -> None:
+        if self.kernel.closed:
+            return  # code unwinding after the end of a run
         record = LogRecord(self.kernel.now, severity, name, text)
         self.logs.append(record)
         if self.kernel.tracing:

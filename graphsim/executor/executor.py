@@ -12,13 +12,14 @@ runs are deterministic.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Coroutine, Sequence
+from types import CoroutineType
 from typing import Any, Protocol
 
 import simpy
 
 from graphsim.errors import CallbackError, GraphsimError
-from graphsim.kernel import Kernel, current_thread
+from graphsim.kernel import Kernel, SimThread, current_thread, seconds_to_ns
 from graphsim.stats import ExecutorStatistics
 from graphsim.transport.futures import Future
 
@@ -88,6 +89,7 @@ class Task(Future):
         self._fn = fn
         self._args = args
         self._started = False
+        self._executor: Executor | None = None
 
     def executing(self) -> bool:
         return self._started and not self.done()
@@ -108,6 +110,53 @@ class Task(Future):
             self.set_exception(exc)
             raise
         self.set_result(value)
+
+
+class CoroutineTask(Task):
+    """An `async def` callback in progress (C7).
+
+    It holds its callback group until the coroutine ends; while it awaits an
+    unfinished Future the worker is free, and the task is ready again once that
+    Future completes (in-progress tasks run first in a wait cycle, C1).
+    """
+
+    def __init__(self, owner: Any, entity_id: str, coro: Coroutine[Any, Any, Any], group: Any,
+                 entity: Any) -> None:
+        super().__init__(owner, entity_id, self._step, ())
+        self._coro = coro
+        self._held_group = group
+        self._held_entity = entity
+        self._ready = False
+
+    def is_ready(self, now: int) -> bool:
+        return self._ready and not self.done() and not getattr(self.owner, "crashed", False)
+
+    def take(self) -> Job | None:
+        if not self._ready or self.done():
+            return None
+        self._ready = False
+        return self._step, (), 0
+
+    def _step(self) -> None:
+        try:
+            awaited = self._coro.send(None)
+        except StopIteration as stop:
+            self._held_group.ending_execution(self._held_entity)
+            self.set_result(stop.value)
+            return
+        except Exception as exc:
+            self._held_group.ending_execution(self._held_entity)
+            self.set_exception(exc)
+            raise
+        if isinstance(awaited, Future) and not awaited.done():
+            awaited.add_done_callback(self._resume)
+        else:
+            self._resume(None)
+
+    def _resume(self, _: object) -> None:
+        self._ready = True
+        if self._executor is not None:
+            self._executor.notify()
 
 
 class RclpyWaitSetOrder:
@@ -139,7 +188,15 @@ class RclpyWaitSetOrder:
 
 
 class Executor:
-    """Runs the callbacks of its nodes on `num_threads` simulated workers."""
+    """Runs the callbacks of its nodes in simulated time.
+
+    In the World API (autostart=True) it has `num_threads` workers of its own
+    from the moment a node is added, and a raising callback stops the run with
+    a CallbackError. In the rclpy mirror (autostart=False) nothing runs until a
+    program calls spin(), spin_once() or spin_until_future_complete(): the
+    callbacks then run on that program's thread and exceptions propagate to it,
+    as in rclpy (C2, C3, C5).
+    """
 
     def __init__(
         self,
@@ -148,6 +205,8 @@ class Executor:
         num_threads: int = 1,
         name: str | None = None,
         dispatch: RclpyWaitSetOrder | None = None,
+        autostart: bool = True,
+        ok: Callable[[], bool] | None = None,
     ) -> None:
         kernel = world if isinstance(world, Kernel) else getattr(world, "kernel", None)
         if not isinstance(kernel, Kernel):
@@ -161,7 +220,11 @@ class Executor:
         self._nodes: list[ExecutableNode] = []
         self._cycle: deque[Dispatchable] = deque()
         self._wake_event: simpy.Event | None = None
+        self._autostart = autostart
+        self._ok = ok
         self._started = False
+        self._is_shutdown = False
+        self._deferred: list[BaseException] = []  # worker errors a spinning caller re-raises (C5)
         self._tasks: list[Task] = []
         self.callbacks = 0
         self.busy_ns = 0
@@ -181,18 +244,29 @@ class Executor:
         return False
 
     # -- tasks ---------------------------------------------------------------------
-    def create_task(self, callback: Callable[..., Any], *args: Any, **kwargs: Any) -> Task:
-        """Run callback(*args, **kwargs) at the start of the next wait cycle; returns its Task (a Future)."""
-        fn = (lambda *a: callback(*a, **kwargs)) if kwargs else callback
-        return self._add_task(Task(self, f"task:{self._kernel.next_id('task')}", fn, args))
+    def create_task(self, callback: Callable[..., Any] | Coroutine[Any, Any, Any], *args: Any,
+                    **kwargs: Any) -> Task:
+        """Run callback(*args, **kwargs) (or a coroutine) at the start of the next wait cycle."""
+        entity_id = f"task:{self._kernel.next_id('task')}"
+        if isinstance(callback, CoroutineType):
+            task: Task = CoroutineTask(self, entity_id, callback, NO_GROUP, None)
+            task._ready = True  # type: ignore[attr-defined]
+            return self._add_task(task)
+        if not callable(callback):
+            raise TypeError(f"create_task needs a callable or a coroutine, got {callback!r}")
+        func = callback
+        fn = (lambda *a: func(*a, **kwargs)) if kwargs else func
+        return self._add_task(Task(self, entity_id, fn, args))
 
     def task_for(self, owner: Any, entity_id: str, fn: Callable[..., Any], *args: Any) -> Task:
         """A task run on behalf of `owner` (a node): traced as its entity, crashed with it."""
         return self._add_task(Task(owner, entity_id, fn, args))
 
     def _add_task(self, task: Task) -> Task:
+        task._executor = self
         self._tasks.append(task)
-        self._start()
+        if self._autostart:
+            self._start()
         self.notify()
         return task
 
@@ -202,7 +276,8 @@ class Executor:
             return False
         node._attach_executor(self)
         self._nodes.append(node)
-        self._start()
+        if self._autostart:
+            self._start()
         self.notify()
         return True
 
@@ -221,13 +296,25 @@ class Executor:
         if ev is not None and not ev.triggered:
             ev.succeed()
 
-    def _idle(self) -> None:
-        ev = self._wake_event
-        if ev is None or ev.triggered:
-            ev = self._wake_event = self._kernel.env.event()
-        self._kernel.block(ev)
+    wake = notify
 
-    # -- workers -------------------------------------------------------------------
+    def _idle(self, timeout_ns: int | None = None) -> None:
+        ev = self._wake_event
+        env = self._kernel.env
+        if ev is None or ev.triggered:
+            ev = self._wake_event = env.event()
+        self._kernel.block(ev if timeout_ns is None else env.any_of([ev, env.timeout(timeout_ns)]))
+
+    def _running(self) -> bool:
+        return not self._is_shutdown and (self._ok is None or self._ok())
+
+    def shutdown(self, timeout_sec: float | None = None) -> bool:
+        """Stop: idle workers return, spins end; nodes stay attached until removed."""
+        self._is_shutdown = True
+        self.notify()
+        return True
+
+    # -- workers (World API) and the rclpy spin family ------------------------------------
     def _start(self) -> None:
         if self._started:
             return
@@ -238,37 +325,102 @@ class Executor:
     def _worker(self) -> None:
         thread = current_thread()
         assert thread is not None
-        thread.executor = self  # read by client.call() to detect a deadlock (E4)
-        kernel = self._kernel
-        env = kernel.env
         while True:
             entity = self._next_ready()
-            thread.entity = entity
-            self._execute(entity)
-            thread.entity = None
-            # Executors are parallel processes: if others have work due at this same
-            # instant, let them run before this worker's next callback (fair interleaving).
-            if env.peek() <= env.now:
-                kernel.block(env.timeout(0))
+            if entity is None:
+                return  # shut down
+            if self._autostart:
+                self._run_on(thread, entity, raw=False)  # World API: a CallbackError stops the run
+                continue
+            try:
+                self._run_on(thread, entity, raw=True)
+            except Exception as exc:  # rclpy: the program spinning this executor re-raises it (C5)
+                self._deferred.append(exc)
+                self.notify()
 
-    def _next_ready(self) -> Dispatchable:
+    def _run_on(self, thread: SimThread, entity: Dispatchable, *, raw: bool) -> None:
+        saved = thread.executor, thread.entity
+        thread.executor, thread.entity = self, entity  # read by client.call() to detect a deadlock (E4)
+        try:
+            self._execute(entity, raw=raw)
+        finally:
+            thread.executor, thread.entity = saved
+        # Executors are parallel processes: if others have work due at this same
+        # instant, let them run before this thread's next callback (fair interleaving).
+        env = self._kernel.env
+        if env.peek() <= env.now:
+            self._kernel.block(env.timeout(0))
+
+    def _caller(self, what: str) -> SimThread:
+        thread = current_thread()
+        if thread is None:
+            raise GraphsimError(
+                f"executor.{what}() blocks in simulated time, so it must run inside a program or callback; "
+                "in the World API use world.run(until=...)"
+            )
+        if self._deferred:
+            raise self._deferred.pop(0)
+        return thread
+
+    def spin_once(self, timeout_sec: float | None = None) -> None:
+        """Run at most one callback on the calling thread; None waits forever, 0 does not wait (C2)."""
+        thread = self._caller("spin_once")
+        timeout = None if timeout_sec is None else seconds_to_ns(max(0.0, timeout_sec), what="timeout_sec")
+        entity = self._next_ready(timeout)
+        if entity is not None:
+            self._run_on(thread, entity, raw=True)
+
+    def spin(self) -> None:
+        """spin_once while ok(); a multi-threaded executor runs its workers meanwhile."""
+        self._caller("spin")
+        if self._num_threads > 1:
+            self._start()
+            while self._running():
+                if self._deferred:
+                    raise self._deferred.pop(0)
+                self._idle()
+            return
+        while self._running():
+            self.spin_once()
+
+    def spin_until_future_complete(self, future: Future, timeout_sec: float | None = None) -> None:
+        """Return when the future is done, at the timeout or at shutdown; raises nothing (C3)."""
+        self._caller("spin_until_future_complete")
+        kernel = self._kernel
+        deadline = None if timeout_sec is None else kernel.now + seconds_to_ns(max(0.0, timeout_sec),
+                                                                               what="timeout_sec")
+        future.add_done_callback(lambda _: self.notify())
+        while self._running() and not future.done():
+            left = None if deadline is None else deadline - kernel.now
+            if left is not None and left <= 0:
+                return
+            self.spin_once(None if left is None else left / 1e9)
+
+    def _next_ready(self, timeout_ns: int | None = None) -> Dispatchable | None:
         kernel = self._kernel
         cycle = self._cycle
-        while True:
+        deadline = None if timeout_ns is None else kernel.now + timeout_ns
+        while self._running():
             now = kernel.env.now
             while cycle:
                 e = cycle.popleft()
                 if e.is_ready(now) and e.callback_group.can_execute(e):
                     return e
             if self._tasks:
-                self._tasks = [t for t in self._tasks if not t._started]
+                self._tasks = [t for t in self._tasks if not t.done()]
             ready = self._policy.collect(self._nodes, now, self._tasks)
             if ready:
                 cycle.extend(ready)
-            else:
+                continue
+            if deadline is None:
                 self._idle()
+            elif deadline <= now:
+                return None
+            else:
+                self._idle(deadline - now)
+        return None
 
-    def _execute(self, entity: Dispatchable) -> None:
+    def _execute(self, entity: Dispatchable, *, raw: bool = False) -> None:
         job = entity.take()
         if job is None:
             return
@@ -283,9 +435,18 @@ class Executor:
         try:
             if cost:
                 kernel.block(kernel.env.timeout(cost))
-            callback(*args)
+            result = callback(*args)
+            if result is not None and isinstance(result, CoroutineType):
+                # An async callback (C7): it keeps its group until the coroutine ends.
+                task = CoroutineTask(owner, entity.entity_id, result, group, entity)
+                task._executor = self
+                self._tasks.append(task)
+                task._step()
+                group = NO_GROUP  # released by the task, not here
         except Exception as exc:
             group.ending_execution(entity)
+            if raw:
+                raise
             if not owner._callback_failed(entity, exc):
                 if kernel.tracing:
                     kernel.emit("callback_error", owner.fqn, entity.entity_id,

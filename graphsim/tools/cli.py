@@ -67,6 +67,11 @@ def _parser() -> _Parser:
     graph.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE")
     graph.add_argument("--format", choices=("text", "dot", "mermaid", "json"), default="text")
     graph.add_argument("--until", type=_seconds, default=None, metavar="SECONDS")
+    launch = sub.add_parser("launch", help="run unmodified rclpy programs together in simulated time")
+    launch.add_argument("programs", nargs="+", metavar='"prog.py args"')
+    launch.add_argument("--until", type=_seconds, default=10.0, metavar="SECONDS")
+    launch.add_argument("--seed", type=_seed, default=0)
+    launch.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
     replay = sub.add_parser("replay", help="re-run a trace's scenario and compare (exit 0 identical, 1 diverged)")
     replay.add_argument("file")
     return p
@@ -106,6 +111,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         return 0
     if args.command == "replay":
         return _replay(args.file)
+    if args.command == "launch":
+        return _launch(args)
     raise AssertionError(args.command)
 
 
@@ -205,6 +212,17 @@ def _print_human(result: Any, story: list[str]) -> None:
     for name, ok in result.checks.items():
         print(f"  [{'ok' if ok else 'FAILED'}] {name}")
     print(f"\ntrace digest {result.digest()}")
+
+
+def _launch(args: argparse.Namespace) -> int:
+    from graphsim.compat.launcher import launch
+    from graphsim.observe.trace import make_header
+
+    result = launch(args.programs, until=args.until, seed=args.seed)
+    if args.trace:
+        result.trace.write_jsonl(args.trace, make_header(scenario=None, params={}, seed=args.seed,
+                                                         until=args.until, programs=list(args.programs)))
+    return result.exit_code
 
 
 def _replay(path: str) -> int:

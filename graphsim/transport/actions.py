@@ -349,7 +349,7 @@ class ActionServer:
     def _expire(self, key: bytes) -> None:
         if key in self._goals:
             self._expired.append(key)
-            self._node.wake()
+            self._node._wake()
 
     def _publish_feedback(self, handle: ServerGoalHandle, feedback: Message) -> None:
         self._feedback_pub.publish(self.action_type.Impl.FeedbackMessage(goal_id=handle.goal_id, feedback=feedback))

@@ -95,7 +95,7 @@ class EventQueue:
         self.callbacks = callbacks
         self.callback_group = callback_group
         self._pending: deque[tuple[Callable[[Any], None], Any]] = deque()
-        self._wake = owner.wake
+        self._wake = owner._wake
         self.runs = 0
         self.busy_ns = 0
 

@@ -31,7 +31,7 @@ class Timer:
     ) -> None:
         self._kernel = kernel
         self.owner = owner
-        self._wake = owner.wake
+        self._wake = owner._wake
         self._period = period_ns
         self.callback = callback
         self.entity_id = entity_id

@@ -47,9 +47,9 @@ class EndpointOwner(Protocol):
     @property
     def fqn(self) -> str: ...
 
-    def wake(self) -> None: ...
+    def _wake(self) -> None: ...
 
-    def warn(self, text: str) -> None: ...
+    def _endpoint_warning(self, text: str) -> None: ...
 
 
 class DeadlineMonitor:
@@ -199,8 +199,8 @@ class TopicGraph:
                 f"New endpoint discovered on topic '{pub.topic_name}' with type '{{}}' while this one uses "
                 f"'{{}}'; they will not connect"
             )
-            pub.owner.warn(text.format(sub.type_name, pub.type_name))
-            sub.owner.warn(text.format(pub.type_name, sub.type_name))
+            pub.owner._endpoint_warning(text.format(sub.type_name, pub.type_name))
+            sub.owner._endpoint_warning(text.format(pub.type_name, sub.type_name))
             if k.tracing:
                 k.emit("incompatible", sub.owner.fqn, sub.entity_id, {"pub": pub.gid, "sub": sub.gid, "policy": "TYPE"})
             return
@@ -403,7 +403,7 @@ class Publisher:
         if self.events is not None and self.events.wants("incompatible_qos"):
             self.events.push("incompatible_qos", info)
         else:
-            self.owner.warn(
+            self.owner._endpoint_warning(
                 f"New subscription discovered on topic '{self.topic_name}', requesting incompatible QoS. "
                 f"No messages will be sent to it. Last incompatible policy: {policy}"
             )
@@ -492,7 +492,7 @@ class Subscription:
         self._deadline: DeadlineMonitor | None = None
         self._limit = 0
         self._keep_last = True
-        self._wake = owner.wake
+        self._wake = owner._wake
 
     def _configure(self) -> None:
         """Called once the profile is resolved (BEST_AVAILABLE needs the publishers)."""
@@ -594,7 +594,7 @@ class Subscription:
         if self.events is not None and self.events.wants("incompatible_qos"):
             self.events.push("incompatible_qos", info)
         else:
-            self.owner.warn(
+            self.owner._endpoint_warning(
                 f"New publisher discovered on topic '{self.topic_name}', offering incompatible QoS. "
                 f"No messages will be received from it. Last incompatible policy: {policy}"
             )

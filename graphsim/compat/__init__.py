@@ -1,0 +1,162 @@
+"""Layer 7: rclpy compatibility: unmodified ROS 2 programs in simulated time.
+
+Inside a launch (or `activate()`), an import hook makes `rclpy`, `std_msgs.msg`
+and the other interface packages resolve to graphsim's mirror; outside, nothing
+named like a ROS package exists. While active, time.sleep/time.time/monotonic
+called from a simulated thread use simulated time (elsewhere they are untouched).
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.abc
+import importlib.machinery
+import importlib.util
+import sys
+import time as _time
+import types
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+from graphsim.kernel import NS_PER_S, current_thread, seconds_to_ns
+
+# ROS module -> graphsim module. Message packages map 'pkg.msg' / 'pkg.srv' / 'pkg.action'.
+INTERFACES: dict[str, str] = {
+    "std_msgs.msg": "graphsim.msgs.std_msgs",
+    "builtin_interfaces.msg": "graphsim.msgs.builtin_interfaces",
+    "example_interfaces.msg": "graphsim.msgs.example_interfaces",
+    "example_interfaces.srv": "graphsim.msgs.example_interfaces",
+    "example_interfaces.action": "graphsim.msgs.example_interfaces",
+    "action_tutorials_interfaces.action": "graphsim.msgs.action_tutorials_interfaces",
+    "action_msgs.msg": "graphsim.msgs.action_msgs",
+    "action_msgs.srv": "graphsim.msgs.action_msgs",
+    "unique_identifier_msgs.msg": "graphsim.msgs.unique_identifier_msgs",
+}
+_ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
+
+
+def _target(fullname: str) -> str | None:
+    if fullname == "rclpy" or fullname.startswith("rclpy."):
+        return "graphsim.compat." + fullname
+    if fullname in INTERFACES:
+        return INTERFACES[fullname]
+    if fullname in _ROOTS:
+        return ""  # a synthetic package
+    return None
+
+
+class _AliasLoader(importlib.abc.Loader):
+    def __init__(self, target: str) -> None:
+        self.target = target
+
+    def create_module(self, spec: importlib.machinery.ModuleSpec) -> types.ModuleType:
+        if not self.target:
+            module = types.ModuleType(spec.name, f"graphsim's stand-in for the ROS package {spec.name}")
+            module.__path__ = []
+            return module
+        return importlib.import_module(self.target)
+
+    def exec_module(self, module: types.ModuleType) -> None:
+        pass
+
+
+class _MirrorFinder(importlib.abc.MetaPathFinder):
+    def find_spec(self, fullname: str, path: Sequence[str] | None, target: types.ModuleType | None = None
+                  ) -> importlib.machinery.ModuleSpec | None:
+        dest = _target(fullname)
+        if dest is None:
+            return None
+        return importlib.util.spec_from_loader(fullname, _AliasLoader(dest), is_package=True)
+
+
+# -- simulated time for the time module ------------------------------------------------------
+_REAL = {name: getattr(_time, name) for name in ("sleep", "time", "monotonic", "perf_counter", "time_ns",
+                                                  "monotonic_ns")}
+
+
+def _sim_sleep(seconds: float) -> None:
+    thread = current_thread()
+    if thread is None or thread.kernel.closed:
+        _REAL["sleep"](seconds)
+        return
+    thread.kernel.sleep_ns(seconds_to_ns(max(0.0, float(seconds)), what="time.sleep"))
+
+
+def _sim_clock(name: str, as_ns: bool) -> Callable[[], Any]:
+    real = _REAL[name]
+
+    def clock() -> Any:
+        thread = current_thread()
+        if thread is None:
+            return real()
+        return thread.kernel.now if as_ns else thread.kernel.now / NS_PER_S
+
+    return clock
+
+
+_PATCHES = {"sleep": _sim_sleep, "time": _sim_clock("time", False), "monotonic": _sim_clock("monotonic", False),
+            "perf_counter": _sim_clock("perf_counter", False), "time_ns": _sim_clock("time_ns", True),
+            "monotonic_ns": _sim_clock("monotonic_ns", True)}
+_depth = [0]
+
+
+@contextmanager
+def mirror() -> Iterator[None]:
+    """Install the import hook and the simulated time functions (re-entrant)."""
+    finder = _MirrorFinder()
+    sys.meta_path.insert(0, finder)
+    _depth[0] += 1
+    if _depth[0] == 1:
+        for name, fn in _PATCHES.items():
+            setattr(_time, name, fn)
+    try:
+        yield
+    finally:
+        sys.meta_path.remove(finder)
+        _depth[0] -= 1
+        if _depth[0] == 0:
+            for name, fn in _REAL.items():
+                setattr(_time, name, fn)
+            for name in list(sys.modules):
+                if _target(name) is not None:
+                    del sys.modules[name]
+
+
+class Simulation:
+    """What activate() yields: a World whose rclpy programs you start and run."""
+
+    def __init__(self, world: Any) -> None:
+        from graphsim.compat.program import Program
+
+        self.world = world
+        self.default_program = Program(world, "interactive", [sys.argv[0] if sys.argv else "python"])
+        self.programs: list[Any] = []
+
+    def program(self, main: Callable[..., Any], *args: Any, name: str | None = None,
+                argv: list[str] | None = None) -> Any:
+        """Run main(*args) as a simulated program (its own rclpy context), starting now."""
+        from graphsim.compat.launcher import start_program
+
+        label: str = name or getattr(main, "__name__", None) or "program"
+        prog = start_program(self.world, label, argv or [label], lambda: main(*args))
+        self.programs.append(prog)
+        return prog
+
+    def run(self, until: float) -> None:
+        self.world.run(until=until)
+
+
+@contextmanager
+def activate(world: Any = None, *, seed: int = 0) -> Iterator[Simulation]:
+    """rclpy for tests and notebooks: `with activate() as sim: import rclpy; ...; sim.run(until=5)`."""
+    from graphsim.compat.program import _interactive
+    from graphsim.world import World
+
+    sim = Simulation(world if world is not None else World(seed=seed))
+    with mirror():
+        _interactive.append(sim.default_program)
+        try:
+            yield sim
+        finally:
+            _interactive.remove(sim.default_program)

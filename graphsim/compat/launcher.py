@@ -1,0 +1,204 @@
+"""Layer 7: `graphsim launch`: unmodified rclpy programs, each its own simulated process.
+
+Each program gets its own sys.argv (swapped whenever its threads run), runs as
+`__main__` with its folder on sys.path, and has its own rclpy context. At
+`until` graphsim does what a launch's Ctrl-C does: every context shuts down and
+each program blocked in spin/sleep gets an exception that is both
+KeyboardInterrupt and rclpy's ExternalShutdownException, so `except` and
+`finally:` blocks run. A program that raises is reported with its name, the
+simulated time and the traceback; its nodes crash and the others run on.
+"""
+
+from __future__ import annotations
+
+import builtins
+import os
+import shlex
+import sys
+import traceback
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import IO, Any
+
+import greenlet
+import simpy
+
+from graphsim.compat import mirror
+from graphsim.compat.program import Program
+from graphsim.compat.rclpy.executors import ExternalShutdownException
+from graphsim.errors import GraphsimError
+from graphsim.logs import LogRecord
+from graphsim.observe.trace import Recorder
+from graphsim.world import World
+
+_GRAPHSIM_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+class LaunchEnded(KeyboardInterrupt, ExternalShutdownException):
+    """Raised in programs still running at `until`, as a launch's SIGINT would be."""
+
+
+class LaunchError(GraphsimError, ValueError):
+    pass
+
+
+@dataclass
+class LaunchResult:
+    programs: list[Program]
+    logs: list[LogRecord]
+    trace: Recorder
+    until: float
+    seed: int
+    ended_at: float
+    failures: list[str] = field(default_factory=list)
+
+    @property
+    def exit_code(self) -> int:
+        return 0 if all(p.exit_code == 0 for p in self.programs) else 1
+
+    def lines(self) -> list[str]:
+        return [r.line() for r in self.logs]
+
+
+def _user_traceback(exc: BaseException) -> str:
+    """The traceback without graphsim's own frames in the middle (kept if the error is raised in graphsim)."""
+    te = traceback.TracebackException.from_exception(exc)
+    frames = list(te.stack)
+    keep = [f for f in frames if not f.filename.startswith(_GRAPHSIM_DIR)]
+    if frames and frames[-1].filename.startswith(_GRAPHSIM_DIR):
+        keep.append(frames[-1])
+    te.stack = traceback.StackSummary.from_list(keep)
+    return "".join(te.format())
+
+
+def start_program(world: World, name: str, argv: list[str], body: Callable[[], Any],
+                  on_done: Callable[[Program], None] | None = None, stderr: IO[str] | None = None) -> Program:
+    """Run body() as a new simulated program now; record how it ends."""
+    prog = Program(world, name, argv)
+    err = stderr or sys.stderr
+
+    def main() -> None:
+        prog.status = "running"
+        try:
+            body()
+            prog.status, prog.exit_code = "exited", 0
+        except SystemExit as exc:
+            code = exc.code
+            prog.status = "exited"
+            prog.exit_code = code if isinstance(code, int) else (0 if code is None else 1)
+            if isinstance(code, str):
+                print(code, file=err)
+        except KeyboardInterrupt:  # LaunchEnded included: the launch ended it
+            prog.status, prog.exit_code = "ended", 0
+        except greenlet.GreenletExit:
+            raise
+        except BaseException as exc:
+            prog.status, prog.exit_code = "failed", 1
+            t = world.now_ns
+            prog.error = _user_traceback(exc)
+            sec, nsec = divmod(t, 1_000_000_000)
+            print(f"[ERROR] [{sec}.{nsec:09d}] [launch]: program {name} raised {type(exc).__name__}: {exc} "
+                  f"at t={t / 1e9:.9f} s; the other programs run on", file=err)
+            print(prog.error, file=err, end="")
+            for node in prog.nodes:
+                node.crash(f"its program {name} raised {type(exc).__name__}")
+        finally:
+            prog.ended_at = world.now
+            for node in list(prog.nodes):  # the process is gone, and its nodes with it
+                if not node._destroyed:
+                    node.destroy_node()
+            prog.context.ended_by_launch = prog.context.ended_by_launch or not prog.context.ok()
+            prog.context.try_shutdown()
+            if on_done is not None:
+                on_done(prog)
+
+    thread = world.kernel.spawn(f"program {name}", main)
+    thread.program = prog
+    prog.thread = thread
+    return prog
+
+
+def parse_command(command: str, cwd: str) -> tuple[str, list[str]]:
+    try:
+        words = shlex.split(command)
+    except ValueError as exc:
+        raise LaunchError(f"cannot read program {command!r}: {exc}") from None
+    if not words:
+        raise LaunchError("an empty program; pass e.g. \"talker.py --ros-args -p rate:=2\"")
+    path = os.path.abspath(os.path.join(cwd, words[0]))
+    if not os.path.isfile(path):
+        raise LaunchError(f"program {words[0]!r} not found (looked at {path}); pass a path to a Python file")
+    return path, words
+
+
+def launch(
+    commands: Sequence[str],
+    *,
+    until: float = 10.0,
+    seed: int = 0,
+    trace: str | None = None,
+    stdout: IO[str] | None = None,
+    stderr: IO[str] | None = None,
+    echo: bool = True,
+) -> LaunchResult:
+    """Run rclpy programs ("prog.py args") together in one simulated world until `until` seconds."""
+    if isinstance(until, bool) or not isinstance(until, (int, float)) or not until > 0:
+        raise LaunchError(f"until must be seconds > 0, got {until!r}")
+    if not commands:
+        raise LaunchError("no programs to launch; pass at least one \"prog.py args\"")
+    cwd = os.getcwd()
+    parsed = [parse_command(c, cwd) for c in commands]
+    sources = []
+    for path, _ in parsed:
+        with open(path, encoding="utf-8") as f:
+            sources.append(compile(f.read(), path, "exec"))
+    recorder = Recorder()
+    out = stdout or sys.stdout
+    world = World(seed=seed, instruments=[recorder], log_stream=out if echo else None)
+    programs: list[Program] = []
+    done = {"n": 0}
+
+    def finished(_: Program) -> None:
+        done["n"] += 1
+        if done["n"] == len(parsed):
+            world.kernel.call_at(world.now_ns, simpy.core.StopSimulation.callback)
+
+    saved_argv, saved_path = sys.argv, list(sys.path)
+    for path, _ in parsed:
+        folder = os.path.dirname(path)
+        if folder not in sys.path:
+            sys.path.insert(0, folder)
+
+    def swap_argv(event: str, args: Any) -> None:
+        if event in ("switch", "throw"):
+            prog = getattr(args[1], "program", None)
+            sys.argv = prog.argv if prog is not None else saved_argv
+
+    previous_trace = greenlet.settrace(swap_argv)
+    try:
+        with mirror():
+            for (path, words), code in zip(parsed, sources, strict=True):
+                module_globals: dict[str, Any] = {"__name__": "__main__", "__file__": path, "__builtins__": builtins,
+                                                  "__package__": None, "__spec__": None}
+                def run_module(code: Any = code, g: dict[str, Any] = module_globals) -> None:
+                    exec(code, g)  # noqa: S102  (running the user's program is the point)
+
+                programs.append(start_program(world, os.path.basename(path), [path, *words[1:]], run_module,
+                                              on_done=finished, stderr=stderr))
+            world.run(until=until)
+            # The end of the launch: what Ctrl-C does to each program still running.
+            for prog in programs:
+                if prog.status == "running":
+                    prog.context.ended_by_launch = True
+                    prog.context.try_shutdown()
+            for prog in programs:
+                if prog.status == "running" and prog.thread and not prog.thread.dead:
+                    prog.thread.throw(LaunchEnded())
+            ended_at = world.now
+            world.close()
+    finally:
+        greenlet.settrace(previous_trace)
+        sys.argv = saved_argv
+        sys.path[:] = saved_path
+    return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,
+                        [p.name for p in programs if p.status == "failed"])

@@ -1,0 +1,5 @@
+"""rclpy.action.client."""
+
+from graphsim.transport.actions import ActionClient, ClientGoalHandle
+
+__all__ = ["ActionClient", "ClientGoalHandle"]

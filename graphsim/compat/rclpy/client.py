@@ -1,0 +1,5 @@
+"""rclpy.client."""
+
+from graphsim.transport.services import Client
+
+__all__ = ["Client"]

@@ -1,0 +1,5 @@
+"""rclpy.context."""
+
+from graphsim.compat.program import Context
+
+__all__ = ["Context"]

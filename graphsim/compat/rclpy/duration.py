@@ -1,0 +1,5 @@
+"""rclpy.duration."""
+
+from graphsim.timebase import Duration
+
+__all__ = ["Duration"]

@@ -1,0 +1,77 @@
+"""rclpy.node.Node: subclass it as in rclpy; it lives in the program's simulated World."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from graphsim.compat.program import Context, current_context
+from graphsim.compat.rosargs import parse_ros_args
+from graphsim.errors import GraphsimError
+from graphsim.logs import LoggingSeverity
+from graphsim.node import Node as _CoreNode
+
+_LEVELS = {"debug": LoggingSeverity.DEBUG, "info": LoggingSeverity.INFO, "warn": LoggingSeverity.WARN,
+           "warning": LoggingSeverity.WARN, "error": LoggingSeverity.ERROR, "fatal": LoggingSeverity.FATAL}
+
+
+class Node(_CoreNode):
+    def __init__(
+        self,
+        node_name: str,
+        *,
+        context: Context | None = None,
+        cli_args: list[str] | None = None,
+        namespace: str | None = None,
+        use_global_arguments: bool = True,
+        enable_rosout: bool = True,
+        start_parameter_services: bool = True,
+        parameter_overrides: list[Any] | None = None,
+        allow_undeclared_parameters: bool = False,
+        automatically_declare_parameters_from_overrides: bool = False,
+    ) -> None:
+        ctx = context or current_context()
+        if not ctx.ok():
+            raise GraphsimError(f"cannot create node {node_name!r}: rclpy.init() was not called (or the context "
+                                "was shut down); call rclpy.init() first")
+        args = ctx.ros_args if use_global_arguments else parse_ros_args([])[0]
+        local = parse_ros_args(["--ros-args", *cli_args])[0] if cli_args else None
+        name = (local.node_name if local and local.node_name else None) or args.node_name or node_name
+        ns = (local.namespace if local and local.namespace else None) or args.namespace or namespace or ""
+        remaps = [*(local.remaps_for(name) if local else []), *args.remaps_for(name)]
+        super().__init__(ctx.world, name, ns, on_exception="raise", remappings=remaps)
+        self._context = ctx
+        ctx.world._register_node(self, allow_duplicate=True)
+        ctx.nodes.append(self)
+        level = args.log_levels.get(name) or args.log_level
+        if local is not None:
+            level = local.log_levels.get(name) or local.log_level or level
+        if level:
+            if level.lower() not in _LEVELS:
+                raise GraphsimError(f"unknown log level {level!r}; use debug, info, warn, error or fatal")
+            self.get_logger().set_level(_LEVELS[level.lower()])
+        overrides = {**args.params_for(name), **(local.params_for(name) if local else {})}
+        self._setup_parameters(overrides, parameter_overrides or [], allow_undeclared_parameters,
+                               automatically_declare_parameters_from_overrides)
+
+    def _setup_parameters(self, overrides: dict[str, Any], parameter_overrides: list[Any],
+                          allow_undeclared: bool, auto_declare: bool) -> None:
+        self._cli_parameter_overrides = overrides
+
+    @property
+    def context(self) -> Context:
+        return self._context
+
+    @property
+    def executor(self) -> Any:
+        return self._executor
+
+    @executor.setter
+    def executor(self, new_executor: Any) -> None:
+        if self._executor is not None:
+            self._executor.remove_node(self)
+        if new_executor is not None:
+            new_executor.add_node(self)
+
+    @property
+    def handle(self) -> Node:
+        return self

@@ -1,0 +1,5 @@
+"""rclpy.publisher."""
+
+from graphsim.transport.topics import Publisher
+
+__all__ = ["Publisher"]

@@ -1,0 +1,64 @@
+"""rclpy.qos."""
+
+from enum import Enum
+
+from graphsim.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    LivelinessPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    check_compatibility,
+    qos_profile_action_status_default,
+    qos_profile_parameter_events,
+    qos_profile_parameters,
+    qos_profile_rosout_default,
+    qos_profile_sensor_data,
+    qos_profile_services_default,
+    qos_profile_system_default,
+)
+from graphsim.qos import qos_profile_default as _default
+
+qos_profile_unknown = QoSProfile(depth=0, history=HistoryPolicy.UNKNOWN)
+
+
+class QoSPresetProfiles(Enum):
+    SYSTEM_DEFAULT = qos_profile_system_default
+    SENSOR_DATA = qos_profile_sensor_data
+    SERVICES_DEFAULT = qos_profile_services_default
+    PARAMETERS = qos_profile_parameters
+    PARAMETER_EVENTS = qos_profile_parameter_events
+    ACTION_STATUS_DEFAULT = qos_profile_action_status_default
+    ROSOUT_DEFAULT = qos_profile_rosout_default
+    DEFAULT = _default
+
+    @classmethod
+    def get_from_short_key(cls, name: str) -> QoSProfile:
+        return cls[name.upper()].value
+
+
+class QoSCompatibility(Enum):
+    OK = 0
+    WARNING = 1
+    ERROR = 2
+
+
+def qos_check_compatible(publisher_qos: QoSProfile, subscription_qos: QoSProfile) -> tuple[QoSCompatibility, str]:
+    from graphsim.qos import resolve_offered, resolve_requested
+
+    c = check_compatibility(resolve_offered(publisher_qos), resolve_requested(subscription_qos, [publisher_qos]))
+    return (QoSCompatibility.OK, "") if c.compatible else (QoSCompatibility.ERROR, c.reason)
+
+
+# rclpy's older names
+QoSHistoryPolicy = HistoryPolicy
+QoSReliabilityPolicy = ReliabilityPolicy
+QoSDurabilityPolicy = DurabilityPolicy
+QoSLivelinessPolicy = LivelinessPolicy
+
+__all__ = ["DurabilityPolicy", "HistoryPolicy", "LivelinessPolicy", "QoSCompatibility", "QoSDurabilityPolicy",
+           "QoSHistoryPolicy", "QoSLivelinessPolicy", "QoSPresetProfiles", "QoSProfile", "QoSReliabilityPolicy",
+           "ReliabilityPolicy", "qos_check_compatible", "qos_profile_action_status_default",
+           "qos_profile_parameter_events", "qos_profile_parameters", "qos_profile_rosout_default",
+           "qos_profile_sensor_data", "qos_profile_services_default", "qos_profile_system_default",
+           "qos_profile_unknown"]

@@ -1,0 +1,5 @@
+"""rclpy.service."""
+
+from graphsim.transport.services import Service
+
+__all__ = ["Service"]

@@ -1,0 +1,5 @@
+"""rclpy.subscription."""
+
+from graphsim.transport.topics import Subscription
+
+__all__ = ["Subscription"]

@@ -1,0 +1,5 @@
+"""rclpy.time."""
+
+from graphsim.timebase import Time
+
+__all__ = ["Time"]

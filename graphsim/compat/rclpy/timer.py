@@ -1,0 +1,6 @@
+"""rclpy.timer."""
+
+from graphsim.transport.guards import Rate
+from graphsim.transport.timers import Timer
+
+__all__ = ["Rate", "Timer"]
