@@ -181,7 +181,7 @@ def launch(
                 module_globals: dict[str, Any] = {"__name__": "__main__", "__file__": path, "__builtins__": builtins,
                                                   "__package__": None, "__spec__": None}
                 def run_module(code: Any = code, g: dict[str, Any] = module_globals) -> None:
-                    exec(code, g)  # noqa: S102  (running the user's program is the point)
+                    exec(code, g)
 
                 programs.append(start_program(world, os.path.basename(path), [path, *words[1:]], run_module,
                                               on_done=finished, stderr=stderr))
