@@ -29,6 +29,7 @@ from graphsim.stats import NodeStatistics
 from graphsim.timebase import Clock
 from graphsim.transport.events import EventQueue, PublisherEventCallbacks, SubscriptionEventCallbacks
 from graphsim.transport.guards import GuardCondition, Rate
+from graphsim.transport.parameters import Parameter, ParameterStore
 from graphsim.transport.services import Client, Service
 from graphsim.transport.timers import Timer
 from graphsim.transport.topics import Publisher, Subscription
@@ -37,6 +38,22 @@ if TYPE_CHECKING:
     from graphsim.world import World
 
 ON_EXCEPTION = ("raise", "crash")
+
+
+class _RosoutSink:
+    """Every log line goes to the World's sink and, as rcl_interfaces/Log, to the node's /rosout (G5)."""
+
+    def __init__(self, world: Any, node: Node) -> None:
+        self._world = world
+        self._node = node
+
+    def log(self, severity: Any, name: str, text: str) -> None:
+        self._world.log(severity, name, text)
+        pub = self._node._rosout
+        if pub is not None and not pub._blocked and not self._world.kernel.closed:
+            from graphsim.msgs.rcl_interfaces import Log
+
+            pub.publish(Log(stamp=self._node.get_clock().now().to_msg(), level=int(severity), name=name, msg=text))
 
 
 class Node:
@@ -77,6 +94,8 @@ class Node:
         self._event_queues: list[EventQueue] = []
         self._action_waitables: list[Any] = []  # action servers and clients
         self._ids: dict[str, int] = {}
+        self._parameters = ParameterStore(self._fqn, now=lambda: self._clock.now().to_msg())
+        self._rosout: Publisher | None = None
 
     # -- identity --------------------------------------------------------------------
     @property
@@ -318,6 +337,118 @@ class Node:
         self._world._forget_node(self)
         if self._kernel.tracing:
             self._kernel.emit("destroy", self._fqn, "node")
+
+    # -- parameters (ROS2-BEHAVIOUR G1-G4) ----------------------------------------------------
+    def declare_parameter(self, name: str, value: Any = None, descriptor: Any = None,
+                          ignore_override: bool = False) -> Parameter:
+        return self._parameters.declare(name, value, descriptor, ignore_override)
+
+    def declare_parameters(self, namespace: str, parameters: Sequence[tuple[Any, ...]],
+                           ignore_override: bool = False) -> list[Parameter]:
+        out = []
+        for spec in parameters:
+            name = f"{namespace}.{spec[0]}" if namespace else spec[0]
+            value = spec[1] if len(spec) > 1 else None
+            descriptor = spec[2] if len(spec) > 2 else None
+            out.append(self._parameters.declare(name, value, descriptor, ignore_override))
+        return out
+
+    def undeclare_parameter(self, name: str) -> None:
+        self._parameters.undeclare(name)
+
+    def has_parameter(self, name: str) -> bool:
+        return self._parameters.has(name)
+
+    def get_parameter(self, name: str) -> Parameter:
+        return self._parameters.get(name)
+
+    def get_parameter_or(self, name: str, alternative_value: Parameter | None = None) -> Parameter | None:
+        return self._parameters.get(name) if self._parameters.has(name) else alternative_value
+
+    def get_parameters(self, names: Sequence[str]) -> list[Parameter]:
+        return [self._parameters.get(n) for n in names]
+
+    def get_parameters_by_prefix(self, prefix: str) -> dict[str, Parameter]:
+        start = f"{prefix}." if prefix else ""
+        return {n[len(start):]: self._parameters.get(n) for n in self._parameters.names() if n.startswith(start)}
+
+    def set_parameters(self, parameter_list: Sequence[Parameter]) -> list[Any]:
+        """One SetParametersResult per parameter; rejections are results, not exceptions (G3)."""
+        return self._parameters.set_each(parameter_list)
+
+    def set_parameters_atomically(self, parameter_list: Sequence[Parameter]) -> Any:
+        return self._parameters.set_atomically(parameter_list)
+
+    def describe_parameter(self, name: str) -> Any:
+        return self._parameters.describe(name)
+
+    def describe_parameters(self, names: Sequence[str]) -> list[Any]:
+        return [self._parameters.describe(n) for n in names]
+
+    def add_on_set_parameters_callback(self, callback: Callable[[list[Parameter]], Any]) -> Any:
+        self._parameters.add_on_set(callback)
+        return callback
+
+    def remove_on_set_parameters_callback(self, callback: Callable[[list[Parameter]], Any]) -> None:
+        self._parameters.remove_on_set(callback)
+
+    def add_pre_set_parameters_callback(self, callback: Callable[[list[Parameter]], list[Parameter]]) -> Any:
+        self._parameters.add_pre_set(callback)
+        return callback
+
+    def add_post_set_parameters_callback(self, callback: Callable[[list[Parameter]], None]) -> Any:
+        self._parameters.add_post_set(callback)
+        return callback
+
+    def _setup_ros_endpoints(self) -> None:
+        """What every rclpy node has (G5): use_sim_time, /parameter_events, /rosout, parameter services."""
+        from graphsim.msgs import rcl_interfaces as rcl
+        from graphsim.qos import qos_profile_parameter_events, qos_profile_rosout_default
+
+        events = self.create_publisher(rcl.ParameterEvent, "/parameter_events", qos_profile_parameter_events)
+        self._parameters._publish_event = events.publish
+        self._rosout = self.create_publisher(rcl.Log, "/rosout", qos_profile_rosout_default)
+        self._logger = self._logger.__class__(self._logger.name, _RosoutSink(self._world, self),
+                                              self._logger.get_effective_level())
+        store = self._parameters
+        if not store.has("use_sim_time"):
+            store.declare("use_sim_time", False)
+
+        def describe(req: Any, res: Any) -> Any:
+            res.descriptors = [store.describe(n) for n in req.names if store.has(n)]
+            return res
+
+        def get(req: Any, res: Any) -> Any:
+            res.values = [store.get(n).get_parameter_value() for n in req.names if store.has(n)]
+            return res
+
+        def get_types(req: Any, res: Any) -> Any:
+            res.types = [int(store.get(n).type_) if store.has(n) else 0 for n in req.names]
+            return res
+
+        def list_(req: Any, res: Any) -> Any:
+            names = [n for n in store.names() if not req.prefixes or any(n.startswith(p) for p in req.prefixes)]
+            res.result = rcl.ListParametersResult(names=names, prefixes=sorted({n.rsplit(".", 1)[0] for n in names
+                                                                                if "." in n}))
+            return res
+
+        def set_(req: Any, res: Any) -> Any:
+            res.results = store.set_each([Parameter.from_parameter_msg(p) for p in req.parameters])
+            return res
+
+        def set_atomically(req: Any, res: Any) -> Any:
+            res.result = store.set_atomically([Parameter.from_parameter_msg(p) for p in req.parameters])
+            return res
+
+        for name, srv_type, callback in (
+            ("describe_parameters", rcl.DescribeParameters, describe),
+            ("get_parameters", rcl.GetParameters, get),
+            ("get_parameter_types", rcl.GetParameterTypes, get_types),
+            ("list_parameters", rcl.ListParameters, list_),
+            ("set_parameters", rcl.SetParameters, set_),
+            ("set_parameters_atomically", rcl.SetParametersAtomically, set_atomically),
+        ):
+            self.create_service(srv_type, f"~/{name}", callback)
 
     # -- graph queries -------------------------------------------------------------------
     @property

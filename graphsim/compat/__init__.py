@@ -32,6 +32,13 @@ INTERFACES: dict[str, str] = {
     "action_msgs.msg": "graphsim.msgs.action_msgs",
     "action_msgs.srv": "graphsim.msgs.action_msgs",
     "unique_identifier_msgs.msg": "graphsim.msgs.unique_identifier_msgs",
+    "geometry_msgs.msg": "graphsim.msgs.geometry_msgs",
+    "sensor_msgs.msg": "graphsim.msgs.sensor_msgs",
+    "nav_msgs.msg": "graphsim.msgs.nav_msgs",
+    "nav_msgs.srv": "graphsim.msgs.nav_msgs",
+    "std_srvs.srv": "graphsim.msgs.std_srvs",
+    "rcl_interfaces.msg": "graphsim.msgs.rcl_interfaces",
+    "rcl_interfaces.srv": "graphsim.msgs.rcl_interfaces",
 }
 _ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
 

@@ -14,6 +14,7 @@ bandwidth model uses.
 from __future__ import annotations
 
 import re
+from array import array
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -34,6 +35,9 @@ _INT_RANGES = {
 _SIZES = {"bool": 1, "int8": 1, "uint8": 1, "byte": 1, "char": 1, "int16": 2, "uint16": 2,
           "int32": 4, "uint32": 4, "int64": 8, "uint64": 8, "float32": 4, "float64": 8}
 _SEQ = re.compile(r"^sequence<(.+?)(?:, ?\d+)?>$")
+# rclpy keeps unbounded numeric sequences in array.array with these type codes.
+_TYPECODES = {"int8": "b", "uint8": "B", "int16": "h", "uint16": "H", "int32": "i", "uint32": "I", "int64": "q",
+              "uint64": "Q", "float32": "f", "float64": "d"}
 _ARRAY = re.compile(r"^(.+)\[(\d*)\]$")
 
 _REGISTRY: dict[str, type[Message]] = {}
@@ -95,6 +99,13 @@ class Message:
     def serialized_size(self) -> int:
         """Estimated CDR size in bytes: 4-byte encapsulation header plus fields."""
         return 4 + _size_of(self, 4) - 4
+
+
+def constant_factory(value: Any) -> Callable[[], Any]:
+    """A default-value factory; sequences are copied so instances never share them."""
+    if isinstance(value, (list, array)):
+        return lambda: value[:]
+    return lambda: value
 
 
 def _align(offset: int, n: int) -> int:
@@ -170,6 +181,13 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
         inner = seq.group(1) if seq else arr.group(1)  # type: ignore[union-attr]
         size = int(arr.group(2)) if arr and arr.group(2) else None
         item_check, item_default = _checker(msg_type, field + "[]", inner)
+        code = _TYPECODES.get(inner) if size is None else None
+        if code is not None:
+            def check_array(v: Any) -> array[Any]:
+                if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
+                    raise fail(f"a sequence of {inner}", v)
+                return array(code, [item_check(x) for x in v])
+            return check_array, lambda: array(code)
 
         def check_seq(v: Any) -> list[Any]:
             if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
@@ -194,13 +212,19 @@ def define_message(
     *,
     module: str | None = None,
     constants: dict[str, Any] | None = None,
+    defaults: dict[str, Any] | None = None,
 ) -> type[Message]:
-    """Create (and register) a message class named like 'pkg/msg/Name'."""
+    """Create (and register) a message class named like 'pkg/msg/Name'.
+
+    `defaults` gives fields a default other than zero/empty (e.g. a quaternion's w = 1.0).
+    """
     pkg, kind, short = type_name.split("/")
     checks: dict[str, Callable[[Any], Any]] = {}
-    defaults: dict[str, Callable[[], Any]] = {}
+    factories: dict[str, Callable[[], Any]] = {}
     for name, ros in fields.items():
-        checks[name], defaults[name] = _checker(type_name, name, ros)
+        checks[name], factories[name] = _checker(type_name, name, ros)
+        if defaults and name in defaults:
+            factories[name] = constant_factory(checks[name](defaults[name]))
     cls = type(
         short,
         (Message,),
@@ -211,7 +235,7 @@ def define_message(
             "_type": type_name,
             "_fields_and_field_types": dict(fields),
             "_checks": checks,
-            "_defaults": defaults,
+            "_defaults": factories,
             **(constants or {}),
         },
     )

@@ -27,33 +27,20 @@ class ROSInterruptException(Exception):
     pass
 
 
-class ParameterException(Exception):
-    pass
+from graphsim.transport.parameters import (  # noqa: E402
+    InvalidParameterTypeException,
+    InvalidParameterValueException,
+    ParameterAlreadyDeclaredException,
+    ParameterException,
+    ParameterImmutableException,
+    ParameterNotDeclaredException,
+    ParameterUninitializedException,
+)
 
+InvalidParameterException = ParameterException
 
-class ParameterNotDeclaredException(ParameterException):
-    pass
-
-
-class ParameterAlreadyDeclaredException(ParameterException):
-    pass
-
-
-class InvalidParameterException(ParameterException):
-    pass
-
-
-class InvalidParameterValueException(ParameterException):
-    pass
-
-
-class InvalidParameterTypeException(ParameterException):
-    pass
-
-
-class ParameterImmutableException(ParameterException):
-    pass
-
-
-class ParameterUninitializedException(ParameterException):
-    pass
+__all__ = ["InvalidNamespaceException", "InvalidNodeNameException", "InvalidParameterException",
+           "InvalidParameterTypeException", "InvalidParameterValueException", "InvalidServiceNameException",
+           "InvalidTopicNameException", "NotInitializedException", "ParameterAlreadyDeclaredException",
+           "ParameterException", "ParameterImmutableException", "ParameterNotDeclaredException",
+           "ParameterUninitializedException", "ROSInterruptException"]

@@ -55,7 +55,14 @@ class Node(_CoreNode):
 
     def _setup_parameters(self, overrides: dict[str, Any], parameter_overrides: list[Any],
                           allow_undeclared: bool, auto_declare: bool) -> None:
-        self._cli_parameter_overrides = overrides
+        store = self._parameters
+        store.overrides = {**{p.name: p.value for p in parameter_overrides}, **overrides}
+        store.allow_undeclared = allow_undeclared
+        self._setup_ros_endpoints()
+        if auto_declare:
+            for name, value in store.overrides.items():
+                if not store.has(name):
+                    store.declare(name, value)
 
     @property
     def context(self) -> Context:
