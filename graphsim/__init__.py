@@ -37,6 +37,16 @@ from graphsim.transport.link import Link
 from graphsim.transport.services import ServiceDeadlockError, ServiceTimeoutError
 from graphsim.world import World
 
+
+def __getattr__(name: str) -> object:
+    # The launcher pulls in the rclpy mirror: loaded on first use, keeping `import graphsim` light.
+    if name == "launch":
+        from graphsim.compat.launcher import launch
+
+        return launch
+    raise AttributeError(f"module 'graphsim' has no attribute {name!r}")
+
+
 __all__ = [
     "ActionClient",
     "ActionServer",

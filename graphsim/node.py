@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import traceback
 from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from graphsim.errors import DestroyedEntityError, GraphsimError
@@ -40,12 +41,35 @@ if TYPE_CHECKING:
 ON_EXCEPTION = ("raise", "crash")
 
 
+@dataclass(frozen=True)
+class TopicEndpointInfo:
+    """One endpoint of a topic, as rclpy's get_publishers_info_by_topic returns it."""
+
+    node_name: str
+    node_namespace: str
+    topic_type: str
+    endpoint_type: str
+    endpoint_gid: int
+    qos_profile: QoSProfile
+
+    @classmethod
+    def of(cls, endpoint: Any, kind: str) -> TopicEndpointInfo:
+        node = endpoint.owner
+        return cls(node.get_name(), node.get_namespace(), endpoint.type_name, kind, endpoint.gid,
+                   endpoint.qos_profile)
+
+
 class _RosoutSink:
     """Every log line goes to the World's sink and, as rcl_interfaces/Log, to the node's /rosout (G5)."""
 
     def __init__(self, world: Any, node: Node) -> None:
         self._world = world
         self._node = node
+
+    @property
+    def now_ns(self) -> int:
+        now: int = self._world.now_ns
+        return now
 
     def log(self, severity: Any, name: str, text: str) -> None:
         self._world.log(severity, name, text)
@@ -478,6 +502,14 @@ class Node:
             for name, t in sorted(self._world.topics.topics.items())
             if t.publishers or t.subscriptions
         ]
+
+    def get_publishers_info_by_topic(self, topic_name: str, no_mangle: bool = False) -> list[TopicEndpointInfo]:
+        topic = self._world.topics.topics.get(topic_name if no_mangle else self.resolve_topic_name(topic_name))
+        return [TopicEndpointInfo.of(p, "PUBLISHER") for p in topic.publishers] if topic else []
+
+    def get_subscriptions_info_by_topic(self, topic_name: str, no_mangle: bool = False) -> list[TopicEndpointInfo]:
+        topic = self._world.topics.topics.get(topic_name if no_mangle else self.resolve_topic_name(topic_name))
+        return [TopicEndpointInfo.of(s, "SUBSCRIPTION") for s in topic.subscriptions] if topic else []
 
     def get_node_names(self) -> list[str]:
         return [n.get_name() for n in self._world.nodes]

@@ -13,6 +13,7 @@ import importlib.abc
 import importlib.machinery
 import importlib.util
 import sys
+import threading
 import time as _time
 import types
 from collections.abc import Callable, Iterator, Sequence
@@ -41,6 +42,49 @@ INTERFACES: dict[str, str] = {
     "rcl_interfaces.srv": "graphsim.msgs.rcl_interfaces",
 }
 _ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
+_KINDS = ("msg", "srv", "action")
+_USER: dict[str, types.ModuleType] = {}  # 'pkg.msg' -> module of user-defined types
+
+
+def register_interfaces(package: str, *, msg: dict[str, str] | None = None, srv: dict[str, str] | None = None,
+                        action: dict[str, str] | None = None) -> None:
+    """Make `from package.msg import Name` work in launches, from .msg/.srv/.action text."""
+    from graphsim.msgs.idl import define_package
+
+    made = define_package(package, msg=msg, srv=srv, action=action)
+    for key, cls in made.items():
+        kind, name = key.split("/")
+        module = _USER.setdefault(f"{package}.{kind}", types.ModuleType(f"{package}.{kind}"))
+        setattr(module, name, cls)
+
+
+def _discover(fullname: str) -> bool:
+    """A ROS package folder on sys.path (pkg/msg/*.msg, pkg/srv/*.srv, pkg/action/*.action) defines pkg.*."""
+    import os
+
+    package, _, kind = fullname.partition(".")
+    if kind and kind not in _KINDS:
+        return False
+    for entry in sys.path:
+        root = os.path.join(entry or ".", package)
+        if not os.path.isdir(root) or os.path.isfile(os.path.join(root, "__init__.py")):
+            continue
+        texts: dict[str, dict[str, str]] = {k: {} for k in _KINDS}
+        for k in _KINDS:
+            folder = os.path.join(root, k)
+            if os.path.isdir(folder):
+                for file in sorted(os.listdir(folder)):
+                    name, ext = os.path.splitext(file)
+                    if ext == f".{k}":
+                        with open(os.path.join(folder, file), encoding="utf-8") as f:
+                            texts[k][name] = f.read()
+        if any(texts.values()):
+            register_interfaces(package, msg=texts["msg"], srv=texts["srv"], action=texts["action"])
+            for k in _KINDS:
+                _USER.setdefault(f"{package}.{k}", types.ModuleType(f"{package}.{k}"))
+            _USER.setdefault(package, types.ModuleType(package))
+            return True
+    return False
 
 
 def _target(fullname: str) -> str | None:
@@ -48,8 +92,10 @@ def _target(fullname: str) -> str | None:
         return "graphsim.compat." + fullname
     if fullname in INTERFACES:
         return INTERFACES[fullname]
-    if fullname in _ROOTS:
+    if fullname in _ROOTS or any(k.startswith(fullname + ".") for k in _USER):
         return ""  # a synthetic package
+    if fullname in _USER:
+        return "user:" + fullname
     return None
 
 
@@ -58,6 +104,8 @@ class _AliasLoader(importlib.abc.Loader):
         self.target = target
 
     def create_module(self, spec: importlib.machinery.ModuleSpec) -> types.ModuleType:
+        if self.target.startswith("user:"):
+            return _USER[self.target[5:]]
         if not self.target:
             module = types.ModuleType(spec.name, f"graphsim's stand-in for the ROS package {spec.name}")
             module.__path__ = []
@@ -72,6 +120,9 @@ class _MirrorFinder(importlib.abc.MetaPathFinder):
     def find_spec(self, fullname: str, path: Sequence[str] | None, target: types.ModuleType | None = None
                   ) -> importlib.machinery.ModuleSpec | None:
         dest = _target(fullname)
+        if (dest is None and "." not in fullname.strip(".")) or fullname.split(".")[-1] in _KINDS:
+            if dest is None and _discover(fullname):
+                dest = _target(fullname)
         if dest is None:
             return None
         return importlib.util.spec_from_loader(fullname, _AliasLoader(dest), is_package=True)
@@ -115,16 +166,24 @@ def mirror() -> Iterator[None]:
     sys.meta_path.insert(0, finder)
     _depth[0] += 1
     if _depth[0] == 1:
+        from graphsim.compat import threads
+
         for name, fn in _PATCHES.items():
             setattr(_time, name, fn)
+        for name, obj in threads.PATCHES.items():
+            setattr(threading, name, obj)
     try:
         yield
     finally:
         sys.meta_path.remove(finder)
         _depth[0] -= 1
         if _depth[0] == 0:
+            from graphsim.compat import threads
+
             for name, fn in _REAL.items():
                 setattr(_time, name, fn)
+            for name, obj in threads.REAL.items():
+                setattr(threading, name, obj)
             for name in list(sys.modules):
                 if _target(name) is not None:
                     del sys.modules[name]

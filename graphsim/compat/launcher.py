@@ -175,6 +175,9 @@ def launch(
             sys.argv = prog.argv if prog is not None else saved_argv
 
     previous_trace = greenlet.settrace(swap_argv)
+    saved_streams = sys.stdout, sys.stderr
+    sys.stdout = out  # programs' print() goes where the log lines go
+    sys.stderr = stderr or sys.stderr
     try:
         with mirror():
             for (path, words), code in zip(parsed, sources, strict=True):
@@ -198,6 +201,7 @@ def launch(
             world.close()
     finally:
         greenlet.settrace(previous_trace)
+        sys.stdout, sys.stderr = saved_streams
         sys.argv = saved_argv
         sys.path[:] = saved_path
     return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,

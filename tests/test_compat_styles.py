@@ -1,0 +1,464 @@
+"""rclpy programs in the styles of the ROS 2 tutorials, run unmodified under the launcher."""
+
+import subprocess
+import sys
+
+import pytest
+
+from tests.compat_helpers import run_programs
+
+OLD_SCHOOL_PUBLISHER = """
+import rclpy
+from std_msgs.msg import String
+from time import sleep
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = rclpy.create_node('minimal_publisher')
+    publisher = node.create_publisher(String, 'topic', 10)
+    msg = String()
+    i = 0
+    while rclpy.ok():
+        msg.data = 'Hello World: %d' % i
+        i += 1
+        node.get_logger().info('Publishing: "%s"' % msg.data)
+        publisher.publish(msg)
+        sleep(0.5)
+    node.destroy_node()
+    rclpy.shutdown()
+
+
+if __name__ == '__main__':
+    main()
+"""
+
+LAMBDA_SUBSCRIBER = """
+import rclpy
+from std_msgs.msg import String
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = rclpy.create_node('minimal_subscriber')
+    subscription = node.create_subscription(
+        String, 'topic', lambda msg: node.get_logger().info('I heard: "%s"' % msg.data), 10)
+    subscription  # prevent unused variable warning
+    rclpy.spin(node)
+    node.destroy_node()
+    rclpy.shutdown()
+
+
+if __name__ == '__main__':
+    main()
+"""
+
+JAZZY_PUBLISHER = """
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from std_msgs.msg import String
+
+
+class MinimalPublisher(Node):
+    def __init__(self):
+        super().__init__('minimal_publisher')
+        self.publisher_ = self.create_publisher(String, 'topic', 10)
+        self.timer = self.create_timer(0.5, self.timer_callback)
+        self.i = 0
+
+    def timer_callback(self):
+        msg = String()
+        msg.data = 'Hello World: %d' % self.i
+        self.publisher_.publish(msg)
+        self.get_logger().info('Publishing: "%s"' % msg.data)
+        self.i += 1
+
+
+def main(args=None):
+    try:
+        with rclpy.init(args=args):
+            minimal_publisher = MinimalPublisher()
+            rclpy.spin(minimal_publisher)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    print('clean exit')
+
+
+if __name__ == '__main__':
+    main()
+"""
+
+
+def test_old_school_publisher_and_lambda_subscriber(tmp_path):
+    result, logs, _ = run_programs(tmp_path, {"pub.py": OLD_SCHOOL_PUBLISHER, "sub.py": LAMBDA_SUBSCRIBER},
+                                     ["pub.py", "sub.py"], until=1.2)
+    # message 0 goes out at t=0, before the second program has subscribed: gone, as in ROS (traced)
+    assert [(t, n, x) for t, n, x in logs if n == "minimal_subscriber"] == [
+        (0.5, "minimal_subscriber", 'I heard: "Hello World: 1"'),
+        (1.0, "minimal_subscriber", 'I heard: "Hello World: 2"')]
+    assert [e["n"] for e in result.trace.events()
+            if e.get("reason") == "no_subscribers" and e["entity"] == "pub:/topic"] == [1]
+    assert [p.status for p in result.programs] == ["ended", "ended"] and result.exit_code == 0  # Ctrl-C at 1.2 s
+
+
+def test_jazzy_style_publisher_with_context_manager(tmp_path):
+    result, logs, out = run_programs(tmp_path, {"pub.py": JAZZY_PUBLISHER}, ["pub.py"], until=1.1)
+    assert [x for _, _, x in logs] == ['Publishing: "Hello World: 0"', 'Publishing: "Hello World: 1"']
+    assert "clean exit" in out and result.programs[0].status == "exited" and "Traceback" not in out
+
+
+def test_remap_and_node_rename_from_the_command_line(tmp_path):
+    _, logs, _ = run_programs(tmp_path, {"pub.py": JAZZY_PUBLISHER, "sub.py": LAMBDA_SUBSCRIBER},
+                              ["pub.py --ros-args -r topic:=chatter",
+                               "sub.py --ros-args -r topic:=/chatter -r __node:=listener -r __ns:=/robot",
+                               "sub.py --ros-args -r topic:=chatter -r __node:=other -r __ns:=/robot"], until=0.7)
+    assert (0.5, "robot.listener", 'I heard: "Hello World: 0"') in logs
+    assert not any(n == "robot.other" for _, n, _ in logs)  # relative: /robot/chatter, another topic (H8)
+
+
+SYNC_CALL_IN_CALLBACK = """
+import rclpy
+from rclpy.node import Node
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.executors import MultiThreadedExecutor
+from example_interfaces.srv import AddTwoInts
+import sys
+
+
+class Caller(Node):
+    def __init__(self, separate_group):
+        super().__init__('caller')
+        group = MutuallyExclusiveCallbackGroup() if separate_group else None
+        self.cli = self.create_client(AddTwoInts, 'add_two_ints', callback_group=group)
+        self.timer = self.create_timer(1.0, self.tick)
+
+    def tick(self):
+        self.timer.cancel()
+        response = self.cli.call(AddTwoInts.Request(a=20, b=22))
+        self.get_logger().info(f'sum {response.sum}')
+
+
+def main():
+    rclpy.init()
+    node = Caller(separate_group=sys.argv[1] == 'separate')
+    executor = MultiThreadedExecutor() if sys.argv[2] == 'multi' else None
+    if executor:
+        executor.add_node(node)
+        executor.spin()
+    else:
+        rclpy.spin(node)
+
+
+main()
+"""
+
+ADDER = """
+import rclpy
+from rclpy.node import Node
+from example_interfaces.srv import AddTwoInts
+import time
+
+
+def add(request, response):
+    time.sleep(0.25)
+    response.sum = request.a + request.b
+    return response
+
+
+rclpy.init()
+node = Node('adder')
+node.create_service(AddTwoInts, 'add_two_ints', add)
+rclpy.spin(node)
+"""
+
+
+def test_sync_call_from_a_callback_with_its_own_group_works(tmp_path):  # ROS2-BEHAVIOUR E4, C4
+    result, logs, _ = run_programs(tmp_path, {"adder.py": ADDER, "caller.py": SYNC_CALL_IN_CALLBACK},
+                                   ["adder.py", "caller.py separate multi"], until=3)
+    assert (1.25, "caller", "sum 42") in logs and result.exit_code == 0
+
+
+def test_sync_call_in_a_single_threaded_callback_is_reported_not_hung(tmp_path):  # ROS2-BEHAVIOUR E4
+    result, _, out = run_programs(tmp_path, {"adder.py": ADDER, "caller.py": SYNC_CALL_IN_CALLBACK},
+                                     ["adder.py", "caller.py same single"], until=3)
+    assert result.exit_code == 1 and [p.status for p in result.programs] == ["ended", "failed"]
+    assert "[launch]: program caller.py raised ServiceDeadlockError" in out and "at t=1.000000000 s" in out
+    assert 'File "' in out and "caller.py" in out and "in tick" in out  # the user's traceback
+
+
+ASYNC_CALLBACK = """
+import rclpy
+from rclpy.node import Node
+from rclpy.callback_groups import ReentrantCallbackGroup
+from example_interfaces.srv import AddTwoInts
+import sys
+
+
+class AsyncCaller(Node):
+    def __init__(self, reentrant):
+        super().__init__('async_caller')
+        group = ReentrantCallbackGroup() if reentrant else None
+        self.cli = self.create_client(AddTwoInts, 'add_two_ints', callback_group=group)
+        self.timer = self.create_timer(1.0, self.tick, callback_group=group)
+
+    async def tick(self):
+        self.timer.cancel()
+        self.get_logger().info('asking')
+        response = await self.cli.call_async(AddTwoInts.Request(a=1, b=2))
+        self.get_logger().info(f'got {response.sum}')
+
+
+rclpy.init()
+rclpy.spin(AsyncCaller(reentrant=sys.argv[1] == 'reentrant'))
+"""
+
+
+@pytest.mark.parametrize("mode, answered", [("reentrant", True), ("exclusive", False)])
+def test_async_callback_awaiting_a_client(tmp_path, mode, answered):  # ROS2-BEHAVIOUR C7
+    _, logs, _ = run_programs(tmp_path, {"adder.py": ADDER, "caller.py": ASYNC_CALLBACK},
+                              ["adder.py", f"caller.py {mode}"], until=3)
+    assert (1.0, "async_caller", "asking") in logs
+    # same MutuallyExclusive group: the coroutine holds it, so the response is never processed
+    assert ((1.25, "async_caller", "got 3") in logs) is answered
+
+
+QUEUE_AND_DEFER_SERVER = """
+import collections, sys, time
+import rclpy
+from rclpy.action import ActionServer
+from rclpy.node import Node
+from example_interfaces.action import Fibonacci
+
+
+class Server(Node):
+    def __init__(self, policy):
+        super().__init__('server')
+        self.queue = collections.deque()
+        self.current = None
+        self.policy = policy
+        ActionServer(self, Fibonacci, 'fibonacci', self.execute, handle_accepted_callback=self.accepted)
+        if policy == 'defer':
+            self.create_timer(2.0, self.start_deferred)
+
+    def accepted(self, goal_handle):
+        if self.policy == 'queue':
+            if self.current is None:
+                self.current = goal_handle
+                goal_handle.execute()
+            else:
+                self.queue.append(goal_handle)
+        else:
+            self.queue.append(goal_handle)
+
+    def start_deferred(self):
+        while self.queue:
+            self.queue.popleft().execute()
+
+    def execute(self, goal_handle):
+        self.get_logger().info(f'executing order {goal_handle.request.order}')
+        time.sleep(goal_handle.request.order * 0.1)
+        goal_handle.succeed()
+        if self.policy == 'queue':
+            self.current = self.queue.popleft() if self.queue else None
+            if self.current is not None:
+                self.current.execute()
+        return Fibonacci.Result(sequence=[goal_handle.request.order])
+
+
+rclpy.init()
+rclpy.spin(Server(sys.argv[1]))
+"""
+
+GOAL_SENDER = """
+import rclpy
+from rclpy.action import ActionClient
+from rclpy.node import Node
+from example_interfaces.action import Fibonacci
+
+rclpy.init()
+node = Node('sender')
+client = ActionClient(node, Fibonacci, 'fibonacci')
+client.wait_for_server()
+for order in (3, 5):
+    client.send_goal_async(Fibonacci.Goal(order=order)).add_done_callback(
+        lambda f: f.result().get_result_async().add_done_callback(
+            lambda r: node.get_logger().info(f'result {list(r.result().result.sequence)}')))
+rclpy.spin(node)
+"""
+
+
+@pytest.mark.parametrize("policy, first_at", [("queue", 0.0), ("defer", 2.0)])
+def test_action_servers_that_queue_or_defer(tmp_path, policy, first_at):
+    _, logs, _ = run_programs(tmp_path, {"server.py": QUEUE_AND_DEFER_SERVER, "sender.py": GOAL_SENDER},
+                              [f"server.py {policy}", "sender.py"], until=5)
+    execs = [(t, x) for t, n, x in logs if x.startswith("executing")]
+    results = [(round(t, 3), x) for t, n, x in logs if x.startswith("result")]
+    assert execs[0] == (first_at, "executing order 3")
+    assert results == [(round(first_at + 0.3, 3), "result [3]"), (round(first_at + 0.8, 3), "result [5]")]
+
+
+GUARDS_AND_GROUPS = """
+import rclpy
+from rclpy.node import Node
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.executors import MultiThreadedExecutor
+import time
+
+
+class Worker(Node):
+    def __init__(self):
+        super().__init__('worker')
+        self.guard = self.create_guard_condition(self.on_guard)
+        self.create_timer(1.0, self.slow, MutuallyExclusiveCallbackGroup())
+        self.create_timer(0.25, self.fast, MutuallyExclusiveCallbackGroup())
+        self.n = 0
+
+    def slow(self):
+        self.get_logger().info('slow start')
+        time.sleep(0.6)
+        self.guard.trigger()
+
+    def fast(self):
+        self.n += 1
+
+    def on_guard(self):
+        self.get_logger().info(f'guard after {self.n} fast ticks')
+
+
+rclpy.init()
+executor = MultiThreadedExecutor(num_threads=2)
+executor.add_node(Worker())
+executor.spin()
+"""
+
+
+def test_multi_threaded_groups_and_a_guard_condition(tmp_path):  # ROS2-BEHAVIOUR C4, C1
+    _, logs, _ = run_programs(tmp_path, {"w.py": GUARDS_AND_GROUPS}, ["w.py"], until=1.7)
+    assert logs == [(1.0, "worker", "slow start"), (1.6, "worker", "guard after 6 fast ticks")]
+
+
+PARAMS_PROGRAM = """
+import rclpy
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rcl_interfaces.msg import ParameterEvent
+
+rclpy.init()
+node = Node('tuner')
+node.declare_parameter('gain', 1.5)
+events = []
+watcher = Node('watcher')
+watcher.create_subscription(ParameterEvent, '/parameter_events',
+                            lambda e: events.append((e.node, [p.name for p in e.changed_parameters])), 10)
+node.get_logger().info(f"gain {node.get_parameter('gain').value}")
+rclpy.spin_once(watcher, timeout_sec=0.1)
+node.set_parameters([Parameter('gain', value=2.5)])
+result = node.set_parameters_atomically([Parameter('gain', value='x')])
+node.get_logger().info(f'atomic: {result.successful} {result.reason}')
+rclpy.spin_once(watcher, timeout_sec=0.1)
+node.get_logger().info(f'events {events[-1]}')
+"""
+
+
+def test_parameters_overrides_and_events(tmp_path):  # ROS2-BEHAVIOUR G1-G4
+    _, logs, _ = run_programs(tmp_path, {"p.py": PARAMS_PROGRAM}, ["p.py --ros-args -p gain:=3.0"], until=1)
+    texts = [x for _, _, x in logs]
+    assert texts == ["gain 3.0", "atomic: False Wrong parameter type, expected 'Type.DOUBLE' got 'Type.STRING'",
+                     "events ('/tuner', ['gain'])"]
+
+
+RAISES_LATER = """
+import rclpy
+from rclpy.node import Node
+
+rclpy.init()
+node = Node('fragile')
+node.create_timer(0.5, lambda: 1 / 0)
+rclpy.spin(node)
+"""
+
+
+def test_a_failing_program_is_isolated(tmp_path):
+    result, logs, out = run_programs(tmp_path, {"bad.py": RAISES_LATER, "pub.py": JAZZY_PUBLISHER},
+                                     ["bad.py", "pub.py"], until=2.1)
+    assert result.exit_code == 1 and result.failures == ["bad.py"]
+    assert "program bad.py raised ZeroDivisionError: division by zero at t=0.500000000 s" in out
+    assert sum(n == "minimal_publisher" for _, n, _ in logs) == 4  # the other one ran on
+
+
+def test_sys_exit_code_and_rate_without_spin(tmp_path):  # ROS2-BEHAVIOUR I8
+    exits = "import sys\nsys.exit(3)\n"
+    rate_alone = """
+    import rclpy
+    rclpy.init()
+    node = rclpy.create_node('lonely')
+    rate = node.create_rate(10)
+    rate.sleep()
+    node.get_logger().info('never reached: nobody spins the node')
+    """
+    result, logs, _ = run_programs(tmp_path, {"e.py": exits, "r.py": rate_alone}, ["e.py", "r.py"], until=1)
+    assert result.programs[0].exit_code == 3 and result.programs[1].status == "ended" and logs == []
+
+
+def test_spin_once_timeout_and_log_levels(tmp_path):  # ROS2-BEHAVIOUR C2
+    prog = """
+    import rclpy, time
+    rclpy.init()
+    node = rclpy.create_node('waiter')
+    rclpy.spin_once(node, timeout_sec=0.75)
+    node.get_logger().debug('hidden at info level')
+    node.get_logger().info(f'returned at {time.monotonic()}')
+    node.get_logger().warning('warned')
+    """
+    _, logs, out = run_programs(tmp_path, {"w.py": prog}, ["w.py"], until=2)
+    assert logs == [(0.75, "waiter", "returned at 0.75"), (0.75, "waiter", "warned")]
+    assert "[WARN] [0.750000000] [waiter]: warned" in out
+    _, logs, _ = run_programs(tmp_path, {"w.py": prog}, ["w.py --ros-args --log-level debug"], until=2)
+    assert (0.75, "waiter", "hidden at info level") in logs
+
+
+def test_the_mirror_is_gone_after_a_launch(tmp_path):
+    run_programs(tmp_path, {"pub.py": JAZZY_PUBLISHER}, ["pub.py"], until=0.1)
+    with pytest.raises(ModuleNotFoundError):
+        import rclpy  # noqa: F401
+    import time
+
+    assert time.sleep.__module__ == "time"
+
+
+def test_activate_for_notebooks():
+    from graphsim.compat import activate
+
+    with activate(seed=3) as sim:
+        import rclpy
+        from std_msgs.msg import Int32
+
+        heard = []
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node('nb')
+            pub = node.create_publisher(Int32, 'n', 10)
+            node.create_subscription(Int32, 'n', lambda m: heard.append((sim.world.now, m.data)), 10)
+            node.create_timer(0.5, lambda: pub.publish(Int32(data=len(heard))))
+            rclpy.spin(node)
+
+        sim.program(main)
+        sim.run(until=1.6)
+    assert heard == [(0.5, 0), (1.0, 1), (1.5, 2)]
+
+
+def test_cli_launch_bad_input(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "graphsim", "launch", str(tmp_path / "missing.py")],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "not found" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_cli_launch_writes_a_trace(tmp_path):
+    (tmp_path / "pub.py").write_text(JAZZY_PUBLISHER)
+    trace = tmp_path / "t.jsonl"
+    p = subprocess.run([sys.executable, "-m", "graphsim", "launch", "--until", "1.1", "--trace", str(trace),
+                        "pub.py"], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 0 and p.stdout.count("Publishing") == 2
+    assert '"programs": ["pub.py"]' in trace.read_text().splitlines()[0]
