@@ -39,3 +39,36 @@ def test_user_types_with_sequences_and_nesting():
     with pytest.raises(MessageFieldError, match="exactly 3"):
         p.ids = [1]
     assert p.serialized_size() > Point().serialized_size()
+
+
+def test_float_fields_are_strict_like_rclpy():
+    from graphsim.msgs.geometry_msgs import Point, Quaternion
+
+    with pytest.raises(MessageFieldError, match="'x' field of geometry_msgs/msg/Point must be of type 'float'"):
+        Point(x=1)
+    assert Quaternion().w == 1.0 and isinstance(Quaternion().w, float)
+
+
+def test_numeric_sequences_are_arrays():
+    from array import array
+
+    from graphsim.msgs.sensor_msgs import LaserScan
+
+    scan = LaserScan(ranges=[1.0, 2.0])
+    assert scan.ranges == array("f", [1.0, 2.0]) and repr(scan).count("array('f', [1.0, 2.0])") == 1
+    with pytest.raises(MessageFieldError):
+        scan.ranges = ["far"]
+
+
+def test_interface_text_with_services_and_actions():
+    from graphsim.msgs.idl import InterfaceSyntaxError, define_action_from_text, define_service_from_text
+
+    srv = define_service_from_text("demo/srv/Move", "float64 distance\nbool fast false\n---\nbool ok\nstring why")
+    act = define_action_from_text("demo/action/Dock", "string station\n---\nbool docked\n---\nfloat32 progress")
+    assert srv.Request().fast is False and act.Feedback().progress == 0.0 and act.Goal(station="a").station == "a"
+    with pytest.raises(InterfaceSyntaxError, match="has 3 parts"):
+        define_action_from_text("demo/action/Bad", "int32 x\n---\nint32 y")
+    with pytest.raises(InterfaceSyntaxError, match="line 1: unknown type 'this'"):
+        define_service_from_text("demo/srv/Bad", "this is not a field\n---\n")
+    with pytest.raises(InterfaceSyntaxError, match="line 2: cannot read"):
+        define_service_from_text("demo/srv/Bad", "int32 ok\n=nonsense\n---\n")

@@ -101,6 +101,13 @@ class Message:
         return 4 + _size_of(self, 4) - 4
 
 
+def _as_declared(ros: str, value: Any) -> Any:
+    """A default from interface text: `float64 w 1` means 1.0."""
+    if ros in ("float32", "float64") and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    return value
+
+
 def constant_factory(value: Any) -> Callable[[], Any]:
     """A default-value factory; sequences are copied so instances never share them."""
     if isinstance(value, (list, array)):
@@ -165,9 +172,9 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
         return check_int, lambda: 0
     if ros in ("float32", "float64"):
         def check_float(v: Any) -> float:
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
+            if not isinstance(v, float):  # rclpy rejects an int here too: write 1.0, not 1
                 raise fail("of type 'float'", v)
-            return float(v)
+            return v
         return check_float, lambda: 0.0
     if ros in ("string", "wstring") or ros.startswith("string<"):
         def check_str(v: Any) -> str:
@@ -224,7 +231,7 @@ def define_message(
     for name, ros in fields.items():
         checks[name], factories[name] = _checker(type_name, name, ros)
         if defaults and name in defaults:
-            factories[name] = constant_factory(checks[name](defaults[name]))
+            factories[name] = constant_factory(checks[name](_as_declared(ros, defaults[name])))
     cls = type(
         short,
         (Message,),

@@ -15,10 +15,12 @@ from graphsim.msgs import (
     ActionType,
     Message,
     ServiceType,
+    _as_declared,
     constant_factory,
     define_action,
     define_message,
     define_service,
+    lookup_type,
 )
 
 _PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32", "uint32",
@@ -76,6 +78,14 @@ def parse_fields(text: str, package: str) -> tuple[dict[str, str], dict[str, Any
             raise InterfaceSyntaxError(f"line {number}: cannot read {raw.strip()!r}; expected 'TYPE NAME [DEFAULT]' "
                                        "or 'TYPE NAME=VALUE'")
         ftype = _field_type(m["type"], package)
+        inner = re.sub(r"^sequence<(.+?)(?:, ?\d+)?>$|\[\d+\]$", r"\1", ftype)
+        if inner not in _PRIMITIVES:
+            try:
+                lookup_type(inner)
+            except LookupError:
+                raise InterfaceSyntaxError(
+                    f"line {number}: unknown type {m['type']!r} (read as {inner}); define it first, or spell it "
+                    "pkg/Type") from None
         if m["const"] is not None:
             constants[m["name"]] = _value(m["const"])
             continue
@@ -119,7 +129,8 @@ def define_action_from_text(type_name: str, text: str) -> type[ActionType]:
 
 def _apply_defaults(cls: type[Message], defaults: dict[str, Any]) -> None:
     for name, value in defaults.items():
-        cls._defaults[name] = constant_factory(cls._checks[name](value))
+        ros = cls._fields_and_field_types[name]
+        cls._defaults[name] = constant_factory(cls._checks[name](_as_declared(ros, value)))
 
 
 def define_package(package: str, *, msg: dict[str, str] | None = None, srv: dict[str, str] | None = None,

@@ -1,0 +1,121 @@
+import pytest
+
+from graphsim import World
+from graphsim.msgs.rcl_interfaces import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from graphsim.transport.parameters import (
+    Parameter,
+    ParameterAlreadyDeclaredException,
+    ParameterNotDeclaredException,
+)
+
+
+def node_with_events():
+    world = World()
+    node = world.create_node("tuner")
+    events = []
+    node._parameters._publish_event = events.append
+    return world, node, events
+
+
+def test_declare_twice_and_get_undeclared():  # ROS2-BEHAVIOUR G1
+    _, node, _ = node_with_events()
+    node.declare_parameter("speed", 1.0)
+    with pytest.raises(ParameterAlreadyDeclaredException):
+        node.declare_parameter("speed", 2.0)
+    with pytest.raises(ParameterNotDeclaredException, match="declare_parameter\\('nope', default\\)"):
+        node.get_parameter("nope")
+
+
+def test_static_typing_and_read_only_reasons():  # ROS2-BEHAVIOUR G1
+    _, node, _ = node_with_events()
+    node.declare_parameter("speed", 1.0)
+    node.declare_parameter("frame", "map", ParameterDescriptor(read_only=True))
+    typed, ro = node.set_parameters([Parameter("speed", value="fast"), Parameter("frame", value="odom")])
+    assert (typed.successful, typed.reason) == (False, "Wrong parameter type, expected 'Type.DOUBLE' got 'Type.STRING'")
+    assert (ro.successful, ro.reason) == (False, "Trying to set a read-only parameter: frame.")
+    assert node.get_parameter("speed").value == 1.0 and node.get_parameter("frame").value == "map"
+
+
+def test_dynamic_typing_and_ranges():
+    _, node, _ = node_with_events()
+    node.declare_parameter("any", 1, ParameterDescriptor(dynamic_typing=True))
+    node.declare_parameter("ratio", 0.5, ParameterDescriptor(
+        floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0, step=0.25)]))
+    ok, bad_step, bad_range = node.set_parameters([Parameter("any", value="now a string"),
+                                                   Parameter("ratio", value=0.3), Parameter("ratio", value=2.0)])
+    assert ok.successful and not bad_step.successful
+    assert "outside its range [0.0, 1.0] with step 0.25" in bad_range.reason
+
+
+def test_set_order_callbacks_first_failure_wins_no_event():  # ROS2-BEHAVIOUR G2
+    _, node, events = node_with_events()
+    node.declare_parameter("gain", 1)
+    calls = []
+
+    def first(params):
+        calls.append("first")
+        return SetParametersResult(successful=params[0].value < 10, reason="gain must stay below 10")
+
+    def second(params):
+        calls.append("second")
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(first)
+    node.add_on_set_parameters_callback(second)
+    events.clear()
+    rejected = node.set_parameters([Parameter("gain", value=50)])[0]
+    assert (rejected.successful, rejected.reason, calls, events) == (False, "gain must stay below 10", ["first"], [])
+    assert node.get_parameter("gain").value == 1
+    accepted = node.set_parameters([Parameter("gain", value=5)])[0]
+    assert accepted.successful and calls == ["first", "first", "second"] and len(events) == 1
+    assert [p.name for p in events[0].changed_parameters] == ["gain"] and events[0].node == "/tuner"
+
+
+def test_set_parameters_vs_atomically():  # ROS2-BEHAVIOUR G3
+    _, node, events = node_with_events()
+    node.declare_parameters("", [("a", 1), ("b", 2)])
+    events.clear()
+    results = node.set_parameters([Parameter("a", value=10), Parameter("b", value="x")])
+    assert [r.successful for r in results] == [True, False] and node.get_parameter("a").value == 10
+    assert len(events) == 1
+    one = node.set_parameters_atomically([Parameter("a", value=20), Parameter("b", value="x")])
+    assert not one.successful and node.get_parameter("a").value == 10  # all or nothing
+    ok = node.set_parameters_atomically([Parameter("a", value=30), Parameter("b", value=40)])
+    assert ok.successful and len(events) == 2 and [p.name for p in events[1].changed_parameters] == ["a", "b"]
+
+
+def test_parameter_events_and_by_prefix():  # ROS2-BEHAVIOUR G4
+    _, node, events = node_with_events()
+    node.declare_parameters("pid", [("p", 1.0), ("i", 0.1)])
+    node.undeclare_parameter("pid.i")
+    assert [([p.name for p in e.new_parameters], [p.name for p in e.deleted_parameters]) for e in events] == [
+        (["pid.p"], []), (["pid.i"], []), ([], ["pid.i"])]
+    assert events[0].stamp.sec == 0 and node.get_parameters_by_prefix("pid") == {"p": node.get_parameter("pid.p")}
+
+
+def test_every_rclpy_node_has_use_sim_time_services_and_standard_topics():  # ROS2-BEHAVIOUR G5, D3
+    from graphsim.compat import activate
+
+    with activate() as sim:
+        import rclpy
+
+        rclpy.init()
+        node = rclpy.create_node("probe", namespace="/ns")
+        assert node.get_parameter("use_sim_time").value is False
+        services = [n for n, _ in node.get_service_names_and_types()]
+        assert services == [f"/ns/probe/{s}" for s in ("describe_parameters", "get_parameter_types",
+                                                        "get_parameters", "list_parameters", "set_parameters",
+                                                        "set_parameters_atomically")]
+        assert {"/parameter_events", "/rosout"} <= {n for n, _ in node.get_topic_names_and_types()}
+        node.get_logger().info("hello rosout")
+        rosout = node._rosout
+        assert rosout is not None and rosout.published == 1 and sim.world.logs[-1].text == "hello rosout"
+
+
+def test_parameter_type_inference():
+    T = Parameter.Type
+    assert [T.from_parameter_value(v) for v in (True, 3, 2.5, "s", b"x", [True], [1], [1.5], ["a"], None)] == [
+        T.BOOL, T.INTEGER, T.DOUBLE, T.STRING, T.BYTE_ARRAY, T.BOOL_ARRAY, T.INTEGER_ARRAY, T.DOUBLE_ARRAY,
+        T.STRING_ARRAY, T.NOT_SET]
+    p = Parameter("x", value=[1, 2])
+    assert Parameter.from_parameter_msg(p.to_parameter_msg()) == p
