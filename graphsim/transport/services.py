@@ -68,7 +68,26 @@ class ServiceChannels:
         return [s.service for s in topic.subscriptions] if topic else []  # type: ignore[attr-defined]
 
 
-class Service:
+class _ServiceEndpoint:
+    """What a server and a client of one service name both carry."""
+
+    def __init__(self, channels: ServiceChannels, owner: EndpointOwner, srv_type: type[ServiceType], name: str,
+                 qos_profile: QoSProfile, entity_id: str, callback_group: Any) -> None:
+        self.owner = owner
+        self.srv_type = srv_type
+        self.srv_name = name
+        self.service_name = name
+        self.callback_group = callback_group
+        self.entity_id = entity_id
+        self.qos_profile = qos_profile
+        self._channels = channels
+        self._kernel = channels.requests.kernel
+        self._type_name = type_name_of(srv_type)
+        self.runs = 0
+        self.busy_ns = 0
+
+
+class Service(_ServiceEndpoint):
     """A service server: callback(request, response) -> response, one request per wait cycle."""
 
     def __init__(
@@ -85,17 +104,9 @@ class Service:
         cost: int | CostFn = 0,
         handler: Callable[[Envelope], None] | None = None,
     ) -> None:
-        self.owner = owner
-        self.srv_type = srv_type
-        self.srv_name = name
-        self.service_name = name
+        super().__init__(channels, owner, srv_type, name, qos_profile, entity_id, callback_group)
         self.callback = callback
-        self.callback_group = callback_group
-        self.entity_id = entity_id
-        self.qos_profile = qos_profile
-        self._channels = channels
-        self._kernel = channels.requests.kernel
-        type_name = type_name_of(srv_type)
+        type_name = self._type_name
         if cost.__class__ is not int:
             user_cost: Any = cost
             cost = lambda env: user_cost(env.body)  # noqa: E731  (costs see the request)
@@ -106,8 +117,6 @@ class Service:
         self._requests.service = self  # type: ignore[attr-defined]
         self.received = 0
         self.answered = 0
-        self.runs = 0
-        self.busy_ns = 0
         self._destroyed = False
 
     def _attach(self) -> None:
@@ -157,7 +166,7 @@ class Service:
                                  dropped_by_reason=dict(sorted(dropped.items())))
 
 
-class Client:
+class Client(_ServiceEndpoint):
     """A service client: call_async() -> Future, matched to its response by sequence number."""
 
     def __init__(
@@ -171,16 +180,8 @@ class Client:
         *,
         callback_group: Any,
     ) -> None:
-        self.owner = owner
-        self.srv_type = srv_type
-        self.srv_name = name
-        self.service_name = name
-        self.callback_group = callback_group
-        self.entity_id = entity_id
-        self.qos_profile = qos_profile
-        self._channels = channels
-        self._kernel = channels.requests.kernel
-        type_name = type_name_of(srv_type)
+        super().__init__(channels, owner, srv_type, name, qos_profile, entity_id, callback_group)
+        type_name = self._type_name
         self._requests = Publisher(channels.requests, owner, Envelope, name, qos_profile, entity_id,
                                    type_name=type_name)
         self._replies = Subscription(channels.replies, owner, Envelope, name, self._on_reply, qos_profile, entity_id,
@@ -190,8 +191,6 @@ class Client:
         self._pending: dict[int, tuple[Future, int]] = {}  # seq -> (future, sent at)
         self.latencies: list[int] = []
         self.timed_out = 0
-        self.runs = 0
-        self.busy_ns = 0
 
     def _attach(self) -> None:
         self._channels.replies.resolve_subscription(self._replies)

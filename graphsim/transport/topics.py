@@ -331,6 +331,7 @@ class Publisher:
             raise TypeError(
                 f"publisher on {self.topic_name} expects {self.type_name}, got {type(msg).__name__} {msg!r}"
             )
+        # The hot path: kept inline (send_to repeats these lines on purpose).
         k = self._kernel
         now = k.env.now
         self.published += 1

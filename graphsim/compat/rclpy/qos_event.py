@@ -1,13 +1,4 @@
-"""rclpy.event_handler (rclpy.qos_event in older releases)."""
+"""rclpy.qos_event: the older name of rclpy.event_handler."""
 
-from graphsim.transport.events import (
-    PublisherEventCallbacks,
-    QoSOfferedDeadlineMissedInfo,
-    QoSOfferedIncompatibleQoSInfo,
-    QoSRequestedDeadlineMissedInfo,
-    QoSRequestedIncompatibleQoSInfo,
-    SubscriptionEventCallbacks,
-)
-
-__all__ = ["PublisherEventCallbacks", "QoSOfferedDeadlineMissedInfo", "QoSOfferedIncompatibleQoSInfo",
-           "QoSRequestedDeadlineMissedInfo", "QoSRequestedIncompatibleQoSInfo", "SubscriptionEventCallbacks"]
+from graphsim.compat.rclpy.event_handler import *  # noqa: F403
+from graphsim.compat.rclpy.event_handler import __all__  # noqa: F401
