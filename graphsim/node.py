@@ -161,7 +161,10 @@ class Node:
         *,
         callback_group: CallbackGroup | None = None,
         event_callbacks: PublisherEventCallbacks | None = None,
+        qos_overriding_options: Any = None,
+        publisher_class: Any = None,
     ) -> Publisher:
+        """rclpy's signature; qos_overriding_options and publisher_class are accepted and ignored."""
         self._check_alive()
         name = self.resolve_topic_name(topic)
         qos = qos_from(qos_profile)
@@ -184,7 +187,13 @@ class Node:
         callback_group: CallbackGroup | None = None,
         event_callbacks: SubscriptionEventCallbacks | None = None,
         cost: CostSpec = None,
+        qos_overriding_options: Any = None,
+        raw: bool = False,
     ) -> Subscription:
+        """rclpy's signature plus `cost`. raw=True is refused: graphsim has no serialised bytes to hand over."""
+        if raw:
+            raise GraphsimError("raw=True subscriptions need serialised bytes, which graphsim does not model; "
+                                "subscribe to the message type instead")
         self._check_alive()
         if not callable(callback):
             raise TypeError(f"subscription callback on {topic!r} must be callable, got {callback!r}")
@@ -208,6 +217,7 @@ class Node:
         timer_period_sec: float,
         callback: Callable[[], Any],
         callback_group: CallbackGroup | None = None,
+        clock: Any = None,
         *,
         autostart: bool = True,
         cost: CostSpec = None,

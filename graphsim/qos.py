@@ -17,6 +17,10 @@ class HistoryPolicy(IntEnum):
     KEEP_LAST = 1
     KEEP_ALL = 2
     UNKNOWN = 3
+    # rclpy still accepts the old rmw names
+    RMW_QOS_POLICY_HISTORY_SYSTEM_DEFAULT = 0
+    RMW_QOS_POLICY_HISTORY_KEEP_LAST = 1
+    RMW_QOS_POLICY_HISTORY_KEEP_ALL = 2
 
 
 class ReliabilityPolicy(IntEnum):
@@ -25,6 +29,9 @@ class ReliabilityPolicy(IntEnum):
     BEST_EFFORT = 2
     UNKNOWN = 3
     BEST_AVAILABLE = 4
+    RMW_QOS_POLICY_RELIABILITY_SYSTEM_DEFAULT = 0
+    RMW_QOS_POLICY_RELIABILITY_RELIABLE = 1
+    RMW_QOS_POLICY_RELIABILITY_BEST_EFFORT = 2
 
 
 class DurabilityPolicy(IntEnum):
@@ -33,6 +40,9 @@ class DurabilityPolicy(IntEnum):
     VOLATILE = 2
     UNKNOWN = 3
     BEST_AVAILABLE = 4
+    RMW_QOS_POLICY_DURABILITY_SYSTEM_DEFAULT = 0
+    RMW_QOS_POLICY_DURABILITY_TRANSIENT_LOCAL = 1
+    RMW_QOS_POLICY_DURABILITY_VOLATILE = 2
 
 
 class LivelinessPolicy(IntEnum):
@@ -41,6 +51,9 @@ class LivelinessPolicy(IntEnum):
     MANUAL_BY_TOPIC = 3
     UNKNOWN = 4
     BEST_AVAILABLE = 5
+    RMW_QOS_POLICY_LIVELINESS_SYSTEM_DEFAULT = 0
+    RMW_QOS_POLICY_LIVELINESS_AUTOMATIC = 1
+    RMW_QOS_POLICY_LIVELINESS_MANUAL_BY_TOPIC = 3
 
 
 _UNSPECIFIED = Duration()

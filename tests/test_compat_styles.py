@@ -462,3 +462,131 @@ def test_cli_launch_writes_a_trace(tmp_path):
                         "pub.py"], capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 0 and p.stdout.count("Publishing") == 2
     assert '"programs": ["pub.py"]' in trace.read_text().splitlines()[0]
+
+
+TUTORIAL_ACTION_CLIENT = """
+import rclpy
+from rclpy.action import ActionClient
+from rclpy.node import Node
+from action_tutorials_interfaces.action import Fibonacci
+
+
+class FibonacciActionClient(Node):
+
+    def __init__(self):
+        super().__init__('fibonacci_action_client')
+        self._action_client = ActionClient(self, Fibonacci, 'fibonacci')
+
+    def send_goal(self, order):
+        goal_msg = Fibonacci.Goal()
+        goal_msg.order = order
+        self._action_client.wait_for_server()
+        self._send_goal_future = self._action_client.send_goal_async(goal_msg, feedback_callback=self.feedback_callback)
+        self._send_goal_future.add_done_callback(self.goal_response_callback)
+
+    def goal_response_callback(self, future):
+        goal_handle = future.result()
+        if not goal_handle.accepted:
+            self.get_logger().info('Goal rejected :(')
+            return
+        self.get_logger().info('Goal accepted :)')
+        self._get_result_future = goal_handle.get_result_async()
+        self._get_result_future.add_done_callback(self.get_result_callback)
+
+    def get_result_callback(self, future):
+        result = future.result().result
+        self.get_logger().info('Result: {0}'.format(result.sequence))
+        rclpy.shutdown()
+
+    def feedback_callback(self, feedback_msg):
+        feedback = feedback_msg.feedback
+        self.get_logger().info('Received feedback: {0}'.format(feedback.partial_sequence))
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    action_client = FibonacciActionClient()
+    action_client.send_goal(3)
+    rclpy.spin(action_client)
+
+
+if __name__ == '__main__':
+    main()
+"""
+
+TUTORIAL_ACTION_SERVER = """
+import time
+import rclpy
+from rclpy.action import ActionServer
+from rclpy.node import Node
+from action_tutorials_interfaces.action import Fibonacci
+
+
+class FibonacciActionServer(Node):
+
+    def __init__(self):
+        super().__init__('fibonacci_action_server')
+        self._action_server = ActionServer(self, Fibonacci, 'fibonacci', self.execute_callback)
+
+    def execute_callback(self, goal_handle):
+        self.get_logger().info('Executing goal...')
+        feedback_msg = Fibonacci.Feedback()
+        feedback_msg.partial_sequence = [0, 1]
+        for i in range(1, goal_handle.request.order):
+            feedback_msg.partial_sequence.append(
+                feedback_msg.partial_sequence[i] + feedback_msg.partial_sequence[i-1])
+            self.get_logger().info('Feedback: {0}'.format(feedback_msg.partial_sequence))
+            goal_handle.publish_feedback(feedback_msg)
+            time.sleep(1)
+        goal_handle.succeed()
+        result = Fibonacci.Result()
+        result.sequence = feedback_msg.partial_sequence
+        return result
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    fibonacci_action_server = FibonacciActionServer()
+    rclpy.spin(fibonacci_action_server)
+
+
+if __name__ == '__main__':
+    main()
+"""
+
+
+def test_the_tutorial_action_pair(tmp_path):
+    result, logs, out = run_programs(tmp_path, {"s.py": TUTORIAL_ACTION_SERVER, "c.py": TUTORIAL_ACTION_CLIENT},
+                                     ["s.py", "c.py"], until=5)
+    client = [(t, x) for t, n, x in logs if n == "fibonacci_action_client"]
+    assert client == [(0.0, "Goal accepted :)"), (0.0, "Received feedback: array('i', [0, 1, 1])"),
+                      (1.0, "Received feedback: array('i', [0, 1, 1, 2])"),
+                      (2.0, "Result: array('i', [0, 1, 1, 2])")]  # rclpy prints arrays the same way
+    assert result.programs[1].status == "exited" and result.exit_code == 0
+
+
+SYNC_CLIENT_WITH_SPIN_THREAD = """
+import threading
+import rclpy
+from example_interfaces.srv import AddTwoInts
+
+rclpy.init()
+node = rclpy.create_node('sync_client')
+client = node.create_client(AddTwoInts, 'add_two_ints')
+spin_thread = threading.Thread(target=rclpy.spin, args=(node,), daemon=True)
+spin_thread.start()
+client.wait_for_service()
+for a in range(3):
+    response = client.call(AddTwoInts.Request(a=a, b=10))
+    node.get_logger().info(f'{a} + 10 = {response.sum}')
+rclpy.shutdown()
+spin_thread.join()
+"""
+
+
+def test_sync_client_with_a_spinning_thread(tmp_path):  # ROS2-BEHAVIOUR E4 (the supported way)
+    result, logs, _ = run_programs(tmp_path, {"adder.py": ADDER, "c.py": SYNC_CLIENT_WITH_SPIN_THREAD},
+                                   ["adder.py", "c.py"], until=3)
+    assert [(t, x) for t, n, x in logs if n == "sync_client"] == [
+        (0.25, "0 + 10 = 10"), (0.5, "1 + 10 = 11"), (0.75, "2 + 10 = 12")]
+    assert result.programs[1].status == "exited"

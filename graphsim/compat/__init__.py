@@ -116,6 +116,12 @@ class _AliasLoader(importlib.abc.Loader):
         pass
 
 
+# ROS packages a program may import that graphsim does not simulate: a clear word instead of a bare ImportError.
+UNSUPPORTED = ("tf2_ros", "tf2_py", "tf2_geometry_msgs", "cv_bridge", "message_filters", "launch", "launch_ros",
+               "ament_index_python", "rosbag2_py", "rclpy_components", "image_transport", "visualization_msgs",
+               "trajectory_msgs", "diagnostic_msgs", "shape_msgs", "stereo_msgs", "tf2_msgs")
+
+
 class _MirrorFinder(importlib.abc.MetaPathFinder):
     def find_spec(self, fullname: str, path: Sequence[str] | None, target: types.ModuleType | None = None
                   ) -> importlib.machinery.ModuleSpec | None:
@@ -124,6 +130,11 @@ class _MirrorFinder(importlib.abc.MetaPathFinder):
             if dest is None and _discover(fullname):
                 dest = _target(fullname)
         if dest is None:
+            root = fullname.split(".")[0]
+            if root in UNSUPPORTED and importlib.machinery.PathFinder.find_spec(root) is None:
+                raise ModuleNotFoundError(
+                    f"No module named {fullname!r}: graphsim's ROS mirror does not simulate {root} (yet); it has "
+                    f"rclpy and the interface packages {', '.join(_ROOTS)}", name=fullname)
             return None
         return importlib.util.spec_from_loader(fullname, _AliasLoader(dest), is_package=True)
 

@@ -191,6 +191,8 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
         code = _TYPECODES.get(inner) if size is None else None
         if code is not None:
             def check_array(v: Any) -> array[Any]:
+                if code == "B" and isinstance(v, (bytes, bytearray)):
+                    return array(code, v)  # uint8[] takes bytes, as in rclpy
                 if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
                     raise fail(f"a sequence of {inner}", v)
                 return array(code, [item_check(x) for x in v])

@@ -83,5 +83,23 @@ def spin_until_future_complete(node: Any, future: Any, executor: Any = None, tim
         executor.remove_node(node)
 
 
+_SUBMODULES = ("action", "callback_groups", "client", "clock", "context", "duration", "event_handler", "exceptions",
+               "executors", "guard_condition", "logging", "node", "parameter", "publisher", "qos", "qos_event",
+               "service", "signals", "subscription", "task", "time", "timer", "utilities")
+
+
+def __getattr__(name: str) -> Any:
+    # rclpy's own submodules import one another, so `import rclpy` then rclpy.parameter.X works there too.
+    import importlib
+
+    if name in _SUBMODULES:
+        return importlib.import_module(f"{__name__}.{name}")
+    if name == "Parameter":
+        from graphsim.transport.parameters import Parameter
+
+        return Parameter
+    raise AttributeError(f"module 'rclpy' has no attribute {name!r} (in graphsim's mirror)")
+
+
 __all__ = ["create_node", "get_default_context", "get_global_executor", "init", "ok", "shutdown", "spin",
            "spin_once", "spin_until_future_complete", "try_shutdown"]
