@@ -556,7 +556,7 @@ if __name__ == '__main__':
 
 
 def test_the_tutorial_action_pair(tmp_path):
-    result, logs, out = run_programs(tmp_path, {"s.py": TUTORIAL_ACTION_SERVER, "c.py": TUTORIAL_ACTION_CLIENT},
+    result, logs, _ = run_programs(tmp_path, {"s.py": TUTORIAL_ACTION_SERVER, "c.py": TUTORIAL_ACTION_CLIENT},
                                      ["s.py", "c.py"], until=5)
     client = [(t, x) for t, n, x in logs if n == "fibonacci_action_client"]
     assert client == [(0.0, "Goal accepted :)"), (0.0, "Received feedback: array('i', [0, 1, 1])"),
