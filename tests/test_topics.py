@@ -3,6 +3,7 @@ import pytest
 from graphsim import (
     DurabilityPolicy,
     HistoryPolicy,
+    LivelinessPolicy,
     PublisherEventCallbacks,
     QoSProfile,
     ReliabilityPolicy,
@@ -278,3 +279,37 @@ def test_destroyed_subscription_accounts_for_queued_samples():
     st = sub.statistics()
     assert st.dropped_by_reason == {"destroyed": 2} and st.conserved
     assert pub.get_subscription_count() == 0
+
+
+def test_manual_liveliness_lost_and_regained():  # ROS2-BEHAVIOUR A6
+    world, rec = traced_world()
+    lost, changed = [], []
+    qos = QoSProfile(depth=1, liveliness=LivelinessPolicy.MANUAL_BY_TOPIC, liveliness_lease_duration=1.0)
+    pub = world.create_node("heart").create_publisher(
+        Int32, "beat", qos, event_callbacks=PublisherEventCallbacks(liveliness=lost.append))
+    sub = world.create_node("watch").create_subscription(
+        Int32, "beat", lambda m: None, qos,
+        event_callbacks=SubscriptionEventCallbacks(liveliness=lambda i: changed.append((world.now, i))))
+    publish_at(world, pub, [(0.5, 1)])  # alive until 1.5, then silent
+    world.call_at(3.0, pub.assert_liveliness)  # alive again
+    world.run(until=3.5)
+    assert [(i.total_count, i.total_count_change) for i in lost] == [(1, 1)]
+    assert [(t, i.alive_count, i.not_alive_count, i.alive_count_change) for t, i in changed] == [
+        (1.5, 0, 1, -1), (3.0, 1, 0, 1)]
+    assert sub.alive_publisher_count == 1 and pub.liveliness_lost_count == 1
+    assert [e["event"] for e in rec.events() if e["kind"] == "qos_event"] == [
+        "liveliness_lost", "liveliness_changed", "liveliness_changed"]
+
+
+def test_automatic_liveliness_is_lost_a_lease_after_the_node_dies():  # ROS2-BEHAVIOUR A6
+    world = World()
+    qos = QoSProfile(depth=1, liveliness=LivelinessPolicy.AUTOMATIC, liveliness_lease_duration=0.5)
+    node = world.create_node("heart")
+    node.create_publisher(Int32, "beat", qos)  # never publishes: AUTOMATIC needs nothing
+    changed = []
+    world.create_node("watch").create_subscription(
+        Int32, "beat", lambda m: None, qos,
+        event_callbacks=SubscriptionEventCallbacks(liveliness=lambda i: changed.append((world.now, i.alive_count))))
+    world.call_at(2.0, lambda: node.crash("killed"))
+    world.run(until=5.0)
+    assert changed == [(2.5, 0)]

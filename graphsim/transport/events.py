@@ -39,6 +39,20 @@ class QoSOfferedIncompatibleQoSInfo:
     last_policy_kind: str
 
 
+@dataclass(frozen=True)
+class QoSLivelinessLostInfo:
+    total_count: int
+    total_count_change: int
+
+
+@dataclass(frozen=True)
+class QoSLivelinessChangedInfo:
+    alive_count: int
+    not_alive_count: int
+    alive_count_change: int
+    not_alive_count_change: int
+
+
 Callback = Callable[[Any], None] | None
 
 

@@ -19,6 +19,7 @@ from graphsim.msgs import type_name_of
 from graphsim.qos import (
     DurabilityPolicy,
     HistoryPolicy,
+    LivelinessPolicy,
     QoSProfile,
     ReliabilityPolicy,
     check_compatibility,
@@ -29,6 +30,8 @@ from graphsim.stats import PublisherStatistics, SubscriptionStatistics, TopicSta
 from graphsim.transport.events import (
     EventQueue,
     PublisherEventCallbacks,
+    QoSLivelinessChangedInfo,
+    QoSLivelinessLostInfo,
     QoSOfferedDeadlineMissedInfo,
     QoSOfferedIncompatibleQoSInfo,
     QoSRequestedDeadlineMissedInfo,
@@ -78,6 +81,56 @@ class DeadlineMonitor:
         self.last = now
         self._on_miss(self.total)
         self._kernel.call_at(now + self.period, self._check)
+
+
+class LivelinessMonitor:
+    """A writer's liveliness under a lease (A6).
+
+    MANUAL_BY_TOPIC: alive while it publishes or asserts within each lease.
+    AUTOMATIC: alive while its node lives; lost one lease after the node crashes.
+    """
+
+    __slots__ = ("_kernel", "_pub", "alive", "last", "lease", "lost_count", "manual", "stopped")
+
+    def __init__(self, kernel: Kernel, pub: Publisher, lease: int, manual: bool) -> None:
+        self._kernel = kernel
+        self._pub = pub
+        self.lease = lease
+        self.manual = manual
+        self.last = kernel.now
+        self.alive = True
+        self.lost_count = 0
+        self.stopped = False
+        if manual:
+            kernel.call_at(self.last + lease, self._check)
+
+    def assert_(self) -> None:
+        self.last = self._kernel.now
+        if not self.alive and not self.stopped:
+            self.alive = True
+            self._pub._liveliness_changed(alive=True)
+            self._kernel.call_at(self.last + self.lease, self._check)
+
+    def _check(self, _: object) -> None:
+        if self.stopped or not self.alive:
+            return
+        now = self._kernel.now
+        due = self.last + self.lease
+        if due > now:
+            self._kernel.call_at(due, self._check)
+            return
+        self._lose()
+
+    def _lose(self) -> None:
+        self.alive = False
+        self.lost_count += 1
+        self._pub._liveliness_lost(self.lost_count)
+
+    def node_died(self) -> None:
+        """The writer's process is gone: readers notice when the lease runs out."""
+        if self.alive and not self.stopped:
+            self.manual = False
+            self._kernel.call_at(self._kernel.now + self.lease, lambda _: self._lose() if self.alive else None)
 
 
 class Topic:
@@ -220,6 +273,8 @@ class TopicGraph:
         conn = Connection(pub, sub, self._link_state(pub, sub))
         pub._connections.append(conn)
         sub._connections.append(conn)
+        if pub._liveliness is not None and pub._liveliness.alive:
+            sub._alive_writers[pub.gid] = True
         pub._refresh_size_need()
         if k.tracing:
             k.emit("match", sub.owner.fqn, sub.entity_id, {"pub": pub.gid, "sub": sub.gid})
@@ -317,7 +372,10 @@ class Publisher:
         self._deadline: DeadlineMonitor | None = None
         if qos.deadline.nanoseconds:
             self._deadline = DeadlineMonitor(self._kernel, qos.deadline.nanoseconds, self._on_deadline_missed)
-        self.last_liveliness_assert = self._kernel.now
+        self._liveliness: LivelinessMonitor | None = None
+        if qos.liveliness_lease_duration.nanoseconds:
+            self._liveliness = LivelinessMonitor(self._kernel, self, qos.liveliness_lease_duration.nanoseconds,
+                                                 qos.liveliness == LivelinessPolicy.MANUAL_BY_TOPIC)
 
     # -- rclpy surface ----------------------------------------------------------
     def publish(self, msg: Any) -> None:
@@ -341,6 +399,8 @@ class Publisher:
             k.emit("publish", self.owner.fqn, self.entity_id, {"pub": self.gid, "n": n})
         if self._deadline is not None:
             self._deadline.last = now
+        if self._liveliness is not None:
+            self._liveliness.assert_()
         if self._writer is not None:
             self._writer.append(entry)
         conns = self._connections
@@ -379,7 +439,9 @@ class Publisher:
         return len(self._connections)
 
     def assert_liveliness(self) -> None:
-        self.last_liveliness_assert = self._kernel.now
+        """Manual liveliness (A6): counts like a publish for the lease."""
+        if self._liveliness is not None:
+            self._liveliness.assert_()
 
     @property
     def handle(self) -> Publisher:
@@ -421,16 +483,37 @@ class Publisher:
     def deadline_missed_count(self) -> int:
         return self._deadline.total if self._deadline else 0
 
+    @property
+    def liveliness_lost_count(self) -> int:
+        return self._liveliness.lost_count if self._liveliness else 0
+
+    def _liveliness_lost(self, total: int) -> None:
+        k = self._kernel
+        if k.tracing:
+            k.emit("qos_event", self.owner.fqn, self.entity_id,
+                   {"event": "liveliness_lost", "total_count": total, "total_count_change": 1})
+        if self.events is not None:
+            self.events.push("liveliness", QoSLivelinessLostInfo(total, 1))
+        self._liveliness_changed(alive=False)
+
+    def _liveliness_changed(self, *, alive: bool) -> None:
+        for conn in self._connections:
+            conn.sub._writer_liveliness(self.gid, alive)
+
     def _destroy(self) -> None:
         self._destroyed = True
         self._blocked = True
         if self._deadline is not None:
             self._deadline.stopped = True
+        if self._liveliness is not None:
+            self._liveliness.stopped = True
 
     def _crash(self) -> None:
         self._blocked = True
         if self._deadline is not None:
             self._deadline.stopped = True
+        if self._liveliness is not None:
+            self._liveliness.node_died()
 
     def statistics(self) -> PublisherStatistics:
         return PublisherStatistics(
@@ -476,6 +559,7 @@ class Subscription:
         self._backlog: deque[Entry] = deque()  # RELIABLE + KEEP_ALL: backed up, not dropped
         self._connections: list[Connection] = []
         self._incompatible_count = 0
+        self._alive_writers: dict[int, bool] = {}  # pub gid -> alive, for writers with a liveliness lease
         self._dead_reason = ""  # "destroyed" or "node_crashed" once it takes nothing more
         self.sent = 0
         self.delivered = 0
@@ -611,6 +695,27 @@ class Subscription:
     @property
     def deadline_missed_count(self) -> int:
         return self._deadline.total if self._deadline else 0
+
+    def _writer_liveliness(self, pub_gid: int, alive: bool) -> None:
+        """A matched writer became alive or not alive: the liveliness-changed event (A6)."""
+        was = self._alive_writers.get(pub_gid)
+        if was is alive:
+            return
+        self._alive_writers[pub_gid] = alive
+        alive_n = sum(1 for v in self._alive_writers.values() if v)
+        info = QoSLivelinessChangedInfo(alive_n, len(self._alive_writers) - alive_n, 1 if alive else -1,
+                                        -1 if alive else 1)
+        k = self._kernel
+        if k.tracing:
+            k.emit("qos_event", self.owner.fqn, self.entity_id,
+                   {"event": "liveliness_changed", "pub": pub_gid, "alive_count": info.alive_count,
+                    "not_alive_count": info.not_alive_count})
+        if self.events is not None:
+            self.events.push("liveliness", info)
+
+    @property
+    def alive_publisher_count(self) -> int:
+        return sum(1 for v in self._alive_writers.values() if v)
 
     def _kill(self, reason: str) -> None:
         """Take nothing more: drop what is queued or backed up, and all later arrivals."""

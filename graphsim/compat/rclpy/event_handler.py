@@ -2,6 +2,8 @@
 
 from graphsim.transport.events import (
     PublisherEventCallbacks,
+    QoSLivelinessChangedInfo,
+    QoSLivelinessLostInfo,
     QoSOfferedDeadlineMissedInfo,
     QoSOfferedIncompatibleQoSInfo,
     QoSRequestedDeadlineMissedInfo,
@@ -9,5 +11,13 @@ from graphsim.transport.events import (
     SubscriptionEventCallbacks,
 )
 
-__all__ = ["PublisherEventCallbacks", "QoSOfferedDeadlineMissedInfo", "QoSOfferedIncompatibleQoSInfo",
-           "QoSRequestedDeadlineMissedInfo", "QoSRequestedIncompatibleQoSInfo", "SubscriptionEventCallbacks"]
+__all__ = [
+    "PublisherEventCallbacks",
+    "QoSLivelinessChangedInfo",
+    "QoSLivelinessLostInfo",
+    "QoSOfferedDeadlineMissedInfo",
+    "QoSOfferedIncompatibleQoSInfo",
+    "QoSRequestedDeadlineMissedInfo",
+    "QoSRequestedIncompatibleQoSInfo",
+    "SubscriptionEventCallbacks",
+]
