@@ -41,6 +41,14 @@ if TYPE_CHECKING:
 ON_EXCEPTION = ("raise", "crash")
 
 
+def _one_qos(qos_profile: QoSProfile | int, qos: QoSProfile | int | None) -> QoSProfile | int:
+    if qos is None:
+        return qos_profile
+    if qos_profile is not qos_profile_services_default:
+        raise TypeError("pass either qos_profile= or qos=, not both (they are the same setting)")
+    return qos
+
+
 @dataclass(frozen=True)
 class TopicEndpointInfo:
     """One endpoint of a topic, as rclpy's get_publishers_info_by_topic returns it."""
@@ -246,9 +254,11 @@ class Node:
         qos_profile: QoSProfile | int = qos_profile_services_default,
         callback_group: CallbackGroup | None = None,
         cost: CostSpec = None,
+        qos: QoSProfile | int | None = None,
     ) -> Service:
-        """A server: callback(request, response) -> response (ROS2-BEHAVIOUR E1)."""
+        """A server: callback(request, response) -> response (ROS2-BEHAVIOUR E1). `qos` = rclpy's qos_profile."""
         self._check_alive()
+        qos_profile = _one_qos(qos_profile, qos)
         if not callable(callback):
             raise TypeError(f"service callback for {srv_name!r} must be callable, got {callback!r}")
         name = self.resolve_topic_name(srv_name)
@@ -270,8 +280,10 @@ class Node:
         *,
         qos_profile: QoSProfile | int = qos_profile_services_default,
         callback_group: CallbackGroup | None = None,
+        qos: QoSProfile | int | None = None,
     ) -> Client:
         self._check_alive()
+        qos_profile = _one_qos(qos_profile, qos)
         name = self.resolve_topic_name(srv_name)
         entity_id = self._entity_id("client", name)
         client = Client(self._world.services, self, srv_type, name, qos_from(qos_profile), entity_id,

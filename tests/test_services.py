@@ -173,6 +173,17 @@ def test_one_request_per_cycle_in_order_and_bounded_queue():  # ROS2-BEHAVIOUR E
     assert all(f.result().sum == i for i, f in enumerate(futures) if i >= 2)
 
 
+def test_qos_keyword_alias_and_best_effort_services():
+    world = World()
+    from graphsim.qos import QoSProfile, ReliabilityPolicy
+
+    be = QoSProfile(depth=2, reliability=ReliabilityPolicy.BEST_EFFORT)
+    srv = world.create_node("s").create_service(AddTwoInts, "x", lambda q, r: r, qos=be)
+    assert srv.qos_profile is be
+    with pytest.raises(TypeError, match="either qos_profile= or qos="):
+        world.create_node("c").create_client(AddTwoInts, "x", qos_profile=be, qos=be)
+
+
 def test_links_apply_to_services():
     world = World()
     world.set_link(topic="/add_two_ints", latency=0.05)
