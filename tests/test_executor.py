@@ -239,3 +239,55 @@ def test_moving_a_node_to_another_executor():
 
 def test_multi_threaded_default_thread_count_is_fixed():  # ROS2-BEHAVIOUR C4
     assert MultiThreadedExecutor(World()).num_threads == 4
+
+
+def test_async_callback_raising_in_its_first_step_frees_its_group():  # ROS2-BEHAVIOUR C7
+    world = World()
+    node = world.create_node("n", on_exception="crash")
+    calls = []
+
+    async def boom():
+        calls.append("boom")
+        raise ValueError("first step")
+
+    node.create_timer(1.0, boom)
+    world.run(until=1.5)
+    assert calls == ["boom"] and node.crashed and node.default_callback_group.running == 0
+
+
+def test_async_callback_awaiting_asyncio_is_refused():
+    import asyncio
+
+    world = World()
+    node = world.create_node("n")
+
+    async def wrong():
+        await asyncio.Future()
+
+    node.create_timer(0.5, wrong)
+    with pytest.raises(CallbackError, match="can await rclpy Futures"):
+        world.run(until=1.0)
+
+
+def test_async_callback_awaits_a_future_across_cycles():  # ROS2-BEHAVIOUR C7
+    from graphsim import Future
+
+    world = World()
+    node = world.create_node("n")
+    fut = Future()
+    log = []
+
+    async def waiter():
+        timer.cancel()
+        log.append(("waiting", world.now))
+        value = await fut
+        log.append((value, world.now))
+
+    timer = node.create_timer(0.5, waiter)
+    other = node.create_timer(0.25, lambda: log.append(("other", world.now)))  # a separate group would run; here not
+    world.call_at(2.0, lambda: fut.set_result("done"))
+    world.run(until=2.6)
+    other.cancel()
+    # the coroutine holds the node's exclusive group from 0.5 s until it ends at 2.0 s
+    assert [e for e in log if e[0] != "other"] == [("waiting", 0.5), ("done", 2.0)]
+    assert [t for e, t in log if e == "other"] == [0.25, 2.0, 2.25, 2.5]

@@ -148,10 +148,17 @@ class CoroutineTask(Task):
             self._held_group.ending_execution(self._held_entity)
             self.set_exception(exc)
             raise
-        if isinstance(awaited, Future) and not awaited.done():
-            awaited.add_done_callback(self._resume)
+        if isinstance(awaited, Future):
+            awaited.add_done_callback(self._resume)  # at once if it is already done
+        elif awaited is None:
+            self._resume(None)  # a bare yield: continue in the next wait cycle
         else:
-            self._resume(None)
+            self._held_group.ending_execution(self._held_entity)
+            error = TypeError(
+                f"an async callback of {self.entity_id} awaited {type(awaited).__name__}; in simulated time it can "
+                "await rclpy Futures (call_async, send_goal_async, get_result_async, create_task), not asyncio")
+            self.set_exception(error)
+            raise error
 
     def _resume(self, _: object) -> None:
         self._ready = True
@@ -441,8 +448,8 @@ class Executor:
                 task = CoroutineTask(owner, entity.entity_id, result, group, entity)
                 task._executor = self
                 self._tasks.append(task)
+                group = NO_GROUP  # from now on the task releases it, even if its first step raises
                 task._step()
-                group = NO_GROUP  # released by the task, not here
         except Exception as exc:
             group.ending_execution(entity)
             if raw:
