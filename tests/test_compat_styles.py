@@ -590,3 +590,45 @@ def test_sync_client_with_a_spinning_thread(tmp_path):  # ROS2-BEHAVIOUR E4 (the
     assert [(t, x) for t, n, x in logs if n == "sync_client"] == [
         (0.25, "0 + 10 = 10"), (0.5, "1 + 10 = 11"), (0.75, "2 + 10 = 12")]
     assert result.programs[1].status == "exited"
+
+
+MISC_API = """
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.context import Context
+from rclpy.duration import Duration
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.time import Time
+from rclpy.wait_for_message import wait_for_message
+from std_msgs.msg import String, Header
+from geometry_msgs.msg import Twist
+
+rclpy.init()
+node = rclpy.create_node('misc')
+pub = node.create_publisher(String, 'news', 10)
+node.create_timer(0.3, lambda: pub.publish(String(data='flash')))
+ok, msg = wait_for_message(String, node, 'news', time_to_wait=1.0)
+t = node.get_clock().now()
+h = Header(stamp=t.to_msg(), frame_id='base')
+elapsed = Clock(clock_type=ClockType.STEADY_TIME).now() - Time(seconds=0.1)
+node.get_logger().info(f'{ok} {msg.data} at {t.nanoseconds} stamp {h.stamp.nanosec} elapsed {elapsed.nanoseconds}')
+cmd = Twist()
+cmd.linear.x = 0.5
+ctx = Context()
+rclpy.init(context=ctx)
+other = rclpy.create_node('other', context=ctx)
+ex = SingleThreadedExecutor(context=ctx)
+ex.add_node(other)
+fut = ex.create_task(lambda: 42)
+ex.spin_once_until_future_complete(fut, timeout_sec=1.0)
+other.get_logger().info(f'task {fut.result()} sleep {node.get_clock().sleep_for(Duration(seconds=0.2))} now {Time.from_msg(node.get_clock().now().to_msg()).nanoseconds}')
+rclpy.shutdown(context=ctx)
+rclpy.shutdown()
+"""
+
+
+def test_clocks_contexts_tasks_and_wait_for_message(tmp_path):
+    result, logs, _ = run_programs(tmp_path, {"m.py": MISC_API}, ["m.py"], until=3)
+    assert logs == [(0.3, "misc", "True flash at 300000000 stamp 300000000 elapsed 200000000"),
+                    (0.5, "other", "task 42 sleep True now 500000000")]
+    assert result.exit_code == 0

@@ -403,6 +403,8 @@ class Executor:
                 return
             self.spin_once(None if left is None else left / 1e9)
 
+    spin_once_until_future_complete = spin_until_future_complete
+
     def _next_ready(self, timeout_ns: int | None = None) -> Dispatchable | None:
         kernel = self._kernel
         cycle = self._cycle

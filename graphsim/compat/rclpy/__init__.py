@@ -85,7 +85,7 @@ def spin_until_future_complete(node: Any, future: Any, executor: Any = None, tim
 
 _SUBMODULES = ("action", "callback_groups", "client", "clock", "context", "duration", "event_handler", "exceptions",
                "executors", "guard_condition", "logging", "node", "parameter", "publisher", "qos", "qos_event",
-               "service", "signals", "subscription", "task", "time", "timer", "utilities")
+               "service", "signals", "subscription", "task", "time", "timer", "utilities", "wait_for_message")
 
 
 def __getattr__(name: str) -> Any:
