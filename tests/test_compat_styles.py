@@ -621,7 +621,9 @@ ex = SingleThreadedExecutor(context=ctx)
 ex.add_node(other)
 fut = ex.create_task(lambda: 42)
 ex.spin_once_until_future_complete(fut, timeout_sec=1.0)
-other.get_logger().info(f'task {fut.result()} sleep {node.get_clock().sleep_for(Duration(seconds=0.2))} now {Time.from_msg(node.get_clock().now().to_msg()).nanoseconds}')
+slept = node.get_clock().sleep_for(Duration(seconds=0.2))
+now = Time.from_msg(node.get_clock().now().to_msg()).nanoseconds
+other.get_logger().info(f'task {fut.result()} sleep {slept} now {now}')
 rclpy.shutdown(context=ctx)
 rclpy.shutdown()
 """
