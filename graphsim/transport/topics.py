@@ -11,6 +11,7 @@ from __future__ import annotations
 from array import array
 from collections import deque
 from collections.abc import Callable
+from dataclasses import asdict
 from typing import Any, Protocol
 
 from graphsim.errors import DestroyedEntityError, GraphsimError
@@ -53,6 +54,16 @@ class EndpointOwner(Protocol):
     def _wake(self) -> None: ...
 
     def _endpoint_warning(self, text: str) -> None: ...
+
+
+def raise_qos_event(endpoint: Publisher | Subscription, event: str, kind: str, info: Any,
+                    **extra: Any) -> None:
+    """Trace a QoS event, then hand it to the endpoint's `kind` event callback, if it has one."""
+    k = endpoint._kernel
+    if k.tracing:
+        k.emit("qos_event", endpoint.owner.fqn, endpoint.entity_id, {"event": event, **extra, **asdict(info)})
+    if endpoint.events is not None:
+        endpoint.events.push(kind, info)
 
 
 class DeadlineMonitor:
@@ -472,12 +483,7 @@ class Publisher:
             )
 
     def _on_deadline_missed(self, total: int) -> None:
-        k = self._kernel
-        if k.tracing:
-            k.emit("qos_event", self.owner.fqn, self.entity_id,
-                   {"event": "offered_deadline_missed", "total_count": total, "total_count_change": 1})
-        if self.events is not None:
-            self.events.push("deadline", QoSOfferedDeadlineMissedInfo(total, 1))
+        raise_qos_event(self, "offered_deadline_missed", "deadline", QoSOfferedDeadlineMissedInfo(total, 1))
 
     @property
     def deadline_missed_count(self) -> int:
@@ -488,12 +494,7 @@ class Publisher:
         return self._liveliness.lost_count if self._liveliness else 0
 
     def _liveliness_lost(self, total: int) -> None:
-        k = self._kernel
-        if k.tracing:
-            k.emit("qos_event", self.owner.fqn, self.entity_id,
-                   {"event": "liveliness_lost", "total_count": total, "total_count_change": 1})
-        if self.events is not None:
-            self.events.push("liveliness", QoSLivelinessLostInfo(total, 1))
+        raise_qos_event(self, "liveliness_lost", "liveliness", QoSLivelinessLostInfo(total, 1))
         self._liveliness_changed(alive=False)
 
     def _liveliness_changed(self, *, alive: bool) -> None:
@@ -685,12 +686,7 @@ class Subscription:
             )
 
     def _on_deadline_missed(self, total: int) -> None:
-        k = self._kernel
-        if k.tracing:
-            k.emit("qos_event", self.owner.fqn, self.entity_id,
-                   {"event": "requested_deadline_missed", "total_count": total, "total_count_change": 1})
-        if self.events is not None:
-            self.events.push("deadline", QoSRequestedDeadlineMissedInfo(total, 1))
+        raise_qos_event(self, "requested_deadline_missed", "deadline", QoSRequestedDeadlineMissedInfo(total, 1))
 
     @property
     def deadline_missed_count(self) -> int:
@@ -705,13 +701,7 @@ class Subscription:
         alive_n = sum(1 for v in self._alive_writers.values() if v)
         info = QoSLivelinessChangedInfo(alive_n, len(self._alive_writers) - alive_n, 1 if alive else -1,
                                         -1 if alive else 1)
-        k = self._kernel
-        if k.tracing:
-            k.emit("qos_event", self.owner.fqn, self.entity_id,
-                   {"event": "liveliness_changed", "pub": pub_gid, "alive_count": info.alive_count,
-                    "not_alive_count": info.not_alive_count})
-        if self.events is not None:
-            self.events.push("liveliness", info)
+        raise_qos_event(self, "liveliness_changed", "liveliness", info, pub=pub_gid)
 
     @property
     def alive_publisher_count(self) -> int:
