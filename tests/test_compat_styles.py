@@ -634,3 +634,24 @@ def test_clocks_contexts_tasks_and_wait_for_message(tmp_path):
     assert logs == [(0.3, "misc", "True flash at 300000000 stamp 300000000 elapsed 200000000"),
                     (0.5, "other", "task 42 sleep True now 500000000")]
     assert result.exit_code == 0
+
+
+@pytest.mark.parametrize("hashseed", ["1", "4242"])
+def test_launch_trace_is_independent_of_pythonhashseed_and_replays(tmp_path, hashseed):
+    import os
+
+    from graphsim.observe.trace import digest_of_events, read_jsonl
+
+    (tmp_path / "pub.py").write_text(JAZZY_PUBLISHER)
+    (tmp_path / "sub.py").write_text(LAMBDA_SUBSCRIBER)
+    digests = []
+    for seed_env in ("0", hashseed):
+        trace = tmp_path / f"t{seed_env}.jsonl"
+        subprocess.run([sys.executable, "-m", "graphsim", "launch", "--until", "2", "--seed", "5", "--trace",
+                        str(trace), "pub.py", "sub.py --ros-args -r topic:=/topic"], cwd=tmp_path, check=True,
+                       capture_output=True, env=dict(os.environ, PYTHONHASHSEED=seed_env))
+        digests.append(digest_of_events(read_jsonl(trace)[1]))
+    assert digests[0] == digests[1]
+    replay = subprocess.run([sys.executable, "-m", "graphsim", "replay", str(tmp_path / "t0.jsonl")], cwd=tmp_path,
+                            capture_output=True, text=True)
+    assert replay.returncode == 0 and replay.stdout.startswith("identical:")

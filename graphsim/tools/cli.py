@@ -230,11 +230,22 @@ def _replay(path: str) -> int:
     from graphsim.tools.scenario import run_scenario
 
     header, events = read_jsonl(path)
-    if not header.get("scenario"):
-        raise GraphsimError(f"trace {path!r} names no scenario, so there is nothing to re-run")
-    result = run_scenario(header["scenario"], header.get("params") or {}, seed=int(header["seed"]),
-                          until=float(header["until"]))
-    fresh = result.trace.events() if result.trace else []
+    if header.get("programs"):  # a launch: run the same programs again (from the current folder)
+        import io
+
+        from graphsim.compat.launcher import launch
+
+        sink = io.StringIO()
+        launched = launch(header["programs"], until=float(header["until"]), seed=int(header["seed"]),
+                          stdout=sink, stderr=sink, echo=False)
+        fresh, digest = launched.trace.events(), launched.trace.digest()
+    elif header.get("scenario"):
+        result = run_scenario(header["scenario"], header.get("params") or {}, seed=int(header["seed"]),
+                              until=float(header["until"]))
+        fresh = result.trace.events() if result.trace else []
+        digest = result.digest() or ""
+    else:
+        raise GraphsimError(f"trace {path!r} names neither a scenario nor programs, so there is nothing to re-run")
     for i, (a, b) in enumerate(zip(events, fresh, strict=False)):
         if a != b:
             print(f"diverged at event {i} (t={a.get('t')} ns): recorded {json.dumps(a, sort_keys=True)}")
@@ -243,5 +254,5 @@ def _replay(path: str) -> int:
     if len(events) != len(fresh):
         print(f"diverged: recorded {len(events)} events, the re-run has {len(fresh)}")
         return 1
-    print(f"identical: {len(events)} events, digest {result.digest()}")
+    print(f"identical: {len(events)} events, digest {digest}")
     return 0
