@@ -27,6 +27,22 @@ class InvalidNameError(GraphsimError, ValueError):
         super().__init__(f"invalid {what} {name!r} at index {index}: {rule}\n '{name}'\n{caret}")
 
 
+class InvalidTopicNameError(InvalidNameError):
+    """rclpy.exceptions.InvalidTopicNameException in the rclpy mirror."""
+
+
+class InvalidServiceNameError(InvalidNameError):
+    """rclpy.exceptions.InvalidServiceNameException in the rclpy mirror."""
+
+
+class InvalidNodeNameError(InvalidNameError):
+    """rclpy.exceptions.InvalidNodeNameException in the rclpy mirror."""
+
+
+class InvalidNamespaceError(InvalidNameError):
+    """rclpy.exceptions.InvalidNamespaceException in the rclpy mirror."""
+
+
 class QoSError(GraphsimError, ValueError):
     """A QoS profile or policy value that cannot be used."""
 

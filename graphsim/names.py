@@ -12,7 +12,25 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from graphsim.errors import InvalidNameError
+from graphsim.errors import (
+    InvalidNameError,
+    InvalidNamespaceError,
+    InvalidNodeNameError,
+    InvalidServiceNameError,
+    InvalidTopicNameError,
+)
+
+
+def _error(what: str) -> type[InvalidNameError]:
+    if what.startswith("node"):
+        return InvalidNodeNameError
+    if what.startswith("namespace"):
+        return InvalidNamespaceError
+    if what.startswith("service"):
+        return InvalidServiceNameError
+    if what.startswith("topic") or what.startswith("remapping"):
+        return InvalidTopicNameError
+    return InvalidNameError
 
 
 def _token_error(token: str, start: int) -> tuple[int, str] | None:
@@ -30,10 +48,10 @@ def validate_node_name(name: str) -> str:
     if not isinstance(name, str):
         raise TypeError(f"node name must be a str, got {type(name).__name__} {name!r}")
     if not name:
-        raise InvalidNameError("node name", name, 0, "must not be empty")
+        raise InvalidNodeNameError("node name", name, 0, "must not be empty")
     err = _token_error(name, 0)
     if err:
-        raise InvalidNameError("node name", name, *err)
+        raise InvalidNodeNameError("node name", name, *err)
     return name
 
 
@@ -54,7 +72,7 @@ def _validate_tokens(what: str, name: str, start: int, offset: int, shown: str) 
     for token in name[start:].split("/"):
         err = _token_error(token, pos)
         if err:
-            raise InvalidNameError(what, shown, max(0, err[0] + offset), err[1])
+            raise _error(what)(what, shown, max(0, err[0] + offset), err[1])
         pos += len(token) + 1
 
 
@@ -63,16 +81,16 @@ def validate_topic_name(name: str, *, what: str = "topic name") -> None:
     if not isinstance(name, str):
         raise TypeError(f"{what} must be a str, got {type(name).__name__} {name!r}")
     if not name:
-        raise InvalidNameError(what, name, 0, "must not be empty")
+        raise _error(what)(what, name, 0, "must not be empty")
     if name.startswith("~"):
         if name == "~":
             return
         if name[1] != "/":
-            raise InvalidNameError(what, name, 1, "'~' must be followed by '/'")
+            raise _error(what)(what, name, 1, "'~' must be followed by '/'")
         _validate_tokens(what, name, 2, 0, name)
     elif name.startswith("/"):
         if name == "/":
-            raise InvalidNameError(what, name, 0, "must name something below '/'")
+            raise _error(what)(what, name, 0, "must name something below '/'")
         _validate_tokens(what, name, 1, 0, name)
     else:
         _validate_tokens(what, name, 0, 0, name)

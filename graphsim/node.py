@@ -156,8 +156,8 @@ class Node:
     def __repr__(self) -> str:
         return f"<Node {self._fqn}>"
 
-    def resolve_topic_name(self, topic: str, *, only_expand: bool = False) -> str:
-        fqn = expand_topic_name(topic, self._node_name, self._node_namespace)
+    def resolve_topic_name(self, topic: str, *, only_expand: bool = False, what: str = "topic name") -> str:
+        fqn = expand_topic_name(topic, self._node_name, self._node_namespace, what=what)
         return fqn if only_expand or not self._remap else self._remap.apply(fqn, self._node_name, self._node_namespace)
 
     # -- factories ---------------------------------------------------------------------
@@ -261,7 +261,7 @@ class Node:
         qos_profile = _one_qos(qos_profile, qos)
         if not callable(callback):
             raise TypeError(f"service callback for {srv_name!r} must be callable, got {callback!r}")
-        name = self.resolve_topic_name(srv_name)
+        name = self.resolve_topic_name(srv_name, what="service name")
         entity_id = self._entity_id("srv", name)
         compiled = compile_cost(cost, what=f"{entity_id} on {self._fqn}",
                                 rng=lambda: self._world.rng(f"cost {self._fqn}/{entity_id}"))
@@ -284,7 +284,7 @@ class Node:
     ) -> Client:
         self._check_alive()
         qos_profile = _one_qos(qos_profile, qos)
-        name = self.resolve_topic_name(srv_name)
+        name = self.resolve_topic_name(srv_name, what="service name")
         entity_id = self._entity_id("client", name)
         client = Client(self._world.services, self, srv_type, name, qos_from(qos_profile), entity_id,
                         callback_group=callback_group or self.default_callback_group)

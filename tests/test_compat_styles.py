@@ -655,3 +655,42 @@ def test_launch_trace_is_independent_of_pythonhashseed_and_replays(tmp_path, has
     replay = subprocess.run([sys.executable, "-m", "graphsim", "replay", str(tmp_path / "t0.jsonl")], cwd=tmp_path,
                             capture_output=True, text=True)
     assert replay.returncode == 0 and replay.stdout.startswith("identical:")
+
+
+EXCEPTIONS_AND_PARAM_SERVICES = """
+import rclpy
+from rclpy.exceptions import InvalidTopicNameException, InvalidServiceNameException, ParameterNotDeclaredException
+from rclpy.parameter import Parameter
+from rcl_interfaces.srv import SetParameters, GetParameters
+from std_msgs.msg import String
+
+rclpy.init()
+node = rclpy.create_node('tuner')
+node.declare_parameter('gain', 1.0)
+log = node.get_logger()
+for make in (lambda: node.create_publisher(String, 'bad name', 1),
+             lambda: node.create_client(SetParameters, '9lives'),
+             lambda: node.get_parameter('missing')):
+    try:
+        make()
+    except (InvalidTopicNameException, InvalidServiceNameException, ParameterNotDeclaredException) as exc:
+        log.info(type(exc).__name__)
+other = rclpy.create_node('tool')
+setter = other.create_client(SetParameters, '/tuner/set_parameters')
+getter = other.create_client(GetParameters, '/tuner/get_parameters')
+setter.wait_for_service()
+future = setter.call_async(SetParameters.Request(parameters=[Parameter('gain', value=4.5).to_parameter_msg()]))
+executor = rclpy.executors.SingleThreadedExecutor()
+executor.add_node(node)
+executor.add_node(other)
+executor.spin_until_future_complete(future)
+got = getter.call_async(GetParameters.Request(names=['gain']))
+executor.spin_until_future_complete(got)
+log.info(f'set {future.result().results[0].successful}; gain is {got.result().values[0].double_value}')
+"""
+
+
+def test_rclpy_exceptions_and_the_parameter_services(tmp_path):  # ROS2-BEHAVIOUR G5, H8
+    _, logs, _ = run_programs(tmp_path, {"x.py": EXCEPTIONS_AND_PARAM_SERVICES}, ["x.py"], until=2)
+    assert [x for _, _, x in logs] == ["InvalidTopicNameError", "InvalidServiceNameError",
+                                       "ParameterNotDeclaredException", "set True; gain is 4.5"]

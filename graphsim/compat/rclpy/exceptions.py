@@ -1,26 +1,21 @@
 """rclpy.exceptions."""
 
-from graphsim.errors import InvalidNameError
+from graphsim.errors import (
+    InvalidNamespaceError,
+    InvalidNodeNameError,
+    InvalidServiceNameError,
+    InvalidTopicNameError,
+)
 
 
 class NotInitializedException(Exception):
     pass
 
 
-class InvalidTopicNameException(InvalidNameError):
-    pass
-
-
-class InvalidServiceNameException(InvalidNameError):
-    pass
-
-
-class InvalidNodeNameException(InvalidNameError):
-    pass
-
-
-class InvalidNamespaceException(InvalidNameError):
-    pass
+InvalidTopicNameException = InvalidTopicNameError
+InvalidServiceNameException = InvalidServiceNameError
+InvalidNodeNameException = InvalidNodeNameError
+InvalidNamespaceException = InvalidNamespaceError
 
 
 class ROSInterruptException(Exception):
