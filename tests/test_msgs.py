@@ -72,3 +72,21 @@ def test_interface_text_with_services_and_actions():
         define_service_from_text("demo/srv/Bad", "this is not a field\n---\n")
     with pytest.raises(InterfaceSyntaxError, match="line 2: cannot read"):
         define_service_from_text("demo/srv/Bad", "int32 ok\n=nonsense\n---\n")
+
+
+def test_messages_copy_and_pickle_across_processes():
+    import copy
+    import pickle
+    import subprocess
+    import sys
+
+    from graphsim.msgs.geometry_msgs import PoseStamped
+
+    p = PoseStamped()
+    p.pose.position.x = 1.5
+    q = copy.deepcopy(p)
+    q.pose.position.x = 2.0
+    assert p.pose.position.x == 1.5 and pickle.loads(pickle.dumps(p)) == p
+    code = "import pickle, sys; print(pickle.loads(sys.stdin.buffer.read()).pose.position.x)"
+    out = subprocess.run([sys.executable, "-c", code], input=pickle.dumps(p), capture_output=True, check=True)
+    assert out.stdout.strip() == b"1.5"

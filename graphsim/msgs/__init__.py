@@ -43,6 +43,18 @@ _ARRAY = re.compile(r"^(.+)\[(\d*)\]$")
 _REGISTRY: dict[str, type[Message]] = {}
 
 
+def rebuild(type_name: str, values: dict[str, Any]) -> Message:
+    """Unpickle a message: graphsim's own packages are imported on demand."""
+    if type_name not in _REGISTRY:
+        import importlib
+
+        try:
+            importlib.import_module(f"graphsim.msgs.{type_name.split('/')[0]}")
+        except ImportError:
+            pass  # a user-defined package: it must have been defined in this process
+    return lookup_type(type_name)(**values)
+
+
 def lookup_type(name: str) -> type[Message]:
     """A registered message type by its full name, e.g. 'std_msgs/msg/String'."""
     try:
@@ -76,6 +88,10 @@ class Message:
         if check is None:
             raise AttributeError(f"{self._type} has no field {name!r}")
         object.__setattr__(self, name, check(value))
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Rebuilt by type name: the class's module ('std_msgs.msg') exists only inside the rclpy mirror.
+        return rebuild, (self._type, {f: getattr(self, f) for f in self._fields_and_field_types})
 
     @classmethod
     def get_fields_and_field_types(cls) -> dict[str, str]:
