@@ -17,6 +17,13 @@ def test_list(capsys):
     assert out.splitlines()[0].startswith("add-two-ints ") and "slow-subscriber" in out and "goal-preempt" in out
 
 
+def test_list_one_scenario_shows_its_parameters(capsys):
+    assert main(["list", "slow-subscriber"]) == 0
+    out = capsys.readouterr().out
+    assert "history    str    keep_last  keep_last, keep_all" in out and "depth" in out and ">= 1" in out
+    assert gs("list", "nope").returncode == 2
+
+
 def test_run_human_output_explains_drops(capsys):
     assert main(["run", "slow-subscriber"]) == 0
     out = capsys.readouterr().out

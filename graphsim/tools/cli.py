@@ -54,12 +54,15 @@ def _param(text: str) -> tuple[str, str]:
 def _parser() -> _Parser:
     p = _Parser(prog="graphsim", description="Simulate ROS 2 graphs in simulated time.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    sub.add_parser("list", help="list the scenarios")
+    listing = sub.add_parser("list", help="list the scenarios, or show one scenario's parameters")
+    listing.add_argument("name", nargs="?", help="a scenario to describe")
     run = sub.add_parser("run", help="run a scenario and explain what happened")
-    run.add_argument("name")
-    run.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE")
-    run.add_argument("--seed", type=_seed, default=0)
-    run.add_argument("--until", type=_seconds, default=None, metavar="SECONDS")
+    run.add_argument("name", help="a scenario (see graphsim list)")
+    run.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE",
+                     help="set a parameter (see graphsim list NAME); repeatable")
+    run.add_argument("--seed", type=_seed, default=0, help="the seed of every random stream (default 0)")
+    run.add_argument("--until", type=_seconds, default=None, metavar="SECONDS",
+                     help="simulated seconds to run (default: the scenario's own)")
     run.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
     run.add_argument("--json", action="store_true", help="print one JSON object")
     graph = sub.add_parser("graph", help="show a scenario's computational graph")
@@ -97,6 +100,18 @@ def _dispatch(args: argparse.Namespace) -> int:
     from graphsim.tools import scenario as sc
 
     if args.command == "list":
+        if args.name:
+            s = sc.load_scenario(args.name)
+            print(f"{s.name}: {s.description.strip()}")
+            print(f"runs {s.until:g} simulated seconds unless --until says otherwise\n")
+            rows = [["parameter", "type", "default", "allowed", "meaning"]]
+            for key, p in s.params.items():
+                allowed = ", ".join(p.choices) if p.choices else " ".join(
+                    x for x in (f">= {p.minimum:g}" if p.minimum is not None else "",
+                                f"<= {p.maximum:g}" if p.maximum is not None else "") if x) or "any"
+                rows.append([key, p.type.__name__, str(p.default), allowed, p.help])
+            print(_table(rows))
+            return 0
         for name in sc.scenario_names():
             s = sc.load_scenario(name)
             print(f"{name:<18} {s.description.strip().splitlines()[0]}")
