@@ -17,6 +17,17 @@ def test_list(capsys):
     assert out.splitlines()[0].startswith("add-two-ints ") and "slow-subscriber" in out and "goal-preempt" in out
 
 
+def test_late_responses_are_explained():
+    from graphsim.tools.explain import explain_services
+    from graphsim.tools.scenario import run_scenario
+
+    # the careful request waits behind the patient one (3 s of work each) and is answered at 6.1 s, long after
+    # its 1 s deadline
+    r = run_scenario("server-gone", {"crash_at": 20.0, "work_s": 3.0, "deadline_s": 1.0}, until=10.0)
+    (careful,) = [line for line in explain_services(r.world) if line.startswith("/careful_client")]
+    assert "1 gave up at graphsim's deadline" in careful and "came after their request was given up" in careful
+
+
 def test_list_one_scenario_shows_its_parameters(capsys):
     assert main(["list", "slow-subscriber"]) == 0
     out = capsys.readouterr().out

@@ -103,6 +103,10 @@ def explain_services(world: World) -> list[str]:
             if st.pending:
                 text += (f"; {st.pending} still pending at the end: ROS never tells a client that its server is "
                          "gone (E3)")
+            late = client._replies.dropped.get("unmatched_response", 0)
+            if late:
+                text += (f"; {late} response(s) came after their request was given up (timeout_sec or "
+                         "remove_pending_request) and were dropped")
             out.append(text)
         for srv in node._services:
             sst = srv.statistics()
