@@ -60,6 +60,23 @@ class SimThread(greenlet):  # type: ignore[misc]
         parent = getcurrent()
         # The simulated process (a launched program) it belongs to: inherited from its creator.
         self.program: Any = parent.program if isinstance(parent, SimThread) else None
+        self._polls = 0  # non-blocking polls since this thread last really waited (see busy_poll)
+        self._paying = False
+
+    # A loop that polls without ever blocking would run forever at one simulated instant (and hang the
+    # wall clock). After this many polls at one instant, each further poll costs this much simulated time.
+    POLLS_BEFORE_COST = 1000
+    POLL_COST_NS = 1_000_000
+
+    def busy_poll(self) -> None:
+        """Record a non-blocking poll (spin_once(timeout_sec=0), rclpy.ok()); let time pass if it loops."""
+        self._polls += 1
+        if self._polls > self.POLLS_BEFORE_COST:
+            self._paying = True
+            try:
+                self.kernel.sleep_ns(self.POLL_COST_NS)
+            finally:
+                self._paying = False
 
 
 def current_thread() -> SimThread | None:
@@ -149,6 +166,8 @@ class Kernel:
             return event.value
         if self.closed:
             raise KernelError("the world is closed; nothing can wait any more")
+        if not me._paying:
+            me._polls = 0  # it really waits: whatever it polls next starts a new count
         event.callbacks.append(me.switch)
         me.parent.switch()
         return event.value

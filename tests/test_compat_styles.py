@@ -694,3 +694,26 @@ def test_rclpy_exceptions_and_the_parameter_services(tmp_path):  # ROS2-BEHAVIOU
     _, logs, _ = run_programs(tmp_path, {"x.py": EXCEPTIONS_AND_PARAM_SERVICES}, ["x.py"], until=2)
     assert [x for _, _, x in logs] == ["InvalidTopicNameError", "InvalidServiceNameError",
                                        "ParameterNotDeclaredException", "set True; gain is 4.5"]
+
+
+def test_busy_loops_do_not_hang_the_launch(tmp_path):
+    polling = """
+    import rclpy
+    from std_msgs.msg import Int32
+    rclpy.init()
+    node = rclpy.create_node('poller')
+    pub = node.create_publisher(Int32, 'n', 10)
+    heard = []
+    node.create_subscription(Int32, 'n', heard.append, 10)
+    i = 0
+    while rclpy.ok():
+        rclpy.spin_once(node, timeout_sec=0)  # never blocks
+        pub.publish(Int32(data=i))
+        i += 1
+        if i == 1500:
+            node.get_logger().info(f'{len(heard)} heard')
+    """
+    result, logs, _ = run_programs(tmp_path, {"p.py": polling}, ["p.py"], until=1.0)
+    assert result.programs[0].status == "ended"  # reached the launch's end instead of looping at t=0
+    # 1000 polls are free; after that each rclpy.ok() of the loop costs 1 ms of simulated time
+    assert [(round(t, 3), n, x) for t, n, x in logs] == [(0.501, "poller", "1499 heard")]  # 501 costly polls

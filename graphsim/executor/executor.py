@@ -376,6 +376,8 @@ class Executor:
         entity = self._next_ready(timeout)
         if entity is not None:
             self._run_on(thread, entity, raw=True)
+        elif timeout == 0:
+            thread.busy_poll()
 
     def spin(self) -> None:
         """spin_once while ok(); a multi-threaded executor runs its workers meanwhile."""

@@ -28,6 +28,11 @@ def try_shutdown(*, context: Context | None = None, uninstall_handlers: bool | N
 
 
 def ok(*, context: Context | None = None) -> bool:
+    from graphsim.kernel import current_thread
+
+    thread = current_thread()
+    if thread is not None:
+        thread.busy_poll()  # `while rclpy.ok(): ...` that never blocks must still let time pass
     return (context or current_context()).ok()
 
 
