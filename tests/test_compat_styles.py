@@ -717,3 +717,24 @@ def test_busy_loops_do_not_hang_the_launch(tmp_path):
     assert result.programs[0].status == "ended"  # reached the launch's end instead of looping at t=0
     # 1000 polls are free; after that each rclpy.ok() of the loop costs 1 ms of simulated time
     assert [(round(t, 3), n, x) for t, n, x in logs] == [(0.501, "poller", "1499 heard")]  # 501 costly polls
+
+
+def test_busy_wait_on_a_future_while_another_thread_spins(tmp_path):
+    prog = """
+    import threading
+    import rclpy
+    from example_interfaces.srv import AddTwoInts
+    rclpy.init()
+    node = rclpy.create_node('impatient')
+    client = node.create_client(AddTwoInts, 'add_two_ints')
+    threading.Thread(target=rclpy.spin, args=(node,), daemon=True).start()
+    future = client.call_async(AddTwoInts.Request(a=2, b=2))
+    while not future.done():
+        pass
+    node.get_logger().info(f'sum {future.result().sum}')
+    rclpy.shutdown()
+    """
+    result, logs, _ = run_programs(tmp_path, {"adder.py": ADDER, "i.py": prog}, ["adder.py", "i.py"], until=2)
+    # the answer arrives at 0.25 s; the busy loop, paying 1 ms a poll, sees it at its next poll
+    assert [(round(t, 3), x) for t, n, x in logs if n == "impatient"] == [(0.251, "sum 4")]
+    assert result.programs[1].status == "exited"

@@ -92,7 +92,7 @@ class Task(Future):
         self._executor: Executor | None = None
 
     def executing(self) -> bool:
-        return self._started and not self.done()
+        return self._started and not self._done
 
     def is_ready(self, now: int) -> bool:
         return not self._started and not getattr(self.owner, "crashed", False)
@@ -129,10 +129,10 @@ class CoroutineTask(Task):
         self._ready = False
 
     def is_ready(self, now: int) -> bool:
-        return self._ready and not self.done() and not getattr(self.owner, "crashed", False)
+        return self._ready and not self._done and not getattr(self.owner, "crashed", False)
 
     def take(self) -> Job | None:
-        if not self._ready or self.done():
+        if not self._ready or self._done:
             return None
         self._ready = False
         return self._step, (), 0
@@ -399,7 +399,7 @@ class Executor:
         deadline = None if timeout_sec is None else kernel.now + seconds_to_ns(max(0.0, timeout_sec),
                                                                                what="timeout_sec")
         future.add_done_callback(lambda _: self.notify())
-        while self._running() and not future.done():
+        while self._running() and not future._done:
             left = None if deadline is None else deadline - kernel.now
             if left is not None and left <= 0:
                 return
@@ -418,7 +418,7 @@ class Executor:
                 if e.is_ready(now) and e.callback_group.can_execute(e):
                     return e
             if self._tasks:
-                self._tasks = [t for t in self._tasks if not t.done()]
+                self._tasks = [t for t in self._tasks if not t._done]
             ready = self._policy.collect(self._nodes, now, self._tasks)
             if ready:
                 cycle.extend(ready)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable, Generator
 from typing import Any
 
-from graphsim.kernel import Kernel
+from graphsim.kernel import Kernel, current_thread
 
 
 class Future:
@@ -23,6 +23,10 @@ class Future:
         self._waiters: list[Any] = []
 
     def done(self) -> bool:
+        if not self._done:
+            thread = current_thread()
+            if thread is not None:
+                thread.busy_poll()  # `while not future.done(): pass` must let the spinning thread run
         return self._done
 
     def cancelled(self) -> bool:

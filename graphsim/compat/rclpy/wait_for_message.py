@@ -18,7 +18,7 @@ def wait_for_message(msg_type: Any, node: Any, topic: str, *, qos_profile: Any =
         spin_until_future_complete(node, got, timeout_sec=None if time_to_wait < 0 else time_to_wait)
     finally:
         node.destroy_subscription(sub)
-    return (True, got.result()) if got.done() else (False, None)
+    return (True, got.result()) if got._done else (False, None)
 
 
 __all__ = ["wait_for_message"]
