@@ -15,7 +15,7 @@ from collections.abc import Callable
 from typing import Any, Protocol
 
 import simpy
-from greenlet import getcurrent, greenlet
+from greenlet import GreenletExit, getcurrent, greenlet
 
 NS_PER_S = 1_000_000_000
 
@@ -62,6 +62,7 @@ class SimThread(greenlet):  # type: ignore[misc]
         self.program: Any = parent.program if isinstance(parent, SimThread) else None
         self._polls = 0  # non-blocking polls since this thread last really waited (see busy_poll)
         self._paying = False
+        self.killed = False  # its process ended: it unwinds (GreenletExit) when next resumed
 
     # A loop that polls without ever blocking would run forever at one simulated instant (and hang the
     # wall clock). After this many polls at one instant, each further poll costs this much simulated time.
@@ -170,6 +171,8 @@ class Kernel:
             me._polls = 0  # it really waits: whatever it polls next starts a new count
         event.callbacks.append(me.switch)
         me.parent.switch()
+        if me.killed:
+            raise GreenletExit  # its program is gone; unwind quietly back to the event loop
         return event.value
 
     def sleep_ns(self, ns: int) -> None:

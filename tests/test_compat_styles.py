@@ -738,3 +738,35 @@ def test_busy_wait_on_a_future_while_another_thread_spins(tmp_path):
     # the answer arrives at 0.25 s; the busy loop, paying 1 ms a poll, sees it at its next poll
     assert [(round(t, 3), x) for t, n, x in logs if n == "impatient"] == [(0.251, "sum 4")]
     assert result.programs[1].status == "exited"
+
+
+def test_a_programs_threads_end_with_it_and_thread_errors_are_reported(tmp_path):
+    prog = """
+    import threading, time
+    import rclpy
+    from std_msgs.msg import Int32
+    rclpy.init()
+    node = rclpy.create_node('leaver')
+    pub = node.create_publisher(Int32, 'n', 10)
+
+    def forever():
+        while True:
+            pub.publish(Int32(data=1))
+            time.sleep(0.2)
+
+    def broken():
+        raise RuntimeError('thread trouble')
+
+    threading.Thread(target=forever, daemon=True).start()
+    threading.Thread(target=broken, name='worker-7').start()
+    time.sleep(0.5)
+    node.get_logger().info('main done')  # the process ends here, with its threads
+    """
+    result, logs, out = run_programs(tmp_path, {"l.py": prog, "pub.py": JAZZY_PUBLISHER}, ["l.py", "pub.py"],
+                                     until=2.1)
+    assert result.programs[0].status == "exited" and result.exit_code == 0
+    assert "Exception in thread worker-7:" in out and "RuntimeError: thread trouble" in out
+    assert sum(n == "minimal_publisher" for _, n, _ in logs) == 4  # the launch went on
+    published = [e for e in result.trace.events() if e["kind"] == "publish" and e["node"] == "/leaver"
+                 and e["entity"] == "pub:/n"]
+    assert [e["t"] for e in published] == [0, 200_000_000, 400_000_000]  # nothing after main ended at 0.5 s

@@ -104,6 +104,9 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
                 node.crash(f"its program {name} raised {type(exc).__name__}")
         finally:
             prog.ended_at = world.now
+            for other in world.kernel.threads:  # the process ends, and its threads with it
+                if other.program is prog and other is not prog.thread:
+                    other.killed = True
             for node in list(prog.nodes):  # the process is gone, and its nodes with it
                 if not node._destroyed:
                     node.destroy_node()

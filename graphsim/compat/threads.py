@@ -9,10 +9,14 @@ time, Event.wait() too. Created elsewhere they are the real ones.
 
 from __future__ import annotations
 
+import sys
 import threading
+import traceback
 from collections import deque
 from collections.abc import Callable
 from typing import Any
+
+import greenlet
 
 from graphsim.errors import GraphsimError
 from graphsim.kernel import SimThread, current_thread, seconds_to_ns
@@ -149,8 +153,14 @@ class Thread(_REAL_THREAD):
         def body() -> None:
             try:
                 target()
+            except greenlet.GreenletExit:
+                raise
+            except BaseException:  # as Python's threading does: report it, the process goes on
+                print(f"Exception in thread {self.name}:", file=sys.stderr)
+                traceback.print_exc(file=sys.stderr)
             finally:
-                self._sim_done.succeed()
+                if not self._sim_done.triggered:
+                    self._sim_done.succeed()
 
         self._sim_thread: SimThread = creator.kernel.spawn(f"thread {self.name}", body)
 
