@@ -770,3 +770,20 @@ def test_a_programs_threads_end_with_it_and_thread_errors_are_reported(tmp_path)
     published = [e for e in result.trace.events() if e["kind"] == "publish" and e["node"] == "/leaver"
                  and e["entity"] == "pub:/n"]
     assert [e["t"] for e in published] == [0, 200_000_000, 400_000_000]  # nothing after main ended at 0.5 s
+
+
+def test_sys_exit_in_a_multi_threaded_callback_ends_the_program(tmp_path):  # ROS2-BEHAVIOUR C5
+    prog = """
+    import sys
+    import rclpy
+    from rclpy.executors import MultiThreadedExecutor
+    rclpy.init()
+    node = rclpy.create_node('quitter')
+    node.create_timer(0.5, lambda: sys.exit(4))
+    executor = MultiThreadedExecutor(num_threads=2)
+    executor.add_node(node)
+    executor.spin()
+    """
+    result, _, _ = run_programs(tmp_path, {"q.py": prog, "pub.py": JAZZY_PUBLISHER}, ["q.py", "pub.py"], until=1.1)
+    assert result.programs[0].exit_code == 4 and result.programs[0].ended_at == 0.5
+    assert result.programs[1].status == "exited"

@@ -17,6 +17,7 @@ from types import CoroutineType
 from typing import Any, Protocol
 
 import simpy
+from greenlet import GreenletExit
 
 from graphsim.errors import CallbackError, GraphsimError
 from graphsim.kernel import Kernel, SimThread, current_thread, seconds_to_ns
@@ -341,7 +342,9 @@ class Executor:
                 continue
             try:
                 self._run_on(thread, entity, raw=True)
-            except Exception as exc:  # rclpy: the program spinning this executor re-raises it (C5)
+            except GreenletExit:
+                raise
+            except BaseException as exc:  # rclpy: the program spinning this executor re-raises it (C5)
                 self._deferred.append(exc)
                 self.notify()
 
