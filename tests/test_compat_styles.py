@@ -787,3 +787,75 @@ def test_sys_exit_in_a_multi_threaded_callback_ends_the_program(tmp_path):  # RO
     result, _, _ = run_programs(tmp_path, {"q.py": prog, "pub.py": JAZZY_PUBLISHER}, ["q.py", "pub.py"], until=1.1)
     assert result.programs[0].exit_code == 4 and result.programs[0].ended_at == 0.5
     assert result.programs[1].status == "exited"
+
+
+ASYNC_SERVERS = """
+import rclpy
+from rclpy.node import Node
+from rclpy.action import ActionServer
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import MultiThreadedExecutor
+from example_interfaces.srv import AddTwoInts
+from example_interfaces.action import Fibonacci
+
+
+class Front(Node):
+    def __init__(self):
+        super().__init__('front')
+        group = ReentrantCallbackGroup()
+        self.backend = self.create_client(AddTwoInts, 'backend', callback_group=group)
+        self.create_service(AddTwoInts, 'front', self.forward, callback_group=group)
+        ActionServer(self, Fibonacci, 'fib', self.execute, callback_group=group)
+
+    async def forward(self, request, response):
+        answer = await self.backend.call_async(request)
+        response.sum = answer.sum * 10
+        return response
+
+    async def execute(self, goal_handle):
+        answer = await self.backend.call_async(AddTwoInts.Request(a=goal_handle.request.order, b=1))
+        goal_handle.succeed()
+        return Fibonacci.Result(sequence=[answer.sum])
+
+
+def add(request, response):
+    response.sum = request.a + request.b
+    return response
+
+
+rclpy.init()
+front = Front()
+back = rclpy.create_node('back')
+back.create_service(AddTwoInts, 'backend', add)
+executor = MultiThreadedExecutor(num_threads=2)
+executor.add_node(front)
+executor.add_node(back)
+executor.spin()
+"""
+
+ASYNC_CALLER = """
+import rclpy
+from rclpy.action import ActionClient
+from example_interfaces.srv import AddTwoInts
+from example_interfaces.action import Fibonacci
+
+rclpy.init()
+node = rclpy.create_node('caller')
+client = node.create_client(AddTwoInts, 'front')
+client.wait_for_service()
+future = client.call_async(AddTwoInts.Request(a=1, b=2))
+rclpy.spin_until_future_complete(node, future)
+node.get_logger().info(f'front says {future.result().sum}')
+actions = ActionClient(node, Fibonacci, 'fib')
+actions.wait_for_server()
+goal = actions.send_goal_async(Fibonacci.Goal(order=7))
+rclpy.spin_until_future_complete(node, goal)
+result = goal.result().get_result_async()
+rclpy.spin_until_future_complete(node, result)
+node.get_logger().info(f'goal says {list(result.result().result.sequence)} status {result.result().status}')
+"""
+
+
+def test_async_service_and_execute_callbacks(tmp_path):
+    _, logs, out = run_programs(tmp_path, {"s.py": ASYNC_SERVERS, "c.py": ASYNC_CALLER}, ["s.py", "c.py"], until=2)
+    assert [x for _, n, x in logs if n == "caller"] == ["front says 30", "goal says [8] status 4"], out

@@ -104,13 +104,27 @@ class Task(Future):
         self._started = True
         return self._run, (), 0
 
-    def _run(self) -> None:
+    def _run(self) -> Any:
         try:
             value = self._fn(*self._args)
         except Exception as exc:
             self.set_exception(exc)
             raise
+        if isinstance(value, CoroutineType):
+            # The work goes on as a coroutine (an async execute callback): the executor drives it,
+            # and this task completes with it.
+            return self._complete_after(value)
         self.set_result(value)
+        return None
+
+    async def _complete_after(self, coro: Coroutine[Any, Any, Any]) -> Any:
+        try:
+            value = await coro
+        except Exception as exc:
+            self.set_exception(exc)
+            raise
+        self.set_result(value)
+        return value
 
 
 class CoroutineTask(Task):

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from enum import IntEnum
+from types import CoroutineType
 from typing import Any
 
 from graphsim.errors import GraphsimError
@@ -319,14 +320,28 @@ class ActionServer:
                                 "no goal can execute; add the node to an executor")
         executor.task_for(self._node, f"goal:{_uuid_hex(handle.goal_id)[:8]}", self._execute_goal, callback, handle)
 
-    def _execute_goal(self, callback: Callable[[ServerGoalHandle], Any], handle: ServerGoalHandle) -> None:
-        logger = self._node.get_logger()
-        result_type = self.action_type.Result
+    def _execute_goal(self, callback: Callable[[ServerGoalHandle], Any], handle: ServerGoalHandle) -> Any:
         try:
             result = callback(handle)
         except Exception as exc:  # F4: a raising execute callback aborts with an empty result
-            logger.error(f"Error raised in execute callback: {exc}")
-            result = result_type()
+            self._node.get_logger().error(f"Error raised in execute callback: {exc}")
+            result = self.action_type.Result()
+        if isinstance(result, CoroutineType):  # an async execute callback: finish when it ends
+            return self._finish_after(handle, result)
+        self._finish(handle, result)
+        return None
+
+    async def _finish_after(self, handle: ServerGoalHandle, coro: Any) -> None:
+        try:
+            result = await coro
+        except Exception as exc:
+            self._node.get_logger().error(f"Error raised in execute callback: {exc}")
+            result = self.action_type.Result()
+        self._finish(handle, result)
+
+    def _finish(self, handle: ServerGoalHandle, result: Any) -> None:
+        logger = self._node.get_logger()
+        result_type = self.action_type.Result
         if handle.is_active:
             logger.warn(f"Goal state not set, assuming aborted. Goal ID: {list(handle.goal_id.uuid)}")
             handle.abort()

@@ -11,6 +11,7 @@ on the one connection back to that client.
 from __future__ import annotations
 
 from collections.abc import Callable
+from types import CoroutineType
 from typing import Any
 
 import simpy
@@ -132,9 +133,18 @@ class Service(_ServiceEndpoint):
     def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
         return self._requests.take()
 
-    def _handle(self, env: Envelope) -> None:
+    def _handle(self, env: Envelope) -> Any:
         self.received += 1
         response = self.callback(env.body, self.srv_type.Response())
+        if isinstance(response, CoroutineType):  # an async server callback: respond when it ends
+            return self._respond_after(env, response)
+        self._check_and_respond(env, response)
+        return None
+
+    async def _respond_after(self, env: Envelope, coro: Any) -> None:
+        self._check_and_respond(env, await coro)
+
+    def _check_and_respond(self, env: Envelope, response: Any) -> None:
         if not isinstance(response, self.srv_type.Response):
             raise TypeError(
                 f"service {self.srv_name} callback must return a {type_name_of(self.srv_type.Response)}, got "
