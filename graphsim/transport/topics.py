@@ -66,70 +66,87 @@ def raise_qos_event(endpoint: Publisher | Subscription, event: str, kind: str, i
         endpoint.events.push(kind, info)
 
 
-class DeadlineMonitor:
-    """Counts deadline periods in which nothing happened (A6)."""
+class _Watchdog:
+    """Fires `_due(now)` when `period` passes with no `last` refresh; re-arms itself meanwhile."""
 
-    __slots__ = ("_kernel", "_on_miss", "last", "period", "stopped", "total")
+    __slots__ = ("_kernel", "last", "period", "stopped")
 
-    def __init__(self, kernel: Kernel, period: int, on_miss: Callable[[int], None]) -> None:
+    def __init__(self, kernel: Kernel, period: int) -> None:
         self._kernel = kernel
         self.period = period
         self.last = kernel.now
-        self.total = 0
-        self._on_miss = on_miss
         self.stopped = False
-        kernel.call_at(self.last + period, self._check)
+
+    def _arm(self) -> None:
+        self._kernel.call_at(self.last + self.period, self._check)
 
     def _check(self, _: object) -> None:
-        if self.stopped:
+        if self.stopped or not self._watching():
             return
         now = self._kernel.now
-        due = self.last + self.period
-        if due > now:
-            self._kernel.call_at(due, self._check)
+        if self.last + self.period > now:
+            self._arm()  # refreshed meanwhile: wait for the new due time
             return
+        self._due(now)
+
+    def _watching(self) -> bool:
+        return True
+
+    def _due(self, now: int) -> None:
+        raise NotImplementedError
+
+
+class DeadlineMonitor(_Watchdog):
+    """Counts deadline periods in which nothing happened (A6)."""
+
+    __slots__ = ("_on_miss", "total")
+
+    def __init__(self, kernel: Kernel, period: int, on_miss: Callable[[int], None]) -> None:
+        super().__init__(kernel, period)
+        self.total = 0
+        self._on_miss = on_miss
+        self._arm()
+
+    def _due(self, now: int) -> None:
         self.total += 1
         self.last = now
         self._on_miss(self.total)
-        self._kernel.call_at(now + self.period, self._check)
+        self._arm()
 
 
-class LivelinessMonitor:
+class LivelinessMonitor(_Watchdog):
     """A writer's liveliness under a lease (A6).
 
     MANUAL_BY_TOPIC: alive while it publishes or asserts within each lease.
     AUTOMATIC: alive while its node lives; lost one lease after the node crashes.
     """
 
-    __slots__ = ("_kernel", "_pub", "alive", "last", "lease", "lost_count", "manual", "stopped")
+    __slots__ = ("_pub", "alive", "lost_count", "manual")
 
     def __init__(self, kernel: Kernel, pub: Publisher, lease: int, manual: bool) -> None:
-        self._kernel = kernel
+        super().__init__(kernel, lease)
         self._pub = pub
-        self.lease = lease
         self.manual = manual
-        self.last = kernel.now
         self.alive = True
         self.lost_count = 0
-        self.stopped = False
         if manual:
-            kernel.call_at(self.last + lease, self._check)
+            self._arm()
+
+    @property
+    def lease(self) -> int:
+        return self.period
 
     def assert_(self) -> None:
         self.last = self._kernel.now
         if not self.alive and not self.stopped:
             self.alive = True
             self._pub._liveliness_changed(alive=True)
-            self._kernel.call_at(self.last + self.lease, self._check)
+            self._arm()
 
-    def _check(self, _: object) -> None:
-        if self.stopped or not self.alive:
-            return
-        now = self._kernel.now
-        due = self.last + self.lease
-        if due > now:
-            self._kernel.call_at(due, self._check)
-            return
+    def _watching(self) -> bool:
+        return self.alive
+
+    def _due(self, now: int) -> None:
         self._lose()
 
     def _lose(self) -> None:
@@ -141,7 +158,7 @@ class LivelinessMonitor:
         """The writer's process is gone: readers notice when the lease runs out."""
         if self.alive and not self.stopped:
             self.manual = False
-            self._kernel.call_at(self._kernel.now + self.lease, lambda _: self._lose() if self.alive else None)
+            self._kernel.call_at(self._kernel.now + self.period, lambda _: self._lose() if self.alive else None)
 
 
 class Topic:
