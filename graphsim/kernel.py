@@ -12,10 +12,13 @@ import hashlib
 import math
 import random
 from collections.abc import Callable
+from heapq import heappop, heappush
 from typing import Any, Protocol
 
 import simpy
 from greenlet import GreenletExit, getcurrent, greenlet
+from simpy.core import StopSimulation
+from simpy.events import NORMAL, URGENT
 
 NS_PER_S = 1_000_000_000
 
@@ -42,6 +45,22 @@ class Instrument(Protocol):
     """Receives every trace event. `fields` is None or a dict of JSON scalars."""
 
     def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None: ...
+
+
+class Wakeup:
+    """The lightest entry simpy's event queue accepts: callbacks to run at a time.
+
+    The hot path's waits (a callback's cost, a sleep, a timer coming due) need
+    no value, no failure and no other waiters, so they skip simpy.Timeout's
+    bookkeeping; simpy's own step() would process them like any event.
+    """
+
+    __slots__ = ("callbacks",)
+    _ok = True
+    _value = None
+
+    def __init__(self, callbacks: list[Callable[[Any], Any]]) -> None:
+        self.callbacks: list[Callable[[Any], Any]] | None = callbacks
 
 
 class SimThread(greenlet):  # type: ignore[misc]
@@ -93,6 +112,11 @@ class Kernel:
             raise ValueError(f"seed must be an int >= 0, got {seed!r}")
         # simpy types time as int | float; graphsim only schedules integer ns, so now stays an int.
         self.env: Any = simpy.Environment()
+        # The environment's heap of (time, priority, id, event) and its id counter: the kernel pushes
+        # Wakeups onto them directly and steps the heap itself (see run()).
+        self.queue: list[tuple[int, int, int, Any]] = self.env._queue
+        self._eid = self.env._eid
+        self.now = 0  # simulated ns; kept equal to env.now by run()
         self.seed = seed
         self._streams: dict[str, random.Random] = {}
         self._instruments: list[Instrument] = []
@@ -103,25 +127,56 @@ class Kernel:
         self.closed = False
 
     # -- time -------------------------------------------------------------
-    @property
-    def now(self) -> int:
-        """Current simulated time in integer nanoseconds."""
-        now: int = self.env.now
-        return now
-
-    def call_at(self, t_ns: int, fn: Callable[[simpy.Event], None]) -> simpy.Event:
+    def call_at(self, t_ns: int, fn: Callable[[Any], Any]) -> Wakeup:
         """Run fn(event) in the event loop at absolute time t_ns (>= now)."""
-        ev: simpy.Event = self.env.timeout(max(0, t_ns - self.env.now))
-        ev.callbacks.append(fn)
-        return ev
+        wakeup = Wakeup([fn])
+        heappush(self.queue, (max(t_ns, self.now), NORMAL, next(self._eid), wakeup))
+        return wakeup
+
+    def stop_soon(self) -> None:
+        """End the current run() after what is already due now."""
+        def stop(_: object) -> None:
+            raise StopSimulation(None)
+
+        self.call_at(self.now, stop)
 
     def run(self, until_ns: int) -> None:
-        if until_ns < self.env.now:
+        """Process every event before until_ns, then stop with the clock at until_ns.
+
+        The loop is simpy's Environment.run(until) and step(), written out so
+        that each event costs one heap pop and its callbacks, nothing more.
+        Same order: (time, priority, insertion id); events at until_ns wait.
+        """
+        if until_ns <= self.now:
             raise ValueError(
-                f"until={until_ns / NS_PER_S} s is before the current time {self.env.now / NS_PER_S} s; "
+                f"until={until_ns / NS_PER_S} s is not after the current time {self.now / NS_PER_S} s; "
                 "pass an absolute time later than world.now"
             )
-        self.env.run(until=until_ns)
+        env = self.env
+        queue = self.queue
+        stop = Wakeup([])
+        heappush(queue, (until_ns, URGENT, next(self._eid), stop))
+        event: Any = None
+        callbacks: list[Callable[[Any], Any]] = []
+        callback: Callable[[Any], Any] | None = None
+        try:
+            while True:
+                t, _, _, event = heappop(queue)
+                env._now = self.now = t
+                if event is stop:
+                    return
+                callbacks, event.callbacks = event.callbacks, None
+                for callback in callbacks:
+                    callback(event)
+                if not event._ok and not hasattr(event, "_defused"):
+                    exc = type(event._value)(*event._value.args)  # as simpy: a failed event nobody handled
+                    exc.__cause__ = event._value
+                    raise exc
+        except StopSimulation:
+            # Someone stopped the run from a callback: the event's other callbacks run when it resumes.
+            assert callback is not None
+            event.callbacks = callbacks[callbacks.index(callback) + 1:]
+            heappush(queue, (self.now, URGENT - 1, next(self._eid), event))
 
     def next_id(self, kind: str) -> int:
         """1, 2, 3... per kind, per kernel (never global, so worlds do not interfere)."""
@@ -152,7 +207,7 @@ class Kernel:
             thread.parent = getcurrent()  # the event loop's greenlet
             thread.switch()
 
-        self.call_at(self.env.now, start)
+        self.call_at(self.now, start)
         return thread
 
     def block(self, event: simpy.Event) -> Any:
@@ -176,7 +231,25 @@ class Kernel:
         return event.value
 
     def sleep_ns(self, ns: int) -> None:
-        self.block(self.env.timeout(ns))
+        """Suspend the calling simulated thread for ns of simulated time (0: behind what is due now)."""
+        me = getcurrent()
+        if not isinstance(me, SimThread):
+            raise KernelError(
+                "a blocking call (graphsim.sleep, a cost, a wait) was made outside a simulated "
+                "callback or program; call it from a callback, or advance time with world.run(until=...)"
+            )
+        self.wait(me, ns)
+
+    def wait(self, thread: SimThread, ns: int) -> None:
+        """sleep_ns for the thread that is running now (the executor's hot path: no checks of who calls)."""
+        if self.closed:
+            raise KernelError("the world is closed; nothing can wait any more")
+        if not thread._paying:
+            thread._polls = 0
+        heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), Wakeup([thread.switch])))
+        thread.parent.switch()
+        if thread.killed:
+            raise GreenletExit
 
     def close(self) -> None:
         """Unwind every suspended thread now, in creation order, with tracing off.
@@ -200,6 +273,6 @@ class Kernel:
         self.tracing = True
 
     def emit(self, kind: str, node: str, entity: str, fields: dict[str, Any] | None = None) -> None:
-        t = self.env.now
+        t = self.now
         for inst in self._instruments:
             inst.record(t, kind, node, entity, fields)

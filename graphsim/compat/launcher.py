@@ -21,7 +21,6 @@ from dataclasses import dataclass, field
 from typing import IO, Any
 
 import greenlet
-import simpy
 
 from graphsim.compat import mirror
 from graphsim.compat.program import Program
@@ -164,7 +163,7 @@ def launch(
     def finished(_: Program) -> None:
         done["n"] += 1
         if done["n"] == len(parsed):
-            world.kernel.call_at(world.now_ns, simpy.core.StopSimulation.callback)
+            world.kernel.stop_soon()
 
     saved_argv, saved_path = sys.argv, list(sys.path)
     for path, _ in parsed:

@@ -52,9 +52,7 @@ class ExecutableNode(Protocol):
 
     crashed: bool
 
-    def _waitables(self) -> Sequence[Dispatchable]: ...
-
-    def _dispatch_lists(self) -> Sequence[Sequence[Dispatchable]]: ...
+    def _dispatch_order(self) -> tuple[Sequence[Dispatchable], Sequence[Dispatchable]]: ...
 
     def _callback_failed(self, entity: Dispatchable, exc: Exception) -> bool: ...
 
@@ -196,16 +194,16 @@ class RclpyWaitSetOrder:
     name = "rclpy"
 
     def collect(self, nodes: Sequence[ExecutableNode], now: int, tasks: Sequence[Task] = ()) -> list[Dispatchable]:
-        ready: list[Dispatchable] = [t for t in tasks if t.is_ready(now)]
-        for node in nodes:
-            for w in node._waitables():
+        ready: list[Dispatchable] = [t for t in tasks if t.is_ready(now)] if tasks else []
+        orders = [node._dispatch_order() for node in nodes]
+        for waitables, _ in orders:
+            for w in waitables:
                 if w.is_ready(now) and w.callback_group.can_execute(w):
                     ready.append(w)
-        for node in nodes:
-            for entities in node._dispatch_lists():
-                for e in entities:
-                    if e.is_ready(now) and e.callback_group.can_execute(e):
-                        ready.append(e)
+        for _, entities in orders:
+            for e in entities:
+                if e.is_ready(now) and e.callback_group.can_execute(e):
+                    ready.append(e)
         return ready
 
 
@@ -315,7 +313,8 @@ class Executor:
     def notify(self) -> None:
         """Something may have become ready: wake idle workers."""
         ev = self._wake_event
-        if ev is not None and not ev.triggered:
+        if ev is not None:
+            self._wake_event = None  # the next worker to go idle waits on a new one
             ev.succeed()
 
     wake = notify
@@ -323,7 +322,7 @@ class Executor:
     def _idle(self, timeout_ns: int | None = None) -> None:
         ev = self._wake_event
         env = self._kernel.env
-        if ev is None or ev.triggered:
+        if ev is None:
             ev = self._wake_event = env.event()
         self._kernel.block(ev if timeout_ns is None else env.any_of([ev, env.timeout(timeout_ns)]))
 
@@ -363,17 +362,20 @@ class Executor:
                 self.notify()
 
     def _run_on(self, thread: SimThread, entity: Dispatchable, *, raw: bool) -> None:
-        saved = thread.executor, thread.entity
-        thread.executor, thread.entity = self, entity  # read by client.call() to detect a deadlock (E4)
+        saved_executor = thread.executor
+        saved_entity = thread.entity
+        thread.executor = self  # read by client.call() to detect a deadlock (E4)
+        thread.entity = entity
         try:
-            self._execute(entity, raw=raw)
+            self._execute(thread, entity, raw)
         finally:
-            thread.executor, thread.entity = saved
+            thread.executor = saved_executor
+            thread.entity = saved_entity
         # Executors are parallel processes: if others have work due at this same
         # instant, let them run before this thread's next callback (fair interleaving).
-        env = self._kernel.env
-        if env.peek() <= env.now:
-            self._kernel.block(env.timeout(0))
+        kernel = self._kernel
+        if kernel.queue[0][0] <= kernel.now:
+            kernel.wait(thread, 0)
 
     def _caller(self, what: str) -> SimThread:
         thread = current_thread()
@@ -428,18 +430,21 @@ class Executor:
         kernel = self._kernel
         cycle = self._cycle
         deadline = None if timeout_ns is None else kernel.now + timeout_ns
-        while self._running():
-            now = kernel.env.now
+        while not self._is_shutdown and (self._ok is None or self._ok()):
+            now = kernel.now
             while cycle:
                 e = cycle.popleft()
                 if e.is_ready(now) and e.callback_group.can_execute(e):
                     return e
-            if self._tasks:
-                self._tasks = [t for t in self._tasks if not t._done]
-            ready = self._policy.collect(self._nodes, now, self._tasks)
+            tasks = self._tasks
+            if tasks:
+                tasks = self._tasks = [t for t in tasks if not t._done]
+            ready = self._policy.collect(self._nodes, now, tasks)
             if ready:
-                cycle.extend(ready)
-                continue
+                # The first is ready now (collect just checked it); the rest are looked at again in turn.
+                if len(ready) > 1:
+                    cycle.extend(ready[1:])
+                return ready[0]
             if deadline is None:
                 self._idle()
             elif deadline <= now:
@@ -448,7 +453,7 @@ class Executor:
                 self._idle(deadline - now)
         return None
 
-    def _execute(self, entity: Dispatchable, *, raw: bool = False) -> None:
+    def _execute(self, thread: SimThread, entity: Dispatchable, raw: bool) -> None:
         job = entity.take()
         if job is None:
             return
@@ -457,12 +462,12 @@ class Executor:
         group = entity.callback_group
         owner = entity.owner
         group.beginning_execution(entity)
-        t0 = kernel.env.now
+        t0 = kernel.now
         if kernel.tracing:
             kernel.emit("callback_start", owner.fqn, entity.entity_id)
         try:
             if cost:
-                kernel.block(kernel.env.timeout(cost))
+                kernel.wait(thread, cost)
             result = callback(*args)
             if result is not None and isinstance(result, CoroutineType):
                 # An async callback (C7): it keeps its group until the coroutine ends.
@@ -479,11 +484,11 @@ class Executor:
                 if kernel.tracing:
                     kernel.emit("callback_error", owner.fqn, entity.entity_id,
                                 {"error": f"{type(exc).__name__}: {exc}"})
-                raise CallbackError(owner.fqn, entity.entity_id, kernel.env.now, exc) from exc
+                raise CallbackError(owner.fqn, entity.entity_id, kernel.now, exc) from exc
             self.notify()
             return
         group.ending_execution(entity)
-        dt = kernel.env.now - t0
+        dt = kernel.now - t0
         entity.runs += 1
         entity.busy_ns += dt
         self.callbacks += 1

@@ -40,7 +40,7 @@ class Timer:
         self._next = kernel.now + period_ns
         self._cancelled = not autostart
         self._destroyed = False
-        self._gen = 0
+        self._armed: object = None  # the pending wake-up; an older one that fires is ignored
         self.calls = 0
         self.runs = 0
         self.busy_ns = 0
@@ -62,7 +62,7 @@ class Timer:
 
     def cancel(self) -> None:
         self._cancelled = True
-        self._gen += 1
+        self._armed = None
 
     def reset(self) -> None:
         if self._destroyed:
@@ -108,12 +108,10 @@ class Timer:
         return self.callback, (), cost if cost.__class__ is int else cost(None)  # type: ignore[operator]
 
     def _arm(self) -> None:
-        self._gen += 1
-        gen = self._gen
-        self._kernel.call_at(self._next, lambda _: self._fire(gen))
+        self._armed = self._kernel.call_at(self._next, self._fire)
 
-    def _fire(self, gen: int) -> None:
-        if gen == self._gen and not self._cancelled:
+    def _fire(self, wakeup: object) -> None:
+        if wakeup is self._armed and not self._cancelled:  # not superseded by a reset() or cancel()
             self._wake()
 
     def statistics(self) -> TimerStatistics:

@@ -419,7 +419,7 @@ class Publisher:
             )
         # The hot path: kept inline (send_to repeats these lines on purpose).
         k = self._kernel
-        now = k.env.now
+        now = k.now
         self.published += 1
         n = self.published
         entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg)
@@ -449,7 +449,7 @@ class Publisher:
             self._count_drop("destroyed" if self._destroyed else "node_crashed", self.published, None)
             return
         k = self._kernel
-        now = k.env.now
+        now = k.now
         self.published += 1
         n = self.published
         entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg)
@@ -627,7 +627,7 @@ class Subscription:
             self._drop(self._dead_reason, entry)
             return
         k = self._kernel
-        now = k.env.now
+        now = k.now
         if entry[1] and now > entry[1]:
             self._drop("lifespan_expired", entry)
             return
@@ -665,7 +665,7 @@ class Subscription:
         """Take the oldest live sample: (callback, (msg,), cost_ns), or None."""
         hist = self._history
         k = self._kernel
-        now = k.env.now
+        now = k.now
         while hist:
             entry = hist.popleft()
             if self._backlog:
