@@ -64,17 +64,22 @@ class Wakeup:
 
 
 class SimThread(greenlet):  # type: ignore[misc]
-    """A simulated thread of control: an executor worker or a program's main.
+    """A simulated thread of control: a program's main, a program's thread, or a driver.
 
-    It runs only when the kernel's event loop resumes it, and gives control back
-    whenever it blocks on a simulated event, so exactly one runs at a time.
+    It runs only when an event resumes it and gives control back whenever it
+    blocks on a simulated event, so exactly one runs at a time. A driver is a
+    thread that carries the event loop (see Kernel.run): executors run their
+    callbacks on it directly, and it becomes that callback's thread if the
+    callback blocks, while another driver carries the loop on.
     """
+
+    driving = False  # True for drivers
 
     def __init__(self, kernel: Kernel, name: str, run: Callable[[], None]) -> None:
         super().__init__(run)
         self.kernel = kernel
         self.name = name
-        self.executor: Any = None  # the executor whose worker this is, if any
+        self.executor: Any = None  # the executor whose callback it is running now, if any
         self.entity: Any = None  # the entity whose callback it is running now
         parent = getcurrent()
         # The simulated process (a launched program) it belongs to: inherited from its creator.
@@ -98,10 +103,36 @@ class SimThread(greenlet):  # type: ignore[misc]
             finally:
                 self._paying = False
 
+    def resume(self, _: object = None) -> None:
+        """An event callback: run this thread now, until it blocks again (or ends)."""
+        current = getcurrent()
+        if self.driving:
+            # A blocked callback on a driver: when it is done, this driver carries the loop on, so the
+            # one resuming it now is spare until another blocking callback needs it.
+            self.kernel._spare.append(current)
+        else:
+            self.parent = current  # where it goes back to when it blocks, ends or raises
+        self.switch()
+
+    def throw(self, *args: Any) -> Any:
+        """Raise in this thread (ending a launch, closing a world): control comes back here when it is done."""
+        if not self.driving:
+            self.parent = getcurrent()
+        return super().throw(*args)
+
 
 def current_thread() -> SimThread | None:
+    """The simulated thread running now; None in the event loop itself or outside any run."""
     g = getcurrent()
-    return g if isinstance(g, SimThread) else None
+    if isinstance(g, SimThread) and (not g.driving or g.executor is not None):
+        return g
+    return None
+
+
+_OUTSIDE = (
+    "a blocking call (graphsim.sleep, a cost, a wait) was made outside a simulated "
+    "callback or program; call it from a callback, or advance time with world.run(until=...)"
+)
 
 
 class Kernel:
@@ -114,7 +145,7 @@ class Kernel:
         self.env: Any = simpy.Environment()
         # The environment's heap of (time, priority, id, event) and its id counter: the kernel pushes
         # Wakeups onto them directly and steps the heap itself (see run()).
-        self.queue: list[tuple[int, int, int, Any]] = self.env._queue
+        self.queue: list[tuple[int, int, int, Any]] = self.env._queue  # type: ignore[assignment]
         self._eid = self.env._eid
         self.now = 0  # simulated ns; kept equal to env.now by run()
         self.seed = seed
@@ -124,7 +155,15 @@ class Kernel:
         # Checked on the hot path before building an event; False = stats only.
         self.tracing = False
         self.threads: list[SimThread] = []  # kept so none is collected (and unwound) mid-run
+        self.layout = 0  # bumped whenever an entity or a node comes or goes (executors cache scan orders)
         self.closed = False
+        # The event loop's state, shared by its drivers (see _drive).
+        self._drivers: list[SimThread] = []
+        self._spare: list[SimThread] = []
+        self._home: Any = None
+        self._stop: Wakeup | None = None
+        self._event: Any = Wakeup([])
+        self._callbacks: Any = iter(())
 
     # -- time -------------------------------------------------------------
     def call_at(self, t_ns: int, fn: Callable[[Any], Any]) -> Wakeup:
@@ -132,6 +171,14 @@ class Kernel:
         wakeup = Wakeup([fn])
         heappush(self.queue, (max(t_ns, self.now), NORMAL, next(self._eid), wakeup))
         return wakeup
+
+    def call_in(self, ns: int, fn: Callable[[Any], Any]) -> None:
+        """Run fn(event) in the event loop ns from now (0: after what is already due now)."""
+        heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), Wakeup([fn])))
+
+    def trigger(self, callbacks: list[Callable[[Any], Any]]) -> None:
+        """Run the callbacks in the event loop after what is already due now (what Event.succeed() does)."""
+        heappush(self.queue, (self.now, NORMAL, next(self._eid), Wakeup(callbacks)))
 
     def stop_soon(self) -> None:
         """End the current run() after what is already due now."""
@@ -143,40 +190,84 @@ class Kernel:
     def run(self, until_ns: int) -> None:
         """Process every event before until_ns, then stop with the clock at until_ns.
 
-        The loop is simpy's Environment.run(until) and step(), written out so
-        that each event costs one heap pop and its callbacks, nothing more.
-        Same order: (time, priority, insertion id); events at until_ns wait.
+        Same order as simpy's Environment.run(until): (time, priority, insertion
+        id), events at until_ns wait. The loop runs on a driver thread (see _drive).
         """
         if until_ns <= self.now:
             raise ValueError(
                 f"until={until_ns / NS_PER_S} s is not after the current time {self.now / NS_PER_S} s; "
                 "pass an absolute time later than world.now"
             )
-        env = self.env
+        home = getcurrent()
+        if isinstance(home, SimThread):
+            raise KernelError("world.run() was called from a callback or a program; call it from outside the "
+                              "simulation (a callback can wait with graphsim.sleep)")
+        self._home = home
+        self._stop = Wakeup([])
+        heappush(self.queue, (until_ns, URGENT, next(self._eid), self._stop))
+        driver = self._spare.pop() if self._spare else self._new_driver()
+        driver.parent = home
+        driver.switch()  # back here at until_ns, at stop_soon(), or with what a callback raised
+
+    def _new_driver(self) -> SimThread:
+        driver = SimThread(self, f"driver{len(self._drivers) + 1}", self._drive)
+        driver.driving = True
+        driver.program = None
+        driver.parent = self._home
+        self._drivers.append(driver)
+        self.threads.append(driver)
+        return driver
+
+    def _drive(self) -> None:
+        """The event loop: simpy's Environment.step, repeated, on whichever driver holds it.
+
+        Where the loop is (the event being processed and how far through its
+        callbacks) is the kernel's, not this frame's: a driver that comes back
+        from a callback in which another driver carried the loop on picks it up
+        where that one left it.
+        """
+        me = getcurrent()
         queue = self.queue
-        stop = Wakeup([])
-        heappush(queue, (until_ns, URGENT, next(self._eid), stop))
-        event: Any = None
-        callbacks: list[Callable[[Any], Any]] = []
-        callback: Callable[[Any], Any] | None = None
-        try:
-            while True:
-                t, _, _, event = heappop(queue)
-                env._now = self.now = t
-                if event is stop:
-                    return
-                callbacks, event.callbacks = event.callbacks, None
-                for callback in callbacks:
+        env = self.env
+        while True:
+            it = self._callbacks
+            event = self._event
+            try:
+                for callback in it:
                     callback(event)
-                if not event._ok and not hasattr(event, "_defused"):
-                    exc = type(event._value)(*event._value.args)  # as simpy: a failed event nobody handled
-                    exc.__cause__ = event._value
-                    raise exc
-        except StopSimulation:
-            # Someone stopped the run from a callback: the event's other callbacks run when it resumes.
-            assert callback is not None
-            event.callbacks = callbacks[callbacks.index(callback) + 1:]
-            heappush(queue, (self.now, URGENT - 1, next(self._eid), event))
+                    if self._callbacks is not it:
+                        break  # the loop went on elsewhere meanwhile: continue from where it is now
+                else:
+                    if not event._ok and not hasattr(event, "_defused"):
+                        exc = type(event._value)(*event._value.args)  # as simpy: a failure nobody handled
+                        exc.__cause__ = event._value
+                        raise exc
+                    t, _, _, event = heappop(queue)
+                    env._now = self.now = t
+                    self._event = event
+                    if event is self._stop:
+                        self._park(me)
+                        continue
+                    self._callbacks = iter(event.callbacks)
+                    event.callbacks = None
+            except StopSimulation:
+                # As simpy: stopped from a callback, the event's other callbacks run when the world resumes.
+                event.callbacks = list(it)
+                heappush(queue, (self.now, URGENT - 1, next(self._eid), event))
+                self._park(me)
+
+    def _park(self, me: SimThread) -> None:
+        """End of a run: give control back to run()'s caller; the next run() resumes a spare driver."""
+        self._callbacks = iter(())
+        self._spare.append(me)
+        self._home.switch()
+
+    def _suspend(self, me: SimThread) -> None:
+        if me.driving:
+            # A callback blocks on the driver that ran it: it keeps this driver, the loop goes on on another.
+            (self._spare.pop() if self._spare else self._new_driver()).switch()
+        else:
+            me.parent.switch()
 
     def next_id(self, kind: str) -> int:
         """1, 2, 3... per kind, per kernel (never global, so worlds do not interfere)."""
@@ -202,42 +293,31 @@ class Kernel:
         """Start `run` on a new simulated thread at the current time."""
         thread = SimThread(self, name, run)
         self.threads.append(thread)
-
-        def start(_: simpy.Event) -> None:
-            thread.parent = getcurrent()  # the event loop's greenlet
-            thread.switch()
-
-        self.call_at(self.now, start)
+        self.call_at(self.now, thread.resume)
         return thread
 
     def block(self, event: simpy.Event) -> Any:
         """Suspend the calling simulated thread until `event` is processed."""
-        me = getcurrent()
-        if not isinstance(me, SimThread):
-            raise KernelError(
-                "a blocking call (graphsim.sleep, a cost, a wait) was made outside a simulated "
-                "callback or program; call it from a callback, or advance time with world.run(until=...)"
-            )
+        me = current_thread()
+        if me is None:
+            raise KernelError(_OUTSIDE)
         if event.processed:
             return event.value
         if self.closed:
             raise KernelError("the world is closed; nothing can wait any more")
         if not me._paying:
             me._polls = 0  # it really waits: whatever it polls next starts a new count
-        event.callbacks.append(me.switch)
-        me.parent.switch()
+        event.callbacks.append(me.resume)
+        self._suspend(me)
         if me.killed:
             raise GreenletExit  # its program is gone; unwind quietly back to the event loop
         return event.value
 
     def sleep_ns(self, ns: int) -> None:
         """Suspend the calling simulated thread for ns of simulated time (0: behind what is due now)."""
-        me = getcurrent()
-        if not isinstance(me, SimThread):
-            raise KernelError(
-                "a blocking call (graphsim.sleep, a cost, a wait) was made outside a simulated "
-                "callback or program; call it from a callback, or advance time with world.run(until=...)"
-            )
+        me = current_thread()
+        if me is None:
+            raise KernelError(_OUTSIDE)
         self.wait(me, ns)
 
     def wait(self, thread: SimThread, ns: int) -> None:
@@ -246,8 +326,8 @@ class Kernel:
             raise KernelError("the world is closed; nothing can wait any more")
         if not thread._paying:
             thread._polls = 0
-        heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), Wakeup([thread.switch])))
-        thread.parent.switch()
+        heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), Wakeup([thread.resume])))
+        self._suspend(thread)
         if thread.killed:
             raise GreenletExit
 

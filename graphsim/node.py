@@ -88,6 +88,10 @@ class _RosoutSink:
             pub.publish(Log(stamp=self._node.get_clock().now().to_msg(), level=int(severity), name=name, msg=text))
 
 
+def _no_executor() -> None:
+    """A node in no executor: nothing to wake."""
+
+
 class Node:
     """A ROS 2 node in a simulated World. Create it with world.create_node()."""
 
@@ -117,6 +121,8 @@ class Node:
         self.default_callback_group: CallbackGroup = MutuallyExclusiveCallbackGroup()
         self._executor: Executor | None = None
         self._private_executor: Executor | None = None
+        # Called by its entities when one may have become ready: its executor's notify (one call, hot path).
+        self._wake: Callable[[], None] = _no_executor
         self._publishers: list[Publisher] = []
         self._subscriptions: list[Subscription] = []
         self._timers: list[Timer] = []
@@ -216,6 +222,7 @@ class Node:
                            event_callbacks=event_callbacks)
         self._subscriptions.append(sub)
         self._order = None
+        self._kernel.layout += 1
         self._add_events(sub.events)
         self._world.topics.resolve_subscription(sub)
         self._trace_create(sub.entity_id, "subscription", sub.type_name, sub.qos_profile, sub.gid)
@@ -244,6 +251,7 @@ class Node:
                       autostart=autostart, cost=compiled)
         self._timers.append(timer)
         self._order = None
+        self._kernel.layout += 1
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id, {"what": "timer", "period": period})
         return timer
@@ -272,6 +280,7 @@ class Node:
                       callback_group=callback_group or self.default_callback_group, cost=compiled)
         self._services.append(srv)
         self._order = None
+        self._kernel.layout += 1
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id, {"what": "service", "type": srv_type._type})
         srv._attach()
@@ -294,6 +303,7 @@ class Node:
                         callback_group=callback_group or self.default_callback_group)
         self._clients.append(client)
         self._order = None
+        self._kernel.layout += 1
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id, {"what": "client", "type": srv_type._type})
         client._attach()
@@ -304,6 +314,7 @@ class Node:
             return False
         self._services.remove(service)
         self._order = None
+        self._kernel.layout += 1
         service._destroy()
         self._trace_destroy(service.entity_id)
         return True
@@ -313,6 +324,7 @@ class Node:
             return False
         self._clients.remove(client)
         self._order = None
+        self._kernel.layout += 1
         client._destroy()
         self._trace_destroy(client.entity_id)
         return True
@@ -324,6 +336,7 @@ class Node:
                                callback_group=callback_group or self.default_callback_group)
         self._guards.append(guard)
         self._order = None
+        self._kernel.layout += 1
         return guard
 
     def destroy_guard_condition(self, guard: GuardCondition) -> bool:
@@ -331,6 +344,7 @@ class Node:
             return False
         self._guards.remove(guard)
         self._order = None
+        self._kernel.layout += 1
         return True
 
     def create_rate(self, frequency: float, clock: Any = None) -> Rate:
@@ -358,6 +372,7 @@ class Node:
             return False
         self._subscriptions.remove(subscription)
         self._order = None
+        self._kernel.layout += 1
         subscription._kill("destroyed")
         self._remove_events(subscription.events)
         self._world.topics.remove(subscription)
@@ -369,6 +384,7 @@ class Node:
             return False
         self._timers.remove(timer)
         self._order = None
+        self._kernel.layout += 1
         timer._destroy()
         self._trace_destroy(timer.entity_id)
         return True
@@ -551,11 +567,6 @@ class Node:
         return [(n.get_name(), n.get_namespace()) for n in self._world.nodes]
 
     # -- what the transport and the executor call ------------------------------------------
-    def _wake(self) -> None:
-        ex = self._executor
-        if ex is not None:
-            ex.notify()
-
     def _endpoint_warning(self, text: str) -> None:
         self._logger.warn(text)
 
@@ -574,12 +585,14 @@ class Node:
         self._check_alive()
         self._action_waitables.append(waitable)
         self._order = None
+        self._kernel.layout += 1
         self._wake()
 
     def _remove_waitable(self, waitable: Any) -> None:
         if waitable in self._action_waitables:
             self._action_waitables.remove(waitable)
             self._order = None
+        self._kernel.layout += 1
 
     def get_service_names_and_types(self) -> list[tuple[str, list[str]]]:
         topics = self._world.services.requests.topics
@@ -597,6 +610,7 @@ class Node:
             assert private is not None
             private.remove_node(self)
         self._executor = executor
+        self._wake = executor.notify if executor is not None else _no_executor
 
     def _callback_failed(self, entity: Dispatchable, exc: Exception) -> bool:
         """True if the failure is absorbed (the node crashes, the rest runs on)."""
@@ -651,11 +665,13 @@ class Node:
         if q is not None:
             self._event_queues.append(q)
             self._order = None
+        self._kernel.layout += 1
 
     def _remove_events(self, q: EventQueue | None) -> None:
         if q is not None and q in self._event_queues:
             self._event_queues.remove(q)
             self._order = None
+        self._kernel.layout += 1
 
     def _trace_create(self, entity_id: str, what: str, type_name: str, qos: QoSProfile, gid: int) -> None:
         if self._kernel.tracing:

@@ -17,7 +17,7 @@ from types import CoroutineType
 from typing import Any, Protocol
 
 import simpy
-from greenlet import GreenletExit
+from greenlet import GreenletExit, getcurrent
 
 from graphsim.errors import CallbackError, GraphsimError
 from graphsim.kernel import Kernel, SimThread, current_thread, seconds_to_ns
@@ -193,18 +193,66 @@ class RclpyWaitSetOrder:
 
     name = "rclpy"
 
-    def collect(self, nodes: Sequence[ExecutableNode], now: int, tasks: Sequence[Task] = ()) -> list[Dispatchable]:
-        ready: list[Dispatchable] = [t for t in tasks if t.is_ready(now)] if tasks else []
+    def order(self, nodes: Sequence[ExecutableNode]) -> tuple[Dispatchable, ...]:
+        """Every entity of the nodes, in the order a wait cycle looks at them (tasks come before all)."""
         orders = [node._dispatch_order() for node in nodes]
-        for waitables, _ in orders:
-            for w in waitables:
-                if w.is_ready(now) and w.callback_group.can_execute(w):
-                    ready.append(w)
-        for _, entities in orders:
-            for e in entities:
-                if e.is_ready(now) and e.callback_group.can_execute(e):
-                    ready.append(e)
+        return (*(w for waitables, _ in orders for w in waitables),
+                *(e for _, entities in orders for e in entities))
+
+    def collect(self, nodes: Sequence[ExecutableNode], now: int, tasks: Sequence[Task] = ()) -> list[Dispatchable]:
+        """One wait cycle: the tasks, then the entities, that are ready now and whose group lets them run."""
+        ready: list[Dispatchable] = [t for t in tasks if t.is_ready(now)]
+        ready += [e for e in self.order(nodes) if e.is_ready(now) and e.callback_group.can_execute(e)]
         return ready
+
+
+class _Worker:
+    """A worker of a World-API executor, as a state machine that events resume.
+
+    It takes the same steps, in the same order, as a thread looping over
+    _next_ready() and _run_on(): pick an entity (or wait for a wake-up), let the
+    cost elapse, run the body, then yield to work due at the same instant. It
+    has no thread of its own: bodies run on the thread carrying the event loop,
+    which a body that blocks (graphsim.sleep, call()) keeps while another
+    carries the loop on (see Kernel). So a callback costs no thread switch.
+    """
+
+    __slots__ = ("_entity", "_executor", "_job", "_t0")
+
+    def __init__(self, executor: Executor) -> None:
+        self._executor = executor
+        self._entity: Dispatchable | None = None  # whose cost is elapsing
+        self._job: Job | None = None
+        self._t0 = 0
+
+    def resume(self, _: object = None) -> None:
+        ex = self._executor
+        kernel = ex._kernel
+        queue = kernel.queue
+        entity = self._entity
+        if entity is not None:  # its cost has elapsed
+            self._entity = None
+            ex._run_inline(entity, self._job, self._t0)  # type: ignore[arg-type]
+            if queue[0][0] <= kernel.now:
+                kernel.call_in(0, self.resume)  # others have work due now: let them go first
+                return
+        while True:
+            entity = ex._poll(self.resume)
+            if entity is None:
+                return  # idle until woken, or shut down
+            job = ex._begin(entity)
+            if job is not None:
+                t0 = kernel.now
+                if job[2]:
+                    self._entity = entity
+                    self._job = job
+                    self._t0 = t0
+                    kernel.call_in(job[2], self.resume)
+                    return
+                ex._run_inline(entity, job, t0)
+            if queue[0][0] <= kernel.now:
+                kernel.call_in(0, self.resume)
+                return
 
 
 class Executor:
@@ -239,13 +287,16 @@ class Executor:
         self._policy = dispatch or RclpyWaitSetOrder()
         self._nodes: list[ExecutableNode] = []
         self._cycle: deque[Dispatchable] = deque()
-        self._wake_event: simpy.Event | None = None
+        self._wake_event: simpy.Event | None = None  # what idle threads wait on (spinning programs)
+        self._idle_workers: list[Callable[[Any], None]] | None = None  # idle _Workers' resume, World API
         self._autostart = autostart
         self._ok = ok
         self._started = False
         self._is_shutdown = False
         self._deferred: list[BaseException] = []  # worker errors a spinning caller re-raises (C5)
         self._tasks: list[Task] = []
+        self._order: Sequence[Dispatchable] = ()  # the policy's scan order over the nodes' entities
+        self._order_layout = -1  # the kernel.layout it was computed for
         self.callbacks = 0
         self.busy_ns = 0
 
@@ -296,6 +347,7 @@ class Executor:
             return False
         node._attach_executor(self)
         self._nodes.append(node)
+        self._kernel.layout += 1
         if self._autostart:
             self._start()
         self.notify()
@@ -305,6 +357,7 @@ class Executor:
         if node in self._nodes:
             self._nodes.remove(node)
             node._attach_executor(None)
+            self._kernel.layout += 1
 
     def get_nodes(self) -> list[ExecutableNode]:
         return list(self._nodes)
@@ -312,9 +365,13 @@ class Executor:
     # -- waking ------------------------------------------------------------------
     def notify(self) -> None:
         """Something may have become ready: wake idle workers."""
+        idle = self._idle_workers
+        if idle is not None:
+            self._idle_workers = None
+            self._kernel.trigger(idle)  # one event for all of them, as ev.succeed() would schedule
         ev = self._wake_event
         if ev is not None:
-            self._wake_event = None  # the next worker to go idle waits on a new one
+            self._wake_event = None  # the next thread to go idle waits on a new one
             ev.succeed()
 
     wake = notify
@@ -340,24 +397,26 @@ class Executor:
         if self._started:
             return
         self._started = True
+        kernel = self._kernel
         for i in range(self._num_threads):
-            self._kernel.spawn(f"{self.name}/worker{i}", self._worker)
+            if self._autostart:
+                kernel.call_at(kernel.now, _Worker(self).resume)
+            else:
+                kernel.spawn(f"{self.name}/worker{i}", self._worker)
 
     def _worker(self) -> None:
+        """A worker thread of a spinning program's multi-threaded executor (C5: errors go to the spinner)."""
         thread = current_thread()
         assert thread is not None
         while True:
             entity = self._next_ready()
             if entity is None:
                 return  # shut down
-            if self._autostart:
-                self._run_on(thread, entity, raw=False)  # World API: a CallbackError stops the run
-                continue
             try:
                 self._run_on(thread, entity, raw=True)
             except GreenletExit:
                 raise
-            except BaseException as exc:  # rclpy: the program spinning this executor re-raises it (C5)
+            except BaseException as exc:
                 self._deferred.append(exc)
                 self.notify()
 
@@ -427,24 +486,14 @@ class Executor:
     spin_once_until_future_complete = spin_until_future_complete
 
     def _next_ready(self, timeout_ns: int | None = None) -> Dispatchable | None:
+        """The next entity to run, waiting for one (at most timeout_ns); None at shutdown or timeout."""
         kernel = self._kernel
-        cycle = self._cycle
         deadline = None if timeout_ns is None else kernel.now + timeout_ns
         while not self._is_shutdown and (self._ok is None or self._ok()):
+            entity = self._pick()
+            if entity is not None:
+                return entity
             now = kernel.now
-            while cycle:
-                e = cycle.popleft()
-                if e.is_ready(now) and e.callback_group.can_execute(e):
-                    return e
-            tasks = self._tasks
-            if tasks:
-                tasks = self._tasks = [t for t in tasks if not t._done]
-            ready = self._policy.collect(self._nodes, now, tasks)
-            if ready:
-                # The first is ready now (collect just checked it); the rest are looked at again in turn.
-                if len(ready) > 1:
-                    cycle.extend(ready[1:])
-                return ready[0]
             if deadline is None:
                 self._idle()
             elif deadline <= now:
@@ -453,21 +502,70 @@ class Executor:
                 self._idle(deadline - now)
         return None
 
+    def _poll(self, resume: Callable[[Any], None]) -> Dispatchable | None:
+        """_next_ready for a _Worker: instead of waiting, it has `resume` called at the next wake-up."""
+        if self._is_shutdown or (self._ok is not None and not self._ok()):
+            return None
+        entity = self._pick()
+        if entity is None:
+            if self._idle_workers is None:
+                self._idle_workers = [resume]
+            else:
+                self._idle_workers.append(resume)
+        return entity
+
+    def _pick(self) -> Dispatchable | None:
+        """The next ready entity of this wait cycle, or of a new one (C1); None if nothing is ready."""
+        now = self._kernel.now
+        cycle = self._cycle
+        while cycle:
+            e = cycle.popleft()
+            if e.is_ready(now) and e.callback_group.can_execute(e):
+                return e
+        kernel = self._kernel
+        if self._order_layout != kernel.layout:  # an entity or node came or went: scan in the new order
+            self._order = self._policy.order(self._nodes)
+            self._order_layout = kernel.layout
+        ready = [e for e in self._order if e.is_ready(now) and e.callback_group.can_execute(e)]
+        tasks = self._tasks
+        if tasks:
+            tasks = self._tasks = [t for t in tasks if not t._done]
+            if tasks:
+                ready[:0] = [t for t in tasks if t.is_ready(now)]
+        if not ready:
+            return None
+        # The first is ready now (collect just checked it); the rest are looked at again in turn.
+        if len(ready) > 1:
+            cycle.extend(ready[1:])
+        return ready[0]
+
     def _execute(self, thread: SimThread, entity: Dispatchable, raw: bool) -> None:
-        job = entity.take()
+        job = self._begin(entity)
         if job is None:
             return
-        callback, args, cost = job
+        t0 = self._kernel.now
+        if job[2]:
+            self._kernel.wait(thread, job[2])  # the cost elapses first, then the body runs
+        self._complete(entity, job, t0, raw)
+
+    def _begin(self, entity: Dispatchable) -> Job | None:
+        """Take the entity's work and enter its callback group; None if there was nothing to take."""
+        job = entity.take()
+        if job is None:
+            return None
+        entity.callback_group.beginning_execution(entity)
+        kernel = self._kernel
+        if kernel.tracing:
+            kernel.emit("callback_start", entity.owner.fqn, entity.entity_id)
+        return job
+
+    def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool) -> None:
+        """Run the callback's body (its cost has elapsed), leave the group, count it."""
+        callback, args, _ = job
         kernel = self._kernel
         group = entity.callback_group
         owner = entity.owner
-        group.beginning_execution(entity)
-        t0 = kernel.now
-        if kernel.tracing:
-            kernel.emit("callback_start", owner.fqn, entity.entity_id)
         try:
-            if cost:
-                kernel.wait(thread, cost)
             result = callback(*args)
             if result is not None and isinstance(result, CoroutineType):
                 # An async callback (C7): it keeps its group until the coroutine ends.
@@ -497,6 +595,19 @@ class Executor:
             kernel.emit("callback_end", owner.fqn, entity.entity_id)
         if self._num_threads > 1:
             self.notify()  # the group is free again: another worker may take its entities
+
+    def _run_inline(self, entity: Dispatchable, job: Job, t0: int) -> None:
+        """A _Worker's callback body, on the thread carrying the event loop (it keeps it if it blocks)."""
+        thread = getcurrent()
+        saved_executor = thread.executor
+        saved_entity = thread.entity
+        thread.executor = self  # read by client.call() to detect a deadlock (E4)
+        thread.entity = entity
+        try:
+            self._complete(entity, job, t0, False)  # World API: a CallbackError stops the run
+        finally:
+            thread.executor = saved_executor
+            thread.entity = saved_entity
 
     def statistics(self) -> ExecutorStatistics:
         return ExecutorStatistics(

@@ -95,7 +95,7 @@ class PublisherEventCallbacks:
 class EventQueue:
     """Undelivered QoS events of one endpoint, dispatched by its executor."""
 
-    __slots__ = ("_pending", "_wake", "busy_ns", "callback_group", "callbacks", "entity_id", "owner", "runs")
+    __slots__ = ("_pending", "busy_ns", "callback_group", "callbacks", "entity_id", "owner", "runs")
 
     def __init__(
         self,
@@ -109,7 +109,6 @@ class EventQueue:
         self.callbacks = callbacks
         self.callback_group = callback_group
         self._pending: deque[tuple[Callable[[Any], None], Any]] = deque()
-        self._wake = owner._wake
         self.runs = 0
         self.busy_ns = 0
 
@@ -120,7 +119,7 @@ class EventQueue:
         cb = getattr(self.callbacks, kind, None)
         if cb is not None:
             self._pending.append((cb, info))
-            self._wake()
+            self.owner._wake()
 
     def is_ready(self, now: int) -> bool:
         return bool(self._pending)

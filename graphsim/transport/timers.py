@@ -31,7 +31,6 @@ class Timer:
     ) -> None:
         self._kernel = kernel
         self.owner = owner
-        self._wake = owner._wake
         self._period = period_ns
         self.callback = callback
         self.entity_id = entity_id
@@ -112,7 +111,7 @@ class Timer:
 
     def _fire(self, wakeup: object) -> None:
         if wakeup is self._armed and not self._cancelled:  # not superseded by a reset() or cancel()
-            self._wake()
+            self.owner._wake()
 
     def statistics(self) -> TimerStatistics:
         return TimerStatistics(node=self.owner.fqn, period_ns=self._period, calls=self.calls, busy_ns=self.busy_ns)

@@ -51,7 +51,7 @@ class EndpointOwner(Protocol):
     @property
     def fqn(self) -> str: ...
 
-    def _wake(self) -> None: ...
+    _wake: Callable[[], None]
 
     def _endpoint_warning(self, text: str) -> None: ...
 
@@ -436,7 +436,13 @@ class Publisher:
             size = msg.serialized_size() if self._needs_size else 0
             self.sent_count += len(conns)
             for conn in conns:
-                conn.send(now, entry, size)
+                if conn.link is None:  # Connection.send, inlined for the ideal link
+                    conn.sent += 1
+                    sub = conn.sub
+                    sub.sent += 1
+                    sub._arrive(entry)
+                else:
+                    conn.send(now, entry, size)
         elif not self._incompatible and self._writer is None:
             self._count_drop("no_subscribers", n, None)
         for sub, reason in self._incompatible:
@@ -595,7 +601,6 @@ class Subscription:
         self._deadline: DeadlineMonitor | None = None
         self._limit = 0
         self._keep_last = True
-        self._wake = owner._wake
 
     def _configure(self) -> None:
         """Called once the profile is resolved (BEST_AVAILABLE needs the publishers)."""
@@ -650,7 +655,7 @@ class Subscription:
             self.high_water = len(hist)
         if k.tracing:
             k.emit("deliver", self.owner.fqn, self.entity_id, {"pub": entry[2], "n": entry[3]})
-        self._wake()
+        self.owner._wake()
 
     def _drop(self, reason: str, entry: Entry) -> None:
         self.dropped[reason] = self.dropped.get(reason, 0) + 1
