@@ -42,7 +42,14 @@ def ns_to_seconds(ns: int) -> float:
 
 
 class Instrument(Protocol):
-    """Receives every trace event. `fields` is None or a dict of JSON scalars."""
+    """Receives every trace event. `fields` is None or a dict of JSON scalars.
+
+    An instrument may also have a `sink` attribute: a callable taking the event
+    as one flat list [t, kind, node, entity, n, *fields], the n fields
+    alternating names and values. When it is the only instrument, the kernel
+    calls that instead of record(): one call per event, no dict, and nothing
+    for the garbage collector (the list is temporary).
+    """
 
     def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None: ...
 
@@ -55,12 +62,13 @@ class Wakeup:
     bookkeeping; simpy's own step() would process them like any event.
     """
 
-    __slots__ = ("callbacks",)
+    __slots__ = ("callbacks", "reusable")
     _ok = True
     _value = None
 
     def __init__(self, callbacks: list[Callable[[Any], Any]]) -> None:
         self.callbacks: list[Callable[[Any], Any]] | None = callbacks
+        self.reusable = callbacks  # what Kernel.schedule() gives it back once processed
 
 
 class SimThread(greenlet):  # type: ignore[misc]
@@ -172,9 +180,10 @@ class Kernel:
         heappush(self.queue, (max(t_ns, self.now), NORMAL, next(self._eid), wakeup))
         return wakeup
 
-    def call_in(self, ns: int, fn: Callable[[Any], Any]) -> None:
-        """Run fn(event) in the event loop ns from now (0: after what is already due now)."""
-        heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), Wakeup([fn])))
+    def schedule(self, wakeup: Wakeup, ns: int) -> None:
+        """Process `wakeup` ns from now again (its owner keeps one and waits for one thing at a time)."""
+        wakeup.callbacks = wakeup.reusable
+        heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), wakeup))
 
     def trigger(self, callbacks: list[Callable[[Any], Any]]) -> None:
         """Run the callbacks in the event loop after what is already due now (what Event.succeed() does)."""
@@ -339,6 +348,7 @@ class Kernel:
         self.closed = True
         self.tracing = False
         self._instruments = []
+        self.__dict__.pop("emit", None)
         for thread in self.threads:
             if thread and not thread.dead:
                 try:
@@ -351,8 +361,30 @@ class Kernel:
     def add_instrument(self, instrument: Instrument) -> None:
         self._instruments.append(instrument)
         self.tracing = True
+        self._bind_emit()
 
-    def emit(self, kind: str, node: str, entity: str, fields: dict[str, Any] | None = None) -> None:
+    def _bind_emit(self) -> None:
+        """With one instrument that offers a `sink` for event tuples, emit() hands it the tuple directly."""
+        self.__dict__.pop("emit", None)
+        sink = getattr(self._instruments[0], "sink", None) if len(self._instruments) == 1 else None
+        if sink is not None:
+            def emit(kind: str, node: str, entity: str, *fields: Any) -> None:
+                sink([self.now, kind, node, entity, len(fields), *fields])
+
+            self.emit = emit  # type: ignore[method-assign]
+
+    def emit(self, kind: str, node: str, entity: str, *fields: Any) -> None:
+        """Hand a trace event to the instruments; `fields` alternate names and values: "pub", 3, "n", 7.
+
+        Callers check `tracing` first, so a stats-only run pays nothing. Flat
+        values, not a dict, because a trace holds millions of events.
+        """
         t = self.now
+        as_dict = dict(zip(fields[::2], fields[1::2])) if fields else None
         for inst in self._instruments:
-            inst.record(t, kind, node, entity, fields)
+            inst.record(t, kind, node, entity, as_dict)
+
+
+def flat_fields(fields: dict[str, Any]) -> tuple[Any, ...]:
+    """A dict of event fields as emit() takes them: names and values alternating."""
+    return tuple(x for item in fields.items() for x in item)

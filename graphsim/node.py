@@ -111,6 +111,7 @@ class Node:
         self._node_name = validate_node_name(name)
         self._node_namespace = validate_namespace(namespace)
         self._fqn = fully_qualified_node_name(self._node_name, self._node_namespace)
+        self.fqn = self._fqn  # "/ns/name"; an attribute, as the trace reads it on every event
         self._remap = Remapping(remappings)
         self._on_exception = on_exception
         self.crashed = False
@@ -137,10 +138,6 @@ class Node:
         self._rosout: Publisher | None = None
 
     # -- identity --------------------------------------------------------------------
-    @property
-    def fqn(self) -> str:
-        return self._fqn
-
     def get_name(self) -> str:
         return self._node_name
 
@@ -253,7 +250,7 @@ class Node:
         self._order = None
         self._kernel.layout += 1
         if self._kernel.tracing:
-            self._kernel.emit("create", self._fqn, entity_id, {"what": "timer", "period": period})
+            self._kernel.emit("create", self._fqn, entity_id, "what", "timer", "period", period)
         return timer
 
     def create_service(
@@ -282,7 +279,7 @@ class Node:
         self._order = None
         self._kernel.layout += 1
         if self._kernel.tracing:
-            self._kernel.emit("create", self._fqn, entity_id, {"what": "service", "type": srv_type._type})
+            self._kernel.emit("create", self._fqn, entity_id, "what", "service", "type", srv_type._type)
         srv._attach()
         return srv
 
@@ -305,7 +302,7 @@ class Node:
         self._order = None
         self._kernel.layout += 1
         if self._kernel.tracing:
-            self._kernel.emit("create", self._fqn, entity_id, {"what": "client", "type": srv_type._type})
+            self._kernel.emit("create", self._fqn, entity_id, "what", "client", "type", srv_type._type)
         client._attach()
         return client
 
@@ -631,7 +628,7 @@ class Node:
             return
         self.crashed = True
         if self._kernel.tracing:
-            self._kernel.emit("node_crashed", self._fqn, entity, {"error": error or reason})
+            self._kernel.emit("node_crashed", self._fqn, entity, "error", error or reason)
         self._logger.error(f"node crashed: {reason}")
         for pub in self._publishers:
             pub._crash()
@@ -676,7 +673,7 @@ class Node:
     def _trace_create(self, entity_id: str, what: str, type_name: str, qos: QoSProfile, gid: int) -> None:
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id,
-                              {"what": what, "type": type_name, "qos": qos.short(), "gid": gid})
+                              "what", what, "type", type_name, "qos", qos.short(), "gid", gid)
 
     def _trace_destroy(self, entity_id: str) -> None:
         if self._kernel.tracing:

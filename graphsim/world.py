@@ -116,7 +116,7 @@ class World:
                                    "cannot tell them apart")
         self._nodes.append(node)
         if self.kernel.tracing:
-            self.kernel.emit("create", node.fqn, "node", {"what": "node"})
+            self.kernel.emit("create", node.fqn, "node", "what", "node")
 
     def _track_executor(self, executor: Executor) -> None:
         if executor not in self._executors:
@@ -201,7 +201,7 @@ class World:
         record = LogRecord(self.kernel.now, severity, name, text)
         self.logs.append(record)
         if self.kernel.tracing:
-            self.kernel.emit("log", name, "rosout", {"level": severity.name, "text": text})
+            self.kernel.emit("log", name, "rosout", "level", severity.name, "text", text)
         if self._log_stream is not None:
             print(record.line(), file=self._log_stream)
 

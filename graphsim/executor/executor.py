@@ -20,7 +20,7 @@ import simpy
 from greenlet import GreenletExit, getcurrent
 
 from graphsim.errors import CallbackError, GraphsimError
-from graphsim.kernel import Kernel, SimThread, current_thread, seconds_to_ns
+from graphsim.kernel import Kernel, SimThread, Wakeup, current_thread, seconds_to_ns
 from graphsim.stats import ExecutorStatistics
 from graphsim.transport.futures import Future
 
@@ -217,13 +217,15 @@ class _Worker:
     carries the loop on (see Kernel). So a callback costs no thread switch.
     """
 
-    __slots__ = ("_entity", "_executor", "_job", "_t0")
+    __slots__ = ("_entity", "_executor", "_job", "_resume", "_t0", "_wakeup")
 
     def __init__(self, executor: Executor) -> None:
         self._executor = executor
         self._entity: Dispatchable | None = None  # whose cost is elapsing
         self._job: Job | None = None
         self._t0 = 0
+        self._resume = self.resume
+        self._wakeup = Wakeup([self._resume])  # it waits for one thing at a time, so one Wakeup does
 
     def resume(self, _: object = None) -> None:
         ex = self._executor
@@ -232,14 +234,18 @@ class _Worker:
         entity = self._entity
         if entity is not None:  # its cost has elapsed
             self._entity = None
-            ex._run_inline(entity, self._job, self._t0)  # type: ignore[arg-type]
+            ex._complete(entity, self._job, self._t0, False, getcurrent())  # type: ignore[arg-type]
             if queue[0][0] <= kernel.now:
-                kernel.call_in(0, self.resume)  # others have work due now: let them go first
+                kernel.schedule(self._wakeup, 0)  # others have work due now: let them go first
                 return
-        while True:
-            entity = ex._poll(self.resume)
-            if entity is None:
-                return  # idle until woken, or shut down
+        while not ex._is_shutdown:  # (World-API executors have no ok() to ask)
+            entity = ex._pick()
+            if entity is None:  # idle: resumed by the next notify()
+                if ex._idle_workers is None:
+                    ex._idle_workers = [self._resume]
+                else:
+                    ex._idle_workers.append(self._resume)
+                return
             job = ex._begin(entity)
             if job is not None:
                 t0 = kernel.now
@@ -247,11 +253,11 @@ class _Worker:
                     self._entity = entity
                     self._job = job
                     self._t0 = t0
-                    kernel.call_in(job[2], self.resume)
+                    kernel.schedule(self._wakeup, job[2])
                     return
-                ex._run_inline(entity, job, t0)
+                ex._complete(entity, job, t0, False, getcurrent())
             if queue[0][0] <= kernel.now:
-                kernel.call_in(0, self.resume)
+                kernel.schedule(self._wakeup, 0)
                 return
 
 
@@ -502,18 +508,6 @@ class Executor:
                 self._idle(deadline - now)
         return None
 
-    def _poll(self, resume: Callable[[Any], None]) -> Dispatchable | None:
-        """_next_ready for a _Worker: instead of waiting, it has `resume` called at the next wake-up."""
-        if self._is_shutdown or (self._ok is not None and not self._ok()):
-            return None
-        entity = self._pick()
-        if entity is None:
-            if self._idle_workers is None:
-                self._idle_workers = [resume]
-            else:
-                self._idle_workers.append(resume)
-        return entity
-
     def _pick(self) -> Dispatchable | None:
         """The next ready entity of this wait cycle, or of a new one (C1); None if nothing is ready."""
         now = self._kernel.now
@@ -522,22 +516,28 @@ class Executor:
             e = cycle.popleft()
             if e.is_ready(now) and e.callback_group.can_execute(e):
                 return e
+        # A new wait cycle: the first ready entity runs now, the others are looked at again in turn.
         kernel = self._kernel
         if self._order_layout != kernel.layout:  # an entity or node came or went: scan in the new order
             self._order = self._policy.order(self._nodes)
             self._order_layout = kernel.layout
-        ready = [e for e in self._order if e.is_ready(now) and e.callback_group.can_execute(e)]
+        first: Dispatchable | None = None
         tasks = self._tasks
         if tasks:
             tasks = self._tasks = [t for t in tasks if not t._done]
-            if tasks:
-                ready[:0] = [t for t in tasks if t.is_ready(now)]
-        if not ready:
-            return None
-        # The first is ready now (collect just checked it); the rest are looked at again in turn.
-        if len(ready) > 1:
-            cycle.extend(ready[1:])
-        return ready[0]
+            for t in tasks:
+                if t.is_ready(now):
+                    if first is None:
+                        first = t
+                    else:
+                        cycle.append(t)
+        for e in self._order:
+            if e.is_ready(now) and e.callback_group.can_execute(e):
+                if first is None:
+                    first = e
+                else:
+                    cycle.append(e)
+        return first
 
     def _execute(self, thread: SimThread, entity: Dispatchable, raw: bool) -> None:
         job = self._begin(entity)
@@ -559,12 +559,19 @@ class Executor:
             kernel.emit("callback_start", entity.owner.fqn, entity.entity_id)
         return job
 
-    def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool) -> None:
-        """Run the callback's body (its cost has elapsed), leave the group, count it."""
+    def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool, inline: SimThread | None = None) -> None:
+        """Run the callback's body (its cost has elapsed), leave the group, count it.
+
+        `inline`: the driver a _Worker runs it on, which is the callback's thread
+        while it runs (and keeps it if the body blocks).
+        """
         callback, args, _ = job
         kernel = self._kernel
         group = entity.callback_group
         owner = entity.owner
+        if inline is not None:
+            inline.executor = self  # read by client.call() to detect a deadlock (E4)
+            inline.entity = entity
         try:
             result = callback(*args)
             if result is not None and isinstance(result, CoroutineType):
@@ -576,15 +583,19 @@ class Executor:
                 task._step()
         except Exception as exc:
             group.ending_execution(entity)
+            if inline is not None:
+                inline.executor = inline.entity = None
             if raw:
                 raise
             if not owner._callback_failed(entity, exc):
                 if kernel.tracing:
                     kernel.emit("callback_error", owner.fqn, entity.entity_id,
-                                {"error": f"{type(exc).__name__}: {exc}"})
+                                "error", f"{type(exc).__name__}: {exc}")
                 raise CallbackError(owner.fqn, entity.entity_id, kernel.now, exc) from exc
             self.notify()
             return
+        if inline is not None:
+            inline.executor = inline.entity = None  # a driver between callbacks runs none
         group.ending_execution(entity)
         dt = kernel.now - t0
         entity.runs += 1
@@ -595,19 +606,6 @@ class Executor:
             kernel.emit("callback_end", owner.fqn, entity.entity_id)
         if self._num_threads > 1:
             self.notify()  # the group is free again: another worker may take its entities
-
-    def _run_inline(self, entity: Dispatchable, job: Job, t0: int) -> None:
-        """A _Worker's callback body, on the thread carrying the event loop (it keeps it if it blocks)."""
-        thread = getcurrent()
-        saved_executor = thread.executor
-        saved_entity = thread.entity
-        thread.executor = self  # read by client.call() to detect a deadlock (E4)
-        thread.entity = entity
-        try:
-            self._complete(entity, job, t0, False)  # World API: a CallbackError stops the run
-        finally:
-            thread.executor = saved_executor
-            thread.entity = saved_entity
 
     def statistics(self) -> ExecutorStatistics:
         return ExecutorStatistics(

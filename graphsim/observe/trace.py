@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
 
@@ -22,47 +22,69 @@ from graphsim.errors import GraphsimError
 TRACE_FORMAT = 1
 _RESERVED = ("seq", "t", "kind", "node", "entity")
 
-Event = tuple[int, str, str, str, dict[str, Any] | None]
+# One event as the kernel hands it over: (t, kind, node, entity, n, *fields), the n fields alternating
+# names and values: (5, "deliver", "/s", "sub:/t", 4, "pub", 3, "n", 7).
+Record = list[Any]
+Event = tuple[int, str, str, str, tuple[Any, ...]]  # (t, kind, node, entity, fields)
+
+_ENCODER = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=False)
 
 
 def canonical_line(seq: int, event: Event) -> str:
     t, kind, node, entity, fields = event
     obj: dict[str, Any] = {"seq": seq, "t": t, "kind": kind, "node": node, "entity": entity}
-    if fields:
-        obj.update(fields)
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    for i in range(0, len(fields), 2):
+        obj[fields[i]] = fields[i + 1]
+    return _ENCODER.encode(obj)
 
 
 class Recorder:
-    """An Instrument that keeps every event (as compact tuples) and can stream it.
+    """An Instrument that keeps every event and can stream it.
 
-    With `stream`, each event is written as a line when it happens and the
-    digest is computed on the way; with keep=False nothing stays in memory.
+    Kept events live in one flat list, record after record (see Record): no
+    object per event, so a trace of millions of events is compact and the
+    garbage collector has nothing to look at. With `stream`, each event is
+    written as a line when it happens and the digest is computed on the way;
+    with keep=False nothing stays in memory.
     """
 
     def __init__(self, *, keep: bool = True, stream: IO[str] | None = None) -> None:
         self._keep = keep
-        self._events: list[Event] = []
+        self._flat: list[Any] = []
         self._stream = stream
         self._hash = hashlib.sha256() if stream is not None else None
         self._count = 0
+        # What the kernel hands each Record to (see graphsim.kernel.Instrument).
+        self.sink: Callable[[Record], None] = self._flat.extend if stream is None and keep else self._take
 
     def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None:
-        event = (t, kind, node, entity, fields)
+        items = [x for item in fields.items() for x in item] if fields else []
+        self.sink([t, kind, node, entity, len(items), *items])
+
+    def _take(self, record: Record) -> None:
         if self._keep:
-            self._events.append(event)
+            self._flat.extend(record)
         if self._stream is not None:
-            line = canonical_line(self._count, event) + "\n"
+            line = canonical_line(self._count, _event(record, 0)) + "\n"
             self._stream.write(line)
             self._hash.update(line.encode())  # type: ignore[union-attr]
         self._count += 1
 
     def __len__(self) -> int:
-        return self._count
+        if self.sink == self._take:
+            return self._count
+        return sum(1 for _ in self._iter_events())
+
+    def _iter_events(self) -> Iterator[Event]:
+        flat = self._flat
+        i = 0
+        while i < len(flat):
+            yield _event(flat, i)
+            i += 5 + flat[i + 4]
 
     def lines(self) -> Iterator[str]:
         self._require_kept()
-        for seq, event in enumerate(self._events):
+        for seq, event in enumerate(self._iter_events()):
             yield canonical_line(seq, event)
 
     def events(self) -> list[dict[str, Any]]:
@@ -87,6 +109,11 @@ class Recorder:
     def _require_kept(self) -> None:
         if not self._keep:
             raise GraphsimError("this Recorder was made with keep=False; read the streamed file instead")
+
+
+def _event(flat: list[Any], i: int) -> Event:
+    n = flat[i + 4]
+    return flat[i], flat[i + 1], flat[i + 2], flat[i + 3], tuple(flat[i + 5:i + 5 + n])
 
 
 def make_header(

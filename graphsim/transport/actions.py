@@ -224,7 +224,7 @@ class ActionServer:
         for srv in (self._goal_srv, self._cancel_srv, self._result_srv):
             srv._attach()
         if self._kernel.tracing:
-            self._kernel.emit("create", node.fqn, self.entity_id, {"what": "action_server", "type": action_type._type})
+            self._kernel.emit("create", node.fqn, self.entity_id, "what", "action_server", "type", action_type._type)
         node._add_waitable(self)
 
     # -- the waitable ------------------------------------------------------------------
@@ -378,7 +378,7 @@ class ActionServer:
     def _trace_goal(self, goal_id: Message, event: str, before: str, after: str) -> None:
         if self._kernel.tracing:
             self._kernel.emit("goal", self._node.fqn, self.entity_id,
-                              {"goal": _uuid_hex(goal_id), "event": event, "from": before, "to": after})
+                              "goal", _uuid_hex(goal_id), "event", event, "from", before, "to", after)
 
     # -- lifecycle ----------------------------------------------------------------------------
     @property
@@ -486,7 +486,7 @@ class ActionClient:
         for c in (self._goal_client, self._cancel_client, self._result_client):
             c._attach()
         if self._kernel.tracing:
-            self._kernel.emit("create", node.fqn, self.entity_id, {"what": "action_client", "type": action_type._type})
+            self._kernel.emit("create", node.fqn, self.entity_id, "what", "action_client", "type", action_type._type)
         node._add_waitable(self)
 
     # -- the waitable (rclpy's order: feedback, status, goal, cancel, result) --------------------

@@ -258,7 +258,7 @@ class Client(_ServiceEndpoint):
                     del self._pending[seq]
                     self.timed_out += 1
                     if kernel.tracing:
-                        kernel.emit("request_timeout", self.owner.fqn, self.entity_id, {"seq": seq})
+                        kernel.emit("request_timeout", self.owner.fqn, self.entity_id, "seq", seq)
                     future.set_exception(ServiceTimeoutError(
                         f"no response from {self.srv_name} within {timeout_sec:g} s (request #{seq}); ROS never "
                         "tells a client that its server died, so graphsim's deadline gave up"))
@@ -309,7 +309,7 @@ class Client(_ServiceEndpoint):
         if pending is None:
             self._replies.dropped["unmatched_response"] = self._replies.dropped.get("unmatched_response", 0) + 1
             if kernel.tracing:
-                kernel.emit("drop", self.owner.fqn, self.entity_id, {"reason": "unmatched_response", "seq": env.seq})
+                kernel.emit("drop", self.owner.fqn, self.entity_id, "reason", "unmatched_response", "seq", env.seq)
             return
         future, sent_at = pending
         self.latencies.append(kernel.now - sent_at)

@@ -15,7 +15,7 @@ from dataclasses import asdict
 from typing import Any, Protocol
 
 from graphsim.errors import DestroyedEntityError, GraphsimError
-from graphsim.kernel import Kernel
+from graphsim.kernel import Kernel, flat_fields
 from graphsim.msgs import type_name_of
 from graphsim.qos import (
     DurabilityPolicy,
@@ -61,7 +61,8 @@ def raise_qos_event(endpoint: Publisher | Subscription, event: str, kind: str, i
     """Trace a QoS event, then hand it to the endpoint's `kind` event callback, if it has one."""
     k = endpoint._kernel
     if k.tracing:
-        k.emit("qos_event", endpoint.owner.fqn, endpoint.entity_id, {"event": event, **extra, **asdict(info)})
+        k.emit("qos_event", endpoint.owner.fqn, endpoint.entity_id, "event", event,
+               *flat_fields({**extra, **asdict(info)}))
     if endpoint.events is not None:
         endpoint.events.push(kind, info)
 
@@ -283,7 +284,7 @@ class TopicGraph:
             pub.owner._endpoint_warning(text.format(sub.type_name, pub.type_name))
             sub.owner._endpoint_warning(text.format(pub.type_name, sub.type_name))
             if k.tracing:
-                k.emit("incompatible", sub.owner.fqn, sub.entity_id, {"pub": pub.gid, "sub": sub.gid, "policy": "TYPE"})
+                k.emit("incompatible", sub.owner.fqn, sub.entity_id, "pub", pub.gid, "sub", sub.gid, "policy", "TYPE")
             return
         compat = check_compatibility(pub.qos_profile, sub.qos_profile)
         if not compat.compatible:
@@ -295,7 +296,7 @@ class TopicGraph:
                     "incompatible",
                     sub.owner.fqn,
                     sub.entity_id,
-                    {"pub": pub.gid, "sub": sub.gid, "policy": compat.policy, "reason": compat.reason},
+                    "pub", pub.gid, "sub", sub.gid, "policy", compat.policy, "reason", compat.reason,
                 )
             return
         conn = Connection(pub, sub, self._link_state(pub, sub))
@@ -305,7 +306,7 @@ class TopicGraph:
             sub._alive_writers[pub.gid] = True
         pub._refresh_size_need()
         if k.tracing:
-            k.emit("match", sub.owner.fqn, sub.entity_id, {"pub": pub.gid, "sub": sub.gid})
+            k.emit("match", sub.owner.fqn, sub.entity_id, "pub", pub.gid, "sub", sub.gid)
         # A5: a late-joining TRANSIENT_LOCAL subscription gets the writer's history first.
         wants_history = sub.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
         if late_subscriber and pub._writer is not None and wants_history:
@@ -424,7 +425,7 @@ class Publisher:
         n = self.published
         entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg)
         if k.tracing:
-            k.emit("publish", self.owner.fqn, self.entity_id, {"pub": self.gid, "n": n})
+            k.emit("publish", self.owner.fqn, self.entity_id, "pub", self.gid, "n", n)
         if self._deadline is not None:
             self._deadline.last = now
         if self._liveliness is not None:
@@ -460,7 +461,7 @@ class Publisher:
         n = self.published
         entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg)
         if k.tracing:
-            k.emit("publish", self.owner.fqn, self.entity_id, {"pub": self.gid, "n": n, "to": sub_gid})
+            k.emit("publish", self.owner.fqn, self.entity_id, "pub", self.gid, "n", n, "to", sub_gid)
         for conn in self._connections:
             if conn.sub.gid == sub_gid:
                 self.sent_count += 1
@@ -486,10 +487,11 @@ class Publisher:
         self.dropped[reason] = self.dropped.get(reason, 0) + 1
         k = self._kernel
         if k.tracing:
-            fields: dict[str, Any] = {"reason": reason, "pub": self.gid, "n": n}
-            if sub is not None:
-                fields["sub"] = sub.gid
-            k.emit("drop", self.owner.fqn, self.entity_id, fields)
+            if sub is None:
+                k.emit("drop", self.owner.fqn, self.entity_id, "reason", reason, "pub", self.gid, "n", n)
+            else:
+                k.emit("drop", self.owner.fqn, self.entity_id, "reason", reason, "pub", self.gid, "n", n,
+                       "sub", sub.gid)
 
     def _refresh_size_need(self) -> None:
         self._needs_size = any(c.link is not None and c.link.bandwidth for c in self._connections)
@@ -654,14 +656,14 @@ class Subscription:
         if len(hist) > self.high_water:
             self.high_water = len(hist)
         if k.tracing:
-            k.emit("deliver", self.owner.fqn, self.entity_id, {"pub": entry[2], "n": entry[3]})
+            k.emit("deliver", self.owner.fqn, self.entity_id, "pub", entry[2], "n", entry[3])
         self.owner._wake()
 
     def _drop(self, reason: str, entry: Entry) -> None:
         self.dropped[reason] = self.dropped.get(reason, 0) + 1
         k = self._kernel
         if k.tracing:
-            k.emit("drop", self.owner.fqn, self.entity_id, {"reason": reason, "pub": entry[2], "n": entry[3]})
+            k.emit("drop", self.owner.fqn, self.entity_id, "reason", reason, "pub", entry[2], "n", entry[3])
 
     def is_ready(self, now: int) -> bool:
         return bool(self._history)
@@ -681,7 +683,7 @@ class Subscription:
             self.taken += 1
             self.latencies.append(now - entry[0])
             if k.tracing:
-                k.emit("take", self.owner.fqn, self.entity_id, {"pub": entry[2], "n": entry[3]})
+                k.emit("take", self.owner.fqn, self.entity_id, "pub", entry[2], "n", entry[3])
             msg = entry[4]
             cost = self._cost
             return self.callback, (msg,), cost if cost.__class__ is int else cost(msg)  # type: ignore[operator]
@@ -693,7 +695,7 @@ class Subscription:
         self._history.append(entry)
         self.delivered += 1
         if self._kernel.tracing:
-            self._kernel.emit("deliver", self.owner.fqn, self.entity_id, {"pub": entry[2], "n": entry[3]})
+            self._kernel.emit("deliver", self.owner.fqn, self.entity_id, "pub", entry[2], "n", entry[3])
 
     # -- events and lifecycle ------------------------------------------------------
     def _on_incompatible(self, policy: str) -> None:
