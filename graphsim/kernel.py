@@ -137,6 +137,8 @@ def current_thread() -> SimThread | None:
     return None
 
 
+_DONE: Any = iter(())  # the loop's position when the current event has no callbacks left
+
 _OUTSIDE = (
     "a blocking call (graphsim.sleep, a cost, a wait) was made outside a simulated "
     "callback or program; call it from a callback, or advance time with world.run(until=...)"
@@ -162,6 +164,9 @@ class Kernel:
         self._ids: dict[str, int] = {}
         # Checked on the hot path before building an event; False = stats only.
         self.tracing = False
+        # Where a trace record [t, kind, node, entity, n, *fields] goes: emit() without the call, for the
+        # hottest events (publish, deliver, take, drop, callback start and end). Valid while tracing.
+        self.sink: Callable[[list[Any]], None] = self._record_all
         self.threads: list[SimThread] = []  # kept so none is collected (and unwound) mid-run
         self.layout = 0  # bumped whenever an entity or a node comes or goes (executors cache scan orders)
         self.closed = False
@@ -171,7 +176,7 @@ class Kernel:
         self._home: Any = None
         self._stop: Wakeup | None = None
         self._event: Any = Wakeup([])
-        self._callbacks: Any = iter(())
+        self._callbacks: Any = _DONE
 
     # -- time -------------------------------------------------------------
     def call_at(self, t_ns: int, fn: Callable[[Any], Any]) -> Wakeup:
@@ -184,6 +189,11 @@ class Kernel:
         """Process `wakeup` ns from now again (its owner keeps one and waits for one thing at a time)."""
         wakeup.callbacks = wakeup.reusable
         heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), wakeup))
+
+    def schedule_at(self, wakeup: Wakeup, t_ns: int) -> None:
+        """schedule(), at absolute time t_ns (>= now)."""
+        wakeup.callbacks = wakeup.reusable
+        heappush(self.queue, (t_ns if t_ns > self.now else self.now, NORMAL, next(self._eid), wakeup))
 
     def trigger(self, callbacks: list[Callable[[Any], Any]]) -> None:
         """Run the callbacks in the event loop after what is already due now (what Event.succeed() does)."""
@@ -238,6 +248,7 @@ class Kernel:
         me = getcurrent()
         queue = self.queue
         env = self.env
+        done = _DONE
         while True:
             it = self._callbacks
             event = self._event
@@ -247,18 +258,28 @@ class Kernel:
                     if self._callbacks is not it:
                         break  # the loop went on elsewhere meanwhile: continue from where it is now
                 else:
-                    if not event._ok and not hasattr(event, "_defused"):
-                        exc = type(event._value)(*event._value.args)  # as simpy: a failure nobody handled
-                        exc.__cause__ = event._value
-                        raise exc
-                    t, _, _, event = heappop(queue)
-                    env._now = self.now = t
-                    self._event = event
-                    if event is self._stop:
-                        self._park(me)
-                        continue
-                    self._callbacks = iter(event.callbacks)
-                    event.callbacks = None
+                    while True:
+                        if not event._ok and not hasattr(event, "_defused"):
+                            exc = type(event._value)(*event._value.args)  # as simpy: a failure nobody handled
+                            exc.__cause__ = event._value
+                            raise exc
+                        t, _, _, event = heappop(queue)
+                        env._now = self.now = t
+                        self._event = event
+                        if event is self._stop:
+                            self._park(me)
+                            break
+                        callbacks = event.callbacks
+                        event.callbacks = None
+                        if len(callbacks) != 1:
+                            self._callbacks = iter(callbacks)
+                            break
+                        # The usual event, one callback: no iterator needed.
+                        self._callbacks = done
+                        it = done
+                        callbacks[0](event)
+                        if self._event is not event:
+                            break  # the loop went on elsewhere meanwhile: continue from where it is now
             except StopSimulation:
                 # As simpy: stopped from a callback, the event's other callbacks run when the world resumes.
                 event.callbacks = list(it)
@@ -267,7 +288,7 @@ class Kernel:
 
     def _park(self, me: SimThread) -> None:
         """End of a run: give control back to run()'s caller; the next run() resumes a spare driver."""
-        self._callbacks = iter(())
+        self._callbacks = _DONE
         self._spare.append(me)
         self._home.switch()
 
@@ -364,14 +385,26 @@ class Kernel:
         self._bind_emit()
 
     def _bind_emit(self) -> None:
-        """With one instrument that offers a `sink` for event tuples, emit() hands it the tuple directly."""
+        """With one instrument that offers a `sink` for records, emit() hands it the record directly."""
         self.__dict__.pop("emit", None)
         sink = getattr(self._instruments[0], "sink", None) if len(self._instruments) == 1 else None
-        if sink is not None:
-            def emit(kind: str, node: str, entity: str, *fields: Any) -> None:
-                sink([self.now, kind, node, entity, len(fields), *fields])
+        if sink is None:
+            self.sink = self._record_all
+            return
+        self.sink = sink
 
-            self.emit = emit  # type: ignore[method-assign]
+        def emit(kind: str, node: str, entity: str, *fields: Any) -> None:
+            sink([self.now, kind, node, entity, len(fields), *fields])
+
+        self.emit = emit  # type: ignore[method-assign]
+
+    def _record_all(self, record: list[Any]) -> None:
+        """A record to every instrument's record(), fields as a dict."""
+        t, kind, node, entity, n = record[:5]
+        fields = record[5:5 + n]
+        as_dict = dict(zip(fields[::2], fields[1::2])) if n else None
+        for inst in self._instruments:
+            inst.record(t, kind, node, entity, as_dict)
 
     def emit(self, kind: str, node: str, entity: str, *fields: Any) -> None:
         """Hand a trace event to the instruments; `fields` alternate names and values: "pub", 3, "n", 7.
@@ -379,10 +412,7 @@ class Kernel:
         Callers check `tracing` first, so a stats-only run pays nothing. Flat
         values, not a dict, because a trace holds millions of events.
         """
-        t = self.now
-        as_dict = dict(zip(fields[::2], fields[1::2])) if fields else None
-        for inst in self._instruments:
-            inst.record(t, kind, node, entity, as_dict)
+        self._record_all([self.now, kind, node, entity, len(fields), *fields])
 
 
 def flat_fields(fields: dict[str, Any]) -> tuple[Any, ...]:

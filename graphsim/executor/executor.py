@@ -556,7 +556,7 @@ class Executor:
         entity.callback_group.beginning_execution(entity)
         kernel = self._kernel
         if kernel.tracing:
-            kernel.emit("callback_start", entity.owner.fqn, entity.entity_id)
+            kernel.sink([kernel.now, "callback_start", entity.owner.fqn, entity.entity_id, 0])  # emit(), inlined
         return job
 
     def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool, inline: SimThread | None = None) -> None:
@@ -603,7 +603,7 @@ class Executor:
         self.callbacks += 1
         self.busy_ns += dt
         if kernel.tracing:
-            kernel.emit("callback_end", owner.fqn, entity.entity_id)
+            kernel.sink([kernel.now, "callback_end", owner.fqn, entity.entity_id, 0])
         if self._num_threads > 1:
             self.notify()  # the group is free again: another worker may take its entities
 

@@ -12,7 +12,7 @@ from collections.abc import Callable
 from typing import Any
 
 from graphsim.errors import DestroyedEntityError
-from graphsim.kernel import Kernel
+from graphsim.kernel import Kernel, Wakeup
 from graphsim.stats import TimerStatistics
 
 
@@ -39,7 +39,7 @@ class Timer:
         self._next = kernel.now + period_ns
         self._cancelled = not autostart
         self._destroyed = False
-        self._armed: object = None  # the pending wake-up; an older one that fires is ignored
+        self._armed: Wakeup | None = None  # the pending wake-up; an older one that fires is ignored
         self.calls = 0
         self.runs = 0
         self.busy_ns = 0
@@ -107,7 +107,11 @@ class Timer:
         return self.callback, (), cost if cost.__class__ is int else cost(None)  # type: ignore[operator]
 
     def _arm(self) -> None:
-        self._armed = self._kernel.call_at(self._next, self._fire)
+        armed = self._armed
+        if armed is not None and armed.callbacks is None:  # processed: the same Wakeup can wait again
+            self._kernel.schedule_at(armed, self._next)
+        else:
+            self._armed = self._kernel.call_at(self._next, self._fire)
 
     def _fire(self, wakeup: object) -> None:
         if wakeup is self._armed and not self._cancelled:  # not superseded by a reset() or cancel()

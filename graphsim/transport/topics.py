@@ -425,7 +425,7 @@ class Publisher:
         n = self.published
         entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg)
         if k.tracing:
-            k.emit("publish", self.owner.fqn, self.entity_id, "pub", self.gid, "n", n)
+            k.sink([now, "publish", self.owner.fqn, self.entity_id, 4, "pub", self.gid, "n", n])  # emit(), inlined
         if self._deadline is not None:
             self._deadline.last = now
         if self._liveliness is not None:
@@ -656,14 +656,14 @@ class Subscription:
         if len(hist) > self.high_water:
             self.high_water = len(hist)
         if k.tracing:
-            k.emit("deliver", self.owner.fqn, self.entity_id, "pub", entry[2], "n", entry[3])
+            k.sink([now, "deliver", self.owner.fqn, self.entity_id, 4, "pub", entry[2], "n", entry[3]])
         self.owner._wake()
 
     def _drop(self, reason: str, entry: Entry) -> None:
         self.dropped[reason] = self.dropped.get(reason, 0) + 1
         k = self._kernel
         if k.tracing:
-            k.emit("drop", self.owner.fqn, self.entity_id, "reason", reason, "pub", entry[2], "n", entry[3])
+            k.sink([k.now, "drop", self.owner.fqn, self.entity_id, 6, "reason", reason, "pub", entry[2], "n", entry[3]])
 
     def is_ready(self, now: int) -> bool:
         return bool(self._history)
@@ -683,7 +683,7 @@ class Subscription:
             self.taken += 1
             self.latencies.append(now - entry[0])
             if k.tracing:
-                k.emit("take", self.owner.fqn, self.entity_id, "pub", entry[2], "n", entry[3])
+                k.sink([now, "take", self.owner.fqn, self.entity_id, 4, "pub", entry[2], "n", entry[3]])
             msg = entry[4]
             cost = self._cost
             return self.callback, (msg,), cost if cost.__class__ is int else cost(msg)  # type: ignore[operator]
