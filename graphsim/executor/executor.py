@@ -246,9 +246,12 @@ class _Worker:
                 else:
                     ex._idle_workers.append(self._resume)
                 return
-            job = ex._begin(entity)
+            job = entity.take()  # Executor._begin, inlined
             if job is not None:
+                entity.callback_group.beginning_execution(entity)
                 t0 = kernel.now
+                if kernel.tracing:
+                    kernel.sink([t0, "callback_start", entity.owner.fqn, entity.entity_id, 0])
                 if job[2]:
                     self._entity = entity
                     self._job = job

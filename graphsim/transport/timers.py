@@ -102,7 +102,11 @@ class Timer:
             nxt = now
         self._next = nxt
         self.calls += 1
-        self._arm()
+        armed = self._armed
+        if armed is not None and armed.callbacks is None:  # _arm(), inlined
+            self._kernel.schedule_at(armed, nxt)
+        else:
+            self._armed = self._kernel.call_at(nxt, self._fire)
         cost = self._cost
         return self.callback, (), cost if cost.__class__ is int else cost(None)  # type: ignore[operator]
 

@@ -642,8 +642,13 @@ class Subscription:
             self._deadline.last = now
         hist = self._history
         if len(hist) >= self._limit or self._backlog:
-            if self._keep_last:
-                self._drop("queue_full", hist.popleft())
+            if self._keep_last:  # the oldest sample makes room (A1): _drop, inlined
+                oldest = hist.popleft()
+                dropped = self.dropped
+                dropped["queue_full"] = dropped.get("queue_full", 0) + 1
+                if k.tracing:
+                    k.sink([now, "drop", self.owner.fqn, self.entity_id, 6, "reason", "queue_full",
+                            "pub", oldest[2], "n", oldest[3]])
             elif self._reliable:
                 self._backlog.append(entry)
                 self.in_flight += 1
