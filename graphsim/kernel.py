@@ -402,7 +402,7 @@ class Kernel:
         """A record to every instrument's record(), fields as a dict."""
         t, kind, node, entity, n = record[:5]
         fields = record[5:5 + n]
-        as_dict = dict(zip(fields[::2], fields[1::2])) if n else None
+        as_dict = dict(zip(fields[::2], fields[1::2], strict=True)) if n else None
         for inst in self._instruments:
             inst.record(t, kind, node, entity, as_dict)
 
