@@ -168,7 +168,6 @@ class Kernel:
         # hottest events (publish, deliver, take, drop, callback start and end). Valid while tracing.
         self.sink: Callable[[list[Any]], None] = self._record_all
         self.threads: list[SimThread] = []  # kept so none is collected (and unwound) mid-run
-        self.layout = 0  # bumped whenever an entity or a node comes or goes (executors cache scan orders)
         self.closed = False
         # The event loop's state, shared by its drivers (see _drive).
         self._drivers: list[SimThread] = []

@@ -218,8 +218,7 @@ class Node:
                            callback_group=callback_group or self.default_callback_group, cost=compiled,
                            event_callbacks=event_callbacks)
         self._subscriptions.append(sub)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         self._add_events(sub.events)
         self._world.topics.resolve_subscription(sub)
         self._trace_create(sub.entity_id, "subscription", sub.type_name, sub.qos_profile, sub.gid)
@@ -247,8 +246,7 @@ class Node:
                       callback_group=callback_group or self.default_callback_group,
                       autostart=autostart, cost=compiled)
         self._timers.append(timer)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id, "what", "timer", "period", period)
         return timer
@@ -276,8 +274,7 @@ class Node:
         srv = Service(self._world.services, self, srv_type, name, callback, qos_from(qos_profile), entity_id,
                       callback_group=callback_group or self.default_callback_group, cost=compiled)
         self._services.append(srv)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id, "what", "service", "type", srv_type._type)
         srv._attach()
@@ -299,8 +296,7 @@ class Node:
         client = Client(self._world.services, self, srv_type, name, qos_from(qos_profile), entity_id,
                         callback_group=callback_group or self.default_callback_group)
         self._clients.append(client)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id, "what", "client", "type", srv_type._type)
         client._attach()
@@ -310,8 +306,7 @@ class Node:
         if service not in self._services:
             return False
         self._services.remove(service)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         service._destroy()
         self._trace_destroy(service.entity_id)
         return True
@@ -320,8 +315,7 @@ class Node:
         if client not in self._clients:
             return False
         self._clients.remove(client)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         client._destroy()
         self._trace_destroy(client.entity_id)
         return True
@@ -332,16 +326,14 @@ class Node:
         guard = GuardCondition(self, callback, self._entity_id("guard", str(len(self._guards))),
                                callback_group=callback_group or self.default_callback_group)
         self._guards.append(guard)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         return guard
 
     def destroy_guard_condition(self, guard: GuardCondition) -> bool:
         if guard not in self._guards:
             return False
         self._guards.remove(guard)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         return True
 
     def create_rate(self, frequency: float, clock: Any = None) -> Rate:
@@ -368,8 +360,7 @@ class Node:
         if subscription not in self._subscriptions:
             return False
         self._subscriptions.remove(subscription)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         subscription._kill("destroyed")
         self._remove_events(subscription.events)
         self._world.topics.remove(subscription)
@@ -380,8 +371,7 @@ class Node:
         if timer not in self._timers:
             return False
         self._timers.remove(timer)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         timer._destroy()
         self._trace_destroy(timer.entity_id)
         return True
@@ -567,6 +557,11 @@ class Node:
     def _endpoint_warning(self, text: str) -> None:
         self._logger.warn(text)
 
+    def _entities_changed(self) -> None:
+        self._order = None
+        if self._executor is not None:
+            self._executor._forget_order()
+
     def _dispatch_order(self) -> tuple[tuple[Any, ...], tuple[Any, ...]]:
         """(waitables, the rest) in the order a wait cycle looks at them (C1); cached, as the executor
         asks for it on every cycle and it changes only when entities are created or destroyed."""
@@ -581,15 +576,13 @@ class Node:
     def _add_waitable(self, waitable: Any) -> None:
         self._check_alive()
         self._action_waitables.append(waitable)
-        self._order = None
-        self._kernel.layout += 1
+        self._entities_changed()
         self._wake()
 
     def _remove_waitable(self, waitable: Any) -> None:
         if waitable in self._action_waitables:
             self._action_waitables.remove(waitable)
-            self._order = None
-        self._kernel.layout += 1
+            self._entities_changed()
 
     def get_service_names_and_types(self) -> list[tuple[str, list[str]]]:
         topics = self._world.services.requests.topics
@@ -661,14 +654,12 @@ class Node:
     def _add_events(self, q: EventQueue | None) -> None:
         if q is not None:
             self._event_queues.append(q)
-            self._order = None
-        self._kernel.layout += 1
+            self._entities_changed()
 
     def _remove_events(self, q: EventQueue | None) -> None:
         if q is not None and q in self._event_queues:
             self._event_queues.remove(q)
-            self._order = None
-        self._kernel.layout += 1
+            self._entities_changed()
 
     def _trace_create(self, entity_id: str, what: str, type_name: str, qos: QoSProfile, gid: int) -> None:
         if self._kernel.tracing:

@@ -53,7 +53,8 @@ class World:
         self.topics = TopicGraph(self.kernel, max_samples=max_samples)
         self.services = ServiceChannels(self.kernel, self.topics)
         self._nodes: list[Node] = []
-        self._executors: list[Executor] = []
+        self._node_names: dict[str, int] = {}  # fqn -> how many nodes have it (a graph may have 10^4 nodes)
+        self._executors: dict[Executor, None] = {}  # an ordered set
         self.logs: list[LogRecord] = []
         self._log_stream = log_stream
         self._failure: BaseException | None = None
@@ -107,7 +108,7 @@ class World:
         return node
 
     def _register_node(self, node: Node, *, allow_duplicate: bool = False) -> None:
-        if any(n.fqn == node.fqn for n in self._nodes):
+        if self._node_names.get(node.fqn):
             if not allow_duplicate:
                 raise GraphsimError(
                     f"a node named {node.fqn} already exists; give each node a unique name or namespace"
@@ -115,15 +116,16 @@ class World:
             node.get_logger().warn(f"there is more than one node named {node.fqn}; ROS allows it, but its tools "
                                    "cannot tell them apart")
         self._nodes.append(node)
+        self._node_names[node.fqn] = self._node_names.get(node.fqn, 0) + 1
         if self.kernel.tracing:
             self.kernel.emit("create", node.fqn, "node", "what", "node")
 
     def _track_executor(self, executor: Executor) -> None:
-        if executor not in self._executors:
-            self._executors.append(executor)
+        self._executors.setdefault(executor, None)
 
     def _forget_node(self, node: Node) -> None:
         self._nodes.remove(node)
+        self._node_names[node.fqn] -= 1
 
     @property
     def nodes(self) -> list[Node]:

@@ -54,6 +54,8 @@ class ExecutableNode(Protocol):
 
     def _dispatch_order(self) -> tuple[Sequence[Dispatchable], Sequence[Dispatchable]]: ...
 
+    def _entities_changed(self) -> None: ...
+
     def _callback_failed(self, entity: Dispatchable, exc: Exception) -> bool: ...
 
     def _attach_executor(self, executor: Executor | None) -> None: ...
@@ -304,8 +306,7 @@ class Executor:
         self._is_shutdown = False
         self._deferred: list[BaseException] = []  # worker errors a spinning caller re-raises (C5)
         self._tasks: list[Task] = []
-        self._order: Sequence[Dispatchable] = ()  # the policy's scan order over the nodes' entities
-        self._order_layout = -1  # the kernel.layout it was computed for
+        self._order: Sequence[Dispatchable] | None = None  # the policy's scan order over the nodes' entities
         self.callbacks = 0
         self.busy_ns = 0
 
@@ -356,7 +357,7 @@ class Executor:
             return False
         node._attach_executor(self)
         self._nodes.append(node)
-        self._kernel.layout += 1
+        self._order = None
         if self._autostart:
             self._start()
         self.notify()
@@ -366,7 +367,11 @@ class Executor:
         if node in self._nodes:
             self._nodes.remove(node)
             node._attach_executor(None)
-            self._kernel.layout += 1
+            self._order = None
+
+    def _forget_order(self) -> None:
+        """One of its nodes created or destroyed an entity."""
+        self._order = None
 
     def get_nodes(self) -> list[ExecutableNode]:
         return list(self._nodes)
@@ -520,10 +525,8 @@ class Executor:
             if e.is_ready(now) and e.callback_group.can_execute(e):
                 return e
         # A new wait cycle: the first ready entity runs now, the others are looked at again in turn.
-        kernel = self._kernel
-        if self._order_layout != kernel.layout:  # an entity or node came or went: scan in the new order
+        if self._order is None:  # an entity or node came or went: scan in the new order
             self._order = self._policy.order(self._nodes)
-            self._order_layout = kernel.layout
         first: Dispatchable | None = None
         tasks = self._tasks
         if tasks:

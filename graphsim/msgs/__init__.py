@@ -73,15 +73,23 @@ class Message:
     _defaults: ClassVar[dict[str, Callable[[], Any]]] = {}
 
     def __init__(self, **kwargs: Any) -> None:
+        checks = self._checks
         for name in kwargs:
-            if name not in self._fields_and_field_types:
+            if name not in checks:
                 fields = ", ".join(self._fields_and_field_types) or "none"
                 raise TypeError(f"{self._type} has no field {name!r}; its fields are: {fields}")
+        put = object.__setattr__  # the checks run here, so skip __setattr__'s second lookup
         for name, make in self._defaults.items():
-            if name in kwargs:
-                setattr(self, name, kwargs[name])
-            else:
-                object.__setattr__(self, name, make())
+            put(self, name, checks[name](kwargs[name]) if name in kwargs else make())
+
+    @classmethod
+    def _trusted(cls, **fields: Any) -> Any:
+        """A message from values graphsim built itself and knows are valid: no checks (hot paths)."""
+        msg = cls.__new__(cls)
+        put = object.__setattr__
+        for name, make in cls._defaults.items():
+            put(msg, name, fields[name] if name in fields else make())
+        return msg
 
     def __setattr__(self, name: str, value: Any) -> None:
         check = self._checks.get(name)

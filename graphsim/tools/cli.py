@@ -77,6 +77,10 @@ def _parser() -> _Parser:
     launch.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
     replay = sub.add_parser("replay", help="re-run a trace's scenario and compare (exit 0 identical, 1 diverged)")
     replay.add_argument("file")
+    bench = sub.add_parser("bench", help="measure graphsim's speed against a hand-written SimPy model")
+    bench.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    bench.add_argument("--quick", action="store_true",
+                       help="small workloads (about 20 s): a smoke test, not numbers to quote")
     return p
 
 
@@ -128,6 +132,12 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _replay(args.file)
     if args.command == "launch":
         return _launch(args)
+    if args.command == "bench":
+        from graphsim.tools.bench import format_report, run_bench
+
+        report = run_bench(quick=args.quick, progress=lambda text: print(f"bench: {text}", file=sys.stderr))
+        print(json.dumps(report, sort_keys=True) if args.json else format_report(report))
+        return 0
     raise AssertionError(args.command)
 
 

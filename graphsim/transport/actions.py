@@ -115,6 +115,8 @@ class ServerGoalHandle:
         self.history: list[tuple[int, int]] = [(accepted_at, S.STATUS_ACCEPTED)]
         self._result_future = Future()
         self._destroyed = False
+        self._info: Message | None = None  # its GoalInfo, made once: every status array lists it
+        self._entry: Message | None = None
 
     @property
     def status(self) -> int:
@@ -131,6 +133,21 @@ class ServerGoalHandle:
     @property
     def stamp(self) -> Message:
         return _stamp(self.accepted_at)
+
+    @property
+    def info(self) -> Message:
+        """GoalInfo(goal_id, stamp): fixed once accepted (treat it as read-only)."""
+        if self._info is None:
+            self._info = GoalInfo(goal_id=self.goal_id, stamp=self.stamp)
+        return self._info
+
+    def _status_entry(self) -> Message:
+        """Its GoalStatus for the status array; made again only when its status changes, as every
+        array lists every goal kept (F7), and arrays go out at each transition."""
+        entry = self._entry
+        if entry is None or entry.status != self._status:
+            entry = self._entry = GoalStatus._trusted(goal_info=self.info, status=self._status)
+        return entry
 
     def execute(self, execute_callback: Callable[[ServerGoalHandle], Any] | None = None) -> None:
         """Start executing (F4): EXECUTING unless a cancel is already requested."""
@@ -370,10 +387,7 @@ class ActionServer:
         self._feedback_pub.publish(self.action_type.Impl.FeedbackMessage(goal_id=handle.goal_id, feedback=feedback))
 
     def _publish_status(self) -> None:
-        self._status_pub.publish(GoalStatusArray(status_list=[
-            GoalStatus(goal_info=GoalInfo(goal_id=h.goal_id, stamp=h.stamp), status=h.status)
-            for h in self._goals.values()
-        ]))
+        self._status_pub.publish(GoalStatusArray._trusted(status_list=[h._status_entry() for h in self._goals.values()]))
 
     def _trace_goal(self, goal_id: Message, event: str, before: str, after: str) -> None:
         if self._kernel.tracing:

@@ -1,0 +1,547 @@
+"""Layer 7: `graphsim bench`: how fast graphsim is, against a hand-written SimPy model.
+
+Everything is measured in one process and one run, so the ratios compare like
+with like on whatever machine runs it (absolute seconds do not travel):
+
+1. pipeline: one publisher at 1 kHz, three subscribers with KEEP_LAST(10) and
+   1.5 ms callbacks, 60 simulated seconds; graphsim (stats only, then with the
+   full in-memory trace) against `baseline_pipeline`, the same behaviour written
+   directly on SimPy. Runs interleave A B C A B C, medians are compared, and the
+   three must agree on published, delivered and dropped counts.
+2. scale: the same per-node workload on chains and fan-outs of 10 to 10^4
+   nodes; wall seconds per delivered message, and how flat that stays.
+3. services and actions: round trips and goals per wall second.
+4. memory: peak RSS of a child process that streams a 10-million-event trace.
+5. real-time factor of the seed's graphs and of a humanoid-like graph.
+6. start-up: `import graphsim` and `graphsim list`, in fresh processes.
+"""
+
+from __future__ import annotations
+
+import gc
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections import deque
+from collections.abc import Callable, Generator
+from dataclasses import dataclass
+from typing import Any
+
+import simpy
+
+from graphsim._version import __version__
+from graphsim.errors import GraphsimError
+
+# What issue #5 asks of this 2-core machine; the bench reports, it does not fail on a miss.
+TARGETS = {
+    "ratio_stats": 2.5,
+    "ratio_full_trace": 4.0,
+    "scale_flatness": 1.3,
+    "peak_rss_mb": 300.0,
+    "import_s": 0.3,
+}
+
+NS = 1_000_000_000
+
+
+class BenchError(GraphsimError):
+    """The bench found graphsim and its baseline disagreeing, or could not measure."""
+
+
+@dataclass(frozen=True)
+class PipelineSpec:
+    """The pipeline workload; the defaults are issue #5's."""
+
+    until_s: float = 60.0
+    rate_hz: float = 1000.0
+    subscribers: int = 3
+    depth: int = 10
+    cost_s: float = 0.0015
+
+
+@dataclass(frozen=True)
+class Counts:
+    published: int
+    delivered: int  # taken by a callback
+    dropped: int
+
+
+# -- 1. the pipeline ---------------------------------------------------------------------
+def baseline_pipeline(spec: PipelineSpec = PipelineSpec()) -> Counts:
+    """The pipeline written by hand on SimPy: the simplest correct model of what graphsim does.
+
+    A deque per reader (dropping its oldest sample when full, KEEP_LAST), an
+    event per wake-up of an idle reader, a timeout per callback. Delivered counts
+    what callbacks took; what is still queued at the end is neither.
+    """
+    env = simpy.Environment()
+    period = round(NS / spec.rate_hz)
+    cost = round(spec.cost_s * NS)
+    queues: list[deque[int]] = [deque() for _ in range(spec.subscribers)]
+    waiting: list[simpy.Event | None] = [None] * spec.subscribers
+    published = delivered = dropped = 0
+
+    def publisher() -> Generator[simpy.Event, None, None]:
+        nonlocal published, dropped
+        while True:
+            yield env.timeout(period)
+            published += 1
+            for i, q in enumerate(queues):
+                if len(q) >= spec.depth:
+                    q.popleft()
+                    dropped += 1
+                q.append(published)
+                ev = waiting[i]
+                if ev is not None:
+                    waiting[i] = None
+                    ev.succeed()
+
+    def reader(i: int) -> Generator[simpy.Event, None, None]:
+        nonlocal delivered
+        q = queues[i]
+        while True:
+            if not q:
+                ev = waiting[i] = env.event()
+                yield ev
+            q.popleft()
+            delivered += 1
+            yield env.timeout(cost)
+
+    env.process(publisher())
+    for i in range(spec.subscribers):
+        env.process(reader(i))
+    env.run(until=round(spec.until_s * NS))
+    return Counts(published, delivered, dropped)
+
+
+def graphsim_pipeline(spec: PipelineSpec = PipelineSpec(), *, trace: bool = False) -> tuple[float, Counts, int]:
+    """The pipeline as a graphsim World: (wall seconds of world.run, counts, trace events)."""
+    from graphsim.msgs.std_msgs import Int32
+    from graphsim.observe.trace import Recorder
+    from graphsim.world import World
+
+    recorder = Recorder() if trace else None
+    world = World(instruments=[recorder] if recorder is not None else [])
+    talker = world.create_node("talker")
+    pub = talker.create_publisher(Int32, "chatter", spec.depth)
+    msg = Int32(data=1)
+    talker.create_timer(1.0 / spec.rate_hz, lambda: pub.publish(msg))
+    for i in range(spec.subscribers):
+        listener = world.create_node(f"listener{i}")
+        listener.create_subscription(Int32, "chatter", lambda m: None, spec.depth, cost=spec.cost_s)
+    gc.collect()
+    t0 = time.perf_counter()
+    world.run(until=spec.until_s)
+    wall = time.perf_counter() - t0
+    topic = world.statistics().topics["/chatter"]
+    world.close()
+    return wall, Counts(topic.published, topic.delivered, topic.dropped), len(recorder) if recorder else 0
+
+
+def bench_pipeline(repetitions: int = 5, spec: PipelineSpec = PipelineSpec()) -> dict[str, Any]:
+    """Interleaved runs of the baseline, graphsim (stats) and graphsim (full trace); medians and ratios."""
+    walls: dict[str, list[float]] = {"baseline": [], "stats": [], "full_trace": []}
+    events = 0
+    for _ in range(repetitions):
+        gc.collect()
+        t0 = time.perf_counter()
+        expected = baseline_pipeline(spec)
+        walls["baseline"].append(time.perf_counter() - t0)
+        wall, stats_counts, _ = graphsim_pipeline(spec)
+        walls["stats"].append(wall)
+        wall, full_counts, events = graphsim_pipeline(spec, trace=True)
+        walls["full_trace"].append(wall)
+        if not stats_counts == full_counts == expected:
+            raise BenchError(f"graphsim and the SimPy baseline disagree: baseline {expected}, graphsim stats "
+                             f"{stats_counts}, graphsim full trace {full_counts}")
+    medians = {name: statistics.median(w) for name, w in walls.items()}
+    return {
+        "spec": vars(spec),
+        "repetitions": repetitions,
+        "counts": vars(expected),
+        "trace_events": events,
+        "wall_s": medians,
+        "ratio_stats": medians["stats"] / medians["baseline"],
+        "ratio_full_trace": medians["full_trace"] / medians["baseline"],
+    }
+
+
+# -- 2. scale ------------------------------------------------------------------------------
+SCALE_RATE_HZ = 100.0
+SCALE_COST_S = 0.0001
+FAN_OUT = 10  # a hub and 9 readers
+
+
+def _scale_world(kind: str, nodes: int) -> Any:
+    """`nodes` nodes, each with the same work per simulated second whatever the size.
+
+    chain: node i publishes on its own topic at 100 Hz and subscribes to node i-1's.
+    fanout: stars of 10, a hub publishing at 100 Hz to 9 readers.
+    Timers start at staggered phases, as processes started one by one would.
+    """
+    from graphsim.msgs.std_msgs import Int32
+    from graphsim.world import World
+
+    world = World()
+    msg = Int32(data=1)
+    period = 1.0 / SCALE_RATE_HZ
+
+    def start_timer(node: Any, pub: Any, i: int) -> None:
+        phase = round((i * 0.6180339887) % 1.0 * period, 6)  # golden-ratio spread over one period
+        world.call_at(phase, lambda: node.create_timer(period, lambda: pub.publish(msg)))
+
+    def noop(_: Any) -> None:
+        pass
+
+    for i in range(nodes):
+        node = world.create_node(f"n{i}")
+        if kind == "chain":
+            pub = node.create_publisher(Int32, f"chain{i}", 10)
+            start_timer(node, pub, i)
+            if i:
+                node.create_subscription(Int32, f"chain{i - 1}", noop, 10, cost=SCALE_COST_S)
+        elif i % FAN_OUT == 0:
+            start_timer(node, node.create_publisher(Int32, f"fan{i // FAN_OUT}", 10), i)
+        else:
+            node.create_subscription(Int32, f"fan{i // FAN_OUT}", noop, 10, cost=SCALE_COST_S)
+    return world
+
+
+def _delivered(world: Any) -> int:
+    return sum(t.delivered for t in world.statistics().topics.values())
+
+
+def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: int = 200_000,
+                segments: int = 3) -> dict[str, Any]:
+    """Wall seconds per delivered message per graph kind and size (median over run segments)."""
+    per_message: dict[str, dict[str, float]] = {}
+    for kind in ("chain", "fanout"):
+        per_message[kind] = {}
+        for n in sizes:
+            world = _scale_world(kind, n)
+            readers = n - 1 if kind == "chain" else n - (n + FAN_OUT - 1) // FAN_OUT
+            segment_s = deliveries / segments / (readers * SCALE_RATE_HZ)
+            world.run(until=1.0 / SCALE_RATE_HZ)  # every timer started
+            samples = []
+            for _ in range(segments):
+                gc.collect()
+                before = _delivered(world)
+                t0 = time.perf_counter()
+                world.run(until=world.now + segment_s)
+                wall = time.perf_counter() - t0
+                samples.append(wall / max(1, _delivered(world) - before))
+            per_message[kind][str(n)] = statistics.median(samples)
+            world.close()
+    flatness = {kind: max(v.values()) / min(v.values()) for kind, v in per_message.items()}
+    return {"sizes": list(sizes), "s_per_delivered": per_message, "flatness": flatness,
+            "scale_flatness": max(flatness.values())}
+
+
+# -- 3. services and actions ------------------------------------------------------------------
+def bench_services(sim_s: float = 20.0) -> dict[str, Any]:
+    """Back-to-back service calls (1 ms server callback) and Fibonacci-style goals (2 feedbacks, 1 ms steps)."""
+    from graphsim import ActionClient, ActionServer, sleep
+    from graphsim.msgs.action_tutorials_interfaces import Fibonacci
+    from graphsim.msgs.example_interfaces import AddTwoInts
+    from graphsim.world import World
+
+    world = World()
+    server = world.create_node("adder")
+
+    def add(request: Any, response: Any) -> Any:
+        response.sum = request.a + request.b
+        return response
+
+    server.create_service(AddTwoInts, "add_two_ints", add, cost=0.001)
+    client = world.create_node("asker").create_client(AddTwoInts, "add_two_ints")
+    request = AddTwoInts.Request(a=2, b=3)
+    trips = 0
+
+    def ask(_: Any = None) -> None:
+        nonlocal trips
+        if _ is not None:
+            trips += 1
+        client.call_async(request).add_done_callback(ask)
+
+    world.call_at(0.0, ask)
+    t0 = time.perf_counter()
+    world.run(until=sim_s)
+    service_wall = time.perf_counter() - t0
+    world.close()
+
+    world = World()
+    node = world.create_node("fibonacci_server")
+
+    def execute(goal_handle: Any) -> Any:
+        seq = [0, 1]
+        for _ in range(goal_handle.request.order - 1):
+            seq.append(seq[-1] + seq[-2])
+            goal_handle.publish_feedback(Fibonacci.Feedback(partial_sequence=seq))
+            sleep(0.001)
+        goal_handle.succeed()
+        return Fibonacci.Result(sequence=seq)
+
+    # Results are kept 1 s, not rclpy's 900 (F7): every status array lists every goal kept, so at
+    # hundreds of goals a second the default would measure the length of that list.
+    ActionServer(node, Fibonacci, "fibonacci", execute, result_timeout=1)
+    action_client = ActionClient(world.create_node("fibonacci_client"), Fibonacci, "fibonacci")
+    goal = Fibonacci.Goal(order=3)
+    goals = 0
+
+    def send(_: Any = None) -> None:
+        action_client.send_goal_async(goal).add_done_callback(accepted)
+
+    def accepted(future: Any) -> None:
+        future.result().get_result_async().add_done_callback(finished)
+
+    def finished(_: Any) -> None:
+        nonlocal goals
+        goals += 1
+        send()
+
+    world.call_at(0.0, send)
+    t0 = time.perf_counter()
+    world.run(until=sim_s)
+    action_wall = time.perf_counter() - t0
+    world.close()
+    if not trips or not goals:
+        raise BenchError(f"the service/action bench completed {trips} round trips and {goals} goals; expected many")
+    return {"sim_s": sim_s, "round_trips": trips, "round_trips_per_s": trips / service_wall,
+            "goals": goals, "goals_per_s": goals / action_wall}
+
+
+# -- 4. memory ------------------------------------------------------------------------------
+def stream_events(events: int, path: str) -> dict[str, Any]:
+    """Run the pipeline streaming its trace to `path` until `events` events; this process's peak RSS."""
+    import resource
+
+    from graphsim.msgs.std_msgs import Int32
+    from graphsim.observe.trace import Recorder
+    from graphsim.world import World
+
+    start_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    t0 = time.perf_counter()
+    with open(path, "w", encoding="utf-8") as out:
+        recorder = Recorder(keep=False, stream=out)
+        world = World(instruments=[recorder])
+        spec = PipelineSpec()
+        talker = world.create_node("talker")
+        pub = talker.create_publisher(Int32, "chatter", spec.depth)
+        msg = Int32(data=1)
+        talker.create_timer(1.0 / spec.rate_hz, lambda: pub.publish(msg))
+        for i in range(spec.subscribers):
+            world.create_node(f"listener{i}").create_subscription(Int32, "chatter", lambda m: None, spec.depth,
+                                                                   cost=spec.cost_s)
+        while len(recorder) < events:
+            world.run(until=world.now + 10.0)
+        digest = recorder.digest()
+        world.close()
+    return {"events": len(recorder), "sim_s": world.now, "wall_s": time.perf_counter() - t0,
+            "file_mb": os.path.getsize(path) / 2**20, "digest": digest, "start_rss_mb": start_rss,
+            "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+
+
+def bench_memory(events: int = 10_000_000) -> dict[str, Any]:
+    """stream_events in a fresh process (so the peak is that run's alone), into a temporary file."""
+    fd, path = tempfile.mkstemp(suffix=".jsonl", prefix="graphsim-bench-")
+    os.close(fd)
+    try:
+        code = f"import json; from graphsim.tools.bench import stream_events; " \
+               f"print(json.dumps(stream_events({events}, {path!r})))"
+        return _child_json(code)
+    finally:
+        os.unlink(path)
+
+
+# -- 5. real-time factors ------------------------------------------------------------------------
+def humanoid_world() -> Any:
+    """A 7-node humanoid-like graph: sensors at their usual rates, perception, planning, control."""
+    from graphsim.msgs.geometry_msgs import PoseArray, Twist
+    from graphsim.msgs.nav_msgs import Path
+    from graphsim.msgs.sensor_msgs import Image, Imu, JointState
+    from graphsim.observe.trace import Recorder
+    from graphsim.qos import qos_profile_sensor_data
+    from graphsim.world import World
+
+    world = World(instruments=[Recorder()])
+
+    def sensor(name: str, msg_type: type, topic: str, rate_hz: float, msg: Any) -> None:
+        node = world.create_node(name)
+        pub = node.create_publisher(msg_type, topic, qos_profile_sensor_data)
+        node.create_timer(1.0 / rate_hz, lambda: pub.publish(msg))
+
+    joints = [f"joint{i}" for i in range(20)]
+    sensor("imu", Imu, "/imu", 200.0, Imu())
+    sensor("joint_state_publisher", JointState, "/joint_states", 100.0,
+           JointState(name=joints, position=[0.0] * 20, velocity=[0.0] * 20, effort=[0.0] * 20))
+    sensor("camera", Image, "/camera/image_raw", 30.0,
+           Image(height=480, width=640, encoding="rgb8", step=1920, data=bytes(640 * 480 * 3)))
+
+    detector = world.create_node("detector")
+    detections = detector.create_publisher(PoseArray, "/detections", 10)
+    detector.create_subscription(Image, "/camera/image_raw", lambda m: detections.publish(PoseArray()),
+                                 qos_profile_sensor_data, cost=0.025)
+    planner = world.create_node("planner")
+    plan = planner.create_publisher(Path, "/plan", 10)
+    planner.create_subscription(PoseArray, "/detections", lambda m: None, 1)
+    planner.create_timer(0.1, lambda: plan.publish(Path()), cost=0.02)
+    balance = world.create_node("balance_controller")
+    cmd = balance.create_publisher(Twist, "/cmd_vel", 10)
+    balance.create_subscription(Imu, "/imu", lambda m: cmd.publish(Twist()), qos_profile_sensor_data, cost=0.0005)
+    balance.create_subscription(JointState, "/joint_states", lambda m: None, qos_profile_sensor_data, cost=0.0002)
+    viz = world.create_node("visualizer")
+    for msg_type, topic in ((Imu, "/imu"), (JointState, "/joint_states"), (Image, "/camera/image_raw"),
+                            (PoseArray, "/detections"), (Path, "/plan"), (Twist, "/cmd_vel")):
+        viz.create_subscription(msg_type, topic, lambda m: None, qos_profile_sensor_data, cost=0.001)
+    return world
+
+
+def _scenario_world(name: str) -> Callable[[], Any]:
+    def build() -> Any:
+        from graphsim.observe.trace import Recorder
+        from graphsim.tools.scenario import load_scenario
+        from graphsim.world import World
+
+        scenario = load_scenario(name)
+        world = World(instruments=[Recorder()])
+        scenario.build(world, **scenario.resolve_params({}))
+        return world
+    return build
+
+
+def real_time_factor(build: Callable[[], Any], sim_s: float, repetitions: int = 3) -> float:
+    """Simulated seconds per wall second of world.run (full in-memory trace, as `graphsim run` keeps)."""
+    walls = []
+    for _ in range(repetitions):
+        world = build()
+        gc.collect()
+        t0 = time.perf_counter()
+        world.run(until=sim_s)
+        walls.append(time.perf_counter() - t0)
+        world.close()
+    return sim_s / statistics.median(walls)
+
+
+def bench_rtf(humanoid_s: float = 60.0) -> dict[str, Any]:
+    from graphsim.tools.scenario import load_scenario
+
+    rtf = {name: real_time_factor(_scenario_world(name), load_scenario(name).until, repetitions=5)
+           for name in ("greeting", "fibonacci")}
+    rtf["humanoid"] = real_time_factor(humanoid_world, humanoid_s)
+    return {"rtf": rtf, "humanoid_sim_s": humanoid_s}
+
+
+# -- 6. start-up ------------------------------------------------------------------------------------
+def bench_startup(repetitions: int = 5) -> dict[str, Any]:
+    code = "import time; t0 = time.perf_counter(); import graphsim; print(time.perf_counter() - t0)"
+    imports = [float(_child(["-c", code])) for _ in range(repetitions)]
+    lists = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        _child(["-m", "graphsim", "list"])
+        lists.append(time.perf_counter() - t0)
+    return {"import_s": statistics.median(imports), "list_s": statistics.median(lists)}
+
+
+def _child(args: list[str]) -> str:
+    done = subprocess.run([sys.executable, *args], capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or ["no output"])[-1]
+        raise BenchError(f"bench child process {' '.join(args)[:60]!r} failed: {last}")
+    return done.stdout
+
+
+def _child_json(code: str) -> dict[str, Any]:
+    result: dict[str, Any] = json.loads(_child(["-c", code]).strip().splitlines()[-1])
+    return result
+
+
+# -- the whole bench -------------------------------------------------------------------------------
+def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Every section; `quick` shrinks the workloads (a smoke test, not numbers to quote)."""
+    say = progress or (lambda _: None)
+    report: dict[str, Any] = {
+        "graphsim": __version__, "python": platform.python_version(), "simpy": simpy.__version__,
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores", "quick": quick, "targets": TARGETS,
+    }
+    say("pipeline: graphsim against the SimPy baseline")
+    pipeline = bench_pipeline(3 if quick else 5, PipelineSpec(until_s=10.0) if quick else PipelineSpec())
+    say("scale: chains and fan-outs")
+    scale = bench_scale((10, 100, 1000) if quick else (10, 100, 1000, 10_000),
+                        deliveries=20_000 if quick else 200_000)
+    say("services and actions")
+    services = bench_services(sim_s=2.0 if quick else 20.0)
+    say("memory: a streamed trace, in a child process")
+    memory = bench_memory(events=500_000 if quick else 10_000_000)
+    say("real-time factors")
+    rtf = bench_rtf(humanoid_s=5.0 if quick else 60.0)
+    say("start-up")
+    startup = bench_startup(repetitions=3 if quick else 5)
+    report.update(
+        ratio_stats=pipeline["ratio_stats"], ratio_full_trace=pipeline["ratio_full_trace"],
+        scale_flatness=scale["scale_flatness"], rtf=rtf["rtf"], peak_rss_mb=memory["peak_rss_mb"],
+        import_s=startup["import_s"], round_trips_per_s=services["round_trips_per_s"],
+        goals_per_s=services["goals_per_s"],
+        pipeline=pipeline, scale=scale, services=services, memory=memory, startup=startup,
+    )
+    report["meets_targets"] = {name: report[name] <= bound for name, bound in TARGETS.items()}
+    return report
+
+
+def format_report(r: dict[str, Any]) -> str:
+    """The report as the table the README quotes."""
+    p, sc, sv, m, st = r["pipeline"], r["scale"], r["services"], r["memory"], r["startup"]
+    ok = r["meets_targets"]
+
+    def mark(name: str) -> str:
+        return f"target <= {TARGETS[name]:g}: {'met' if ok[name] else 'MISSED'}"
+
+    lines = [
+        f"graphsim {r['graphsim']} bench{' (quick)' if r['quick'] else ''}: Python {r['python']}, "
+        f"simpy {r['simpy']}, {r['machine']}",
+        "",
+        f"pipeline ({p['spec']['rate_hz']:g} Hz -> {p['spec']['subscribers']} subscribers, depth "
+        f"{p['spec']['depth']}, {p['spec']['cost_s'] * 1000:g} ms callbacks, {p['spec']['until_s']:g} s; "
+        f"median of {p['repetitions']}, interleaved)",
+        f"  counts (all three agree)   published {p['counts']['published']}, delivered "
+        f"{p['counts']['delivered']}, dropped {p['counts']['dropped']}",
+        f"  SimPy baseline             {p['wall_s']['baseline']:8.3f} s",
+        f"  graphsim, stats only       {p['wall_s']['stats']:8.3f} s   ratio_stats      "
+        f"{r['ratio_stats']:5.2f}   {mark('ratio_stats')}",
+        f"  graphsim, full trace       {p['wall_s']['full_trace']:8.3f} s   ratio_full_trace "
+        f"{r['ratio_full_trace']:5.2f}   {mark('ratio_full_trace')}   ({p['trace_events']} events)",
+        "",
+        "scale (same work per node; microseconds of wall time per delivered message)",
+        "  nodes      " + "".join(f"{n:>9}" for n in sc["sizes"]) + "   flatness",
+    ]
+    for kind, per in sc["s_per_delivered"].items():
+        lines.append(f"  {kind:<10} " + "".join(f"{per[str(n)] * 1e6:9.2f}" for n in sc["sizes"])
+                     + f"   {sc['flatness'][kind]:5.2f}")
+    lines += [
+        f"  scale_flatness {r['scale_flatness']:.2f}   {mark('scale_flatness')}",
+        "",
+        f"services and actions ({sv['sim_s']:g} simulated s each)",
+        f"  service round trips        {sv['round_trips_per_s']:10.0f} per wall second",
+        f"  action goals               {sv['goals_per_s']:10.0f} per wall second",
+        "",
+        f"memory: {m['events']} events streamed to a file ({m['file_mb']:.0f} MB, {m['sim_s']:g} simulated s, "
+        f"{m['wall_s']:.1f} s wall)",
+        f"  peak RSS {m['peak_rss_mb']:.0f} MB (after import {m['start_rss_mb']:.0f} MB)   {mark('peak_rss_mb')}",
+        "",
+        "real-time factor (simulated s per wall s, full trace)",
+        *(f"  {name:<26} {factor:12.0f}" for name, factor in r["rtf"].items()),
+        "",
+        f"start-up: import graphsim {st['import_s']:.3f} s   {mark('import_s')};   graphsim list "
+        f"{st['list_s']:.3f} s (whole process)",
+    ]
+    return "\n".join(lines)
+
+
+__all__ = ["TARGETS", "BenchError", "Counts", "PipelineSpec", "baseline_pipeline", "bench_memory",
+           "bench_pipeline", "bench_rtf", "bench_scale", "bench_services", "bench_startup", "format_report",
+           "graphsim_pipeline", "humanoid_world", "run_bench", "stream_events"]
