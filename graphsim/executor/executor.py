@@ -277,6 +277,10 @@ class Executor:
     as in rclpy (C2, C3, C5).
     """
 
+    __slots__ = ("_autostart", "_cycle", "_deferred", "_idle_workers", "_is_shutdown", "_kernel", "_nodes",
+                 "_num_threads", "_ok", "_order", "_policy", "_started", "_tasks", "_wake_event", "busy_ns",
+                 "callbacks", "name")
+
     def __init__(
         self,
         world: Any,
@@ -624,10 +628,14 @@ class Executor:
 
 
 class SingleThreadedExecutor(Executor):
+    __slots__ = ()
+
     def __init__(self, world: Any, *, name: str | None = None) -> None:
         super().__init__(world, num_threads=1, name=name)
 
 
 class MultiThreadedExecutor(Executor):
+    __slots__ = ()
+
     def __init__(self, world: Any, num_threads: int | None = None, *, name: str | None = None) -> None:
         super().__init__(world, num_threads=num_threads or DEFAULT_NUM_THREADS, name=name)

@@ -27,6 +27,13 @@ from graphsim.transport.topics import EndpointOwner, Publisher, Subscription, To
 CostFn = Callable[[Any], int]
 
 
+
+class _RequestReader(Subscription):
+    """A service's request reader: a Subscription that knows its Service."""
+
+    __slots__ = ("service",)
+    service: Service
+
 class ServiceTimeoutError(GraphsimError, TimeoutError):
     """A graphsim client-side deadline passed without a response (ROS itself never times out)."""
 
@@ -66,7 +73,7 @@ class ServiceChannels:
 
     def servers(self, name: str) -> list[Service]:
         topic = self.requests.topics.get(name)
-        return [s.service for s in topic.subscriptions] if topic else []  # type: ignore[attr-defined]
+        return [s.service for s in topic.subscriptions if isinstance(s, _RequestReader)] if topic else []
 
 
 class _ServiceEndpoint:
@@ -112,10 +119,10 @@ class Service(_ServiceEndpoint):
             user_cost: Any = cost
             cost = lambda env: user_cost(env.body)  # noqa: E731  (costs see the request)
         self._replies = Publisher(channels.replies, owner, Envelope, name, qos_profile, entity_id, type_name=type_name)
-        self._requests = Subscription(channels.requests, owner, Envelope, name, handler or self._handle, qos_profile,
-                                      entity_id,
-                                      callback_group=callback_group, cost=cost, type_name=type_name)
-        self._requests.service = self  # type: ignore[attr-defined]
+        self._requests = _RequestReader(channels.requests, owner, Envelope, name, handler or self._handle,
+                                        qos_profile, entity_id, callback_group=callback_group, cost=cost,
+                                        type_name=type_name)
+        self._requests.service = self
         self.received = 0
         self.answered = 0
         self._destroyed = False
@@ -196,7 +203,6 @@ class Client(_ServiceEndpoint):
                                    type_name=type_name)
         self._replies = Subscription(channels.replies, owner, Envelope, name, self._on_reply, qos_profile, entity_id,
                                      callback_group=callback_group, type_name=type_name)
-        self._replies.service_client = self  # type: ignore[attr-defined]
         self._seq = 0
         self._pending: dict[int, tuple[Future, int]] = {}  # seq -> (future, sent at)
         self.latencies: list[int] = []

@@ -17,6 +17,9 @@ from graphsim.stats import TimerStatistics
 
 
 class Timer:
+    __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_kernel", "_next", "_period", "busy_ns", "callback",
+                 "callback_group", "calls", "entity_id", "owner", "runs")
+
     def __init__(
         self,
         kernel: Kernel,

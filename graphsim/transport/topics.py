@@ -358,6 +358,12 @@ class Connection:
 class Publisher:
     """A topic's writer: publish(), its writer history, its matched readers."""
 
+    # Slots: publish() and the executor read these on every message.
+    __slots__ = ("_blocked", "_connections", "_deadline", "_destroyed", "_graph", "_incompatible",
+                 "_incompatible_count", "_kernel", "_lifespan", "_liveliness", "_needs_size", "_writer", "dropped",
+                 "entity_id", "events", "gid", "msg_type", "owner", "published", "qos_profile", "sent_count",
+                 "topic_name", "type_name")
+
     def __init__(
         self,
         graph: TopicGraph,
@@ -553,6 +559,12 @@ class Publisher:
 
 class Subscription:
     """A topic's reader: its reader history, taken by the executor one sample at a time."""
+
+    __slots__ = ("_alive_writers", "_backlog", "_connections", "_cost", "_dead_reason", "_deadline",
+                 "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel", "_limit",
+                 "_reliable", "busy_ns", "callback", "callback_group", "delivered", "dropped", "entity_id", "events",
+                 "gid", "high_water", "in_flight", "latencies", "msg_type", "owner", "qos_profile", "runs", "sent",
+                 "taken", "topic_name", "type_name")
 
     def __init__(
         self,
