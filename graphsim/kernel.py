@@ -81,12 +81,11 @@ class SimThread(greenlet):  # type: ignore[misc]
     callback blocks, while another driver carries the loop on.
     """
 
-    driving = False  # True for drivers
-
-    def __init__(self, kernel: Kernel, name: str, run: Callable[[], None]) -> None:
+    def __init__(self, kernel: Kernel, name: str, run: Callable[[], None], *, driving: bool = False) -> None:
         super().__init__(run)
         self.kernel = kernel
         self.name = name
+        self.driving = driving  # a driver: carries the event loop
         self.executor: Any = None  # the executor whose callback it is running now, if any
         self.entity: Any = None  # the entity whose callback it is running now
         parent = getcurrent()
@@ -147,6 +146,9 @@ _OUTSIDE = (
 
 class Kernel:
     """Simulated time, named randomness, threads and the instrument bus."""
+
+    __slots__ = ("_callbacks", "_drivers", "_eid", "_event", "_home", "_ids", "_instruments", "_spare", "_stop",
+                 "_streams", "closed", "env", "now", "queue", "seed", "sink", "threads", "tracing")
 
     def __init__(self, seed: int = 0) -> None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
@@ -228,8 +230,7 @@ class Kernel:
         driver.switch()  # back here at until_ns, at stop_soon(), or with what a callback raised
 
     def _new_driver(self) -> SimThread:
-        driver = SimThread(self, f"driver{len(self._drivers) + 1}", self._drive)
-        driver.driving = True
+        driver = SimThread(self, f"driver{len(self._drivers) + 1}", self._drive, driving=True)
         driver.program = None
         driver.parent = self._home
         self._drivers.append(driver)
@@ -368,7 +369,7 @@ class Kernel:
         self.closed = True
         self.tracing = False
         self._instruments = []
-        self.__dict__.pop("emit", None)
+        self.sink = self._record_all
         for thread in self.threads:
             if thread and not thread.dead:
                 try:
@@ -384,18 +385,9 @@ class Kernel:
         self._bind_emit()
 
     def _bind_emit(self) -> None:
-        """With one instrument that offers a `sink` for records, emit() hands it the record directly."""
-        self.__dict__.pop("emit", None)
+        """With one instrument that offers a `sink` for records, records go straight to it."""
         sink = getattr(self._instruments[0], "sink", None) if len(self._instruments) == 1 else None
-        if sink is None:
-            self.sink = self._record_all
-            return
-        self.sink = sink
-
-        def emit(kind: str, node: str, entity: str, *fields: Any) -> None:
-            sink([self.now, kind, node, entity, len(fields), *fields])
-
-        self.emit = emit  # type: ignore[method-assign]
+        self.sink = self._record_all if sink is None else sink
 
     def _record_all(self, record: list[Any]) -> None:
         """A record to every instrument's record(), fields as a dict."""
@@ -411,7 +403,7 @@ class Kernel:
         Callers check `tracing` first, so a stats-only run pays nothing. Flat
         values, not a dict, because a trace holds millions of events.
         """
-        self._record_all([self.now, kind, node, entity, len(fields), *fields])
+        self.sink([self.now, kind, node, entity, len(fields), *fields])
 
 
 def flat_fields(fields: dict[str, Any]) -> tuple[Any, ...]:
