@@ -329,7 +329,7 @@ class Connection:
         self.sub = sub
         self.link = link
         self.reliable = sub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
-        self._flight: deque[Entry] = deque()
+        self._flight: deque[Entry] | tuple[()] = ()  # a deque once a link has something in flight
         self.sent = 0
 
     def send(self, now: int, entry: Entry, size: int) -> None:
@@ -345,14 +345,17 @@ class Connection:
             sub._drop("link_loss", entry)
             return
         sub.in_flight += 1
-        self._flight.append(entry)
+        flight = self._flight
+        if not flight:
+            flight = self._flight = deque()
+        flight.append(entry)
         ev = sub._kernel.env.timeout(t - now)
         ev.callbacks.append(self._land)
 
     def _land(self, _: object) -> None:
         sub = self.sub
         sub.in_flight -= 1
-        sub._arrive(self._flight.popleft())
+        sub._arrive(self._flight.popleft())  # type: ignore[union-attr]
 
 
 class Publisher:
@@ -594,7 +597,8 @@ class Subscription:
         self.gid = graph.new_gid()
         self._cost = cost
         self._history: deque[Entry] = deque()
-        self._backlog: deque[Entry] = deque()  # RELIABLE + KEEP_ALL: backed up, not dropped
+        # RELIABLE + KEEP_ALL: backed up, not dropped (a deque once something is; most never need one).
+        self._backlog: deque[Entry] | tuple[()] = ()
         self._connections: list[Connection] = []
         self._incompatible_count = 0
         self._alive_writers: dict[int, bool] = {}  # pub gid -> alive, for writers with a liveliness lease
@@ -662,6 +666,8 @@ class Subscription:
                     k.sink([now, "drop", self.owner.fqn, self.entity_id, 6, "reason", "queue_full",
                             "pub", oldest[2], "n", oldest[3]])
             elif self._reliable:
+                if not self._backlog:
+                    self._backlog = deque()
                 self._backlog.append(entry)
                 self.in_flight += 1
                 return
@@ -707,7 +713,7 @@ class Subscription:
         return None
 
     def _refill(self) -> None:
-        entry = self._backlog.popleft()
+        entry = self._backlog.popleft()  # type: ignore[union-attr]
         self.in_flight -= 1
         self._history.append(entry)
         self.delivered += 1
@@ -757,7 +763,7 @@ class Subscription:
             self._drop(reason, self._history.popleft())
         while self._backlog:
             self.in_flight -= 1
-            self._drop(reason, self._backlog.popleft())
+            self._drop(reason, self._backlog.popleft())  # type: ignore[union-attr]
         if self._deadline is not None:
             self._deadline.stopped = True
 
