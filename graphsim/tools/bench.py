@@ -192,7 +192,7 @@ def _scale_world(kind: str, nodes: int) -> Any:
     period = 1.0 / SCALE_RATE_HZ
 
     def start_timer(node: Any, pub: Any, i: int) -> None:
-        phase = round((i * 0.6180339887) % 1.0 * period, 6)  # golden-ratio spread over one period
+        phase = round((i * 0.6180339887) % 1.0 * period, 9)  # golden-ratio spread over one period
         world.call_at(phase, lambda: node.create_timer(period, lambda: pub.publish(msg)))
 
     def noop(_: Any) -> None:
@@ -316,15 +316,31 @@ def bench_services(sim_s: float = 20.0) -> dict[str, Any]:
 
 
 # -- 4. memory ------------------------------------------------------------------------------
-def stream_events(events: int, path: str) -> dict[str, Any]:
-    """Run the pipeline streaming its trace to `path` until `events` events; this process's peak RSS."""
+def peak_rss_mb() -> float:
+    """This process's peak resident set size, in MiB.
+
+    Linux: VmHWM, which starts afresh at exec (ru_maxrss would carry the parent's peak into a child).
+    """
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024
+    except OSError:
+        pass
     import resource
 
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return float(rss) / (2**20 if sys.platform == "darwin" else 1024)  # bytes on macOS, KiB elsewhere
+
+
+def stream_events(events: int, path: str) -> dict[str, Any]:
+    """Run the pipeline streaming its trace to `path` until `events` events; this process's peak RSS."""
     from graphsim.msgs.std_msgs import Int32
     from graphsim.observe.trace import Recorder
     from graphsim.world import World
 
-    start_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    start_rss = peak_rss_mb()
     t0 = time.perf_counter()
     with open(path, "w", encoding="utf-8") as out:
         recorder = Recorder(keep=False, stream=out)
@@ -343,7 +359,7 @@ def stream_events(events: int, path: str) -> dict[str, Any]:
         world.close()
     return {"events": len(recorder), "sim_s": world.now, "wall_s": time.perf_counter() - t0,
             "file_mb": os.path.getsize(path) / 2**20, "digest": digest, "start_rss_mb": start_rss,
-            "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+            "peak_rss_mb": peak_rss_mb()}
 
 
 def bench_memory(events: int = 10_000_000) -> dict[str, Any]:

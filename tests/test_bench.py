@@ -1,0 +1,127 @@
+"""graphsim bench: the baseline model agrees with graphsim, and every section reports.
+
+Speed itself is never asserted here (a timed unit test measures the machine);
+`graphsim bench` reports it as ratios against the SimPy baseline.
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from graphsim.msgs.std_msgs import Int32
+from graphsim.observe.trace import Recorder
+from graphsim.tools import bench
+from graphsim.tools.bench import Counts, PipelineSpec, baseline_pipeline, graphsim_pipeline
+from graphsim.tools.cli import main
+from graphsim.world import World
+
+
+def test_the_pipeline_drops_the_oldest_as_keep_last_says():  # ROS2-BEHAVIOUR A4, C6
+    spec = PipelineSpec(until_s=2.0)
+    # 1 kHz for 2 s: 1999 messages (the one due at 2.0 s waits). Each reader takes one at 1 ms and then
+    # one every 1.5 ms (its cost): 1333 takes; 10 stay queued; the rest were dropped as the oldest.
+    expected = Counts(published=1999, delivered=3 * 1333, dropped=3 * (1999 - 1333 - 10))
+    assert baseline_pipeline(spec) == expected
+    assert graphsim_pipeline(spec)[1] == expected
+    assert graphsim_pipeline(spec, trace=True)[1] == expected
+
+
+@given(
+    rate_hz=st.sampled_from([100.0, 250.0, 333.0, 1000.0]),
+    subscribers=st.integers(1, 4),
+    depth=st.integers(1, 12),
+    cost_s=st.sampled_from([0.0001, 0.001, 0.0015, 0.002, 0.00337, 0.004]),
+    until_s=st.sampled_from([0.5, 1.0]),
+)
+def test_graphsim_matches_the_hand_written_simpy_model(rate_hz, subscribers, depth, cost_s, until_s):
+    # A differential check of the core (A4, C6, D1) against an independent model, and what
+    # `graphsim bench` relies on when it compares their speed.
+    spec = PipelineSpec(until_s=until_s, rate_hz=rate_hz, subscribers=subscribers, depth=depth, cost_s=cost_s)
+    assert graphsim_pipeline(spec)[1] == baseline_pipeline(spec), spec
+
+
+def test_bench_pipeline_reports_medians_and_ratios():
+    report = bench.bench_pipeline(1, PipelineSpec(until_s=0.5))
+    assert set(report["wall_s"]) == {"baseline", "stats", "full_trace"}
+    assert report["ratio_stats"] > 0 and report["ratio_full_trace"] > 0
+    assert report["trace_events"] > 0 and report["counts"]["published"] == 499
+
+
+def test_bench_pipeline_refuses_disagreeing_models(monkeypatch):
+    monkeypatch.setattr(bench, "baseline_pipeline", lambda spec: Counts(1, 2, 3))
+    with pytest.raises(bench.BenchError, match="disagree"):
+        bench.bench_pipeline(1, PipelineSpec(until_s=0.2))
+
+
+def test_scale_graphs_give_every_node_the_same_work():
+    for kind, readers in (("chain", 9), ("fanout", 9)):
+        world = bench._scale_world(kind, 10)
+        world.run(until=1.0)
+        topics = world.statistics().topics
+        delivered = sum(t.delivered for t in topics.values())
+        # 100 Hz from staggered starts in the first 10 ms: 99 or 100 messages per reader in 1 s.
+        assert 99 * readers <= delivered <= 100 * readers, (kind, delivered)
+        publishers = 10 if kind == "chain" else 1
+        assert sum(t.published for t in topics.values()) in range(99 * publishers, 100 * publishers + 1)
+
+
+def test_scale_section_reports_flatness_per_kind():
+    report = bench.bench_scale((10, 30), deliveries=3000, segments=1)
+    assert set(report["s_per_delivered"]) == {"chain", "fanout"}
+    assert report["scale_flatness"] == max(report["flatness"].values()) >= 1.0
+
+
+def test_services_and_actions_make_progress():
+    report = bench.bench_services(sim_s=0.2)
+    assert report["round_trips"] == 199  # a 1 ms server callback, back to back, for 0.2 s
+    assert report["goals"] >= 60  # a goal: accept, two 1 ms steps, result
+
+
+def test_a_streamed_trace_has_the_digest_of_a_kept_one(tmp_path):
+    streamed = bench.stream_events(30_000, str(tmp_path / "t.jsonl"))
+    assert streamed["events"] >= 30_000 and streamed["peak_rss_mb"] > 0
+    kept = Recorder()
+    world = World(instruments=[kept])
+    talker = world.create_node("talker")
+    pub = talker.create_publisher(Int32, "chatter", 10)
+    msg = Int32(data=1)
+    talker.create_timer(0.001, lambda: pub.publish(msg))
+    for i in range(3):
+        world.create_node(f"listener{i}").create_subscription(Int32, "chatter", lambda m: None, 10, cost=0.0015)
+    world.run(until=streamed["sim_s"])
+    assert kept.digest() == streamed["digest"] and len(kept) == streamed["events"]
+    assert (tmp_path / "t.jsonl").read_text().count("\n") == streamed["events"]
+
+
+def test_humanoid_graph_has_seven_nodes_and_runs():
+    world = bench.humanoid_world()
+    world.run(until=1.0)
+    assert len(world.nodes) == 7
+    topics = world.statistics().topics
+    # 200 Hz: the call due at 1.0 s waits; 30 Hz: a period of 33333333 ns, so the 30th is due at 0.99999999 s.
+    assert topics["/imu"].published == 199 and topics["/camera/image_raw"].published == 30
+    assert topics["/plan"].published == 9 and topics["/cmd_vel"].published == 199
+
+
+def test_cli_bench_quick_json(capsys):
+    assert main(["bench", "--quick", "--json"]) == 0
+    out, err = capsys.readouterr()
+    report = json.loads(out)
+    for key in ("ratio_stats", "ratio_full_trace", "scale_flatness", "rtf", "peak_rss_mb", "import_s"):
+        assert key in report, key
+    assert set(report["rtf"]) == {"greeting", "fibonacci", "humanoid"} and report["quick"] is True
+    assert set(report["meets_targets"]) == set(bench.TARGETS)
+    assert "bench: pipeline" in err  # progress goes to stderr, the report alone to stdout
+    table = bench.format_report(report)
+    for heading in ("pipeline", "scale", "services and actions", "memory", "real-time factor", "start-up"):
+        assert heading in table
+
+
+def test_cli_bench_bad_flag_is_one_line(capsys):
+    assert main(["bench", "--fast"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--fast" in err

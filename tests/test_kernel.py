@@ -1,0 +1,163 @@
+"""The kernel's event loop and its drivers: callbacks run on the thread carrying the loop,
+and a callback that blocks keeps that thread while another carries the loop on."""
+
+from __future__ import annotations
+
+import pytest
+import simpy
+
+from graphsim import CallbackError, World, sleep
+from graphsim.kernel import Kernel, KernelError
+from graphsim.msgs.std_msgs import Int32
+
+
+def test_run_keeps_simpy_order_and_stops_at_until():
+    kernel = Kernel()
+    seen: list[tuple[int, str]] = []
+    kernel.call_at(5, lambda _: seen.append((kernel.now, "b")))
+    kernel.call_at(3, lambda _: seen.append((kernel.now, "a")))
+    kernel.call_at(5, lambda _: seen.append((kernel.now, "c")))  # same time: insertion order
+    kernel.call_at(10, lambda _: seen.append((kernel.now, "at until")))  # waits for the next run
+    kernel.run(10)
+    assert seen == [(3, "a"), (5, "b"), (5, "c")] and kernel.now == 10 == kernel.env.now
+    kernel.run(11)
+    assert seen[-1] == (10, "at until")
+
+
+def test_simpy_processes_and_events_still_work_in_the_loop():
+    kernel = Kernel()
+    env = kernel.env
+    log: list[int] = []
+
+    def proc():  # a plain simpy process, interleaved with graphsim's own wake-ups
+        yield env.timeout(4)
+        log.append(env.now)
+        ev = env.event()
+        kernel.call_at(6, lambda _: ev.succeed())
+        yield ev
+        log.append(env.now)
+
+    env.process(proc())
+    kernel.run(100)
+    assert log == [4, 6]
+
+
+def test_a_failed_simpy_event_nobody_handles_stops_the_run():
+    kernel = Kernel()
+    ev = kernel.env.event()
+    kernel.call_at(2, lambda _: ev.fail(ValueError("lost")))
+    with pytest.raises(ValueError, match="lost"):
+        kernel.run(10)
+
+
+def test_stop_soon_ends_the_run_and_the_next_run_goes_on():
+    kernel = Kernel()
+    seen: list[int] = []
+    kernel.call_at(2, lambda _: kernel.stop_soon())
+    kernel.call_at(2, lambda _: seen.append(kernel.now))  # already due: still runs before the stop
+    kernel.call_at(7, lambda _: seen.append(kernel.now))
+    kernel.run(100)
+    assert seen == [2] and kernel.now == 2
+    kernel.run(100)
+    assert seen == [2, 7] and kernel.now == 100
+
+
+def test_run_must_move_forward():
+    kernel = Kernel()
+    kernel.run(5)
+    with pytest.raises(ValueError, match="not after the current time"):
+        kernel.run(5)
+
+
+def _timeline(world: World) -> list[tuple[float, str]]:
+    out: list[tuple[float, str]] = []
+    for name, naps in (("a", [0.3, 0.1]), ("b", [0.05]), ("c", [])):
+        node = world.create_node(name)
+
+        def work(name: str = name, naps: list[float] = naps) -> None:
+            out.append((round(world.now, 3), f"{name} starts"))
+            for nap in naps:
+                sleep(nap)  # blocks: this callback keeps its thread, the others go on
+                out.append((round(world.now, 3), f"{name} after {nap}"))
+
+        node.create_timer(1.0, work)
+    return out
+
+
+def test_blocking_callbacks_interleave_in_simulated_time():
+    world = World()
+    out = _timeline(world)
+    world.run(until=2.5)
+    assert out == [
+        (1.0, "a starts"), (1.0, "b starts"), (1.0, "c starts"),
+        (1.05, "b after 0.05"), (1.3, "a after 0.3"), (1.4, "a after 0.1"),
+        (2.0, "a starts"), (2.0, "b starts"), (2.0, "c starts"),
+        (2.05, "b after 0.05"), (2.3, "a after 0.3"), (2.4, "a after 0.1"),
+    ]
+
+
+def test_an_error_after_blocking_stops_the_run_with_context():  # ROS2-BEHAVIOUR C5
+    world = World()
+    node = world.create_node("napper")
+
+    def nap_then_fail() -> None:
+        sleep(0.2)
+        raise RuntimeError("woke up wrong")
+
+    node.create_timer(1.0, nap_then_fail)
+    node.create_timer(0.5, lambda: None)  # its executor keeps others busy meanwhile
+    with pytest.raises(CallbackError, match="woke up wrong") as info:
+        world.run(until=3.0)
+    assert info.value.node == "/napper" and round(world.now, 6) == 1.2
+
+
+def test_world_run_inside_a_callback_is_refused():
+    world = World()
+    node = world.create_node("nested")
+    node.create_timer(0.1, lambda: world.run(until=5.0))
+    with pytest.raises(CallbackError) as info:
+        world.run(until=1.0)
+    assert isinstance(info.value.__cause__, KernelError)
+    assert "from outside the simulation" in str(info.value.__cause__)
+
+
+def test_a_scripted_action_may_not_block():
+    world = World()
+    world.call_at(0.5, lambda: sleep(0.1))  # call_at runs in the event loop itself, not a callback
+    with pytest.raises(KernelError, match="outside a simulated callback"):
+        world.run(until=1.0)
+
+
+def test_close_unwinds_a_blocked_callback_now():
+    world = World()
+    node = world.create_node("sleeper")
+    unwound: list[float] = []
+
+    def long_nap() -> None:
+        try:
+            sleep(100.0)
+        finally:
+            unwound.append(world.now)
+
+    node.create_timer(1.0, long_nap)
+    world.run(until=2.0)
+    assert unwound == []
+    world.close()
+    assert unwound == [2.0]
+
+
+def test_many_blocking_callbacks_at_once_need_few_threads():
+    world = World()
+    pubs = world.create_node("src").create_publisher(Int32, "t", 10)
+    world.create_node("src2").create_timer(0.01, lambda: pubs.publish(Int32(data=1)))
+    done: list[float] = []
+    for i in range(20):
+        world.create_node(f"s{i}").create_subscription(Int32, "t", lambda m: (sleep(0.005), done.append(1)), 10)
+    world.run(until=1.0)
+    assert len(done) == 20 * 99
+    # A driver per callback blocked at the same time, not per callback run.
+    assert len(world.kernel._drivers) <= 21
+
+
+def test_simpy_environment_is_composed_not_subclassed():
+    assert type(World().env) is simpy.Environment
