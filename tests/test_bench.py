@@ -71,8 +71,20 @@ def test_scale_graphs_give_every_node_the_same_work():
 
 def test_scale_section_reports_flatness_per_kind():
     report = bench.bench_scale((10, 30), deliveries=3000, segments=1)
-    assert set(report["s_per_delivered"]) == {"chain", "fanout"}
+    assert set(report["s_per_delivered"]) == set(report["simpy_s_per_delivered"]) == {"chain", "fanout"}
     assert report["scale_flatness"] == max(report["flatness"].values()) >= 1.0
+    assert min(report["simpy_flatness"].values()) >= 1.0
+
+
+def test_the_simpy_scale_model_delivers_what_graphsim_delivers():
+    for kind in ("chain", "fanout"):
+        world = bench._scale_world(kind, 20)
+        world.run(until=0.02)  # both measure from two periods in
+        before = bench._delivered(world)
+        world.run(until=0.52)
+        samples, simpy_delivered = bench.baseline_scale(kind, 20, 0.5, 1)
+        assert len(samples) == 1
+        assert bench._delivered(world) - before == simpy_delivered > 0, kind
 
 
 def test_services_and_actions_make_progress():

@@ -177,6 +177,79 @@ SCALE_COST_S = 0.0001
 FAN_OUT = 10  # a hub and 9 readers
 
 
+def _phase_s(i: int) -> float:
+    """Node i's timer starts this far into the first period: a golden-ratio spread, as processes started
+    one after another would be (and so no two share an instant)."""
+    return round((i * 0.6180339887) % 1.0 / SCALE_RATE_HZ, 9)
+
+
+def _scale_topology(kind: str, nodes: int) -> tuple[list[int], list[list[int]]]:
+    """(the nodes that publish, the readers of each publisher's topic), reader nodes by index."""
+    if kind == "chain":
+        return list(range(nodes)), [[i + 1] if i + 1 < nodes else [] for i in range(nodes)]
+    hubs = list(range(0, nodes, FAN_OUT))
+    return hubs, [list(range(h + 1, min(h + FAN_OUT, nodes))) for h in hubs]
+
+
+def baseline_scale(kind: str, nodes: int, segment_s: float, segments: int) -> tuple[list[float], int]:
+    """The scale workload hand-written on SimPy (as baseline_pipeline): wall seconds per delivered
+    message for each segment, so the kernel's own growth with size can be told from graphsim's, and
+    the messages delivered in them."""
+    env = simpy.Environment()
+    period = round(NS / SCALE_RATE_HZ)
+    cost = round(SCALE_COST_S * NS)
+    queues: dict[int, deque[int]] = {}
+    waiting: dict[int, simpy.Event | None] = {}
+    delivered = 0
+
+    def publisher(i: int, readers: list[int]) -> Generator[simpy.Event, None, None]:
+        yield env.timeout(round(_phase_s(i) * NS) + period)
+        n = 0
+        while True:
+            n += 1
+            for r in readers:
+                q = queues[r]
+                if len(q) >= 10:
+                    q.popleft()
+                q.append(n)
+                ev = waiting[r]
+                if ev is not None:
+                    waiting[r] = None
+                    ev.succeed()
+            yield env.timeout(period)
+
+    def reader(r: int) -> Generator[simpy.Event, None, None]:
+        nonlocal delivered
+        q = queues[r]
+        while True:
+            if not q:
+                ev = waiting[r] = env.event()
+                yield ev
+            q.popleft()
+            delivered += 1
+            yield env.timeout(cost)
+
+    publishers, readers = _scale_topology(kind, nodes)
+    for group in readers:
+        for r in group:
+            queues[r] = deque()
+            waiting[r] = None
+            env.process(reader(r))
+    for i, group in zip(publishers, readers, strict=True):
+        env.process(publisher(i, group))
+    until = 2 * period
+    env.run(until=until)
+    start = delivered
+    samples = []
+    for _ in range(segments):
+        before = delivered
+        until += round(segment_s * NS)
+        t0 = time.perf_counter()
+        env.run(until=until)
+        samples.append((time.perf_counter() - t0) / max(1, delivered - before))
+    return samples, delivered - start
+
+
 def _scale_world(kind: str, nodes: int) -> Any:
     """`nodes` nodes, each with the same work per simulated second whatever the size.
 
@@ -192,8 +265,7 @@ def _scale_world(kind: str, nodes: int) -> Any:
     period = 1.0 / SCALE_RATE_HZ
 
     def start_timer(node: Any, pub: Any, i: int) -> None:
-        phase = round((i * 0.6180339887) % 1.0 * period, 9)  # golden-ratio spread over one period
-        world.call_at(phase, lambda: node.create_timer(period, lambda: pub.publish(msg)))
+        world.call_at(_phase_s(i), lambda: node.create_timer(period, lambda: pub.publish(msg)))
 
     def noop(_: Any) -> None:
         pass
@@ -218,15 +290,18 @@ def _delivered(world: Any) -> int:
 
 def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: int = 200_000,
                 segments: int = 3) -> dict[str, Any]:
-    """Wall seconds per delivered message per graph kind and size (median over run segments)."""
+    """Wall seconds per delivered message per graph kind and size (median over run segments), for
+    graphsim and for the same workload hand-written on SimPy."""
     per_message: dict[str, dict[str, float]] = {}
+    simpy_per_message: dict[str, dict[str, float]] = {}
     for kind in ("chain", "fanout"):
         per_message[kind] = {}
+        simpy_per_message[kind] = {}
         for n in sizes:
             world = _scale_world(kind, n)
-            readers = n - 1 if kind == "chain" else n - (n + FAN_OUT - 1) // FAN_OUT
+            readers = sum(len(group) for group in _scale_topology(kind, n)[1])
             segment_s = deliveries / segments / (readers * SCALE_RATE_HZ)
-            world.run(until=1.0 / SCALE_RATE_HZ)  # every timer started
+            world.run(until=2.0 / SCALE_RATE_HZ)  # every timer started
             samples = []
             for _ in range(segments):
                 gc.collect()
@@ -237,9 +312,16 @@ def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: in
                 samples.append(wall / max(1, _delivered(world) - before))
             per_message[kind][str(n)] = statistics.median(samples)
             world.close()
-    flatness = {kind: max(v.values()) / min(v.values()) for kind, v in per_message.items()}
-    return {"sizes": list(sizes), "s_per_delivered": per_message, "flatness": flatness,
-            "scale_flatness": max(flatness.values())}
+            gc.collect()
+            simpy_per_message[kind][str(n)] = statistics.median(baseline_scale(kind, n, segment_s, segments)[0])
+
+    def flatness(table: dict[str, dict[str, float]]) -> dict[str, float]:
+        return {kind: max(v.values()) / min(v.values()) for kind, v in table.items()}
+
+    own = flatness(per_message)
+    return {"sizes": list(sizes), "s_per_delivered": per_message, "flatness": own,
+            "scale_flatness": max(own.values()), "simpy_s_per_delivered": simpy_per_message,
+            "simpy_flatness": flatness(simpy_per_message)}
 
 
 # -- 3. services and actions ------------------------------------------------------------------
@@ -533,11 +615,14 @@ def format_report(r: dict[str, Any]) -> str:
         f"{r['ratio_full_trace']:5.2f}   {mark('ratio_full_trace')}   ({p['trace_events']} events)",
         "",
         "scale (same work per node; microseconds of wall time per delivered message)",
-        "  nodes      " + "".join(f"{n:>9}" for n in sc["sizes"]) + "   flatness",
+        "  nodes        " + "".join(f"{n:>9}" for n in sc["sizes"]) + "   flatness",
     ]
     for kind, per in sc["s_per_delivered"].items():
-        lines.append(f"  {kind:<10} " + "".join(f"{per[str(n)] * 1e6:9.2f}" for n in sc["sizes"])
+        lines.append(f"  {kind:<12} " + "".join(f"{per[str(n)] * 1e6:9.2f}" for n in sc["sizes"])
                      + f"   {sc['flatness'][kind]:5.2f}")
+    for kind, per in sc["simpy_s_per_delivered"].items():
+        lines.append(f"  {kind + ' SimPy':<12} " + "".join(f"{per[str(n)] * 1e6:9.2f}" for n in sc["sizes"])
+                     + f"   {sc['simpy_flatness'][kind]:5.2f}   (hand-written, for reference)")
     lines += [
         f"  scale_flatness {r['scale_flatness']:.2f}   {mark('scale_flatness')}",
         "",
@@ -558,6 +643,6 @@ def format_report(r: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-__all__ = ["TARGETS", "BenchError", "Counts", "PipelineSpec", "baseline_pipeline", "bench_memory",
+__all__ = ["TARGETS", "BenchError", "Counts", "PipelineSpec", "baseline_pipeline", "baseline_scale", "bench_memory",
            "bench_pipeline", "bench_rtf", "bench_scale", "bench_services", "bench_startup", "format_report",
-           "graphsim_pipeline", "humanoid_world", "run_bench", "stream_events"]
+           "graphsim_pipeline", "humanoid_world", "peak_rss_mb", "run_bench", "stream_events"]
