@@ -96,11 +96,10 @@ class Node:
     """A ROS 2 node in a simulated World. Create it with world.create_node()."""
 
     # Slots: its entities reach it (fqn, _wake) on every message. Subclasses, rclpy-style, get a dict.
-    __slots__ = ("_action_waitables", "_clients", "_clock", "_destroyed", "_event_queues", "_executor", "_fqn",
-                 "_guards", "_ids", "_kernel", "_logger", "_node_name", "_node_namespace", "_on_exception", "_order",
-                 "_parameters", "_private_executor", "_publishers", "_remap", "_rosout", "_services",
-                 "_subscriptions", "_timers", "_wake", "_world", "crashed", "default_callback_group", "fqn",
-                 "__weakref__")
+    __slots__ = ("__weakref__", "_action_waitables", "_clients", "_clock", "_destroyed", "_event_queues", "_executor",
+                 "_fqn", "_guards", "_ids", "_kernel", "_logger", "_node_name", "_node_namespace", "_on_exception",
+                 "_order", "_parameters", "_private_executor", "_publishers", "_remap", "_rosout", "_services",
+                 "_subscriptions", "_timers", "_wake", "_world", "crashed", "default_callback_group", "fqn")
 
     def __init__(
         self,

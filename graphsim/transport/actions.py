@@ -387,7 +387,8 @@ class ActionServer:
         self._feedback_pub.publish(self.action_type.Impl.FeedbackMessage(goal_id=handle.goal_id, feedback=feedback))
 
     def _publish_status(self) -> None:
-        self._status_pub.publish(GoalStatusArray._trusted(status_list=[h._status_entry() for h in self._goals.values()]))
+        entries = [h._status_entry() for h in self._goals.values()]
+        self._status_pub.publish(GoalStatusArray._trusted(status_list=entries))
 
     def _trace_goal(self, goal_id: Message, event: str, before: str, after: str) -> None:
         if self._kernel.tracing:
