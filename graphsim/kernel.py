@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import math
 import random
+from collections import deque
 from collections.abc import Callable
 from heapq import heappop, heappush
 from typing import Any, Protocol
@@ -136,6 +137,11 @@ def current_thread() -> SimThread | None:
     return None
 
 
+def _heap_after(head: tuple[int, int, int, Any], now: int, soon_eid: int) -> bool:
+    """Does the heap's first entry come after the first of `soon` (all at `now`, priority NORMAL)?"""
+    return head[0] > now or head[1] > NORMAL or (head[1] == NORMAL and head[2] > soon_eid)
+
+
 _DONE: Any = iter(())  # the loop's position when the current event has no callbacks left
 
 _OUTSIDE = (
@@ -148,7 +154,7 @@ class Kernel:
     """Simulated time, named randomness, threads and the instrument bus."""
 
     __slots__ = ("_callbacks", "_drivers", "_eid", "_event", "_home", "_ids", "_instruments", "_spare", "_stop",
-                 "_streams", "closed", "env", "now", "queue", "seed", "sink", "threads", "tracing")
+                 "_streams", "closed", "env", "now", "queue", "seed", "sink", "soon", "threads", "tracing")
 
     def __init__(self, seed: int = 0) -> None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
@@ -178,27 +184,43 @@ class Kernel:
         self._stop: Wakeup | None = None
         self._event: Any = Wakeup([])
         self._callbacks: Any = _DONE
+        # Wake-ups due at this very instant, in order: a queue beside the heap, as most are (a worker
+        # yielding to others, an idle worker woken). Only the current instant's; see _heap_after.
+        self.soon: deque[tuple[int, Any]] = deque()
 
     # -- time -------------------------------------------------------------
     def call_at(self, t_ns: int, fn: Callable[[Any], Any]) -> Wakeup:
         """Run fn(event) in the event loop at absolute time t_ns (>= now)."""
         wakeup = Wakeup([fn])
-        heappush(self.queue, (max(t_ns, self.now), NORMAL, next(self._eid), wakeup))
+        if t_ns > self.now:
+            heappush(self.queue, (t_ns, NORMAL, next(self._eid), wakeup))
+        else:
+            self.soon.append((next(self._eid), wakeup))
         return wakeup
 
     def schedule(self, wakeup: Wakeup, ns: int) -> None:
         """Process `wakeup` ns from now again (its owner keeps one and waits for one thing at a time)."""
         wakeup.callbacks = wakeup.reusable
-        heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), wakeup))
+        if ns:
+            heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), wakeup))
+        else:
+            self.soon.append((next(self._eid), wakeup))
 
     def schedule_at(self, wakeup: Wakeup, t_ns: int) -> None:
         """schedule(), at absolute time t_ns (>= now)."""
         wakeup.callbacks = wakeup.reusable
-        heappush(self.queue, (t_ns if t_ns > self.now else self.now, NORMAL, next(self._eid), wakeup))
+        if t_ns > self.now:
+            heappush(self.queue, (t_ns, NORMAL, next(self._eid), wakeup))
+        else:
+            self.soon.append((next(self._eid), wakeup))
 
     def trigger(self, callbacks: list[Callable[[Any], Any]]) -> None:
         """Run the callbacks in the event loop after what is already due now (what Event.succeed() does)."""
-        heappush(self.queue, (self.now, NORMAL, next(self._eid), Wakeup(callbacks)))
+        self.soon.append((next(self._eid), Wakeup(callbacks)))
+
+    def due_now(self) -> bool:
+        """Is anything else due at this instant (so a worker that just finished should let it go first)?"""
+        return bool(self.soon) or self.queue[0][0] <= self.now
 
     def stop_soon(self) -> None:
         """End the current run() after what is already due now."""
@@ -247,6 +269,7 @@ class Kernel:
         """
         me = getcurrent()
         queue = self.queue
+        soon = self.soon
         env = self.env
         done = _DONE
         while True:
@@ -263,12 +286,16 @@ class Kernel:
                             exc = type(event._value)(*event._value.args)  # as simpy: a failure nobody handled
                             exc.__cause__ = event._value
                             raise exc
-                        t, _, _, event = heappop(queue)
-                        env._now = self.now = t
-                        self._event = event
-                        if event is self._stop:
-                            self._park(me)
-                            break
+                        if soon and _heap_after(queue[0], self.now, soon[0][0]):
+                            event = soon.popleft()[1]  # due now, behind all that was due before it
+                            self._event = event
+                        else:
+                            t, _, _, event = heappop(queue)
+                            env._now = self.now = t
+                            self._event = event
+                            if event is self._stop:
+                                self._park(me)
+                                break
                         callbacks = event.callbacks
                         event.callbacks = None
                         if len(callbacks) != 1:
@@ -356,7 +383,7 @@ class Kernel:
             raise KernelError("the world is closed; nothing can wait any more")
         if not thread._paying:
             thread._polls = 0
-        heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), Wakeup([thread.resume])))
+        self.schedule(Wakeup([thread.resume]), ns)
         self._suspend(thread)
         if thread.killed:
             raise GreenletExit

@@ -233,11 +233,12 @@ class _Worker:
         ex = self._executor
         kernel = ex._kernel
         queue = kernel.queue
+        soon = kernel.soon
         entity = self._entity
         if entity is not None:  # its cost has elapsed
             self._entity = None
             ex._complete(entity, self._job, self._t0, False, getcurrent())  # type: ignore[arg-type]
-            if queue[0][0] <= kernel.now:
+            if soon or queue[0][0] <= kernel.now:  # Kernel.due_now(), inlined
                 kernel.schedule(self._wakeup, 0)  # others have work due now: let them go first
                 return
         while not ex._is_shutdown:  # (World-API executors have no ok() to ask)
@@ -261,7 +262,7 @@ class _Worker:
                     kernel.schedule(self._wakeup, job[2])
                     return
                 ex._complete(entity, job, t0, False, getcurrent())
-            if queue[0][0] <= kernel.now:
+            if soon or queue[0][0] <= kernel.now:
                 kernel.schedule(self._wakeup, 0)
                 return
 
@@ -451,7 +452,7 @@ class Executor:
         # Executors are parallel processes: if others have work due at this same
         # instant, let them run before this thread's next callback (fair interleaving).
         kernel = self._kernel
-        if kernel.queue[0][0] <= kernel.now:
+        if kernel.due_now():
             kernel.wait(thread, 0)
 
     def _caller(self, what: str) -> SimThread:
