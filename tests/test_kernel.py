@@ -161,3 +161,26 @@ def test_many_blocking_callbacks_at_once_need_few_threads():
 
 def test_simpy_environment_is_composed_not_subclassed():
     assert type(World().env) is simpy.Environment
+
+
+def test_same_instant_wakeups_keep_simpys_order_with_simpy_events():
+    kernel = Kernel()
+    env = kernel.env
+    seen: list[str] = []
+
+    def at_one(_: object) -> None:
+        kernel.call_at(kernel.now, lambda _: seen.append("A"))  # due now: in the queue beside the heap
+        ev = env.event()
+        ev.callbacks.append(lambda _: seen.append("simpy event"))
+        ev.succeed()  # simpy's own schedule: the heap, NORMAL, a later insertion id
+        kernel.call_at(kernel.now, lambda _: seen.append("B"))
+
+        def proc():
+            seen.append("process starts")  # simpy starts a process with an URGENT event: before all
+            yield env.timeout(0)
+
+        env.process(proc())
+
+    kernel.call_at(1, at_one)
+    kernel.run(2)
+    assert seen == ["process starts", "A", "simpy event", "B"]

@@ -395,6 +395,22 @@ class Executor:
 
     wake = notify
 
+    def notify_last(self) -> None:
+        """notify(), called as the very last thing an event does (a timer coming due).
+
+        When nothing else is due at this instant, the wake-up notify() would
+        schedule is the next event processed anyway, so one idle worker can
+        resume at once instead: the same order, one event fewer per timer tick.
+        """
+        idle = self._idle_workers
+        kernel = self._kernel
+        if (idle is not None and len(idle) == 1 and self._wake_event is None and not kernel.soon
+                and kernel.queue[0][0] > kernel.now):
+            self._idle_workers = None
+            idle[0](None)
+        else:
+            self.notify()
+
     def _idle(self, timeout_ns: int | None = None) -> None:
         ev = self._wake_event
         env = self._kernel.env

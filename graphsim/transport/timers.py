@@ -122,7 +122,9 @@ class Timer:
 
     def _fire(self, wakeup: object) -> None:
         if wakeup is self._armed and not self._cancelled:  # not superseded by a reset() or cancel()
-            self.owner._wake()
+            executor = self.owner._executor
+            if executor is not None:
+                executor.notify_last()  # nothing follows in this event
 
     def statistics(self) -> TimerStatistics:
         return TimerStatistics(node=self.owner.fqn, period_ns=self._period, calls=self.calls, busy_ns=self.busy_ns)
