@@ -230,18 +230,47 @@ class _Worker:
         self._wakeup = Wakeup([self._resume])  # it waits for one thing at a time, so one Wakeup does
 
     def resume(self, _: object = None) -> None:
+        """Go on until it waits: for a cost to elapse, behind work due now, or idle for a wake-up."""
         ex = self._executor
         kernel = ex._kernel
         queue = kernel.queue
         soon = kernel.soon
-        entity = self._entity
-        if entity is not None:  # its cost has elapsed
-            self._entity = None
-            ex._complete(entity, self._job, self._t0, False, getcurrent())  # type: ignore[arg-type]
-            if soon or queue[0][0] <= kernel.now:  # Kernel.due_now(), inlined
-                kernel.schedule(self._wakeup, 0)  # others have work due now: let them go first
+        entity = self._entity  # not None: the cost of this one has elapsed, its body runs now
+        job = self._job
+        t0 = self._t0
+        self._entity = None
+        while True:
+            if entity is not None:
+                # Executor._complete, inlined (the hot path); the rare turns are shared with it.
+                group = entity.callback_group
+                thread = getcurrent()  # the driver: the callback's thread while it runs (see Kernel)
+                thread.executor = ex  # read by client.call() to detect a deadlock (E4)
+                thread.entity = entity
+                try:
+                    result = job[0](*job[1])  # type: ignore[index]
+                    if result is not None and isinstance(result, CoroutineType):
+                        group = NO_GROUP  # the task holds and releases the group from now on
+                        ex._start_async(entity, result)
+                except Exception as exc:
+                    thread.executor = thread.entity = None
+                    ex._failed(entity, group, exc, False)
+                else:
+                    thread.executor = thread.entity = None  # a driver between callbacks runs none
+                    group.ending_execution(entity)
+                    dt = kernel.now - t0
+                    entity.runs += 1
+                    entity.busy_ns += dt
+                    ex.callbacks += 1
+                    ex.busy_ns += dt
+                    if kernel.tracing:
+                        kernel.sink([kernel.now, "callback_end", entity.owner.fqn, entity.entity_id, 0])
+                    if ex._num_threads > 1:
+                        ex.notify()  # the group is free again: another worker may take its entities
+                if soon or queue[0][0] <= kernel.now:  # Kernel.due_now(), inlined
+                    kernel.schedule(self._wakeup, 0)  # others have work due now: let them go first
+                    return
+            if ex._is_shutdown:  # (World-API executors have no ok() to ask)
                 return
-        while not ex._is_shutdown:  # (World-API executors have no ok() to ask)
             entity = ex._pick()
             if entity is None:  # idle: resumed by the next notify()
                 if ex._idle_workers is None:
@@ -250,20 +279,21 @@ class _Worker:
                     ex._idle_workers.append(self._resume)
                 return
             job = entity.take()  # Executor._begin, inlined
-            if job is not None:
-                entity.callback_group.beginning_execution(entity)
-                t0 = kernel.now
-                if kernel.tracing:
-                    kernel.sink([t0, "callback_start", entity.owner.fqn, entity.entity_id, 0])
-                if job[2]:
-                    self._entity = entity
-                    self._job = job
-                    self._t0 = t0
-                    kernel.schedule(self._wakeup, job[2])
+            if job is None:
+                entity = None
+                if soon or queue[0][0] <= kernel.now:
+                    kernel.schedule(self._wakeup, 0)
                     return
-                ex._complete(entity, job, t0, False, getcurrent())
-            if soon or queue[0][0] <= kernel.now:
-                kernel.schedule(self._wakeup, 0)
+                continue
+            entity.callback_group.beginning_execution(entity)
+            t0 = kernel.now
+            if kernel.tracing:
+                kernel.sink([t0, "callback_start", entity.owner.fqn, entity.entity_id, 0])
+            if job[2]:  # the cost elapses first, then the body runs
+                self._entity = entity
+                self._job = job
+                self._t0 = t0
+                kernel.schedule(self._wakeup, job[2])
                 return
 
 
@@ -586,53 +616,52 @@ class Executor:
             kernel.sink([kernel.now, "callback_start", entity.owner.fqn, entity.entity_id, 0])  # emit(), inlined
         return job
 
-    def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool, inline: SimThread | None = None) -> None:
+    def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool) -> None:
         """Run the callback's body (its cost has elapsed), leave the group, count it.
 
-        `inline`: the driver a _Worker runs it on, which is the callback's thread
-        while it runs (and keeps it if the body blocks).
+        _Worker.resume has these steps inlined; keep the two alike.
         """
-        callback, args, _ = job
-        kernel = self._kernel
         group = entity.callback_group
-        owner = entity.owner
-        if inline is not None:
-            inline.executor = self  # read by client.call() to detect a deadlock (E4)
-            inline.entity = entity
         try:
-            result = callback(*args)
+            result = job[0](*job[1])
             if result is not None and isinstance(result, CoroutineType):
-                # An async callback (C7): it keeps its group until the coroutine ends.
-                task = CoroutineTask(owner, entity.entity_id, result, group, entity)
-                task._executor = self
-                self._tasks.append(task)
-                group = NO_GROUP  # from now on the task releases it, even if its first step raises
-                task._step()
+                group = NO_GROUP  # the task holds and releases the group from now on
+                self._start_async(entity, result)
         except Exception as exc:
-            group.ending_execution(entity)
-            if inline is not None:
-                inline.executor = inline.entity = None
-            if raw:
-                raise
-            if not owner._callback_failed(entity, exc):
-                if kernel.tracing:
-                    kernel.emit("callback_error", owner.fqn, entity.entity_id,
-                                "error", f"{type(exc).__name__}: {exc}")
-                raise CallbackError(owner.fqn, entity.entity_id, kernel.now, exc) from exc
-            self.notify()
+            self._failed(entity, group, exc, raw)
             return
-        if inline is not None:
-            inline.executor = inline.entity = None  # a driver between callbacks runs none
         group.ending_execution(entity)
+        kernel = self._kernel
         dt = kernel.now - t0
         entity.runs += 1
         entity.busy_ns += dt
         self.callbacks += 1
         self.busy_ns += dt
         if kernel.tracing:
-            kernel.sink([kernel.now, "callback_end", owner.fqn, entity.entity_id, 0])
+            kernel.sink([kernel.now, "callback_end", entity.owner.fqn, entity.entity_id, 0])
         if self._num_threads > 1:
             self.notify()  # the group is free again: another worker may take its entities
+
+    def _start_async(self, entity: Dispatchable, coro: Coroutine[Any, Any, Any]) -> None:
+        """An async callback (C7): a task that keeps the entity's group until the coroutine ends; its
+        first step runs now (and may raise)."""
+        task = CoroutineTask(entity.owner, entity.entity_id, coro, entity.callback_group, entity)
+        task._executor = self
+        self._tasks.append(task)
+        task._step()
+
+    def _failed(self, entity: Dispatchable, group: Any, exc: Exception, raw: bool) -> None:
+        """A callback raised: re-raise it (a spinning program), absorb it (a node that crashes), or stop."""
+        group.ending_execution(entity)
+        if raw:
+            raise exc
+        kernel = self._kernel
+        owner = entity.owner
+        if not owner._callback_failed(entity, exc):
+            if kernel.tracing:
+                kernel.emit("callback_error", owner.fqn, entity.entity_id, "error", f"{type(exc).__name__}: {exc}")
+            raise CallbackError(owner.fqn, entity.entity_id, kernel.now, exc) from exc
+        self.notify()
 
     def statistics(self) -> ExecutorStatistics:
         return ExecutorStatistics(
