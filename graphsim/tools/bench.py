@@ -71,52 +71,75 @@ class Counts:
     dropped: int
 
 
-# -- 1. the pipeline ---------------------------------------------------------------------
-def baseline_pipeline(spec: PipelineSpec = PipelineSpec()) -> Counts:
-    """The pipeline written by hand on SimPy: the simplest correct model of what graphsim does.
+# -- the hand-written SimPy model ---------------------------------------------------------------
+class HandWritten:
+    """Publishers and readers written directly on SimPy: the simplest correct model of what graphsim
+    does with them, the baseline of the pipeline and of the scale workload.
 
-    A deque per reader (dropping its oldest sample when full, KEEP_LAST), an
-    event per wake-up of an idle reader, a timeout per callback. Delivered counts
-    what callbacks took; what is still queued at the end is neither.
+    A deque per reader (its oldest sample dropped when full, KEEP_LAST), an
+    event per wake-up of an idle reader, a timeout per callback. Delivered
+    counts what callbacks took; what is still queued at the end is neither.
     """
-    env = simpy.Environment()
-    period = round(NS / spec.rate_hz)
-    cost = round(spec.cost_s * NS)
-    queues: list[deque[int]] = [deque() for _ in range(spec.subscribers)]
-    waiting: list[simpy.Event | None] = [None] * spec.subscribers
-    published = delivered = dropped = 0
 
-    def publisher() -> Generator[simpy.Event, None, None]:
-        nonlocal published, dropped
+    def __init__(self, depth: int, cost_ns: int) -> None:
+        self.env = simpy.Environment()
+        self.depth = depth
+        self.cost = cost_ns
+        self.queues: dict[int, deque[int]] = {}
+        self.waiting: dict[int, simpy.Event | None] = {}
+        self.published = self.delivered = self.dropped = 0
+
+    def reader(self, r: int) -> None:
+        self.queues[r] = deque()
+        self.waiting[r] = None
+        self.env.process(self._read(r))
+
+    def publisher(self, first_ns: int, period_ns: int, readers: list[int]) -> None:
+        self.env.process(self._publish(first_ns, period_ns, readers))
+
+    def counts(self) -> Counts:
+        return Counts(self.published, self.delivered, self.dropped)
+
+    def _publish(self, first_ns: int, period_ns: int, readers: list[int]) -> Generator[simpy.Event, None, None]:
+        env, queues, waiting, depth = self.env, self.queues, self.waiting, self.depth
+        n = 0
+        yield env.timeout(first_ns)
         while True:
-            yield env.timeout(period)
-            published += 1
-            for i, q in enumerate(queues):
-                if len(q) >= spec.depth:
+            n += 1
+            self.published += 1
+            for r in readers:
+                q = queues[r]
+                if len(q) >= depth:
                     q.popleft()
-                    dropped += 1
-                q.append(published)
-                ev = waiting[i]
+                    self.dropped += 1
+                q.append(n)
+                ev = waiting[r]
                 if ev is not None:
-                    waiting[i] = None
+                    waiting[r] = None
                     ev.succeed()
+            yield env.timeout(period_ns)
 
-    def reader(i: int) -> Generator[simpy.Event, None, None]:
-        nonlocal delivered
-        q = queues[i]
+    def _read(self, r: int) -> Generator[simpy.Event, None, None]:
+        env, q, waiting, cost = self.env, self.queues[r], self.waiting, self.cost
         while True:
             if not q:
-                ev = waiting[i] = env.event()
+                ev = waiting[r] = env.event()
                 yield ev
             q.popleft()
-            delivered += 1
+            self.delivered += 1
             yield env.timeout(cost)
 
-    env.process(publisher())
-    for i in range(spec.subscribers):
-        env.process(reader(i))
-    env.run(until=round(spec.until_s * NS))
-    return Counts(published, delivered, dropped)
+
+# -- 1. the pipeline ---------------------------------------------------------------------
+def baseline_pipeline(spec: PipelineSpec = PipelineSpec()) -> Counts:
+    """The pipeline hand-written on SimPy (see HandWritten)."""
+    model = HandWritten(spec.depth, round(spec.cost_s * NS))
+    for r in range(spec.subscribers):
+        model.reader(r)
+    period = round(NS / spec.rate_hz)
+    model.publisher(period, period, list(range(spec.subscribers)))
+    model.env.run(until=round(spec.until_s * NS))
+    return model.counts()
 
 
 def graphsim_pipeline(spec: PipelineSpec = PipelineSpec(), *, trace: bool = False) -> tuple[float, Counts, int]:
@@ -192,62 +215,28 @@ def _scale_topology(kind: str, nodes: int) -> tuple[list[int], list[list[int]]]:
 
 
 def baseline_scale(kind: str, nodes: int, segment_s: float, segments: int) -> tuple[list[float], int]:
-    """The scale workload hand-written on SimPy (as baseline_pipeline): wall seconds per delivered
-    message for each segment, so the kernel's own growth with size can be told from graphsim's, and
-    the messages delivered in them."""
-    env = simpy.Environment()
+    """The scale workload hand-written on SimPy (see HandWritten): wall seconds per delivered message
+    for each segment, so the kernel's own growth with size can be told from graphsim's, and the
+    messages delivered in them."""
+    model = HandWritten(10, round(SCALE_COST_S * NS))
     period = round(NS / SCALE_RATE_HZ)
-    cost = round(SCALE_COST_S * NS)
-    queues: dict[int, deque[int]] = {}
-    waiting: dict[int, simpy.Event | None] = {}
-    delivered = 0
-
-    def publisher(i: int, readers: list[int]) -> Generator[simpy.Event, None, None]:
-        yield env.timeout(round(_phase_s(i) * NS) + period)
-        n = 0
-        while True:
-            n += 1
-            for r in readers:
-                q = queues[r]
-                if len(q) >= 10:
-                    q.popleft()
-                q.append(n)
-                ev = waiting[r]
-                if ev is not None:
-                    waiting[r] = None
-                    ev.succeed()
-            yield env.timeout(period)
-
-    def reader(r: int) -> Generator[simpy.Event, None, None]:
-        nonlocal delivered
-        q = queues[r]
-        while True:
-            if not q:
-                ev = waiting[r] = env.event()
-                yield ev
-            q.popleft()
-            delivered += 1
-            yield env.timeout(cost)
-
     publishers, readers = _scale_topology(kind, nodes)
     for group in readers:
         for r in group:
-            queues[r] = deque()
-            waiting[r] = None
-            env.process(reader(r))
+            model.reader(r)
     for i, group in zip(publishers, readers, strict=True):
-        env.process(publisher(i, group))
+        model.publisher(round(_phase_s(i) * NS) + period, period, group)
     until = 2 * period
-    env.run(until=until)
-    start = delivered
+    model.env.run(until=until)
+    start = model.delivered
     samples = []
     for _ in range(segments):
-        before = delivered
+        before = model.delivered
         until += round(segment_s * NS)
         t0 = time.perf_counter()
-        env.run(until=until)
-        samples.append((time.perf_counter() - t0) / max(1, delivered - before))
-    return samples, delivered - start
+        model.env.run(until=until)
+        samples.append((time.perf_counter() - t0) / max(1, model.delivered - before))
+    return samples, model.delivered - start
 
 
 def _scale_world(kind: str, nodes: int) -> Any:
@@ -643,6 +632,6 @@ def format_report(r: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-__all__ = ["TARGETS", "BenchError", "Counts", "PipelineSpec", "baseline_pipeline", "baseline_scale", "bench_memory",
-           "bench_pipeline", "bench_rtf", "bench_scale", "bench_services", "bench_startup", "format_report",
-           "graphsim_pipeline", "humanoid_world", "peak_rss_mb", "run_bench", "stream_events"]
+__all__ = ["TARGETS", "BenchError", "Counts", "HandWritten", "PipelineSpec", "baseline_pipeline", "baseline_scale",
+           "bench_memory", "bench_pipeline", "bench_rtf", "bench_scale", "bench_services", "bench_startup",
+           "format_report", "graphsim_pipeline", "humanoid_world", "peak_rss_mb", "run_bench", "stream_events"]
