@@ -137,11 +137,6 @@ def current_thread() -> SimThread | None:
     return None
 
 
-def _heap_after(head: tuple[int, int, int, Any], now: int, soon_eid: int) -> bool:
-    """Does the heap's first entry come after the first of `soon` (all at `now`, priority NORMAL)?"""
-    return head[0] > now or head[1] > NORMAL or (head[1] == NORMAL and head[2] > soon_eid)
-
-
 _DONE: Any = iter(())  # the loop's position when the current event has no callbacks left
 
 _OUTSIDE = (
@@ -153,18 +148,18 @@ _OUTSIDE = (
 class Kernel:
     """Simulated time, named randomness, threads and the instrument bus."""
 
-    __slots__ = ("_callbacks", "_drivers", "_eid", "_event", "_home", "_ids", "_instruments", "_spare", "_stop",
-                 "_streams", "closed", "env", "now", "queue", "seed", "sink", "soon", "threads", "tracing")
+    __slots__ = ("_callbacks", "_drivers", "_event", "_home", "_ids", "_instruments", "_spare", "_stop", "_streams",
+                 "closed", "eid", "env", "now", "queue", "seed", "sink", "soon", "threads", "tracing")
 
     def __init__(self, seed: int = 0) -> None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise ValueError(f"seed must be an int >= 0, got {seed!r}")
         # simpy types time as int | float; graphsim only schedules integer ns, so now stays an int.
         self.env: Any = simpy.Environment()
-        # The environment's heap of (time, priority, id, event) and its id counter: the kernel pushes
-        # Wakeups onto them directly and steps the heap itself (see run()).
+        # The environment's heap of (time, priority, id, event) and its id counter, which every entry
+        # takes its id from: the kernel pushes Wakeups onto it directly and steps it itself (see run()).
         self.queue: list[tuple[int, int, int, Any]] = self.env._queue  # type: ignore[assignment]
-        self._eid = self.env._eid
+        self.eid = self.env._eid
         self.now = 0  # simulated ns; kept equal to env.now by run()
         self.seed = seed
         self._streams: dict[str, random.Random] = {}
@@ -185,7 +180,8 @@ class Kernel:
         self._event: Any = Wakeup([])
         self._callbacks: Any = _DONE
         # Wake-ups due at this very instant, in order: a queue beside the heap, as most are (a worker
-        # yielding to others, an idle worker woken). Only the current instant's; see _heap_after.
+        # yielding to others, an idle worker woken). Only the current instant's: time moves on only
+        # once it is empty, and the heap's entries at this instant keep their place by insertion id.
         self.soon: deque[tuple[int, Any]] = deque()
 
     # -- time -------------------------------------------------------------
@@ -193,30 +189,30 @@ class Kernel:
         """Run fn(event) in the event loop at absolute time t_ns (>= now)."""
         wakeup = Wakeup([fn])
         if t_ns > self.now:
-            heappush(self.queue, (t_ns, NORMAL, next(self._eid), wakeup))
+            heappush(self.queue, (t_ns, NORMAL, next(self.eid), wakeup))
         else:
-            self.soon.append((next(self._eid), wakeup))
+            self.soon.append((next(self.eid), wakeup))
         return wakeup
 
     def schedule(self, wakeup: Wakeup, ns: int) -> None:
         """Process `wakeup` ns from now again (its owner keeps one and waits for one thing at a time)."""
         wakeup.callbacks = wakeup.reusable
         if ns:
-            heappush(self.queue, (self.now + ns, NORMAL, next(self._eid), wakeup))
+            heappush(self.queue, (self.now + ns, NORMAL, next(self.eid), wakeup))
         else:
-            self.soon.append((next(self._eid), wakeup))
+            self.soon.append((next(self.eid), wakeup))
 
     def schedule_at(self, wakeup: Wakeup, t_ns: int) -> None:
         """schedule(), at absolute time t_ns (>= now)."""
         wakeup.callbacks = wakeup.reusable
         if t_ns > self.now:
-            heappush(self.queue, (t_ns, NORMAL, next(self._eid), wakeup))
+            heappush(self.queue, (t_ns, NORMAL, next(self.eid), wakeup))
         else:
-            self.soon.append((next(self._eid), wakeup))
+            self.soon.append((next(self.eid), wakeup))
 
     def trigger(self, callbacks: list[Callable[[Any], Any]]) -> None:
         """Run the callbacks in the event loop after what is already due now (what Event.succeed() does)."""
-        self.soon.append((next(self._eid), Wakeup(callbacks)))
+        self.soon.append((next(self.eid), Wakeup(callbacks)))
 
     def due_now(self) -> bool:
         """Is anything else due at this instant (so a worker that just finished should let it go first)?"""
@@ -246,7 +242,7 @@ class Kernel:
                               "simulation (a callback can wait with graphsim.sleep)")
         self._home = home
         self._stop = Wakeup([])
-        heappush(self.queue, (until_ns, URGENT, next(self._eid), self._stop))
+        heappush(self.queue, (until_ns, URGENT, next(self.eid), self._stop))
         driver = self._spare.pop() if self._spare else self._new_driver()
         driver.parent = home
         driver.switch()  # back here at until_ns, at stop_soon(), or with what a callback raised
@@ -286,7 +282,9 @@ class Kernel:
                             exc = type(event._value)(*event._value.args)  # as simpy: a failure nobody handled
                             exc.__cause__ = event._value
                             raise exc
-                        if soon and _heap_after(queue[0], self.now, soon[0][0]):
+                        if soon and ((head := queue[0])[0] > self.now or head[1] > NORMAL
+                                     or (head[1] == NORMAL and head[2] > soon[0][0])):
+                            # The heap's first comes after soon's (all due now, priority NORMAL): soon's.
                             event = soon.popleft()[1]  # due now, behind all that was due before it
                             self._event = event
                         else:
@@ -310,7 +308,7 @@ class Kernel:
             except StopSimulation:
                 # As simpy: stopped from a callback, the event's other callbacks run when the world resumes.
                 event.callbacks = list(it)
-                heappush(queue, (self.now, URGENT - 1, next(self._eid), event))
+                heappush(queue, (self.now, URGENT - 1, next(self.eid), event))
                 self._park(me)
 
     def _park(self, me: SimThread) -> None:

@@ -13,11 +13,13 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable, Coroutine, Sequence
+from heapq import heappush
 from types import CoroutineType
 from typing import Any, Protocol
 
 import simpy
 from greenlet import GreenletExit, getcurrent
+from simpy.events import NORMAL
 
 from graphsim.errors import CallbackError, GraphsimError
 from graphsim.kernel import Kernel, SimThread, Wakeup, current_thread, seconds_to_ns
@@ -235,6 +237,7 @@ class _Worker:
         kernel = ex._kernel
         queue = kernel.queue
         soon = kernel.soon
+        wakeup = self._wakeup
         entity = self._entity  # not None: the cost of this one has elapsed, its body runs now
         job = self._job
         t0 = self._t0
@@ -267,7 +270,9 @@ class _Worker:
                     if ex._num_threads > 1:
                         ex.notify()  # the group is free again: another worker may take its entities
                 if soon or queue[0][0] <= kernel.now:  # Kernel.due_now(), inlined
-                    kernel.schedule(self._wakeup, 0)  # others have work due now: let them go first
+                    # Others have work due now: let them go first (Kernel.schedule(wakeup, 0), inlined).
+                    wakeup.callbacks = wakeup.reusable
+                    soon.append((next(kernel.eid), wakeup))
                     return
             if ex._is_shutdown:  # (World-API executors have no ok() to ask)
                 return
@@ -282,7 +287,7 @@ class _Worker:
             if job is None:
                 entity = None
                 if soon or queue[0][0] <= kernel.now:
-                    kernel.schedule(self._wakeup, 0)
+                    kernel.schedule(wakeup, 0)
                     return
                 continue
             entity.callback_group.beginning_execution(entity)
@@ -293,7 +298,8 @@ class _Worker:
                 self._entity = entity
                 self._job = job
                 self._t0 = t0
-                kernel.schedule(self._wakeup, job[2])
+                wakeup.callbacks = wakeup.reusable  # Kernel.schedule(wakeup, cost), inlined
+                heappush(queue, (t0 + job[2], NORMAL, next(kernel.eid), wakeup))
                 return
 
 
