@@ -66,6 +66,8 @@ class ExecutableNode(Protocol):
 class _NoGroup:
     """Tasks belong to no callback group: they may always start (as in rclpy)."""
 
+    counts_only = False
+
     def can_execute(self, entity: Any = None) -> bool:
         return True
 
@@ -259,7 +261,10 @@ class _Worker:
                     ex._failed(entity, group, exc, False)
                 else:
                     thread.executor = thread.entity = None  # a driver between callbacks runs none
-                    group.ending_execution(entity)
+                    if group.counts_only:
+                        group.running -= 1
+                    else:
+                        group.ending_execution(entity)
                     dt = kernel.now - t0
                     entity.runs += 1
                     entity.busy_ns += dt
@@ -290,7 +295,11 @@ class _Worker:
                     kernel.schedule(wakeup, 0)
                     return
                 continue
-            entity.callback_group.beginning_execution(entity)
+            group = entity.callback_group
+            if group.counts_only:
+                group.running += 1  # CallbackGroup.beginning_execution, inlined
+            else:
+                group.beginning_execution(entity)
             t0 = kernel.now
             if kernel.tracing:
                 kernel.sink([t0, "callback_start", entity.owner.fqn, entity.entity_id, 0])

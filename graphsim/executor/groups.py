@@ -9,6 +9,14 @@ class CallbackGroup:
     """Base of the two group kinds; counts callbacks of the group now running."""
 
     __slots__ = ("running",)
+    # True when beginning/ending_execution only count (these hooks, not overridden): the World's
+    # executor then counts itself instead of calling them, twice per callback on the hot path.
+    counts_only = True
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls.counts_only = (cls.beginning_execution is CallbackGroup.beginning_execution
+                           and cls.ending_execution is CallbackGroup.ending_execution)
 
     def __init__(self) -> None:
         self.running = 0

@@ -9,7 +9,10 @@ kept. cancel() stops calls; reset() restarts from now (and un-cancels).
 from __future__ import annotations
 
 from collections.abc import Callable
+from heapq import heappush
 from typing import Any
+
+from simpy.events import NORMAL
 
 from graphsim.errors import DestroyedEntityError
 from graphsim.kernel import Kernel, Wakeup
@@ -106,8 +109,10 @@ class Timer:
         self._next = nxt
         self.calls += 1
         armed = self._armed
-        if armed is not None and armed.callbacks is None:  # _arm(), inlined
-            self._kernel.schedule_at(armed, nxt)
+        if armed is not None and armed.callbacks is None and nxt > now:  # _arm(), inlined
+            armed.callbacks = armed.reusable  # (Kernel.schedule_at, inlined too)
+            kernel = self._kernel
+            heappush(kernel.queue, (nxt, NORMAL, next(kernel.eid), armed))
         else:
             self._armed = self._kernel.call_at(nxt, self._fire)
         cost = self._cost
