@@ -291,3 +291,28 @@ def test_async_callback_awaits_a_future_across_cycles():  # ROS2-BEHAVIOUR C7
     # the coroutine holds the node's exclusive group from 0.5 s until it ends at 2.0 s
     assert [e for e in log if e[0] != "other"] == [("waiting", 0.5), ("done", 2.0)]
     assert [t for e, t in log if e == "other"] == [0.25, 2.0, 2.25, 2.5]
+
+
+def test_a_group_that_overrides_the_hooks_still_has_them_called():  # ROS2-BEHAVIOUR C4
+    from graphsim.executor.groups import MutuallyExclusiveCallbackGroup
+
+    calls: list[str] = []
+
+    class Audited(MutuallyExclusiveCallbackGroup):
+        __slots__ = ()
+
+        def beginning_execution(self, entity=None):
+            calls.append("begin")
+            super().beginning_execution(entity)
+
+        def ending_execution(self, entity=None):
+            calls.append("end")
+            super().ending_execution(entity)
+
+    assert MutuallyExclusiveCallbackGroup.counts_only and not Audited.counts_only
+    world = World()
+    node = world.create_node("audited")
+    group = Audited()
+    node.create_timer(0.5, lambda: calls.append("body"), callback_group=group)
+    world.run(until=1.2)
+    assert calls == ["begin", "body", "end"] * 2 and group.running == 0
