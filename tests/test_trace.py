@@ -4,10 +4,12 @@ import subprocess
 import sys
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from graphsim import GraphsimError, World
 from graphsim.msgs.std_msgs import Int32
-from graphsim.observe.trace import Recorder, digest_of_events, read_jsonl
+from graphsim.observe.trace import Recorder, canonical_line, digest_of_events, read_jsonl
 from graphsim.tools.scenario import run_scenario
 
 
@@ -71,3 +73,18 @@ def test_rng_streams_are_named_and_independent():
     b.rng("some other entity").random()  # drawing from another stream changes nothing here
     assert a.rng("link x").random() == b.rng("link x").random()
     assert World(seed=10).rng("link x").random() != World(seed=9).rng("link x").random()
+
+_values = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(),
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=3), inner, max_size=3),
+    max_leaves=6,
+)
+
+
+@given(seq=st.integers(0, 10**9), t=st.integers(0, 10**15), kind=st.text(), node=st.text(), entity=st.text(),
+       fields=st.dictionaries(st.text(max_size=8), _values, max_size=5))
+def test_canonical_line_is_compact_sorted_json(seq, t, kind, node, entity, fields):
+    flat = tuple(x for item in fields.items() for x in item)
+    expected = {"seq": seq, "t": t, "kind": kind, "node": node, "entity": entity, **fields}
+    line = canonical_line(seq, (t, kind, node, entity, flat))
+    assert line == json.dumps(expected, sort_keys=True, separators=(",", ":"), ensure_ascii=False)

@@ -28,14 +28,41 @@ Record = list[Any]
 Event = tuple[int, str, str, str, tuple[Any, ...]]  # (t, kind, node, entity, fields)
 
 _ENCODER = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+_encode_str = json.encoder.encode_basestring  # what _ENCODER does with a str (ensure_ascii=False)
+# Per set of field names: (index into (seq, t, kind, node, entity, *values), '"key":') in sorted key
+# order, or None where the names clash (then the dict does it, as before).
+_PLANS: dict[tuple[Any, ...], tuple[tuple[int, str], ...] | None] = {}
+
+
+def _plan(names: tuple[Any, ...]) -> tuple[tuple[int, str], ...] | None:
+    keys = [*_RESERVED, *names]
+    plan = None
+    if all(isinstance(k, str) for k in names) and len(set(keys)) == len(keys):
+        place = {k: i for i, k in enumerate(keys)}
+        plan = tuple((place[k], _ENCODER.encode(k) + ":") for k in sorted(keys))
+    _PLANS[names] = plan
+    return plan
 
 
 def canonical_line(seq: int, event: Event) -> str:
+    """The event's line: compact JSON with sorted keys. Streaming writes millions of these, so the key
+    order is worked out once per set of field names and ints and strs are encoded directly; the
+    result is exactly what json.dumps(sort_keys=True, separators=(",", ":")) would give."""
     t, kind, node, entity, fields = event
-    obj: dict[str, Any] = {"seq": seq, "t": t, "kind": kind, "node": node, "entity": entity}
-    for i in range(0, len(fields), 2):
-        obj[fields[i]] = fields[i + 1]
-    return _ENCODER.encode(obj)
+    names = fields[0::2]
+    plan = _PLANS[names] if names in _PLANS else _plan(names)
+    if plan is None:
+        obj: dict[str, Any] = {"seq": seq, "t": t, "kind": kind, "node": node, "entity": entity}
+        for i in range(0, len(fields), 2):
+            obj[fields[i]] = fields[i + 1]
+        return _ENCODER.encode(obj)
+    values = (seq, t, kind, node, entity, *fields[1::2])
+    parts = []
+    for i, key in plan:
+        v = values[i]
+        kind_of = type(v)
+        parts.append(key + (str(v) if kind_of is int else _encode_str(v) if kind_of is str else _ENCODER.encode(v)))
+    return "{" + ",".join(parts) + "}"
 
 
 class Recorder:
