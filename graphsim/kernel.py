@@ -4,6 +4,12 @@ The Kernel owns the simpy.Environment (composition, never a subclass), keeps
 time as integer nanoseconds, hands out named random streams, runs simulated
 threads of control (greenlets the event loop resumes) and forwards trace
 events to the attached instruments. Everything else is built on top of it.
+
+It steps the environment's queue itself (simpy's order: time, priority,
+insertion id), on a greenlet of its own, a driver: callbacks run on the
+driver directly, and one that blocks keeps it while a spare driver carries
+the loop on. Wake-ups due at the current instant wait in a queue beside the
+heap. Both only make events cheaper; their order is simpy's.
 """
 
 from __future__ import annotations

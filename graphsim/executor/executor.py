@@ -1,12 +1,13 @@
 """Layer 4: executors simulated in sim time.
 
-An executor has `num_threads` workers, each a simulated thread (a greenlet
-the kernel resumes). A worker takes the next ready entity of the current wait
-cycle, runs its callback (the cost elapses first, then the body), and comes
-back; when the cycle is used up it builds the next one with the dispatch
-policy, and when nothing is ready it waits for a wake-up (a delivery, a timer
-coming due, a callback group freed). Only one worker ever runs at a time, so
-runs are deterministic.
+An executor has `num_threads` workers. A worker takes the next ready entity
+of the current wait cycle, runs its callback (the cost elapses first, then the
+body), and comes back; when the cycle is used up it builds the next one with
+the dispatch policy, and when nothing is ready it waits for a wake-up (a
+delivery, a timer coming due, a callback group freed). In the World API a
+worker is a state machine (_Worker) whose callbacks run on the kernel's
+driver; a program spinning an executor runs them on its own thread. Only one
+thing ever runs at a time, so runs are deterministic.
 """
 
 from __future__ import annotations
