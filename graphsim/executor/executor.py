@@ -282,7 +282,12 @@ class _Worker:
                     return
             if ex._is_shutdown:  # (World-API executors have no ok() to ask)
                 return
-            entity = ex._pick()
+            only = ex._only
+            if only is not None and not ex._cycle and not ex._tasks:
+                # Executor._pick for an executor of one entity (the usual node): ready, or nothing is.
+                entity = only if only.is_ready(kernel.now) and only.callback_group.can_execute(only) else None
+            else:
+                entity = ex._pick()
             if entity is None:  # idle: resumed by the next notify()
                 if ex._idle_workers is None:
                     ex._idle_workers = [self._resume]
@@ -325,7 +330,7 @@ class Executor:
     """
 
     __slots__ = ("_autostart", "_cycle", "_deferred", "_idle_workers", "_is_shutdown", "_kernel", "_nodes",
-                 "_num_threads", "_ok", "_order", "_policy", "_started", "_tasks", "_wake_event", "busy_ns",
+                 "_num_threads", "_ok", "_only", "_order", "_policy", "_started", "_tasks", "_wake_event", "busy_ns",
                  "callbacks", "name")
 
     def __init__(
@@ -358,6 +363,7 @@ class Executor:
         self._deferred: list[BaseException] = []  # worker errors a spinning caller re-raises (C5)
         self._tasks: list[Task] = []
         self._order: Sequence[Dispatchable] | None = None  # the policy's scan order over the nodes' entities
+        self._only: Dispatchable | None = None  # its one entity, when the order has just one
         self.callbacks = 0
         self.busy_ns = 0
 
@@ -408,7 +414,7 @@ class Executor:
             return False
         node._attach_executor(self)
         self._nodes.append(node)
-        self._order = None
+        self._forget_order()
         if self._autostart:
             self._start()
         self.notify()
@@ -418,11 +424,12 @@ class Executor:
         if node in self._nodes:
             self._nodes.remove(node)
             node._attach_executor(None)
-            self._order = None
+            self._forget_order()
 
     def _forget_order(self) -> None:
         """One of its nodes created or destroyed an entity."""
         self._order = None
+        self._only = None
 
     def get_nodes(self) -> list[ExecutableNode]:
         return list(self._nodes)
@@ -594,6 +601,7 @@ class Executor:
         # A new wait cycle: the first ready entity runs now, the others are looked at again in turn.
         if self._order is None:  # an entity or node came or went: scan in the new order
             self._order = self._policy.order(self._nodes)
+            self._only = self._order[0] if len(self._order) == 1 else None
         first: Dispatchable | None = None
         tasks = self._tasks
         if tasks:
