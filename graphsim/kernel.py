@@ -88,6 +88,9 @@ class SimThread(greenlet):  # type: ignore[misc]
     callback blocks, while another driver carries the loop on.
     """
 
+    # Slots: the executor marks the thread running a callback (executor, entity) twice per callback.
+    __slots__ = ("_paying", "_polls", "driving", "entity", "executor", "kernel", "killed", "name", "program")
+
     def __init__(self, kernel: Kernel, name: str, run: Callable[[], None], *, driving: bool = False) -> None:
         super().__init__(run)
         self.kernel = kernel
