@@ -128,7 +128,7 @@ class SimThread(greenlet):  # type: ignore[misc]
             # one resuming it now is spare until another blocking callback needs it.
             self.kernel._spare.append(current)
         else:
-            self.parent = current  # where it goes back to when it blocks, ends or raises
+            self.parent = current  # where it goes back to when it blocks, ends or raises  # type: ignore[misc]  # (greenlet's own attribute)
         self.switch()
 
     def throw(self, *args: Any) -> Any:
