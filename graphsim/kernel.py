@@ -128,7 +128,8 @@ class SimThread(greenlet):  # type: ignore[misc]
             # one resuming it now is spare until another blocking callback needs it.
             self.kernel._spare.append(current)
         else:
-            self.parent = current  # where it goes back to when it blocks, ends or raises  # type: ignore[misc]  # (greenlet's own attribute)
+            # Where it goes back to when it blocks, ends or raises (greenlet's own attribute, not a slot).
+            self.parent = current  # type: ignore[misc]
         self.switch()
 
     def throw(self, *args: Any) -> Any:
