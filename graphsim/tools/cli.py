@@ -80,7 +80,7 @@ def _parser() -> _Parser:
     bench = sub.add_parser("bench", help="measure graphsim's speed against a hand-written SimPy model")
     bench.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     bench.add_argument("--quick", action="store_true",
-                       help="small workloads (about 20 s): a smoke test, not numbers to quote")
+                       help="small workloads (seconds): a smoke test, not numbers to quote")
     return p
 
 
