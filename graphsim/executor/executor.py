@@ -201,16 +201,15 @@ class RclpyWaitSetOrder:
     name = "rclpy"
 
     def order(self, nodes: Sequence[ExecutableNode]) -> tuple[Dispatchable, ...]:
-        """Every entity of the nodes, in the order a wait cycle looks at them (tasks come before all)."""
+        """Every entity of the nodes, in the order a wait cycle looks at them (tasks come before all).
+
+        The executor caches it until an entity or node comes or goes, and builds
+        each cycle from it: the ready entities whose callback group lets them run.
+        """
         orders = [node._dispatch_order() for node in nodes]
         return (*(w for waitables, _ in orders for w in waitables),
                 *(e for _, entities in orders for e in entities))
 
-    def collect(self, nodes: Sequence[ExecutableNode], now: int, tasks: Sequence[Task] = ()) -> list[Dispatchable]:
-        """One wait cycle: the tasks, then the entities, that are ready now and whose group lets them run."""
-        ready: list[Dispatchable] = [t for t in tasks if t.is_ready(now)]
-        ready += [e for e in self.order(nodes) if e.is_ready(now) and e.callback_group.can_execute(e)]
-        return ready
 
 
 class _Worker:
