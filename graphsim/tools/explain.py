@@ -31,7 +31,8 @@ def explain_drops(world: World) -> list[str]:
                 took = sub.busy_ns / sub.runs if sub.runs else 0
                 every = now / sub.sent if sub.sent else 0
                 if took >= every:
-                    why = f"each callback took {_s(took)} while messages came every {_s(every)}"
+                    why = (f"each callback took {_s(took)} while messages came every {_s(every)} on average "
+                           f"({sub.sent} in {_s(now)})")  # (an average: a timer's arrivals start one period in)
                 else:
                     why = (f"more than {sub.qos_profile.depth} arrived at once, before its executor got to them "
                            "(a burst, not a slow callback)")
@@ -39,7 +40,7 @@ def explain_drops(world: World) -> list[str]:
                     why += "; action status is KEEP_LAST(1) by design, only the newest status array matters"
                 out.append(
                     f"{node} lost {n} of {sub.sent} messages on {topic}: its {_history(sub)} history was full "
-                    f"because {why} (oldest dropped)"
+                    f"because {why}; the oldest were dropped"
                 )
             elif reason == "lifespan_expired":
                 out.append(
