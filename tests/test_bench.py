@@ -41,7 +41,9 @@ def test_graphsim_matches_the_hand_written_simpy_model(rate_hz, subscribers, dep
     # A differential check of the core (A4, C6, D1) against an independent model, and what
     # `graphsim bench` relies on when it compares their speed.
     spec = PipelineSpec(until_s=until_s, rate_hz=rate_hz, subscribers=subscribers, depth=depth, cost_s=cost_s)
-    assert graphsim_pipeline(spec)[1] == baseline_pipeline(spec), spec
+    replay = (f"python -c 'from graphsim.tools.bench import *; s = {spec!r}; "
+              "print(baseline_pipeline(s), graphsim_pipeline(s)[1])'")
+    assert graphsim_pipeline(spec)[1] == baseline_pipeline(spec), f"{spec}\nreplay: {replay}"
 
 
 def test_bench_pipeline_reports_medians_and_ratios():
