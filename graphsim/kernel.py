@@ -198,23 +198,21 @@ class Kernel:
     def call_at(self, t_ns: int, fn: Callable[[Any], Any]) -> Wakeup:
         """Run fn(event) in the event loop at absolute time t_ns (>= now)."""
         wakeup = Wakeup([fn])
-        if t_ns > self.now:
-            heappush(self.queue, (t_ns, NORMAL, next(self.eid), wakeup))
-        else:
-            self.soon.append((next(self.eid), wakeup))
+        self._enqueue(t_ns, wakeup)
         return wakeup
 
     def schedule(self, wakeup: Wakeup, ns: int) -> None:
         """Process `wakeup` ns from now again (its owner keeps one and waits for one thing at a time)."""
         wakeup.callbacks = wakeup.reusable
-        if ns:
-            heappush(self.queue, (self.now + ns, NORMAL, next(self.eid), wakeup))
-        else:
-            self.soon.append((next(self.eid), wakeup))
+        self._enqueue(self.now + ns, wakeup)
 
     def schedule_at(self, wakeup: Wakeup, t_ns: int) -> None:
         """schedule(), at absolute time t_ns (>= now)."""
         wakeup.callbacks = wakeup.reusable
+        self._enqueue(t_ns, wakeup)
+
+    def _enqueue(self, t_ns: int, wakeup: Wakeup) -> None:
+        """Into the heap if it is due later, into `soon` if due now (or earlier: it cannot be late)."""
         if t_ns > self.now:
             heappush(self.queue, (t_ns, NORMAL, next(self.eid), wakeup))
         else:

@@ -211,7 +211,6 @@ class RclpyWaitSetOrder:
                 *(e for _, entities in orders for e in entities))
 
 
-
 class _Worker:
     """A worker of a World-API executor, as a state machine that events resume.
 

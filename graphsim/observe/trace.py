@@ -18,6 +18,7 @@ from typing import IO, Any
 
 from graphsim._version import __version__
 from graphsim.errors import GraphsimError
+from graphsim.kernel import flat_fields
 
 TRACE_FORMAT = 1
 _RESERVED = ("seq", "t", "kind", "node", "entity")
@@ -85,7 +86,7 @@ class Recorder:
         self.sink: Callable[[Record], None] = self._flat.extend if stream is None and keep else self._take
 
     def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None:
-        items = [x for item in fields.items() for x in item] if fields else []
+        items = flat_fields(fields) if fields else ()
         self.sink([t, kind, node, entity, len(items), *items])
 
     def _take(self, record: Record) -> None:
@@ -98,8 +99,8 @@ class Recorder:
         self._count += 1
 
     def __len__(self) -> int:
-        if self.sink == self._take:
-            return self._count
+        if self._stream is not None or not self._keep:
+            return self._count  # _take counts
         return sum(1 for _ in self._iter_events())
 
     def _iter_events(self) -> Iterator[Event]:

@@ -27,12 +27,12 @@ from graphsim.transport.topics import EndpointOwner, Publisher, Subscription, To
 CostFn = Callable[[Any], int]
 
 
-
 class _RequestReader(Subscription):
     """A service's request reader: a Subscription that knows its Service."""
 
     __slots__ = ("service",)
     service: Service
+
 
 class ServiceTimeoutError(GraphsimError, TimeoutError):
     """A graphsim client-side deadline passed without a response (ROS itself never times out)."""

@@ -9,10 +9,7 @@ kept. cancel() stops calls; reset() restarts from now (and un-cancels).
 from __future__ import annotations
 
 from collections.abc import Callable
-from heapq import heappush
 from typing import Any
-
-from simpy.events import NORMAL
 
 from graphsim.errors import DestroyedEntityError
 from graphsim.kernel import Kernel, Wakeup
@@ -108,13 +105,7 @@ class Timer:
             nxt = now
         self._next = nxt
         self.calls += 1
-        armed = self._armed
-        if armed is not None and armed.callbacks is None and nxt > now:  # _arm(), inlined
-            armed.callbacks = armed.reusable  # (Kernel.schedule_at, inlined too)
-            kernel = self._kernel
-            heappush(kernel.queue, (nxt, NORMAL, next(kernel.eid), armed))
-        else:
-            self._armed = self._kernel.call_at(nxt, self._fire)
+        self._arm()
         cost = self._cost
         return self.callback, (), cost if cost.__class__ is int else cost(None)  # type: ignore[operator]
 

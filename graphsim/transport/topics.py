@@ -349,8 +349,7 @@ class Connection:
         if not flight:
             flight = self._flight = deque()
         flight.append(entry)
-        ev = sub._kernel.env.timeout(t - now)
-        ev.callbacks.append(self._land)
+        sub._kernel.call_at(t, self._land)
 
     def _land(self, _: object) -> None:
         sub = self.sub
