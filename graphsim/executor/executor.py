@@ -244,35 +244,14 @@ class _Worker:
         t0 = self._t0
         self._entity = None
         while True:
-            if entity is not None:
-                # Executor._complete, inlined (the hot path); the rare turns are shared with it.
-                group = entity.callback_group
-                thread = getcurrent()  # the driver: the callback's thread while it runs (see Kernel)
+            if entity is not None:  # its body, on this driver: the callback's thread while it runs
+                thread = getcurrent()
                 thread.executor = ex  # read by client.call() to detect a deadlock (E4)
                 thread.entity = entity
                 try:
-                    result = job[0](*job[1])  # type: ignore[index]
-                    if result is not None and isinstance(result, CoroutineType):
-                        group = NO_GROUP  # the task holds and releases the group from now on
-                        ex._start_async(entity, result)
-                except Exception as exc:
-                    thread.executor = thread.entity = None
-                    ex._failed(entity, group, exc, False)
-                else:
+                    ex._complete(entity, job, t0, False)  # type: ignore[arg-type]
+                finally:
                     thread.executor = thread.entity = None  # a driver between callbacks runs none
-                    if group.counts_only:
-                        group.running -= 1
-                    else:
-                        group.ending_execution(entity)
-                    dt = kernel.now - t0
-                    entity.runs += 1
-                    entity.busy_ns += dt
-                    ex.callbacks += 1
-                    ex.busy_ns += dt
-                    if kernel.tracing:
-                        kernel.sink([kernel.now, "callback_end", entity.owner.fqn, entity.entity_id, 0])
-                    if ex._num_threads > 1:
-                        ex.notify()  # the group is free again: another worker may take its entities
                 if soon or queue[0][0] <= kernel.now:  # Kernel.due_now(), inlined
                     # Others have work due now: let them go first (Kernel.schedule(wakeup, 0), inlined).
                     wakeup.callbacks = wakeup.reusable
@@ -292,21 +271,14 @@ class _Worker:
                 else:
                     ex._idle_workers.append(self._resume)
                 return
-            job = entity.take()  # Executor._begin, inlined
+            job = ex._begin(entity)
             if job is None:
                 entity = None
                 if soon or queue[0][0] <= kernel.now:
                     kernel.schedule(wakeup, 0)
                     return
                 continue
-            group = entity.callback_group
-            if group.counts_only:
-                group.running += 1  # CallbackGroup.beginning_execution, inlined
-            else:
-                group.beginning_execution(entity)
             t0 = kernel.now
-            if kernel.tracing:
-                kernel.sink([t0, "callback_start", entity.owner.fqn, entity.entity_id, 0])
             if job[2]:  # the cost elapses first, then the body runs
                 self._entity = entity
                 self._job = job
@@ -632,17 +604,18 @@ class Executor:
         job = entity.take()
         if job is None:
             return None
-        entity.callback_group.beginning_execution(entity)
+        group = entity.callback_group
+        if group.counts_only:
+            group.running += 1  # CallbackGroup.beginning_execution, without the call (hot path)
+        else:
+            group.beginning_execution(entity)
         kernel = self._kernel
         if kernel.tracing:
             kernel.sink([kernel.now, "callback_start", entity.owner.fqn, entity.entity_id, 0])  # emit(), inlined
         return job
 
     def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool) -> None:
-        """Run the callback's body (its cost has elapsed), leave the group, count it.
-
-        _Worker.resume has these steps inlined; keep the two alike.
-        """
+        """Run the callback's body (its cost has elapsed), leave the group, count it."""
         group = entity.callback_group
         try:
             result = job[0](*job[1])
@@ -652,7 +625,10 @@ class Executor:
         except Exception as exc:
             self._failed(entity, group, exc, raw)
             return
-        group.ending_execution(entity)
+        if group.counts_only:
+            group.running -= 1
+        else:
+            group.ending_execution(entity)
         kernel = self._kernel
         dt = kernel.now - t0
         entity.runs += 1
