@@ -6,11 +6,13 @@ root; ValueError/TypeError are mixed in where Python users expect them.
 
 from __future__ import annotations
 
-from graphsim.kernel import KernelError
-
-
-class GraphsimError(KernelError):
-    """Root of graphsim's own errors."""
+from graphsim.kernel import (
+    GraphsimError,
+    InvalidArgumentError,
+    InvalidArgumentTypeError,
+    KernelError,
+    NotFoundError,
+)
 
 
 class GraphsimInternalError(GraphsimError):
@@ -66,3 +68,11 @@ class CallbackError(GraphsimError):
 
 class DestroyedEntityError(GraphsimError):
     """An operation on an entity (or node) that was already destroyed."""
+
+
+__all__ = [
+    "CallbackError", "DestroyedEntityError", "GraphsimError", "GraphsimInternalError", "InvalidArgumentError",
+    "InvalidArgumentTypeError", "InvalidNameError", "InvalidNamespaceError", "InvalidNodeNameError",
+    "InvalidServiceNameError", "InvalidTopicNameError", "KernelError", "MessageFieldError", "NotFoundError",
+    "QoSError",
+]

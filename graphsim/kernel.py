@@ -30,17 +30,54 @@ from simpy.events import NORMAL, URGENT
 NS_PER_S = 1_000_000_000
 
 
-class KernelError(Exception):
-    """Misuse of the kernel (the errors module subclasses it for users)."""
+# Simulated time is an int64 of nanoseconds, as rcl's: about 292 years.
+MAX_NS = 2**63 - 1
+MAX_SECONDS = MAX_NS // NS_PER_S
+
+
+class GraphsimError(Exception):
+    """The root of graphsim's own errors: bad input to graphsim, or misuse of it.
+
+    It lives in the kernel (layer 1) so that every layer's errors can derive
+    from it; graphsim.errors re-exports it beside the rest of the hierarchy.
+    """
+
+
+class KernelError(GraphsimError):
+    """Misuse of the kernel (waiting outside a simulated thread, running a closed world...)."""
+
+
+class InvalidArgumentError(GraphsimError, ValueError):
+    """A value graphsim cannot use (out of range, not finite, ...): the message names it and the fix."""
+
+
+class InvalidArgumentTypeError(GraphsimError, TypeError):
+    """A value of the wrong type."""
+
+
+class NotFoundError(GraphsimError, KeyError):
+    """No such node, subscription, type...: the message lists what there is."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0]) if self.args else "not found"
 
 
 def seconds_to_ns(seconds: float, *, what: str, allow_zero: bool = True) -> int:
-    """Convert seconds at the API edge to integer nanoseconds, validating."""
+    """Convert seconds at the API edge to integer nanoseconds, validating.
+
+    >>> seconds_to_ns(1e308, what="until")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    graphsim.kernel.InvalidArgumentError: until must be at most 9223372036 s (simulated time is int64 ...
+    """
     if isinstance(seconds, bool) or not isinstance(seconds, (int, float)):
-        raise TypeError(f"{what} must be a number of seconds, got {type(seconds).__name__} {seconds!r}")
+        raise InvalidArgumentTypeError(f"{what} must be a number of seconds, got {type(seconds).__name__} {seconds!r}")
     if not math.isfinite(seconds) or seconds < 0 or (seconds == 0 and not allow_zero):
         bound = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{what} must be a finite number of seconds {bound}, got {seconds!r}")
+        raise InvalidArgumentError(f"{what} must be a finite number of seconds {bound}, got {seconds!r}")
+    if seconds > MAX_SECONDS:
+        raise InvalidArgumentError(f"{what} must be at most {MAX_SECONDS} s (simulated time is int64 nanoseconds), "
+                                   f"got {seconds!r}")
     return round(seconds * NS_PER_S)
 
 
@@ -163,7 +200,7 @@ class Kernel:
 
     def __init__(self, seed: int = 0) -> None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            raise ValueError(f"seed must be an int >= 0, got {seed!r}")
+            raise InvalidArgumentError(f"seed must be an int >= 0, got {seed!r}")
         # simpy types time as int | float; graphsim only schedules integer ns, so now stays an int.
         self.env: Any = simpy.Environment()
         # The environment's heap of (time, priority, id, event) and its id counter, which every entry
@@ -240,7 +277,7 @@ class Kernel:
         id), events at until_ns wait. The loop runs on a driver thread (see _drive).
         """
         if until_ns <= self.now:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"until={until_ns / NS_PER_S} s is not after the current time {self.now / NS_PER_S} s; "
                 "pass an absolute time later than world.now"
             )

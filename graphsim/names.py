@@ -19,6 +19,18 @@ from graphsim.errors import (
     InvalidServiceNameError,
     InvalidTopicNameError,
 )
+from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError
+
+# rmw's limits (rmw/validate_node_name.h, validate_full_topic_name.h, validate_namespace.h): a fully
+# qualified topic or service name leaves room for the DDS prefixes and suffixes rmw adds.
+NODE_NAME_MAX_LENGTH = 255
+TOPIC_NAME_MAX_LENGTH = 255 - 8
+NAMESPACE_MAX_LENGTH = TOPIC_NAME_MAX_LENGTH - 2
+
+
+def _too_long(what: str, name: str, limit: int) -> None:
+    if len(name) > limit:
+        raise _error(what)(what, name, limit, f"is {len(name)} characters long; rmw allows at most {limit}")
 
 
 def _error(what: str) -> type[InvalidNameError]:
@@ -46,24 +58,26 @@ def _token_error(token: str, start: int) -> tuple[int, str] | None:
 
 def validate_node_name(name: str) -> str:
     if not isinstance(name, str):
-        raise TypeError(f"node name must be a str, got {type(name).__name__} {name!r}")
+        raise InvalidArgumentTypeError(f"node name must be a str, got {type(name).__name__} {name!r}")
     if not name:
         raise InvalidNodeNameError("node name", name, 0, "must not be empty")
     err = _token_error(name, 0)
     if err:
         raise InvalidNodeNameError("node name", name, *err)
+    _too_long("node name", name, NODE_NAME_MAX_LENGTH)
     return name
 
 
 def validate_namespace(namespace: str) -> str:
     """Return the absolute form ('' and '/' mean the root)."""
     if not isinstance(namespace, str):
-        raise TypeError(f"namespace must be a str, got {type(namespace).__name__} {namespace!r}")
+        raise InvalidArgumentTypeError(f"namespace must be a str, got {type(namespace).__name__} {namespace!r}")
     if namespace in ("", "/"):
         return "/"
     ns = namespace if namespace.startswith("/") else "/" + namespace
     offset = 0 if namespace.startswith("/") else -1
     _validate_tokens("namespace", ns, 1, offset, namespace)
+    _too_long("namespace", ns, NAMESPACE_MAX_LENGTH)
     return ns
 
 
@@ -79,7 +93,7 @@ def _validate_tokens(what: str, name: str, start: int, offset: int, shown: str) 
 def validate_topic_name(name: str, *, what: str = "topic name") -> None:
     """Validate a relative, absolute or private (~) topic or service name."""
     if not isinstance(name, str):
-        raise TypeError(f"{what} must be a str, got {type(name).__name__} {name!r}")
+        raise InvalidArgumentTypeError(f"{what} must be a str, got {type(name).__name__} {name!r}")
     if not name:
         raise _error(what)(what, name, 0, "must not be empty")
     if name.startswith("~"):
@@ -101,10 +115,13 @@ def expand_topic_name(name: str, node_name: str, namespace: str, *, what: str = 
     validate_topic_name(name, what=what)
     ns = "" if namespace in ("", "/") else namespace
     if name.startswith("/"):
-        return name
-    if name.startswith("~"):
-        return f"{ns}/{node_name}{name[1:]}"
-    return f"{ns}/{name}"
+        full = name
+    elif name.startswith("~"):
+        full = f"{ns}/{node_name}{name[1:]}"
+    else:
+        full = f"{ns}/{name}"
+    _too_long(what, full, TOPIC_NAME_MAX_LENGTH)
+    return full
 
 
 def fully_qualified_node_name(name: str, namespace: str) -> str:
@@ -121,7 +138,7 @@ class Remapping:
         for rule in rules:
             if isinstance(rule, str):
                 if ":=" not in rule:
-                    raise ValueError(f"remapping {rule!r} must have the form 'from:=to'")
+                    raise InvalidArgumentError(f"remapping {rule!r} must have the form 'from:=to'")
                 src, dst = rule.split(":=", 1)
             else:
                 src, dst = rule

@@ -15,7 +15,7 @@ from graphsim.errors import DestroyedEntityError, GraphsimError
 from graphsim.executor.costs import CostSpec, compile_cost
 from graphsim.executor.executor import Dispatchable, Executor
 from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
-from graphsim.kernel import seconds_to_ns
+from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, seconds_to_ns
 from graphsim.logs import Logger
 from graphsim.msgs import ServiceType
 from graphsim.names import (
@@ -45,7 +45,7 @@ def _one_qos(qos_profile: QoSProfile | int, qos: QoSProfile | int | None) -> QoS
     if qos is None:
         return qos_profile
     if qos_profile is not qos_profile_services_default:
-        raise TypeError("pass either qos_profile= or qos=, not both (they are the same setting)")
+        raise InvalidArgumentTypeError("pass either qos_profile= or qos=, not both (they are the same setting)")
     return qos
 
 
@@ -214,7 +214,7 @@ class Node:
                                 "subscribe to the message type instead")
         self._check_alive()
         if not callable(callback):
-            raise TypeError(f"subscription callback on {topic!r} must be callable, got {callback!r}")
+            raise InvalidArgumentTypeError(f"subscription callback on {topic!r} must be callable, got {callback!r}")
         name = self.resolve_topic_name(topic)
         qos = qos_from(qos_profile)
         entity_id = self._entity_id("sub", name)
@@ -243,7 +243,7 @@ class Node:
     ) -> Timer:
         self._check_alive()
         if not callable(callback):
-            raise TypeError(f"timer callback must be callable, got {callback!r}")
+            raise InvalidArgumentTypeError(f"timer callback must be callable, got {callback!r}")
         period = seconds_to_ns(timer_period_sec, what="timer period")
         entity_id = self._entity_id("timer", str(len(self._timers)))
         compiled = compile_cost(cost, what=f"{entity_id} on {self._fqn}",
@@ -272,7 +272,7 @@ class Node:
         self._check_alive()
         qos_profile = _one_qos(qos_profile, qos)
         if not callable(callback):
-            raise TypeError(f"service callback for {srv_name!r} must be callable, got {callback!r}")
+            raise InvalidArgumentTypeError(f"service callback for {srv_name!r} must be callable, got {callback!r}")
         name = self.resolve_topic_name(srv_name, what="service name")
         entity_id = self._entity_id("srv", name)
         compiled = compile_cost(cost, what=f"{entity_id} on {self._fqn}",
@@ -345,7 +345,7 @@ class Node:
     def create_rate(self, frequency: float, clock: Any = None) -> Rate:
         """A Rate ticking at `frequency` Hz; its sleep() needs this node to be spun (I8)."""
         if isinstance(frequency, bool) or not isinstance(frequency, (int, float)) or not frequency > 0:
-            raise ValueError(f"frequency must be > 0 Hz, got {frequency!r}")  # D4
+            raise InvalidArgumentError(f"frequency must be > 0 Hz, got {frequency!r}")  # D4
         return Rate(self._kernel, self.create_timer(1.0 / frequency, lambda: None))
 
     def destroy_rate(self, rate: Rate) -> bool:

@@ -9,6 +9,7 @@ from enum import IntEnum
 from typing import Any, NamedTuple
 
 from graphsim.errors import QoSError
+from graphsim.kernel import InvalidArgumentTypeError
 from graphsim.timebase import Duration, as_duration
 
 
@@ -59,6 +60,9 @@ class LivelinessPolicy(IntEnum):
 _UNSPECIFIED = Duration()
 
 
+MAX_DEPTH = 2**31 - 1  # DDS HistoryQosPolicy.depth and ResourceLimits are int32
+
+
 class QoSProfile:
     """A QoS profile as in rclpy: QoSProfile(depth=10), QoSProfile(history=..., ...).
 
@@ -101,9 +105,10 @@ class QoSProfile:
         if depth is None:
             depth = 0
         if isinstance(depth, bool) or not isinstance(depth, int):
-            raise TypeError(f"QoS depth must be an int, got {type(depth).__name__} {depth!r}")
-        if depth < 0:
-            raise QoSError(f"QoS depth must be >= 0, got {depth}; use e.g. depth=10")
+            raise InvalidArgumentTypeError(f"QoS depth must be an int, got {type(depth).__name__} {depth!r}")
+        if depth < 0 or depth > MAX_DEPTH:
+            raise QoSError(f"QoS depth must be in [0, {MAX_DEPTH}] (DDS's history depth is an int32), got {depth}; "
+                           "use e.g. depth=10")
         self.depth = depth
         self.reliability = _policy(ReliabilityPolicy, reliability, "reliability")
         self.durability = _policy(DurabilityPolicy, durability, "durability")
@@ -161,8 +166,8 @@ def qos_from(qos: QoSProfile | int, *, what: str = "qos_profile") -> QoSProfile:
     if isinstance(qos, int) and not isinstance(qos, bool):
         if qos < 0:
             raise QoSError(f"{what} depth must be >= 0, got {qos}; use e.g. 10")
-        return QoSProfile(depth=qos)
-    raise TypeError(f"{what} must be a QoSProfile or an int depth, got {type(qos).__name__} {qos!r}")
+        return QoSProfile(depth=qos)  # (its own range check names the upper bound)
+    raise InvalidArgumentTypeError(f"{what} must be a QoSProfile or an int depth, got {type(qos).__name__} {qos!r}")
 
 
 # -- presets (ROS2-BEHAVIOUR A3) --------------------------------------------

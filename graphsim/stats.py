@@ -9,6 +9,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from graphsim.kernel import NotFoundError
+
 # Why a sample was discarded. Every drop is counted and traced with one of these.
 DROP_REASONS = (
     "queue_full",  # a KEEP_LAST reader history was full: its oldest sample was discarded
@@ -157,4 +159,4 @@ class WorldStatistics:
         for s in self.subscriptions:
             if s.node == node and s.topic == topic:
                 return s
-        raise KeyError(f"no subscription of node {node} on {topic}")
+        raise NotFoundError(f"no subscription of node {node} on {topic}")

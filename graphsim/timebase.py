@@ -2,13 +2,24 @@
 
 from __future__ import annotations
 
+import math
 from functools import total_ordering
 from typing import TYPE_CHECKING, Any
 
-from graphsim.kernel import NS_PER_S
+from graphsim.kernel import MAX_NS, NS_PER_S, InvalidArgumentError, InvalidArgumentTypeError
 
 if TYPE_CHECKING:
     from graphsim.kernel import Kernel
+
+
+def _ns(seconds: float, nanoseconds: int, what: str) -> int:
+    """seconds + nanoseconds as int nanoseconds; NaN, infinity and values past int64 are refused."""
+    if isinstance(seconds, float) and not math.isfinite(seconds):
+        raise InvalidArgumentError(f"{what} seconds must be finite, got {seconds!r}; use 0 for 'unspecified'")
+    ns = round(seconds * NS_PER_S) + int(nanoseconds)
+    if not -MAX_NS - 1 <= ns <= MAX_NS:
+        raise InvalidArgumentError(f"{what} of {ns} ns is outside int64 nanoseconds (about +-292 years)")
+    return ns
 
 
 @total_ordering
@@ -18,7 +29,7 @@ class Duration:
     __slots__ = ("nanoseconds",)
 
     def __init__(self, *, seconds: float = 0, nanoseconds: int = 0) -> None:
-        self.nanoseconds = round(seconds * NS_PER_S) + int(nanoseconds)
+        self.nanoseconds = _ns(seconds, nanoseconds, "Duration")
 
     @classmethod
     def from_ns(cls, ns: int) -> Duration:
@@ -63,9 +74,9 @@ def as_duration(value: Duration | float | int, *, what: str) -> Duration:
     elif isinstance(value, (int, float)) and not isinstance(value, bool):
         d = Duration(seconds=value)
     else:
-        raise TypeError(f"{what} must be a Duration or seconds, got {type(value).__name__} {value!r}")
+        raise InvalidArgumentTypeError(f"{what} must be a Duration or seconds, got {type(value).__name__} {value!r}")
     if d.nanoseconds < 0:
-        raise ValueError(f"{what} must not be negative, got {d.nanoseconds} ns; use 0 for 'unspecified'")
+        raise InvalidArgumentError(f"{what} must not be negative, got {d.nanoseconds} ns; use 0 for 'unspecified'")
     return d
 
 
@@ -76,7 +87,7 @@ class Time:
     __slots__ = ("clock_type", "nanoseconds")
 
     def __init__(self, *, seconds: float = 0, nanoseconds: int = 0, clock_type: int = 1) -> None:
-        self.nanoseconds = round(seconds * NS_PER_S) + int(nanoseconds)
+        self.nanoseconds = _ns(seconds, nanoseconds, "Time")
         self.clock_type = clock_type  # ROS_TIME
 
     def seconds_nanoseconds(self) -> tuple[int, int]:

@@ -23,7 +23,7 @@ import simpy
 
 from graphsim.errors import GraphsimError
 from graphsim.executor.executor import Executor, SingleThreadedExecutor
-from graphsim.kernel import Instrument, Kernel, ns_to_seconds, seconds_to_ns
+from graphsim.kernel import Instrument, InvalidArgumentError, Kernel, NotFoundError, ns_to_seconds, seconds_to_ns
 from graphsim.logs import LoggingSeverity, LogRecord
 from graphsim.node import Node
 from graphsim.stats import WorldStatistics
@@ -136,7 +136,7 @@ class World:
             if n.fqn == fqn:
                 return n
         names = ", ".join(n.fqn for n in self._nodes) or "none"
-        raise KeyError(f"no node {fqn!r}; nodes: {names}")
+        raise NotFoundError(f"no node {fqn!r}; nodes: {names}")
 
     # -- links ------------------------------------------------------------------------
     def set_link(
@@ -186,6 +186,10 @@ class World:
                 "build a new World to run again"
             )
         until_ns = seconds_to_ns(until, what="until")
+        if until_ns <= self.kernel.now:  # refused before anything runs: the world stays usable
+            raise InvalidArgumentError(
+                f"until={until} s is not after the current time {self.now} s; pass an absolute time later than "
+                "world.now (run(until=...) takes absolute simulated seconds)")
         try:
             self.kernel.run(until_ns)
         except BaseException as exc:

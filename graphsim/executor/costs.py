@@ -18,11 +18,20 @@ from dataclasses import dataclass
 from typing import Any
 
 from graphsim.errors import GraphsimError
-from graphsim.kernel import NS_PER_S, seconds_to_ns
+from graphsim.kernel import MAX_SECONDS, NS_PER_S, InvalidArgumentTypeError, seconds_to_ns
 
 
 class CostError(GraphsimError, ValueError):
     pass
+
+
+def _seconds_param(dist: str, name: str, value: Any, *, positive: bool = False) -> None:
+    """A distribution's parameter: a finite number of seconds within simulated time's range."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise CostError(f"{dist} cost's {name} must be a number of seconds, got {type(value).__name__} {value!r}")
+    if not math.isfinite(value) or value < 0 or (positive and value == 0) or value > MAX_SECONDS:
+        bound = "> 0" if positive else ">= 0"
+        raise CostError(f"{dist} cost's {name} must be finite seconds {bound} (at most {MAX_SECONDS}), got {value!r}")
 
 
 class Distribution:
@@ -38,7 +47,9 @@ class Uniform(Distribution):
     high: float
 
     def __post_init__(self) -> None:
-        if not 0 <= self.low <= self.high:
+        _seconds_param("Uniform", "low", self.low)
+        _seconds_param("Uniform", "high", self.high)
+        if not self.low <= self.high:
             raise CostError(f"Uniform cost needs 0 <= low <= high, got low={self.low}, high={self.high}")
 
     def sampler(self, rng: random.Random) -> Callable[[], float]:
@@ -50,8 +61,7 @@ class Exponential(Distribution):
     mean: float
 
     def __post_init__(self) -> None:
-        if not self.mean > 0:
-            raise CostError(f"Exponential cost needs mean > 0 seconds, got {self.mean}")
+        _seconds_param("Exponential", "mean", self.mean, positive=True)
 
     def sampler(self, rng: random.Random) -> Callable[[], float]:
         rate = 1 / self.mean
@@ -66,8 +76,8 @@ class Normal(Distribution):
     stddev: float
 
     def __post_init__(self) -> None:
-        if self.mean < 0 or self.stddev < 0:
-            raise CostError(f"Normal cost needs mean >= 0 and stddev >= 0, got {self.mean}, {self.stddev}")
+        _seconds_param("Normal", "mean", self.mean)
+        _seconds_param("Normal", "stddev", self.stddev)
 
     def sampler(self, rng: random.Random) -> Callable[[], float]:
         return lambda: max(0.0, rng.gauss(self.mean, self.stddev))
@@ -82,7 +92,8 @@ def compile_cost(cost: CostSpec, *, what: str, rng: Callable[[], random.Random])
         return 0
     if isinstance(cost, Distribution):
         draw = cost.sampler(rng())
-        return lambda _msg: round(draw() * NS_PER_S)
+        # Exponential and Normal draws are unbounded: clamp to simulated time's range.
+        return lambda _msg: round(min(draw(), MAX_SECONDS) * NS_PER_S)
     if isinstance(cost, (int, float)) and not isinstance(cost, bool):
         return seconds_to_ns(cost, what=f"cost of {what}")
     if callable(cost):
@@ -90,12 +101,13 @@ def compile_cost(cost: CostSpec, *, what: str, rng: Callable[[], random.Random])
 
         def checked(msg: Any) -> int:
             value = fn(msg)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0 \
+                    or value > MAX_SECONDS:
                 raise CostError(f"cost function of {what} returned {value!r}; it must return seconds >= 0")
             return round(value * NS_PER_S)
 
         return checked
-    raise TypeError(
+    raise InvalidArgumentTypeError(
         f"cost of {what} must be seconds, a callable(msg) -> seconds or a graphsim distribution "
         f"(Uniform, Exponential, Normal), got {type(cost).__name__} {cost!r}"
     )

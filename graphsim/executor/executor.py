@@ -23,7 +23,7 @@ from greenlet import GreenletExit, getcurrent
 from simpy.events import NORMAL
 
 from graphsim.errors import CallbackError, GraphsimError
-from graphsim.kernel import Kernel, SimThread, Wakeup, current_thread, seconds_to_ns
+from graphsim.kernel import InvalidArgumentTypeError, Kernel, SimThread, Wakeup, current_thread, seconds_to_ns
 from graphsim.stats import ExecutorStatistics
 from graphsim.transport.futures import Future
 
@@ -315,7 +315,8 @@ class Executor:
     ) -> None:
         kernel = world if isinstance(world, Kernel) else getattr(world, "kernel", None)
         if not isinstance(kernel, Kernel):
-            raise TypeError(f"an executor needs the World it runs in, got {type(world).__name__}; pass world")
+            raise InvalidArgumentTypeError(
+                f"an executor needs the World it runs in, got {type(world).__name__}; pass world")
         if isinstance(num_threads, bool) or not isinstance(num_threads, int) or num_threads < 1:
             raise GraphsimError(f"num_threads must be an int >= 1, got {num_threads!r}")
         self.name = name or f"executor{kernel.next_id('executor')}"
@@ -361,7 +362,7 @@ class Executor:
             task._ready = True  # type: ignore[attr-defined]
             return self._add_task(task)
         if not callable(callback):
-            raise TypeError(f"create_task needs a callable or a coroutine, got {callback!r}")
+            raise InvalidArgumentTypeError(f"create_task needs a callable or a coroutine, got {callback!r}")
         func = callback
         fn = (lambda *a: func(*a, **kwargs)) if kwargs else func
         return self._add_task(Task(self, entity_id, fn, args))

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from graphsim.errors import GraphsimError
-from graphsim.kernel import current_thread, seconds_to_ns
+from graphsim.kernel import KernelError, current_thread, seconds_to_ns
 
 
 def sleep(seconds: float) -> None:
@@ -13,7 +12,7 @@ def sleep(seconds: float) -> None:
     """
     thread = current_thread()
     if thread is None:
-        raise GraphsimError(
+        raise KernelError(
             "graphsim.sleep() was called outside a simulated callback; call it from a callback "
             "(or program), or advance time with world.run(until=...)"
         )

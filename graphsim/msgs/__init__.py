@@ -19,6 +19,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from graphsim.errors import MessageFieldError
+from graphsim.kernel import InvalidArgumentTypeError, NotFoundError
 
 _INT_RANGES = {
     "int8": (-(2**7), 2**7 - 1),
@@ -60,7 +61,7 @@ def lookup_type(name: str) -> type[Message]:
     try:
         return _REGISTRY[name]
     except KeyError:
-        raise LookupError(f"unknown message type {name!r}; define it with define_message() first") from None
+        raise NotFoundError(f"unknown message type {name!r}; define it with define_message() first") from None
 
 
 class Message:
@@ -77,7 +78,7 @@ class Message:
         for name in kwargs:
             if name not in checks:
                 fields = ", ".join(self._fields_and_field_types) or "none"
-                raise TypeError(f"{self._type} has no field {name!r}; its fields are: {fields}")
+                raise InvalidArgumentTypeError(f"{self._type} has no field {name!r}; its fields are: {fields}")
         put = object.__setattr__  # the checks run here, so skip __setattr__'s second lookup
         for name, make in self._defaults.items():
             put(self, name, checks[name](kwargs[name]) if name in kwargs else make())

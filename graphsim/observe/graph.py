@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 from typing import TYPE_CHECKING, Any
 
+from graphsim.kernel import InvalidArgumentError
+
 if TYPE_CHECKING:
     import networkx as nx
 
@@ -80,7 +82,7 @@ def render(world: World, fmt: str = "text") -> str:
         for n in lonely:
             out.append(f"{n} (no topics)")
         return "\n".join(out)
-    raise ValueError(f"unknown graph format {fmt!r}; use text, dot, mermaid or json")
+    raise InvalidArgumentError(f"unknown graph format {fmt!r}; use text, dot, mermaid or json")
 
 
 def describe_edges(world: World) -> list[dict[str, Any]]:

@@ -8,10 +8,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
+import traceback
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
+from graphsim._version import __version__
 from graphsim.errors import GraphsimError
 
 
@@ -53,6 +56,7 @@ def _param(text: str) -> tuple[str, str]:
 
 def _parser() -> _Parser:
     p = _Parser(prog="graphsim", description="Simulate ROS 2 graphs in simulated time.")
+    p.add_argument("--version", action="version", version=f"graphsim {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     listing = sub.add_parser("list", help="list the scenarios, or show one scenario's parameters")
     listing.add_argument("name", nargs="?", help="a scenario to describe")
@@ -84,20 +88,38 @@ def _parser() -> _Parser:
     return p
 
 
+# Exit statuses: 0 ok, 1 a check failed or a run diverged, 2 bad input (one line), 70 a bug in graphsim
+# (EX_SOFTWARE, with its traceback).
+EXIT_USAGE = 2
+EXIT_BUG = 70
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = _parser().parse_args(argv)
         return _dispatch(args)
     except UsageError as exc:
         print(str(exc), file=sys.stderr)
-        return 2
-    except (GraphsimError, ValueError, TypeError, KeyError, LookupError) as exc:
-        text = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
+        return EXIT_USAGE
+    except GraphsimError as exc:  # bad input, said by graphsim itself: one line
+        text = str(exc)
         print(f"graphsim: error: {text.splitlines()[0] if text else type(exc).__name__}", file=sys.stderr)
-        return 2
-    except OSError as exc:
-        print(f"graphsim: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
-        return 2
+        return EXIT_USAGE
+    except BrokenPipeError:
+        # The reader went away (graphsim list | head -1): end quietly, as a filter should.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
+    except OSError as exc:  # a file named on the command line that cannot be read or written
+        if exc.filename is None:
+            raise
+        print(f"graphsim: error: {exc.strerror or exc}: {exc.filename}", file=sys.stderr)
+        return EXIT_USAGE
+    except Exception:
+        traceback.print_exc()
+        print(f"graphsim {__version__}: this is a bug in graphsim, not in your input; please report it with the "
+              "traceback above", file=sys.stderr)
+        return EXIT_BUG
 
 
 def _dispatch(args: argparse.Namespace) -> int:

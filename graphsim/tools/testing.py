@@ -16,6 +16,7 @@ from typing import Any
 
 from graphsim.executor.executor import MultiThreadedExecutor
 from graphsim.executor.groups import ReentrantCallbackGroup
+from graphsim.kernel import InvalidArgumentError
 from graphsim.msgs.std_msgs import Int64
 from graphsim.observe.trace import Recorder
 from graphsim.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -32,7 +33,7 @@ def graph_specs(*, max_nodes: int = 4, max_topics: int = 3) -> Any:
     from hypothesis import strategies as st
 
     if max_nodes < 1 or max_topics < 1:
-        raise ValueError(f"max_nodes and max_topics must be >= 1, got {max_nodes}, {max_topics}")
+        raise InvalidArgumentError(f"max_nodes and max_topics must be >= 1, got {max_nodes}, {max_topics}")
     nodes = st.integers(0, max_nodes - 1)
     topics = st.integers(0, max_topics - 1)
     rel = st.sampled_from(sorted(_REL))

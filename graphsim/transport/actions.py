@@ -18,7 +18,7 @@ from types import CoroutineType
 from typing import Any
 
 from graphsim.errors import GraphsimError
-from graphsim.kernel import current_thread
+from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, current_thread
 from graphsim.msgs import ActionType, Message
 from graphsim.msgs import action_msgs as am
 from graphsim.msgs.action_msgs import CancelGoal, GoalInfo, GoalStatus, GoalStatusArray
@@ -157,7 +157,7 @@ class ServerGoalHandle:
 
     def publish_feedback(self, feedback: Message) -> None:
         if not isinstance(feedback, self._server.action_type.Feedback):
-            raise TypeError(f"feedback for {self._server.action_name} must be a "
+            raise InvalidArgumentTypeError(f"feedback for {self._server.action_name} must be a "
                             f"{self._server.action_type.Feedback._type}, got {type(feedback).__name__}")
         if self._destroyed:
             return
@@ -203,7 +203,7 @@ class ActionServer:
         result_timeout: float = 900,
     ) -> None:
         if execute_callback is not None and not callable(execute_callback):
-            raise TypeError("Failed to register goal execution callback: not callable")
+            raise InvalidArgumentTypeError("Failed to register goal execution callback: not callable")
         self._node = node
         self._kernel = node._kernel
         self.owner = node
@@ -216,7 +216,7 @@ class ActionServer:
         self._handle_accepted_callback = handle_accepted_callback or default_handle_accepted_callback
         self._cancel_callback = cancel_callback or default_cancel_callback
         if result_timeout < 0:
-            raise ValueError(f"result_timeout must be >= 0 seconds, got {result_timeout!r}")
+            raise InvalidArgumentError(f"result_timeout must be >= 0 seconds, got {result_timeout!r}")
         self._result_timeout = round(result_timeout * 1e9)
         self._goals: dict[bytes, ServerGoalHandle] = {}  # insertion order = acceptance order
         self.all_goals: list[ServerGoalHandle] = []  # every goal ever accepted, expired ones too
@@ -548,7 +548,8 @@ class ActionClient:
                         goal_uuid: Message | None = None) -> Future:
         """Send a goal; the Future completes with a ClientGoalHandle once the server answers."""
         if not isinstance(goal, self.action_type.Goal):
-            raise TypeError(f"action client of {self.action_name} expects a {self.action_type.Goal._type}, got "
+            raise InvalidArgumentTypeError(
+                f"action client of {self.action_name} expects a {self.action_type.Goal._type}, got "
                             f"{type(goal).__name__} {goal!r}")
         goal_id = goal_uuid or UUID(uuid=[self._rng.randrange(256) for _ in range(16)])  # F8: seeded
         key = bytes(goal_id.uuid)

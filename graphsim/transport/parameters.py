@@ -15,6 +15,7 @@ from enum import IntEnum
 from typing import Any
 
 from graphsim.errors import GraphsimError
+from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError
 from graphsim.msgs import Message
 from graphsim.msgs.rcl_interfaces import Parameter as ParameterMsg
 from graphsim.msgs.rcl_interfaces import (
@@ -115,9 +116,9 @@ class Parameter:
         if type_ is None:
             type_ = Parameter.Type.from_parameter_value(value)
         if not isinstance(type_, Parameter.Type):
-            raise TypeError(f"type_ must be a Parameter.Type, got {type_!r}")
+            raise InvalidArgumentTypeError(f"type_ must be a Parameter.Type, got {type_!r}")
         if value is not None and not type_.check(value):
-            raise ValueError(f"type {type_} does not match the value {value!r} of parameter {name!r}")
+            raise InvalidArgumentError(f"type {type_} does not match the value {value!r} of parameter {name!r}")
         self._name = name
         self._type = type_
         self._value = list(value) if isinstance(value, tuple) else value
@@ -339,7 +340,7 @@ class ParameterStore:
 
     def remove_on_set(self, callback: Callable[[list[Parameter]], Any]) -> None:
         if callback not in self._on_set:
-            raise ValueError("that on-set-parameters callback is not registered")
+            raise InvalidArgumentError("that on-set-parameters callback is not registered")
         self._on_set.remove(callback)
 
     def add_pre_set(self, callback: Callable[[list[Parameter]], list[Parameter]]) -> None:

@@ -17,7 +17,7 @@ from typing import Any
 import simpy
 
 from graphsim.errors import GraphsimError
-from graphsim.kernel import Kernel, current_thread
+from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, Kernel, current_thread
 from graphsim.msgs import Message, ServiceType, type_name_of
 from graphsim.qos import QoSProfile
 from graphsim.stats import ClientStatistics, ServiceStatistics, merge_counts, percentile
@@ -153,7 +153,7 @@ class Service(_ServiceEndpoint):
 
     def _check_and_respond(self, env: Envelope, response: Any) -> None:
         if not isinstance(response, self.srv_type.Response):
-            raise TypeError(
+            raise TypeError(  # rclpy raises TypeError out of spin here (E1)
                 f"service {self.srv_name} callback must return a {type_name_of(self.srv_type.Response)}, got "
                 f"{type(response).__name__} {response!r}; return the response object it was given"
             )
@@ -247,7 +247,8 @@ class Client(_ServiceEndpoint):
         """Send now, server or not (E3). `timeout_sec` is a graphsim extension: the future then
         fails with ServiceTimeoutError if no response came in time (ROS would wait forever)."""
         if not isinstance(request, self.srv_type.Request):
-            raise TypeError(f"client of {self.srv_name} expects a {type_name_of(self.srv_type.Request)}, "
+            raise InvalidArgumentTypeError(
+                f"client of {self.srv_name} expects a {type_name_of(self.srv_type.Request)}, "
                             f"got {type(request).__name__} {request!r}")
         self._seq += 1
         seq = self._seq
@@ -257,7 +258,7 @@ class Client(_ServiceEndpoint):
         self._requests.publish(Envelope(self._replies.gid, seq, request, kernel.now))
         if timeout_sec is not None:
             if timeout_sec <= 0:
-                raise ValueError(f"timeout_sec must be > 0 seconds, got {timeout_sec!r}")
+                raise InvalidArgumentError(f"timeout_sec must be > 0 seconds, got {timeout_sec!r}")
 
             def expire(_: object) -> None:
                 if seq in self._pending and self._pending[seq][0] is future:

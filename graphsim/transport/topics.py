@@ -15,7 +15,7 @@ from dataclasses import asdict
 from typing import Any, Protocol
 
 from graphsim.errors import DestroyedEntityError, GraphsimError
-from graphsim.kernel import Kernel, flat_fields
+from graphsim.kernel import InvalidArgumentTypeError, Kernel, flat_fields
 from graphsim.msgs import type_name_of
 from graphsim.qos import (
     DurabilityPolicy,
@@ -423,7 +423,7 @@ class Publisher:
             self._count_drop("node_crashed", self.published, None)
             return
         if not isinstance(msg, self.msg_type):
-            raise TypeError(
+            raise InvalidArgumentTypeError(
                 f"publisher on {self.topic_name} expects {self.type_name}, got {type(msg).__name__} {msg!r}"
             )
         # The hot path: kept inline (send_to repeats these lines on purpose).
