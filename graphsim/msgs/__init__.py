@@ -13,6 +13,7 @@ bandwidth model uses.
 
 from __future__ import annotations
 
+import keyword
 import re
 from array import array
 from collections.abc import Callable
@@ -125,6 +126,17 @@ class Message:
         """Estimated CDR size in bytes: 4-byte encapsulation header plus fields."""
         return 4 + _size_of(self, 4) - 4
 
+    def _copy(self) -> Any:
+        """A deep copy that shares only immutable values: what a subscriber receives (rclpy serializes
+        at publish, so every sample is a snapshot). Generated per type by define_message()."""
+        return self  # a message type without fields has nothing to copy
+
+    def __copy__(self) -> Any:
+        return self._copy()
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Any:
+        return self._copy()
+
 
 def _as_declared(ros: str, value: Any) -> Any:
     """A default from interface text: `float64 w 1` means 1.0."""
@@ -169,6 +181,42 @@ def _size_value(value: Any, ros: str, offset: int) -> int:
             offset = _size_value(item, arr.group(1), offset)
         return offset
     return _size_of(value, offset)
+
+
+def _copy_expr(field: str, ros: str) -> str:
+    """How the generated _copy() copies one field: immutable values are shared, containers copied."""
+    get = f"self.{field}"
+    seq = _SEQ.match(ros)
+    arr = _ARRAY.match(ros)
+    if seq or arr:
+        inner = seq.group(1) if seq else arr.group(1)  # type: ignore[union-attr]
+        if _is_primitive(inner):
+            return f"{get}[:]"  # a list or an array.array of immutable items: a slice copies it
+        return f"[x._copy() for x in {get}]"
+    if _is_primitive(ros):
+        return get
+    return f"{get}._copy()"
+
+
+def _is_primitive(ros: str) -> bool:
+    return ros in _SIZES or ros in ("string", "wstring") or ros.startswith(("string<", "wstring<"))
+
+
+def _make_copy(cls: type[Message], fields: dict[str, str]) -> Callable[[Message], Message]:
+    """Compile cls._copy: one statement per field, no loop and no lookups by name at run time.
+
+    Only field names that are Python identifiers reach the source (they are also the class's
+    __slots__, which must be identifiers), so the generated code cannot be anything else.
+    """
+    for name in fields:
+        if not name.isidentifier() or keyword.iskeyword(name):
+            raise MessageFieldError(f"{cls._type} field name {name!r} is not an identifier; use e.g. 'my_field'")
+    body = "".join(f"    put(new, {name!r}, {_copy_expr(name, ros)})\n" for name, ros in fields.items())
+    source = f"def _copy(self):\n    new = make(cls)\n{body}    return new\n"
+    namespace: dict[str, Any] = {"make": object.__new__, "put": object.__setattr__, "cls": cls}
+    exec(compile(source, f"<graphsim copy of {cls._type}>", "exec"), namespace)
+    copy: Callable[[Message], Message] = namespace["_copy"]
+    return copy
 
 
 def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any], Callable[[], Any]]:
@@ -273,6 +321,8 @@ def define_message(
             **(constants or {}),
         },
     )
+    if fields:
+        cls._copy = _make_copy(cls, fields)  # type: ignore[method-assign]
     _REGISTRY[type_name] = cls
     return cls
 

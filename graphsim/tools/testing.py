@@ -79,11 +79,16 @@ def build(spec: Spec) -> tuple[World, Recorder, dict[int, list[tuple[int, int]]]
         qos = QoSProfile(depth=p["depth"], reliability=_REL[p["reliability"]], durability=_DUR[p["durability"]])
         pub = node.create_publisher(Int64, f"t{p['topic']}", qos)
         counter = [0]
+        reused = Int64()
 
-        def fire(pub: Any = pub, counter: list[int] = counter, burst: int = p["burst"]) -> None:
+        def fire(pub: Any = pub, counter: list[int] = counter, burst: int = p["burst"], msg: Any = reused) -> None:
+            # One message object, reused and mutated after each publish, as ROS code often does: what
+            # subscribers take must still be each publish's contents (snapshots).
             for _ in range(burst):
                 counter[0] += 1
-                pub.publish(Int64(data=pub.gid * _STRIDE + counter[0]))
+                msg.data = pub.gid * _STRIDE + counter[0]
+                pub.publish(msg)
+            msg.data = -1
 
         def start(node: Any = node, period: float = p["period"], fire: Any = fire) -> None:
             node.create_timer(period, fire)
@@ -97,11 +102,14 @@ def build(spec: Spec) -> tuple[World, Recorder, dict[int, list[tuple[int, int]]]
                          durability=_DUR[s["durability"]])
         got = seen.setdefault(j, [])
 
-        def join(node_i: int = node_i, topic: int = s["topic"], qos: QoSProfile = qos, got: list[Any] = got,
+        def take(m: Any, got: list[Any] = got) -> None:
+            got.append(divmod(m.data, _STRIDE))
+            m.data = -2  # a subscriber may change what it received: no other subscriber may see it
+
+        def join(node_i: int = node_i, topic: int = s["topic"], qos: QoSProfile = qos, take: Any = take,
                  cost: float = s["cost"]) -> None:
-            nodes[node_i].create_subscription(
-                Int64, f"t{topic}", lambda m: got.append(divmod(m.data, _STRIDE)), qos,
-                cost=cost, callback_group=groups.get(node_i))
+            nodes[node_i].create_subscription(Int64, f"t{topic}", take, qos, cost=cost,
+                                              callback_group=groups.get(node_i))
 
         world.call_at(s["join"], join)
     return world, rec, seen
@@ -120,9 +128,14 @@ def violations(world: World, seen: dict[int, list[tuple[int, int]]], rec: Record
         if not st.conserved:
             out.append(f"conservation: {st.node} {st.topic}: sent {st.sent} != taken {st.taken} + dropped "
                        f"{st.dropped} + queued {st.queued} + in flight {st.in_flight}")
+    published = {p.gid: p.published for p in world.publishers()}
     for j, got in seen.items():
         last: dict[int, int] = {}
         for gid, n in got:
+            if not 1 <= n <= published.get(gid, 0):
+                out.append(f"snapshot: subscription {j} took {gid * _STRIDE + n}, which no publish sent (a message "
+                           "changed after publish, or by another subscriber, reached it)")
+                break
             if n <= last.get(gid, 0):
                 out.append(f"per-pair order (B3): subscription {j} took #{n} of publisher {gid} after #{last[gid]}")
                 break

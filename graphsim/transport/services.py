@@ -56,6 +56,10 @@ class Envelope:
     def serialized_size(self) -> int:
         return 24 + self.body.serialized_size()  # writer guid + sequence number, as rmw's request header
 
+    def _copy(self) -> Envelope:
+        """A snapshot of the request or response it carries (see graphsim.transport.topics)."""
+        return Envelope(self.client, self.seq, self.body._copy(), self.sent_at)
+
 
 class ServiceChannels:
     """The request and reply graphs of a World; link rules are shared with the topics."""

@@ -1,9 +1,16 @@
 """Layer 3: topics: publishers (writer histories), subscriptions (reader histories),
 connections between them, QoS matching, durability, deadline and lifespan.
 
-A sample travels as one tuple `(t_pub, expires_at, pub_gid, n, msg)`; with an
-ideal link it is put into every matched reader history inside publish(), so
-the hot path allocates no event and no process per message.
+A sample travels as one tuple `(t_pub, expires_at, pub_gid, n, msg, shared)`;
+with an ideal link it is put into every matched reader history inside
+publish(), so the hot path allocates no event and no process per message.
+
+What a subscriber receives is what was published: publish() keeps a snapshot
+(msg._copy(), generated per type), never the caller's object, as rclpy
+serializes at publish. A snapshot that only one reader can ever take is handed
+to it as is; one that several may take (`shared`: a fan-out, or a writer
+history kept for late joiners) is copied again for each taker, so no two
+subscribers hold the same object.
 """
 
 from __future__ import annotations
@@ -41,7 +48,7 @@ from graphsim.transport.events import (
 )
 from graphsim.transport.link import Link, LinkRule, LinkState
 
-Entry = tuple[int, int, int, int, Any]  # (t_pub, expires_at or 0, pub_gid, n, msg)
+Entry = tuple[int, int, int, int, Any, bool]  # (t_pub, expires_at or 0, pub_gid, n, snapshot, shared)
 CostFn = Callable[[Any], int]
 
 
@@ -431,16 +438,19 @@ class Publisher:
         now = k.now
         self.published += 1
         n = self.published
-        entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg)
+        conns = self._connections
+        writer = self._writer
+        # The snapshot (see the module's docstring); nobody to receive it: no copy needed.
+        entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n,
+                 msg._copy() if conns or writer is not None else msg, len(conns) > 1 or writer is not None)
         if k.tracing:
             k.sink([now, "publish", self.owner.fqn, self.entity_id, 4, "pub", self.gid, "n", n])  # emit(), inlined
         if self._deadline is not None:
             self._deadline.last = now
         if self._liveliness is not None:
             self._liveliness.assert_()
-        if self._writer is not None:
-            self._writer.append(entry)
-        conns = self._connections
+        if writer is not None:
+            writer.append(entry)
         if conns:
             size = msg.serialized_size() if self._needs_size else 0
             self.sent_count += len(conns)
@@ -452,7 +462,7 @@ class Publisher:
                     sub._arrive(entry)
                 else:
                     conn.send(now, entry, size)
-        elif not self._incompatible and self._writer is None:
+        elif not self._incompatible and writer is None:
             self._count_drop("no_subscribers", n, None)
         for sub, reason in self._incompatible:
             self._count_drop(reason, n, sub)
@@ -467,7 +477,7 @@ class Publisher:
         now = k.now
         self.published += 1
         n = self.published
-        entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg)
+        entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg._copy(), False)
         if k.tracing:
             k.emit("publish", self.owner.fqn, self.entity_id, "pub", self.gid, "n", n, "to", sub_gid)
         for conn in self._connections:
@@ -706,7 +716,7 @@ class Subscription:
             self.latencies.append(now - entry[0])
             if k.tracing:
                 k.sink([now, "take", self.owner.fqn, self.entity_id, 4, "pub", entry[2], "n", entry[3]])
-            msg = entry[4]
+            msg = entry[4]._copy() if entry[5] else entry[4]  # each taker of a shared snapshot its own copy
             cost = self._cost
             return self.callback, (msg,), cost if cost.__class__ is int else cost(msg)  # type: ignore[operator]
         return None

@@ -1,0 +1,159 @@
+"""What a subscriber receives is what was published: every sample is a snapshot (rclpy serializes at publish)."""
+
+from graphsim import ActionClient, ActionServer, DurabilityPolicy, QoSProfile, World
+from graphsim.msgs.example_interfaces import AddTwoInts, Fibonacci
+from graphsim.msgs.std_msgs import Int32, String
+
+
+def test_a_reused_message_is_taken_as_it_was_published():
+    # The issue's case: one Int32 reused by a 10 ms timer, taken behind a 50 ms callback.
+    world = World()
+    node = world.create_node("talker")
+    pub = node.create_publisher(Int32, "n", 10)
+    msg = Int32()
+
+    def tick() -> None:
+        pub.publish(msg)
+        msg.data += 1
+
+    node.create_timer(0.01, tick)
+    got: list[int] = []
+    world.create_node("slow").create_subscription(Int32, "n", lambda m: got.append(m.data), 10, cost=0.05)
+    world.set_link(topic="/n", latency=0.003)
+    world.run(until=0.2)
+    assert got == [0, 1, 2]
+
+
+def test_each_subscriber_gets_its_own_object():
+    world = World()
+    pub = world.create_node("talker").create_publisher(Int32, "n", 10)
+    seen: dict[str, list[object]] = {"a": [], "b": []}
+
+    def grab(who: str):
+        def cb(m: Int32) -> None:
+            seen[who].append(m)
+            m.data = -1  # one subscriber changing its message changes nothing the other sees
+        return cb
+
+    world.create_node("a").create_subscription(Int32, "n", grab("a"), 10)
+    world.create_node("b").create_subscription(Int32, "n", grab("b"), 10, cost=0.01)
+    original = Int32(data=7)
+    world.call_at(0.0, lambda: pub.publish(original))
+    world.run(until=0.1)
+    a, b = seen["a"][0], seen["b"][0]
+    assert a is not b and a is not original and b is not original
+    assert b.data == -1 and original.data == 7  # b saw 7 (then set -1 itself); the publisher's object untouched
+
+
+def test_nested_sequences_are_copied_deeply():
+    world = World()
+    pub = world.create_node("p").create_publisher(Fibonacci.Result, "r", 10)
+    got: list[list[int]] = []
+    world.create_node("s").create_subscription(Fibonacci.Result, "r", lambda m: got.append(list(m.sequence)), 10,
+                                               cost=0.01)
+    msg = Fibonacci.Result(sequence=[0, 1])
+
+    def twice() -> None:
+        pub.publish(msg)
+        msg.sequence.append(1)  # mutated in place right after publish
+        pub.publish(msg)
+
+    world.call_at(0.0, twice)
+    world.run(until=0.1)
+    assert got == [[0, 1], [0, 1, 1]]
+
+
+def test_transient_local_replay_is_the_publish_time_content():  # ROS2-BEHAVIOUR A5
+    world = World()
+    qos = QoSProfile(depth=2, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    pub = world.create_node("map").create_publisher(String, "map", qos)
+    msg = String(data="v1")
+    world.call_at(0.0, lambda: pub.publish(msg))
+    world.call_at(0.1, lambda: setattr(msg, "data", "changed later"))
+    got: list[str] = []
+    world.call_at(0.5, lambda: world.create_node("late").create_subscription(
+        String, "map", lambda m: got.append(m.data), qos))
+    world.run(until=1.0)
+    assert got == ["v1"]
+
+
+def test_service_request_and_response_are_snapshots():  # ROS2-BEHAVIOUR E1
+    world = World()
+    kept: list[AddTwoInts.Response] = []
+
+    def add(req: AddTwoInts.Request, res: AddTwoInts.Response) -> AddTwoInts.Response:
+        res.sum = req.a + req.b
+        kept.append(res)
+        return res
+
+    world.create_node("s").create_service(AddTwoInts, "add", add, cost=0.01)
+    client = world.create_node("c").create_client(AddTwoInts, "add")
+    req = AddTwoInts.Request(a=1, b=2)
+    futures = []
+
+    def call() -> None:
+        futures.append(client.call_async(req))
+        req.a = 100  # changed after sending: the server still sees 1 + 2
+
+    world.call_at(0.0, call)
+    world.run(until=0.1)
+    response = futures[0].result()
+    assert response.sum == 3 and response is not kept[0]
+    kept[0].sum = 0  # the server's object is its own
+    assert response.sum == 3
+
+
+def test_action_feedback_and_result_are_snapshots():
+    world = World()
+    feedback = Fibonacci.Feedback()
+
+    def execute(gh):
+        from graphsim import sleep
+
+        for i in range(3):
+            feedback.sequence = [i]
+            gh.publish_feedback(feedback)  # one feedback object, reused
+            feedback.sequence.append(99)
+            sleep(0.1)
+        gh.succeed()
+        result = Fibonacci.Result(sequence=[1, 2])
+        results.append(result)
+        return result
+
+    results: list[Fibonacci.Result] = []
+    ActionServer(world.create_node("server"), Fibonacci, "fib", execute)
+    client = ActionClient(world.create_node("client"), Fibonacci, "fib")
+    seen: list[list[int]] = []
+    handles = []
+    goal = Fibonacci.Goal(order=3)
+
+    def send() -> None:
+        fut = client.send_goal_async(goal, feedback_callback=lambda fb: seen.append(list(fb.feedback.sequence)))
+        goal.order = 50  # the server got order 3
+        fut.add_done_callback(lambda f: handles.append(f.result()))
+
+    world.call_at(0.0, send)
+    world.run(until=0.2)
+    result_future = handles[0].get_result_async()
+    world.run(until=2.0)
+    assert seen == [[0], [1], [2]]
+    got = result_future.result().result
+    assert list(got.sequence) == [1, 2] and got is not results[0]
+
+
+def test_parameter_events_are_snapshots():  # ROS2-BEHAVIOUR G4
+    world = World()
+    node = world.create_node("tuned")
+    node._setup_ros_endpoints()  # what an rclpy node has (G5): /parameter_events among them
+    node.declare_parameter("gain", 1.0)
+    from graphsim.msgs.rcl_interfaces import ParameterEvent
+
+    events: list[ParameterEvent] = []
+    world.create_node("watcher").create_subscription(ParameterEvent, "/parameter_events", events.append, 10)
+    from graphsim.transport.parameters import Parameter
+
+    world.call_at(0.1, lambda: node.set_parameters([Parameter("gain", value=2.0)]))
+    world.call_at(0.2, lambda: node.set_parameters([Parameter("gain", value=3.0)]))
+    world.run(until=1.0)
+    values = [e.changed_parameters[0].value.double_value for e in events if e.changed_parameters]
+    assert values == [2.0, 3.0]
