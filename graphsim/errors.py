@@ -66,6 +66,13 @@ class CallbackError(GraphsimError):
         )
 
 
+class PublishError(GraphsimError, RuntimeError):
+    """publish() failed: a RELIABLE KEEP_ALL writer history stayed full for max_blocking_time.
+
+    rmw reports it and rclpy raises RCLError("Failed to publish: ..."); the rclpy mirror's RCLError is this.
+    """
+
+
 class DestroyedEntityError(GraphsimError):
     """An operation on an entity (or node) that was already destroyed."""
 
@@ -74,5 +81,5 @@ __all__ = [
     "CallbackError", "DestroyedEntityError", "GraphsimError", "GraphsimInternalError", "InvalidArgumentError",
     "InvalidArgumentTypeError", "InvalidNameError", "InvalidNamespaceError", "InvalidNodeNameError",
     "InvalidServiceNameError", "InvalidTopicNameError", "KernelError", "MessageFieldError", "NotFoundError",
-    "QoSError",
+    "PublishError", "QoSError",
 ]

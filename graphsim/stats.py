@@ -21,7 +21,8 @@ DROP_REASONS = (
     "incompatible_qos",  # a subscription on the topic whose QoS does not match the publisher's
     "no_subscribers",  # a VOLATILE publish with nobody to receive it
     "node_crashed",  # the receiving node had crashed
-    "destroyed",  # the subscription was destroyed with the sample still queued or in flight
+    "destroyed",  # the subscription (or a writer with the sample still to resend) was destroyed
+    "overwritten",  # a KEEP_LAST writer history replaced it before its reader had it (a lost send, or a full reader)
     "client_gone",  # a service response whose client no longer exists (or never matched back)
     "unmatched_response",  # a response whose request is no longer pending (timed out or removed)
 )
@@ -42,6 +43,9 @@ class PublisherStatistics:
     published: int
     sent: int  # copies handed to matched subscriptions
     dropped_by_reason: dict[str, int] = field(default_factory=dict)
+    blocked: int = 0  # publishes that waited for room in a full RELIABLE KEEP_ALL writer history (A4)
+    blocked_ns: int = 0  # simulated time they waited, in total
+    failed: int = 0  # publishes that raised after max_blocking_time
 
     @property
     def dropped(self) -> int:

@@ -26,6 +26,7 @@ from graphsim.executor.executor import Executor, SingleThreadedExecutor
 from graphsim.kernel import Instrument, InvalidArgumentError, Kernel, NotFoundError, ns_to_seconds, seconds_to_ns
 from graphsim.logs import LoggingSeverity, LogRecord
 from graphsim.node import Node
+from graphsim.qos import MAX_DEPTH
 from graphsim.stats import WorldStatistics
 from graphsim.transport.link import Link, LinkRule
 from graphsim.transport.services import ServiceChannels
@@ -46,11 +47,13 @@ class World:
         instruments: Iterable[Instrument] = (),
         log_stream: IO[str] | None = None,
         max_samples: int = 5000,
+        max_blocking_time: float = 0.1,
     ) -> None:
         self.kernel = Kernel(seed)
-        if isinstance(max_samples, bool) or not isinstance(max_samples, int) or max_samples < 1:
-            raise GraphsimError(f"max_samples must be an int >= 1, got {max_samples!r}")
-        self.topics = TopicGraph(self.kernel, max_samples=max_samples)
+        if isinstance(max_samples, bool) or not isinstance(max_samples, int) or not 1 <= max_samples <= MAX_DEPTH:
+            raise InvalidArgumentError(f"max_samples must be an int in [1, {MAX_DEPTH}], got {max_samples!r}")
+        blocking_ns = seconds_to_ns(max_blocking_time, what="max_blocking_time")
+        self.topics = TopicGraph(self.kernel, max_samples=max_samples, max_blocking_ns=blocking_ns)
         self.services = ServiceChannels(self.kernel, self.topics)
         self._nodes: list[Node] = []
         self._node_names: dict[str, int] = {}  # fqn -> how many nodes have it (a graph may have 10^4 nodes)

@@ -322,7 +322,7 @@ def define_message(
         },
     )
     if fields:
-        cls._copy = _make_copy(cls, fields)  # type: ignore[method-assign]
+        cls._copy = _make_copy(cls, fields)  # type: ignore[attr-defined]
     _REGISTRY[type_name] = cls
     return cls
 

@@ -40,6 +40,12 @@ class QoSOfferedIncompatibleQoSInfo:
 
 
 @dataclass(frozen=True)
+class QoSMessageLostInfo:
+    total_count: int
+    total_count_change: int
+
+
+@dataclass(frozen=True)
 class QoSLivelinessLostInfo:
     total_count: int
     total_count_change: int

@@ -1,11 +1,24 @@
-"""Layer 3: the link model of one publisher -> subscription connection.
+"""Layer 3: the link model of publisher -> subscription connections.
 
-graphsim's model (the middleware leaves it open): a sample is serialised onto
-the connection at `bandwidth` bytes/s (one sample after another), then takes
-`latency` plus a uniform draw in [0, jitter]; it never overtakes the previous
-sample of the same pair (B3). A BEST_EFFORT sample is lost with probability
-`loss`; a RELIABLE one is retransmitted instead, each lost attempt adding
-`retransmit` seconds (default max(2 x latency, 1 ms)), so nothing is lost.
+graphsim's model (the middleware leaves it open):
+
+- A rule's link is the writer's uplink for the connections it matches: a
+  sample is serialised at `bandwidth` bytes/s, one after another, and the
+  writer's connections under the same rule share that time (a writer with
+  three readers sends three copies). Every transmission uses it, a
+  retransmission too.
+- Each transmission takes `latency` plus a uniform draw in [0, jitter], and
+  is lost with probability `loss`. A sample never overtakes an earlier one of
+  the same pair (B3).
+- BEST_EFFORT: a lost sample is gone (drop `link_loss`, and the reader's
+  message-lost event).
+- RELIABLE: the writer resends a lost sample `retransmit` seconds after the
+  lost attempt (default max(2 x latency, 1 ms), its NACK round trip), as long
+  as its writer history still holds it: a KEEP_LAST(N) writer holds only its
+  last N samples, so one replaced meanwhile is gone (drop `overwritten`).
+  The reader hands samples on in order, holding later ones while it waits.
+- Changing a rule mid-run updates each connection's link in place: samples
+  in flight keep their arrival times, later ones never arrive before them.
 """
 
 from __future__ import annotations
@@ -72,39 +85,57 @@ class LinkRule:
         )
 
 
+class Pipe:
+    """A writer's uplink under one link rule: when it is free to serialise the next sample."""
+
+    __slots__ = ("free_at",)
+
+    def __init__(self) -> None:
+        self.free_at = 0
+
+
 class LinkState:
-    """Per-connection link state: the compiled model plus order and occupancy."""
+    """One connection's link: the rule's model (updated in place when rules change), its random
+    stream, its share of the writer's pipe, and when its last sample arrives (for order)."""
 
-    __slots__ = ("bandwidth", "free_at", "jitter", "last_arrival", "latency", "loss", "rng", "rto")
+    __slots__ = ("bandwidth", "ideal", "jitter", "last_arrival", "latency", "loss", "pipe", "rng", "rto")
 
-    def __init__(self, link: Link, rng: random.Random) -> None:
+    def __init__(self, link: Link, rng: random.Random, pipe: Pipe) -> None:
+        self.rng = rng
+        self.last_arrival = 0
+        self.update(link, pipe)
+
+    def update(self, link: Link, pipe: Pipe) -> None:
         self.latency = seconds_to_ns(link.latency, what="link latency")
         self.jitter = seconds_to_ns(link.jitter, what="link jitter")
         self.loss = float(link.loss)
         self.bandwidth = link.bandwidth
         rto = link.retransmit if link.retransmit is not None else max(2 * link.latency, 0.001)
         self.rto = seconds_to_ns(rto, what="link retransmit")
-        self.rng = rng
-        self.free_at = 0
-        self.last_arrival = 0
+        self.ideal = link.ideal
+        self.pipe = pipe
 
-    def arrival(self, now: int, size: int, reliable: bool) -> int | None:
-        """When a sample sent now arrives, or None if it is lost."""
-        start = now if now > self.free_at else self.free_at
+    def transmit(self, now: int, size: int) -> int:
+        """Serialise one copy onto the writer's pipe: when its last byte has left."""
+        pipe = self.pipe
+        start = now if now > pipe.free_at else pipe.free_at
         if self.bandwidth:
             start += math.ceil(size * NS_PER_S / self.bandwidth)
-        self.free_at = start
-        delay = self.latency
+        pipe.free_at = start
+        return start
+
+    def delay(self) -> int:
+        """Latency plus this transmission's jitter."""
         if self.jitter:
-            delay += round(self.rng.random() * self.jitter)
-        if self.loss:
-            if not reliable:
-                if self.rng.random() < self.loss:
-                    return None
-            else:
-                while self.rng.random() < self.loss:
-                    delay += self.rto
-        t = start + delay
+            return self.latency + round(self.rng.random() * self.jitter)
+        return self.latency
+
+    def lost(self) -> bool:
+        """Is this transmission lost?"""
+        return bool(self.loss) and self.rng.random() < self.loss
+
+    def arrival(self, t: int) -> int:
+        """The arrival time of a copy that would land at t: never before the pair's previous one (B3)."""
         if t < self.last_arrival:
             t = self.last_arrival
         self.last_arrival = t

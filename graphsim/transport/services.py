@@ -65,8 +65,10 @@ class ServiceChannels:
     """The request and reply graphs of a World; link rules are shared with the topics."""
 
     def __init__(self, kernel: Kernel, topics: TopicGraph) -> None:
-        self.requests = TopicGraph(kernel, max_samples=topics.max_samples, link_rules=topics.link_rules)
-        self.replies = TopicGraph(kernel, max_samples=topics.max_samples, link_rules=topics.link_rules)
+        limits = {"max_samples": topics.max_samples, "max_blocking_ns": topics.max_blocking_ns,
+                  "link_rules": topics.link_rules}
+        self.requests = TopicGraph(kernel, **limits)  # type: ignore[arg-type]
+        self.replies = TopicGraph(kernel, **limits)  # type: ignore[arg-type]
         self.changed: list[simpy.Event] = []  # woken when a server or client appears
 
     def notify_changed(self) -> None:

@@ -21,8 +21,10 @@ from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any, Protocol
 
-from graphsim.errors import DestroyedEntityError, GraphsimError
-from graphsim.kernel import InvalidArgumentTypeError, Kernel, flat_fields
+import simpy
+
+from graphsim.errors import DestroyedEntityError, GraphsimError, PublishError
+from graphsim.kernel import InvalidArgumentTypeError, Kernel, current_thread, flat_fields
 from graphsim.msgs import type_name_of
 from graphsim.qos import (
     DurabilityPolicy,
@@ -40,13 +42,14 @@ from graphsim.transport.events import (
     PublisherEventCallbacks,
     QoSLivelinessChangedInfo,
     QoSLivelinessLostInfo,
+    QoSMessageLostInfo,
     QoSOfferedDeadlineMissedInfo,
     QoSOfferedIncompatibleQoSInfo,
     QoSRequestedDeadlineMissedInfo,
     QoSRequestedIncompatibleQoSInfo,
     SubscriptionEventCallbacks,
 )
-from graphsim.transport.link import Link, LinkRule, LinkState
+from graphsim.transport.link import IDEAL, Link, LinkRule, LinkState, Pipe
 
 Entry = tuple[int, int, int, int, Any, bool]  # (t_pub, expires_at or 0, pub_gid, n, snapshot, shared)
 CostFn = Callable[[Any], int]
@@ -202,9 +205,11 @@ class Topic:
 class TopicGraph:
     """Every topic of a World, its endpoints, and the link rules between them."""
 
-    def __init__(self, kernel: Kernel, *, max_samples: int = 5000, link_rules: list[LinkRule] | None = None) -> None:
+    def __init__(self, kernel: Kernel, *, max_samples: int = 5000, max_blocking_ns: int = 100_000_000,
+                 link_rules: list[LinkRule] | None = None) -> None:
         self.kernel = kernel
-        self.max_samples = max_samples
+        self.max_samples = max_samples  # DDS resource limits: a KEEP_ALL writer or reader history holds at most this
+        self.max_blocking_ns = max_blocking_ns  # how long a RELIABLE writer's publish() waits for room
         self.topics: dict[str, Topic] = {}
         # Endpoints keep their stats after they are destroyed or their topic empties.
         self.retired: list[Publisher | Subscription] = []
@@ -228,23 +233,37 @@ class TopicGraph:
         self.refresh_links()
 
     def refresh_links(self) -> None:
-        """Re-resolve every connection's link after the (possibly shared) rules changed."""
+        """Follow changed (possibly shared) rules: every connection's link is updated in place (see link)."""
         for topic in self.topics.values():
             for pub in topic.publishers:
                 for conn in pub._connections:
-                    conn.link = self._link_state(conn.pub, conn.sub)
+                    self._relink(conn)
                 pub._refresh_size_need()
 
-    def _link_state(self, pub: Publisher, sub: Subscription) -> LinkState | None:
+    def _relink(self, conn: Connection) -> None:
+        pub, sub = conn.pub, conn.sub
         link: Link | None = None
-        for rule in reversed(self.link_rules):
-            if rule.matches(pub.topic_name, pub.owner.fqn, sub.owner.fqn):
-                link = rule.link
+        index = -1
+        for index in range(len(self.link_rules) - 1, -1, -1):
+            if self.link_rules[index].matches(pub.topic_name, pub.owner.fqn, sub.owner.fqn):
+                link = self.link_rules[index].link
                 break
+        state = conn.link
         if link is None or link.ideal:
-            return None
-        name = f"link {pub.topic_name} {pub.owner.fqn}/{pub.entity_id} -> {sub.owner.fqn}/{sub.entity_id}"
-        return LinkState(link, self.kernel.rng(name))
+            if state is None:
+                return
+            if not conn._flight:
+                conn.link = None  # the fast path again: nothing in flight could be overtaken
+                return
+            link = IDEAL  # samples in flight land first: until then new ones queue behind them
+        pipe = pub._pipes.get(index)
+        if pipe is None:
+            pipe = pub._pipes[index] = Pipe()
+        if state is None:
+            name = f"link {pub.topic_name} {pub.owner.fqn}/{pub.entity_id} -> {sub.owner.fqn}/{sub.entity_id}"
+            conn.link = LinkState(link, self.kernel.rng(name), pipe)
+        else:
+            state.update(link, pipe)
 
     # -- endpoints -----------------------------------------------------------
     def add_publisher(self, pub: Publisher) -> None:
@@ -306,7 +325,8 @@ class TopicGraph:
                     "pub", pub.gid, "sub", sub.gid, "policy", compat.policy, "reason", compat.reason,
                 )
             return
-        conn = Connection(pub, sub, self._link_state(pub, sub))
+        conn = Connection(pub, sub)
+        self._relink(conn)
         pub._connections.append(conn)
         sub._connections.append(conn)
         if pub._liveliness is not None and pub._liveliness.alive:
@@ -326,17 +346,40 @@ class TopicGraph:
                 conn.send(now, entry, size)
 
 
+class _InFlight:
+    """One sample on its way over a link (RELIABLE: until it lands or is given up)."""
+
+    __slots__ = ("conn", "entry", "size", "state")
+
+    def __init__(self, conn: Connection, entry: Entry, size: int) -> None:
+        self.conn = conn
+        self.entry = entry
+        self.size = size
+        self.state = _PENDING
+
+    def land(self, _: object) -> None:
+        self.state = _LANDED
+        self.conn._drain()
+
+    def resend(self, _: object) -> None:
+        self.conn._resend(self)
+
+
+_PENDING, _LANDED, _GONE = 0, 1, 2
+
+
 class Connection:
     """A matched publisher -> subscription pair (per-pair order is kept, B3)."""
 
-    __slots__ = ("_flight", "link", "pub", "reliable", "sent", "sub")
+    __slots__ = ("_flight", "backlogged", "link", "pub", "reliable", "sent", "sub")
 
-    def __init__(self, pub: Publisher, sub: Subscription, link: LinkState | None) -> None:
+    def __init__(self, pub: Publisher, sub: Subscription) -> None:
         self.pub = pub
         self.sub = sub
-        self.link = link
+        self.link: LinkState | None = None  # None: ideal, and nothing in flight (publish() delivers inline)
         self.reliable = sub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
-        self._flight: deque[Entry] | tuple[()] = ()  # a deque once a link has something in flight
+        self._flight: deque[_InFlight] = deque()  # in send order; the reader hands them on in that order
+        self.backlogged = 0  # its samples the reader's full KEEP_ALL history refused (see Subscription._arrive)
         self.sent = 0
 
     def send(self, now: int, entry: Entry, size: int) -> None:
@@ -345,33 +388,76 @@ class Connection:
         sub.sent += 1
         link = self.link
         if link is None:
-            sub._arrive(entry)
+            sub._arrive(entry, self)
             return
-        t = link.arrival(now, size, self.reliable)
-        if t is None:
-            sub._drop("link_loss", entry)
+        if not self.reliable:
+            end = link.transmit(now, size)
+            delay = link.delay()
+            if link.lost():
+                sub._drop("link_loss", entry)
+                sub._message_lost()
+                return
+            item = _InFlight(self, entry, size)
+            sub.in_flight += 1
+            self._flight.append(item)
+            sub._kernel.call_at(link.arrival(end + delay), item.land)
             return
+        item = _InFlight(self, entry, size)
         sub.in_flight += 1
-        flight = self._flight
-        if not flight:
-            flight = self._flight = deque()
-        flight.append(entry)
-        sub._kernel.call_at(t, self._land)
+        self._flight.append(item)
+        self._attempt(item, now)
 
-    def _land(self, _: object) -> None:
+    def _attempt(self, item: _InFlight, now: int) -> None:
+        """One RELIABLE transmission: it lands, or the writer resends it after the retransmit delay."""
+        link = self.link
+        assert link is not None  # a connection with something in flight keeps its link state
+        end = link.transmit(now, item.size)
+        delay = link.delay()
+        kernel = self.sub._kernel
+        if link.lost():
+            kernel.call_at(end + link.rto, item.resend)
+        else:
+            kernel.call_at(link.arrival(end + delay), item.land)
+
+    def _resend(self, item: _InFlight) -> None:
+        pub = self.pub
+        n = item.entry[3]
+        reason = ""
+        if pub._blocked:
+            reason = "destroyed" if pub._destroyed else "node_crashed"  # nothing leaves a dead writer
+        elif pub._keep_last and pub.published - n >= pub.qos_profile.depth:
+            reason = "overwritten"  # the writer history no longer holds it: it cannot be resent
+        if reason:
+            item.state = _GONE
+            self.sub.in_flight -= 1
+            self.sub._drop(reason, item.entry)
+            self._drain()
+            return
+        self._attempt(item, self.sub._kernel.now)
+
+    def _drain(self) -> None:
+        """Hand on, in send order, what has landed (or been given up) at the head of the flight."""
+        flight = self._flight
         sub = self.sub
-        sub.in_flight -= 1
-        sub._arrive(self._flight.popleft())  # type: ignore[union-attr]
+        while flight and flight[0].state:
+            item = flight.popleft()
+            if item.state == _LANDED:
+                sub.in_flight -= 1
+                sub._arrive(item.entry, self)
+        link = self.link
+        if not flight and link is not None and link.ideal:
+            self.link = None
+            self.pub._refresh_size_need()
 
 
 class Publisher:
     """A topic's writer: publish(), its writer history, its matched readers."""
 
     # Slots: publish() and the executor read these on every message.
-    __slots__ = ("_blocked", "_connections", "_deadline", "_destroyed", "_graph", "_incompatible",
-                 "_incompatible_count", "_kernel", "_lifespan", "_liveliness", "_needs_size", "_writer", "dropped",
-                 "entity_id", "events", "gid", "msg_type", "owner", "published", "qos_profile", "sent_count",
-                 "topic_name", "type_name")
+    __slots__ = ("_blocked", "_connections", "_deadline", "_destroyed", "_full", "_graph", "_incompatible",
+                 "_incompatible_count", "_keep_last", "_kernel", "_lifespan", "_liveliness", "_needs_size", "_pipes",
+                 "_space", "_writer", "blocked", "blocked_ns", "dropped", "entity_id", "events", "failed", "gid",
+                 "msg_type", "owner", "published", "qos_profile", "sent_count", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -404,7 +490,16 @@ class Publisher:
         self._needs_size = False
         self._destroyed = False
         self._blocked = False  # destroyed, or its node crashed: checked first on the hot path
+        self._pipes: dict[int, Pipe] = {}  # link rule index -> this writer's uplink under that rule
+        # Back-pressure (A4): connections whose reader holds back max_samples of this writer's samples,
+        # which fill a KEEP_ALL writer's history; publish() then blocks until there is room.
+        self._full: list[Connection] = []
+        self._space: simpy.Event | None = None  # what a blocked publish() waits for
+        self.blocked = 0  # publishes that had to wait for room
+        self.blocked_ns = 0
+        self.failed = 0  # publishes that gave up after max_blocking_time (and raised)
         qos = self.qos_profile
+        self._keep_last = qos.history == HistoryPolicy.KEEP_LAST
         self._lifespan = qos.lifespan.nanoseconds
         self._writer: deque[Entry] | None = None
         if qos.durability == DurabilityPolicy.TRANSIENT_LOCAL:
@@ -433,6 +528,8 @@ class Publisher:
             raise InvalidArgumentTypeError(
                 f"publisher on {self.topic_name} expects {self.type_name}, got {type(msg).__name__} {msg!r}"
             )
+        if self._full:
+            self._wait_for_room()
         # The hot path: kept inline (send_to repeats these lines on purpose).
         k = self._kernel
         now = k.now
@@ -459,7 +556,7 @@ class Publisher:
                     conn.sent += 1
                     sub = conn.sub
                     sub.sent += 1
-                    sub._arrive(entry)
+                    sub._arrive(entry, conn)
                 else:
                     conn.send(now, entry, size)
         elif not self._incompatible and writer is None:
@@ -486,6 +583,47 @@ class Publisher:
                 conn.send(now, entry, msg.serialized_size() if self._needs_size else 0)
                 return
         self._count_drop("client_gone", n, None)
+
+    def _wait_for_room(self) -> None:
+        """The writer history is full of samples a reader has not acknowledged (RELIABLE KEEP_ALL, A4):
+        block the publishing thread for up to max_blocking_time, as a DDS writer does, then fail as
+        rmw does (rclpy raises RCLError "Failed to publish")."""
+        k = self._kernel
+        t0 = k.now
+        limit = self._graph.max_blocking_ns
+        self.blocked += 1
+        if k.tracing:
+            k.emit("publish_blocked", self.owner.fqn, self.entity_id, "pub", self.gid,
+                   "waiting_for", self._full[0].sub.gid)
+        thread = current_thread()
+        while self._full and not self._blocked:
+            left = t0 + limit - k.now
+            if thread is None or left <= 0:
+                break
+            if self._space is None:
+                self._space = k.env.event()
+            k.block(k.env.any_of([self._space, k.env.timeout(left)]))
+        self.blocked_ns += k.now - t0
+        if self._full and not self._blocked:
+            self.failed += 1
+            reader = self._full[0].sub
+            if k.tracing:
+                k.emit("publish_failed", self.owner.fqn, self.entity_id, "pub", self.gid,
+                       "waited_ns", k.now - t0, "waiting_for", reader.gid)
+            where = ("it was called outside a simulated thread, so it could not wait" if thread is None
+                     else f"it waited max_blocking_time ({limit / 1e9:g} s)")
+            raise PublishError(
+                f"Failed to publish: cannot publish data on {self.topic_name}: the writer history of this RELIABLE "
+                f"KEEP_ALL publisher is full ({self._graph.max_samples} samples {reader.owner.fqn} has not taken) "
+                f"and {where}; make the subscriber faster, use KEEP_LAST, or raise World(max_samples=...)")
+
+    def _room(self, conn: Connection) -> None:
+        """A reader took one of this writer's held-back samples: a blocked publish() may go on."""
+        if conn.backlogged < self._graph.max_samples and conn in self._full:
+            self._full.remove(conn)
+            if not self._full and self._space is not None:
+                self._space.succeed()
+                self._space = None
 
     def get_subscription_count(self) -> int:
         """Only QoS-compatible matches count (B2)."""
@@ -566,6 +704,9 @@ class Publisher:
             published=self.published,
             sent=self.sent_count,
             dropped_by_reason=dict(sorted(self.dropped.items())),
+            blocked=self.blocked,
+            blocked_ns=self.blocked_ns,
+            failed=self.failed,
         )
 
 
@@ -575,8 +716,8 @@ class Subscription:
     __slots__ = ("_alive_writers", "_backlog", "_connections", "_cost", "_dead_reason", "_deadline",
                  "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel", "_limit",
                  "_reliable", "busy_ns", "callback", "callback_group", "delivered", "dropped", "entity_id", "events",
-                 "gid", "high_water", "in_flight", "latencies", "msg_type", "owner", "qos_profile", "runs", "sent",
-                 "taken", "topic_name", "type_name")
+                 "gid", "high_water", "in_flight", "latencies", "lost_count", "msg_type", "owner", "qos_profile",
+                 "runs", "sent", "taken", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -606,8 +747,9 @@ class Subscription:
         self.gid = graph.new_gid()
         self._cost = cost
         self._history: deque[Entry] = deque()
-        # RELIABLE + KEEP_ALL: backed up, not dropped (a deque once something is; most never need one).
-        self._backlog: deque[Entry] | tuple[()] = ()
+        # RELIABLE + KEEP_ALL at max_samples: samples the reader has refused, still held (unacknowledged) by
+        # their writers, in arrival order; a deque once something is (most never need one).
+        self._backlog: deque[tuple[Connection, Entry]] | tuple[()] = ()
         self._connections: list[Connection] = []
         self._incompatible_count = 0
         self._alive_writers: dict[int, bool] = {}  # pub gid -> alive, for writers with a liveliness lease
@@ -616,6 +758,7 @@ class Subscription:
         self.delivered = 0
         self.taken = 0
         self.in_flight = 0
+        self.lost_count = 0  # BEST_EFFORT samples lost on links (the message-lost event's total_count)
         self.high_water = 0
         self.dropped: dict[str, int] = {}
         self.latencies = array("q")
@@ -645,8 +788,8 @@ class Subscription:
     def pair_backlog(self, pub_gid: int) -> tuple[int, int]:
         """(queued, in flight) samples from one publisher: for per-connection conservation."""
         queued = sum(1 for e in self._history if e[2] == pub_gid)
-        flight = sum(1 for e in self._backlog if e[2] == pub_gid)
-        flight += sum(len(c._flight) for c in self._connections if c.pub.gid == pub_gid)
+        flight = sum(1 for _, e in self._backlog if e[2] == pub_gid)
+        flight += sum(sum(1 for i in c._flight if i.state != _GONE) for c in self._connections if c.pub.gid == pub_gid)
         return queued, flight
 
     @property
@@ -654,7 +797,7 @@ class Subscription:
         return self
 
     # -- the hot path ------------------------------------------------------------
-    def _arrive(self, entry: Entry) -> None:
+    def _arrive(self, entry: Entry, conn: Connection) -> None:
         if self._dead_reason:
             self._drop(self._dead_reason, entry)
             return
@@ -675,10 +818,7 @@ class Subscription:
                     k.sink([now, "drop", self.owner.fqn, self.entity_id, 6, "reason", "queue_full",
                             "pub", oldest[2], "n", oldest[3]])
             elif self._reliable:
-                if not self._backlog:
-                    self._backlog = deque()
-                self._backlog.append(entry)
-                self.in_flight += 1
+                self._hold_back(conn, entry)
                 return
             else:
                 self._drop("resource_limit", entry)
@@ -721,9 +861,38 @@ class Subscription:
             return self.callback, (msg,), cost if cost.__class__ is int else cost(msg)  # type: ignore[operator]
         return None
 
+    def _hold_back(self, conn: Connection, entry: Entry) -> None:
+        """A RELIABLE KEEP_ALL reader at max_samples refuses the sample: its writer keeps it (A4).
+
+        A KEEP_LAST(N) writer keeps only its newest N, so an older one it still held for this reader is
+        replaced (drop `overwritten`); a KEEP_ALL writer's history fills up instead, until publish() blocks.
+        """
+        if not self._backlog:
+            self._backlog = deque()
+        backlog = self._backlog
+        backlog.append((conn, entry))
+        self.in_flight += 1
+        conn.backlogged += 1
+        pub = conn.pub
+        if pub._keep_last:
+            if conn.backlogged > pub.qos_profile.depth:
+                for i, (c, old) in enumerate(backlog):  # its oldest held-back sample: bounded by depth + others
+                    if c is conn:
+                        del backlog[i]
+                        conn.backlogged -= 1
+                        self.in_flight -= 1
+                        self._drop("overwritten", old)
+                        break
+        elif conn.backlogged >= self._graph.max_samples and conn not in pub._full:
+            pub._full.append(conn)
+
     def _refill(self) -> None:
-        entry = self._backlog.popleft()  # type: ignore[union-attr]
+        """Room in the history: the oldest held-back sample comes in (its writer resends it)."""
+        conn, entry = self._backlog.popleft()  # type: ignore[union-attr]
         self.in_flight -= 1
+        conn.backlogged -= 1
+        if conn.pub._full:
+            conn.pub._room(conn)
         self._history.append(entry)
         self.delivered += 1
         if self._kernel.tracing:
@@ -743,6 +912,13 @@ class Subscription:
 
     def _on_deadline_missed(self, total: int) -> None:
         raise_qos_event(self, "requested_deadline_missed", "deadline", QoSRequestedDeadlineMissedInfo(total, 1))
+
+    def _message_lost(self) -> None:
+        """A BEST_EFFORT sample lost on its link: the message-lost event (traced only when a callback listens,
+        since the drop event already records the loss)."""
+        self.lost_count += 1
+        if self.events is not None and self.events.wants("message_lost"):
+            raise_qos_event(self, "message_lost", "message_lost", QoSMessageLostInfo(self.lost_count, 1))
 
     @property
     def deadline_missed_count(self) -> int:
@@ -771,8 +947,12 @@ class Subscription:
         while self._history:
             self._drop(reason, self._history.popleft())
         while self._backlog:
+            conn, entry = self._backlog.popleft()  # type: ignore[union-attr]
             self.in_flight -= 1
-            self._drop(reason, self._backlog.popleft())  # type: ignore[union-attr]
+            conn.backlogged -= 1
+            if conn.pub._full:
+                conn.pub._room(conn)
+            self._drop(reason, entry)
         if self._deadline is not None:
             self._deadline.stopped = True
 
