@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from graphsim.kernel import (
     GraphsimError,
+    InstantLoopError,
     InvalidArgumentError,
     InvalidArgumentTypeError,
     KernelError,
@@ -78,8 +79,8 @@ class DestroyedEntityError(GraphsimError):
 
 
 __all__ = [
-    "CallbackError", "DestroyedEntityError", "GraphsimError", "GraphsimInternalError", "InvalidArgumentError",
-    "InvalidArgumentTypeError", "InvalidNameError", "InvalidNamespaceError", "InvalidNodeNameError",
-    "InvalidServiceNameError", "InvalidTopicNameError", "KernelError", "MessageFieldError", "NotFoundError",
-    "PublishError", "QoSError",
+    "CallbackError", "DestroyedEntityError", "GraphsimError", "GraphsimInternalError", "InstantLoopError",
+    "InvalidArgumentError", "InvalidArgumentTypeError", "InvalidNameError", "InvalidNamespaceError",
+    "InvalidNodeNameError", "InvalidServiceNameError", "InvalidTopicNameError", "KernelError", "MessageFieldError",
+    "NotFoundError", "PublishError", "QoSError",
 ]

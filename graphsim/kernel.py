@@ -47,6 +47,10 @@ class KernelError(GraphsimError):
     """Misuse of the kernel (waiting outside a simulated thread, running a closed world...)."""
 
 
+class InstantLoopError(GraphsimError):
+    """The event loop spent its whole budget at one simulated instant: something loops without time passing."""
+
+
 class InvalidArgumentError(GraphsimError, ValueError):
     """A value graphsim cannot use (out of range, not finite, ...): the message names it and the fix."""
 
@@ -195,12 +199,22 @@ _OUTSIDE = (
 class Kernel:
     """Simulated time, named randomness, threads and the instrument bus."""
 
-    __slots__ = ("_callbacks", "_drivers", "_event", "_home", "_ids", "_instruments", "_spare", "_stop", "_streams",
-                 "closed", "eid", "env", "now", "queue", "seed", "sink", "soon", "threads", "tracing")
+    __slots__ = ("_callbacks", "_drivers", "_event", "_home", "_ids", "_instruments", "_left", "_spare", "_stop",
+                 "_streams", "budget", "closed", "eid", "env", "now", "on_stuck", "queue", "seed", "sink", "soon",
+                 "threads", "tracing")
 
-    def __init__(self, seed: int = 0) -> None:
+    def __init__(self, seed: int = 0, *, max_events_per_instant: int = 1_000_000) -> None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise InvalidArgumentError(f"seed must be an int >= 0, got {seed!r}")
+        budget = max_events_per_instant
+        if isinstance(budget, bool) or not isinstance(budget, int) or budget < 1:
+            raise InvalidArgumentError(f"max_events_per_instant must be an int >= 1, got {budget!r}")
+        # Nothing may loop forever at one instant: events processed at the current instant count
+        # against the budget; past it, on_stuck (the World's) names the looping entity and the run
+        # stops. It also tells a watchdog on another OS thread that the loop is moving.
+        self.budget = budget
+        self._left = budget
+        self.on_stuck: Callable[[int], None] = self._stuck
         # simpy types time as int | float; graphsim only schedules integer ns, so now stays an int.
         self.env: Any = simpy.Environment()
         # The environment's heap of (time, priority, id, event) and its id counter, which every entry
@@ -332,8 +346,17 @@ class Kernel:
                             # The heap's first comes after soon's (all due now, priority NORMAL): soon's.
                             event = soon.popleft()[1]  # due now, behind all that was due before it
                             self._event = event
+                            self._left -= 1
+                            if self._left < 0:
+                                self.on_stuck(self.now)
                         else:
                             t, _, _, event = heappop(queue)
+                            if t != self.now:
+                                self._left = self.budget  # time moves on: a new instant's budget
+                            else:
+                                self._left -= 1
+                                if self._left < 0:
+                                    self.on_stuck(t)
                             env._now = self.now = t
                             self._event = event
                             if event is self._stop:
@@ -355,6 +378,16 @@ class Kernel:
                 event.callbacks = list(it)
                 heappush(queue, (self.now, URGENT - 1, next(self.eid), event))
                 self._park(me)
+
+    def _stuck(self, t: int) -> None:
+        raise InstantLoopError(
+            f"simulated time is stuck at t={t / NS_PER_S:.9f} s: more than {self.budget} events at this one "
+            "instant; something reschedules itself without letting time pass (raise max_events_per_instant "
+            "if this instant is really that busy)")
+
+    def progress(self) -> tuple[int, int]:
+        """Where the event loop is: changes with every event (read by watchdogs on other OS threads)."""
+        return self.now, self._left
 
     def _park(self, me: SimThread) -> None:
         """End of a run: give control back to run()'s caller; the next run() resumes a spare driver."""

@@ -23,7 +23,15 @@ import simpy
 
 from graphsim.errors import GraphsimError
 from graphsim.executor.executor import Executor, SingleThreadedExecutor
-from graphsim.kernel import Instrument, InvalidArgumentError, Kernel, NotFoundError, ns_to_seconds, seconds_to_ns
+from graphsim.kernel import (
+    InstantLoopError,
+    Instrument,
+    InvalidArgumentError,
+    Kernel,
+    NotFoundError,
+    ns_to_seconds,
+    seconds_to_ns,
+)
 from graphsim.logs import LoggingSeverity, LogRecord
 from graphsim.node import Node
 from graphsim.qos import MAX_DEPTH
@@ -48,8 +56,11 @@ class World:
         log_stream: IO[str] | None = None,
         max_samples: int = 5000,
         max_blocking_time: float = 0.1,
+        max_events_per_instant: int = 1_000_000,
     ) -> None:
-        self.kernel = Kernel(seed)
+        self.kernel = Kernel(seed, max_events_per_instant=max_events_per_instant)
+        self.kernel.on_stuck = self._stuck
+        self._stuck_runs: dict[tuple[str, str], int] | None = None
         if isinstance(max_samples, bool) or not isinstance(max_samples, int) or not 1 <= max_samples <= MAX_DEPTH:
             raise InvalidArgumentError(f"max_samples must be an int in [1, {MAX_DEPTH}], got {max_samples!r}")
         blocking_ns = seconds_to_ns(max_blocking_time, what="max_blocking_time")
@@ -198,6 +209,42 @@ class World:
         except BaseException as exc:
             self._failure = exc
             raise
+
+    def _entity_runs(self) -> dict[tuple[str, str], int]:
+        runs: dict[tuple[str, str], int] = {}
+        for node in self._nodes:
+            waitables, entities = node._dispatch_order()
+            for e in (*waitables, *entities):
+                runs[(node.fqn, e.entity_id)] = e.runs
+        for ex in self._executors:
+            for task in ex._tasks:
+                runs[(task.owner.fqn, task.entity_id)] = task.runs
+        return runs
+
+    def _stuck(self, t: int) -> None:
+        """The kernel's budget for one instant ran out: find what loops (its callback runs most in a
+        little more time at this instant), then stop the run naming it."""
+        kernel = self.kernel
+        if self._stuck_runs is None:
+            self._stuck_runs = self._entity_runs()
+            kernel._left = min(kernel.budget, 10_000)  # a short look at what keeps running
+            return
+        before, self._stuck_runs = self._stuck_runs, None
+        after = self._entity_runs()
+        delta = sorted(((n - before.get(key, 0), key) for key, n in after.items() if n > before.get(key, 0)),
+                       key=lambda item: (-item[0], item[1]))
+        where = f"at t={t / 1e9:.9f} s"
+        if not delta:
+            raise InstantLoopError(
+                f"simulated time is stuck {where}: more than {kernel.budget} events at this one instant and no "
+                "callback ran; a SimPy process or a scripted action reschedules itself without a delay")
+        (count, (node, entity)) = delta[0]
+        hint = ("a timer of period 0 is always ready (D1): give it a period > 0" if entity.startswith("timer")
+                else "a callback keeps making itself ready at the same instant (a publish or a task each call)")
+        raise InstantLoopError(
+            f"simulated time is stuck {where}: {entity} of node {node} ran {count} times at this one instant "
+            f"(more than {kernel.budget} events there); {hint}, or raise World(max_events_per_instant=...) if "
+            "this instant really is that busy")
 
     def close(self) -> None:
         """End the world: unwind suspended callbacks and programs now (deterministically)."""

@@ -184,3 +184,52 @@ def test_same_instant_wakeups_keep_simpys_order_with_simpy_events():
     kernel.call_at(1, at_one)
     kernel.run(2)
     assert seen == ["process starts", "A", "simpy event", "B"]
+
+
+def test_a_period_0_timer_stops_the_run_naming_itself():  # ROS2-BEHAVIOUR D1: period 0 = always ready
+    from graphsim.errors import InstantLoopError
+
+    world = World(max_events_per_instant=20_000)
+    node = world.create_node("spinner")
+    node.create_timer(0.0, lambda: None)
+    with pytest.raises(InstantLoopError, match=r"stuck at t=0.000000000 s: timer:0 of node /spinner ran \d+ times"):
+        world.run(until=1.0)
+
+
+def test_a_ping_pong_at_one_instant_is_named():
+    from graphsim.errors import InstantLoopError
+    from graphsim.msgs.std_msgs import Int32
+
+    world = World(max_events_per_instant=20_000)
+    a, b = world.create_node("a"), world.create_node("b")
+    to_b = a.create_publisher(Int32, "to_b", 10)
+    to_a = b.create_publisher(Int32, "to_a", 10)
+    a.create_subscription(Int32, "to_a", lambda m: to_b.publish(m), 10)
+    b.create_subscription(Int32, "to_b", lambda m: to_a.publish(m), 10)
+    world.call_at(0.5, lambda: to_b.publish(Int32()))
+    with pytest.raises(InstantLoopError, match=r"stuck at t=0.500000000 s: sub:/to_\w of node /\w ran"):
+        world.run(until=1.0)
+
+
+def test_a_simpy_process_looping_at_one_instant_is_caught():
+    from graphsim.errors import InstantLoopError
+
+    world = World(max_events_per_instant=5000)
+
+    def spin(env):
+        while True:
+            yield env.timeout(0)
+
+    world.env.process(spin(world.env))
+    with pytest.raises(InstantLoopError, match="no callback ran"):
+        world.run(until=1.0)
+
+
+def test_busy_instants_below_the_budget_run():
+    world = World(max_events_per_instant=100)
+    node = world.create_node("n")
+    calls = []
+    for _ in range(20):
+        node.create_timer(0.1, lambda: calls.append(world.now))  # 20 callbacks due at every 0.1 s
+    world.run(until=1.05)
+    assert len(calls) == 200

@@ -13,7 +13,6 @@ import importlib.abc
 import importlib.machinery
 import importlib.util
 import sys
-import threading
 import time as _time
 import types
 from collections.abc import Callable, Iterator, Sequence
@@ -181,8 +180,8 @@ def mirror() -> Iterator[None]:
 
         for name, fn in _PATCHES.items():
             setattr(_time, name, fn)
-        for name, obj in threads.PATCHES.items():
-            setattr(threading, name, obj)
+        for (module, name), obj in threads.PATCHES.items():
+            setattr(module, name, obj)
     try:
         yield
     finally:
@@ -193,8 +192,8 @@ def mirror() -> Iterator[None]:
 
             for name, fn in _REAL.items():
                 setattr(_time, name, fn)
-            for name, obj in threads.REAL.items():
-                setattr(threading, name, obj)
+            for (module, name), obj in threads.REAL.items():
+                setattr(module, name, obj)
             for name in list(sys.modules):
                 if _target(name) is not None:
                     del sys.modules[name]

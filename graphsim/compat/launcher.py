@@ -25,12 +25,16 @@ import greenlet
 from graphsim.compat import mirror
 from graphsim.compat.program import Program
 from graphsim.compat.rclpy.executors import ExternalShutdownException
+from graphsim.compat.watchdog import EXIT_STUCK, LaunchStuck, Watchdog
 from graphsim.errors import GraphsimError
 from graphsim.logs import LogRecord
 from graphsim.observe.trace import Recorder
 from graphsim.world import World
 
 _GRAPHSIM_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+DEFAULT_WALL_TIMEOUT = 60.0
 
 
 class LaunchEnded(KeyboardInterrupt, ExternalShutdownException):
@@ -50,9 +54,12 @@ class LaunchResult:
     seed: int
     ended_at: float
     failures: list[str] = field(default_factory=list)
+    stuck: str | None = None  # the watchdog's one line, when a program kept simulated time from moving
 
     @property
     def exit_code(self) -> int:
+        if self.stuck is not None:
+            return EXIT_STUCK
         return 0 if all(p.exit_code == 0 for p in self.programs) else 1
 
     def lines(self) -> list[str]:
@@ -89,7 +96,7 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
                 print(code, file=err)
         except KeyboardInterrupt:  # LaunchEnded included: the launch ended it
             prog.status, prog.exit_code = "ended", 0
-        except greenlet.GreenletExit:
+        except (greenlet.GreenletExit, LaunchStuck):
             raise
         except BaseException as exc:
             prog.status, prog.exit_code = "failed", 1
@@ -142,10 +149,20 @@ def launch(
     stdout: IO[str] | None = None,
     stderr: IO[str] | None = None,
     echo: bool = True,
+    wall_timeout: float | None = DEFAULT_WALL_TIMEOUT,
+    hard_exit: bool = False,
 ) -> LaunchResult:
-    """Run rclpy programs ("prog.py args") together in one simulated world until `until` seconds."""
+    """Run rclpy programs ("prog.py args") together in one simulated world until `until` seconds.
+
+    `wall_timeout`: stop the launch when a program keeps simulated time from moving for that many
+    wall seconds (stuck in pure Python); None never does. `hard_exit`: end the whole process (status 124)
+    if the program swallows being stopped (the CLI's choice; see graphsim.compat.watchdog).
+    """
     if isinstance(until, bool) or not isinstance(until, (int, float)) or not until > 0:
         raise LaunchError(f"until must be seconds > 0, got {until!r}")
+    if wall_timeout is not None and (isinstance(wall_timeout, bool) or not isinstance(wall_timeout, (int, float))
+                                     or not wall_timeout > 0):
+        raise LaunchError(f"wall_timeout must be seconds > 0 or None, got {wall_timeout!r}")
     if not commands:
         raise LaunchError("no programs to launch; pass at least one \"prog.py args\"")
     cwd = os.getcwd()
@@ -190,7 +207,22 @@ def launch(
 
                 programs.append(start_program(world, os.path.basename(path), [path, *words[1:]], run_module,
                                               on_done=finished, stderr=stderr))
-            world.run(until=until)
+            stuck = None
+            try:
+                if wall_timeout is None:
+                    world.run(until=until)
+                else:
+                    names = [(os.path.basename(path), path) for path, _ in parsed]
+                    with Watchdog(world.kernel, wall_timeout, names, hard_exit=hard_exit) as dog:
+                        world.run(until=until)
+            except LaunchStuck:
+                stuck = dog.report or "a program kept simulated time from moving"
+                for prog in programs:
+                    if prog.status == "running":
+                        prog.status, prog.exit_code = "stuck", EXIT_STUCK
+                world.close()
+                return LaunchResult(programs, list(world.logs), recorder, float(until), seed, world.now,
+                                    [p.name for p in programs if p.status == "failed"], stuck=stuck)
             # The end of the launch: what Ctrl-C does to each program still running.
             for prog in programs:
                 if prog.status == "running":

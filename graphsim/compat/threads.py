@@ -1,16 +1,25 @@
-"""Layer 7: threading for programs in a launch: Thread, Lock, RLock and Event in simulated time.
+"""Layer 7: threading for programs in a launch, in simulated time.
 
 A program that spins in a background `threading.Thread`, or guards state with
 a Lock, must not start real OS threads or block the one real thread. While a
 launch is on, those created from simulated threads are simulated: a Thread is
 a simulated thread of the same program, a contended Lock waits in simulated
-time, Event.wait() too. Created elsewhere they are the real ones.
+time, and so do Event.wait() and Condition.wait(). Created elsewhere they are
+the real ones.
+
+Python's own Semaphore, BoundedSemaphore, Barrier and queue.Queue (and its
+kin) are built on Lock and Condition and read the clock through
+threading._time and queue.time: with those three simulated, their timeouts
+are simulated seconds too (q.get(timeout=2.0) gives up 2 simulated seconds
+later), and a put() wakes a waiting get() at the put's simulated instant.
 """
 
 from __future__ import annotations
 
+import queue
 import sys
 import threading
+import time
 import traceback
 from collections import deque
 from collections.abc import Callable
@@ -25,6 +34,11 @@ _REAL_THREAD = threading.Thread
 _REAL_LOCK = threading.Lock
 _REAL_RLOCK = threading.RLock
 _REAL_EVENT = threading.Event
+_REAL_CONDITION = threading.Condition
+_REAL_SIMPLE_QUEUE = queue.SimpleQueue
+_REAL_MONOTONIC = time.monotonic
+_REAL_THREADING_TIME = threading._time  # type: ignore[attr-defined]
+_REAL_QUEUE_TIME = queue.time  # type: ignore[attr-defined]
 
 
 def _wait(ev: Any, timeout: float | None) -> bool:
@@ -52,6 +66,20 @@ class SimLock:
 
     def _me(self) -> Any:
         return current_thread() or "outside"
+
+    def _release_save(self) -> tuple[Any, int]:
+        """Release it entirely, whatever the recursion count (Condition.wait)."""
+        saved = (self._owner, self._count)
+        self._count = 1
+        self.release()
+        return saved
+
+    def _acquire_restore(self, saved: tuple[Any, int]) -> None:
+        self.acquire()
+        self._owner, self._count = saved
+
+    def _is_owned(self) -> bool:
+        return self._owner is not None and self._owner is self._me()
 
     def acquire(self, blocking: bool = True, timeout: float = -1) -> bool:
         me = self._me()
@@ -139,6 +167,94 @@ def make_event() -> Any:
     return SimEvent() if current_thread() is not None else _REAL_EVENT()
 
 
+class SimCondition:
+    """threading.Condition in simulated time: wait() releases the lock until notify() or the timeout."""
+
+    def __init__(self, lock: Any = None) -> None:
+        self._lock = lock if lock is not None else SimLock(reentrant=True)  # Condition's default is an RLock
+        self.acquire = self._lock.acquire
+        self.release = self._lock.release
+        self._waiters: deque[Any] = deque()
+
+    def __enter__(self) -> bool:
+        return bool(self._lock.__enter__())
+
+    def __exit__(self, *exc: object) -> None:
+        self._lock.__exit__(*exc)
+
+    def _owned(self) -> bool:
+        owned = getattr(self._lock, "_is_owned", None)
+        return bool(owned()) if owned is not None else bool(self._lock.locked())
+
+    def wait(self, timeout: float | None = None) -> bool:
+        if not self._owned():
+            raise RuntimeError("cannot wait on un-acquired lock")
+        thread = current_thread()
+        if thread is None:
+            raise GraphsimError("Condition.wait() on a simulated condition must run in a simulated thread")
+        ev = thread.kernel.env.event()
+        self._waiters.append(ev)
+        saved: Any = self._lock._release_save() if hasattr(self._lock, "_release_save") else self._lock.release()
+        try:
+            got = _wait(ev, timeout)
+        finally:
+            if hasattr(self._lock, "_acquire_restore"):
+                self._lock._acquire_restore(saved)
+            else:
+                self._lock.acquire()
+        if not got and ev in self._waiters:
+            self._waiters.remove(ev)
+        return got
+
+    def wait_for(self, predicate: Callable[[], Any], timeout: float | None = None) -> Any:
+        result = predicate()
+        if result:
+            return result
+        thread = current_thread()
+        deadline = None
+        if timeout is not None and thread is not None:
+            deadline = thread.kernel.now + seconds_to_ns(max(0.0, timeout), what="timeout")
+        while not result:
+            left = None
+            if deadline is not None and thread is not None:
+                left = (deadline - thread.kernel.now) / 1e9
+                if left <= 0:
+                    break
+            self.wait(left)
+            result = predicate()
+        return result
+
+    def notify(self, n: int = 1) -> None:
+        if not self._owned():
+            raise RuntimeError("cannot notify on un-acquired lock")
+        while n > 0 and self._waiters:
+            ev = self._waiters.popleft()
+            if not ev.triggered:
+                ev.succeed()
+                n -= 1
+
+    def notify_all(self) -> None:
+        self.notify(len(self._waiters))
+
+    notifyAll = notify_all
+
+
+def make_condition(lock: Any = None) -> Any:
+    return SimCondition(lock) if current_thread() is not None or isinstance(lock, SimLock) else _REAL_CONDITION(lock)
+
+
+def make_simple_queue() -> Any:
+    """queue.SimpleQueue is C code that blocks the OS thread: in a simulated thread, Python's own version
+    (built on a Semaphore, so simulated too)."""
+    return queue._PySimpleQueue() if current_thread() is not None else _REAL_SIMPLE_QUEUE()  # type: ignore[attr-defined]
+
+
+def _clock() -> float:
+    """time.monotonic for threading and queue: simulated seconds in a simulated thread."""
+    thread = current_thread()
+    return _REAL_MONOTONIC() if thread is None else thread.kernel.now / 1e9
+
+
 class Thread(_REAL_THREAD):
     """threading.Thread: started from a simulated thread, it runs as one (same program)."""
 
@@ -179,5 +295,16 @@ class Thread(_REAL_THREAD):
         return not done.triggered
 
 
-PATCHES: dict[str, Any] = {"Thread": Thread, "Lock": make_lock, "RLock": make_rlock, "Event": make_event}
-REAL: dict[str, Any] = {"Thread": _REAL_THREAD, "Lock": _REAL_LOCK, "RLock": _REAL_RLOCK, "Event": _REAL_EVENT}
+# (module, attribute) -> simulated / real. threading's Semaphore, BoundedSemaphore and Barrier build on its
+# Condition, Lock and _time; queue's classes on threading's Lock and Condition and queue.time.
+PATCHES: dict[tuple[Any, str], Any] = {
+    (threading, "Thread"): Thread, (threading, "Lock"): make_lock, (threading, "RLock"): make_rlock,
+    (threading, "Event"): make_event, (threading, "Condition"): make_condition, (threading, "_time"): _clock,
+    (queue, "time"): _clock, (queue, "SimpleQueue"): make_simple_queue,
+}
+REAL: dict[tuple[Any, str], Any] = {
+    (threading, "Thread"): _REAL_THREAD, (threading, "Lock"): _REAL_LOCK, (threading, "RLock"): _REAL_RLOCK,
+    (threading, "Event"): _REAL_EVENT, (threading, "Condition"): _REAL_CONDITION,
+    (threading, "_time"): _REAL_THREADING_TIME, (queue, "time"): _REAL_QUEUE_TIME,
+    (queue, "SimpleQueue"): _REAL_SIMPLE_QUEUE,
+}

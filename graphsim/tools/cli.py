@@ -37,6 +37,17 @@ def _seconds(text: str) -> float:
     return value
 
 
+def _seconds_or_off(text: str) -> float | None:
+    """Seconds > 0, or 0 for 'never'."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be seconds, e.g. 60, or 0 for never, got {text!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"must be seconds >= 0, got {text!r}")
+    return value or None
+
+
 def _seed(text: str) -> int:
     try:
         value = int(text)
@@ -79,6 +90,9 @@ def _parser() -> _Parser:
     launch.add_argument("--until", type=_seconds, default=10.0, metavar="SECONDS")
     launch.add_argument("--seed", type=_seed, default=0)
     launch.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
+    launch.add_argument("--wall-timeout", type=_seconds_or_off, default=60.0, metavar="SECONDS",
+                        help="stop the launch (exit 124) when a program stuck in pure Python keeps simulated time "
+                             "from moving for this many wall seconds; 0 never does (default 60)")
     replay = sub.add_parser("replay", help="re-run a trace's scenario and compare (exit 0 identical, 1 diverged)")
     replay.add_argument("file")
     bench = sub.add_parser("bench", help="measure graphsim's speed against a hand-written SimPy model")
@@ -265,7 +279,10 @@ def _launch(args: argparse.Namespace) -> int:
     from graphsim.compat.launcher import launch
     from graphsim.observe.trace import make_header
 
-    result = launch(args.programs, until=args.until, seed=args.seed)
+    result = launch(args.programs, until=args.until, seed=args.seed, wall_timeout=args.wall_timeout,
+                    hard_exit=True)
+    if result.stuck is not None:
+        print(f"graphsim: launch stopped: {result.stuck}", file=sys.stderr)
     if args.trace:
         result.trace.write_jsonl(args.trace, make_header(scenario=None, params={}, seed=args.seed,
                                                          until=args.until, programs=list(args.programs)))

@@ -1,0 +1,141 @@
+"""Launched programs cannot hang the simulation: blocking primitives wait in simulated time, and a program
+stuck in pure Python is stopped by the wall-clock watchdog."""
+
+from tests.compat_helpers import run_programs
+
+QUEUES = """
+import queue, threading, time
+import rclpy
+
+rclpy.init()
+node = rclpy.create_node("worker")
+log = node.get_logger()
+q = queue.Queue()
+
+def consumer():
+    log.info(f"got {q.get(timeout=2.0)}")
+    try:
+        q.get(timeout=2.0)
+    except queue.Empty:
+        log.info("gave up")
+
+t = threading.Thread(target=consumer)
+t.start()
+time.sleep(0.5)
+q.put("x")
+t.join()
+sem = threading.Semaphore(0)
+log.info(f"semaphore {sem.acquire(timeout=1.5)}")
+cond = threading.Condition()
+ready = []
+
+def producer():
+    time.sleep(0.3)
+    with cond:
+        ready.append(1)
+        cond.notify()
+
+threading.Thread(target=producer).start()
+with cond:
+    cond.wait_for(lambda: ready, timeout=5)
+log.info("condition")
+barrier = threading.Barrier(2)
+threading.Thread(target=lambda: (time.sleep(1.0), barrier.wait())).start()
+barrier.wait()
+log.info("barrier")
+sq = queue.SimpleQueue()
+threading.Thread(target=lambda: (time.sleep(0.25), sq.put(5))).start()
+log.info(f"simple {sq.get()}")
+lifo = queue.LifoQueue()
+lifo.put(1)
+lifo.put(2)
+log.info(f"lifo {lifo.get()}")
+try:
+    queue.PriorityQueue().get(timeout=0.5)
+except queue.Empty:
+    log.info("priority empty")
+"""
+
+
+def test_condition_semaphore_barrier_and_queues_wait_in_simulated_time(tmp_path):
+    result, logs, out = run_programs(tmp_path, {"worker.py": QUEUES}, ["worker.py"], until=20)
+    assert result.exit_code == 0, out
+    assert [(round(t, 6), text) for t, _, text in logs] == [
+        (0.5, "got x"), (2.5, "gave up"),  # q.get(timeout=2.0) gives up 2 simulated seconds later
+        (4.0, "semaphore False"), (4.3, "condition"), (5.3, "barrier"), (5.55, "simple 5"),
+        (5.55, "lifo 2"), (6.05, "priority empty")]
+
+
+STUCK = """
+import time
+import rclpy
+
+rclpy.init()
+node = rclpy.create_node("busy")
+node.get_logger().info("spinning on the clock")
+start = time.time()
+while time.time() < start + 1.0:  # the simulated clock never moves while this loops
+    pass
+"""
+
+CATCHES_ONCE = """
+try:
+    while True:
+        pass
+except BaseException:
+    pass  # swallows the watchdog's exception once: it is raised again
+while True:
+    pass
+"""
+
+STUBBORN = """
+while True:
+    try:
+        while True:
+            pass
+    except BaseException:
+        pass  # swallows it every time: only ending the process stops it
+"""
+
+TICKER = """
+import rclpy
+rclpy.init()
+node = rclpy.create_node("ticker")
+node.create_timer(0.5, lambda: node.get_logger().info("tick"))
+rclpy.spin(node)
+"""
+
+
+def test_a_program_stuck_in_pure_python_stops_the_launch_naming_it(tmp_path):
+    result, _, _ = run_programs(tmp_path, {"ticker.py": TICKER, "busy.py": STUCK}, ["ticker.py", "busy.py"],
+                                   until=3, wall_timeout=0.5)
+    assert result.exit_code == 124
+    assert result.stuck is not None and result.stuck.startswith("program busy.py kept simulated time from moving")
+    assert "busy.py:9 (<module>)" in result.stuck and "t=0.000000000 s" in result.stuck
+    assert [p.status for p in result.programs] == ["stuck", "stuck"]
+
+
+def test_a_program_that_catches_the_watchdog_once_is_stopped_anyway(tmp_path):
+    result, _, _ = run_programs(tmp_path, {"once.py": CATCHES_ONCE}, ["once.py"], until=3, wall_timeout=0.3)
+    assert result.exit_code == 124 and "once.py" in (result.stuck or "")
+
+
+def test_the_cli_ends_a_program_that_swallows_every_stop(tmp_path):
+    import subprocess
+    import sys
+
+    (tmp_path / "stubborn.py").write_text(STUBBORN)
+    done = subprocess.run([sys.executable, "-m", "graphsim", "launch", "--until", "2", "--wall-timeout", "0.3",
+                           "stubborn.py"], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 124
+    assert done.stderr.startswith("graphsim: launch stopped: program stubborn.py") and "ignored" in done.stderr
+
+
+def test_the_cli_says_it_in_one_line_and_exits_124(tmp_path, capsys, monkeypatch):
+    from graphsim.tools.cli import main
+
+    (tmp_path / "busy.py").write_text(STUCK)
+    monkeypatch.chdir(tmp_path)
+    assert main(["launch", "--until", "2", "--wall-timeout", "0.3", "busy.py"]) == 124
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("graphsim: launch stopped: program busy.py")
