@@ -425,7 +425,12 @@ class Kernel:
     def spawn(self, name: str, run: Callable[[], None]) -> SimThread:
         """Start `run` on a new simulated thread at the current time."""
         thread = SimThread(self, name, run)
-        self.threads.append(thread)
+        threads = self.threads
+        if len(threads) >= 64 and len(threads) & (len(threads) - 1) == 0:
+            # At each power of two, forget the threads that have ended: a run that starts threads all
+            # along (a program's workers, spin threads) keeps only the live ones.
+            threads[:] = [t for t in threads if not t.dead]
+        threads.append(thread)
         self.call_at(self.now, thread.resume)
         return thread
 

@@ -6,8 +6,11 @@ trace level; statistics() freezes them into these records.
 
 from __future__ import annotations
 
+from array import array
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 from graphsim.kernel import NotFoundError
 
@@ -26,6 +29,60 @@ DROP_REASONS = (
     "client_gone",  # a service response whose client no longer exists (or never matched back)
     "unmatched_response",  # a response whose request is no longer pending (timed out or removed)
 )
+
+
+class LatencySketch:
+    """Streaming quantiles of nanosecond latencies in O(1) memory.
+
+    Exact (nearest rank) for the first `BUFFER` values; beyond, a DDSketch with 1%
+    relative accuracy. The hot path only appends to a small buffer (`add` is the
+    buffer's append); each full buffer is folded into the sketch, equal values at
+    once, since simulated latencies repeat a lot. ddsketch is imported at the first fold.
+
+        >>> s = LatencySketch()
+        >>> for v in range(1, 1001):
+        ...     s.add(v * 1000)
+        >>> s.quantile(50), len(s)
+        (500000, 1000)
+    """
+
+    __slots__ = ("_buffer", "_sketch", "add", "count")
+    BUFFER = 4096
+
+    def __init__(self) -> None:
+        self._buffer = array("q")
+        self.add = self._buffer.append
+        self._sketch: Any = None
+        self.count = 0  # values folded in (see fold)
+
+    def __len__(self) -> int:
+        return self.count + len(self._buffer)
+
+    def full(self) -> bool:
+        return len(self._buffer) >= self.BUFFER
+
+    def fold(self) -> None:
+        """Move the buffered values into the sketch."""
+        buffer = self._buffer
+        if not buffer:
+            return
+        if self._sketch is None:
+            from ddsketch import DDSketch
+
+            self._sketch = DDSketch(relative_accuracy=0.01)
+        sketch = self._sketch
+        for value, times in sorted(Counter(buffer).items()):  # sorted: the same sketch whatever the order
+            sketch.add(value, times)
+        self.count += len(buffer)
+        del buffer[:]
+
+    def quantile(self, q: float) -> int | None:
+        """The q-th percentile (0..100) in ns: exact while few, within 1% beyond; None before any value."""
+        if self._sketch is None:
+            return percentile(sorted(self._buffer), q)
+        self.fold()
+        value = self._sketch.get_quantile_value(q / 100)
+        return None if value is None else max(0, round(value))
 
 
 def percentile(sorted_values: Sequence[int], q: float) -> int | None:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import random
 import sys
+from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from typing import IO
 
@@ -57,6 +58,7 @@ class World:
         max_samples: int = 5000,
         max_blocking_time: float = 0.1,
         max_events_per_instant: int = 1_000_000,
+        log_history: int | None = 1000,
     ) -> None:
         self.kernel = Kernel(seed, max_events_per_instant=max_events_per_instant)
         self.kernel.on_stuck = self._stuck
@@ -69,7 +71,11 @@ class World:
         self._nodes: list[Node] = []
         self._node_names: dict[str, int] = {}  # fqn -> how many nodes have it (a graph may have 10^4 nodes)
         self._executors: dict[Executor, None] = {}  # an ordered set
-        self.logs: list[LogRecord] = []
+        # The latest log records (a bounded ring: a Recorder, if attached, has them all); None keeps all.
+        if log_history is not None and (isinstance(log_history, bool) or not isinstance(log_history, int)
+                                        or log_history < 0):
+            raise InvalidArgumentError(f"log_history must be an int >= 0 or None, got {log_history!r}")
+        self.logs: deque[LogRecord] = deque(maxlen=log_history)
         self._log_stream = log_stream
         self._failure: BaseException | None = None
         for inst in instruments:

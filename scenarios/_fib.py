@@ -103,4 +103,4 @@ def timeline(server: Any) -> list[list[str]]:
     """Each goal's state names, in order of acceptance."""
     from graphsim.transport.actions import STATE_NAMES
 
-    return [[STATE_NAMES[s] for _, s in h.history] for h in server.all_goals]
+    return [[STATE_NAMES[s] for _, s in h.history] for h in server.recent_goals]

@@ -40,7 +40,7 @@ def check(result: ScenarioResult) -> dict[str, bool]:
     finished = sorted((t, s) for t, s, _ in asker.results)
     if second_at >= order - 1:
         return {"both goals succeed when they do not overlap": [s for _, s in finished] == [STATUS_SUCCEEDED] * 2}
-    first = timeline(result.built["server"])[0] if result.built["server"].all_goals else []
+    first = timeline(result.built["server"])[0] if result.built["server"].recent_goals else []
     return {
         "the first goal is ABORTED when the second arrives": first == ["ACCEPTED", "EXECUTING", "ABORTED"],
         "the second goal SUCCEEDS with the full sequence": (STATUS_SUCCEEDED, fibonacci(order))

@@ -225,7 +225,7 @@ def test_results_expire_result_timeout_after_acceptance():  # ROS2-BEHAVIOUR F7,
     late = result_of(world, box["handle"])
     world.run(until=6.0)
     assert early["r"][1].status == am.STATUS_SUCCEEDED and late["r"][1].status == am.STATUS_UNKNOWN
-    assert server.goal_handles == [] and len(server.all_goals) == 1
+    assert server.goal_handles == [] and len(server.recent_goals) == 1
 
 
 def test_client_handles_feedback_routing_and_deterministic_ids():  # ROS2-BEHAVIOUR F8
@@ -250,7 +250,7 @@ def test_several_goals_at_once_on_a_multi_threaded_server():  # F / C4
     for _ in range(3):
         send(world, client)
     world.run(until=2.5)
-    assert [h.status for h in server.all_goals] == [am.STATUS_SUCCEEDED] * 3  # 3 x 2 s of work in 2 s
+    assert [h.status for h in server.recent_goals] == [am.STATUS_SUCCEEDED] * 3  # 3 x 2 s of work in 2 s
 
 
 def test_blocking_send_goal_from_a_thread():  # ROS2-BEHAVIOUR F8

@@ -173,7 +173,8 @@ def launch(
             sources.append(compile(f.read(), path, "exec"))
     recorder = Recorder()
     out = stdout or sys.stdout
-    world = World(seed=seed, instruments=[recorder], log_stream=out if echo else None)
+    world = World(seed=seed, instruments=[recorder], log_stream=out if echo else None,
+                  log_history=None)  # the result has every log line (the trace holds them all anyway)
     programs: list[Program] = []
     done = {"n": 0}
 

@@ -44,6 +44,7 @@ TARGETS = {
     "scale_flatness": 1.3,
     "peak_rss_mb": 300.0,
     "import_s": 0.3,
+    "memory_growth_mb": 2.0,
 }
 
 NS = 1_000_000_000
@@ -446,6 +447,39 @@ def bench_memory(events: int = 10_000_000) -> dict[str, Any]:
 
 
 # -- 5. real-time factors ------------------------------------------------------------------------
+def bench_memory_growth(start_s: float = 100.0, end_s: float = 1000.0) -> dict[str, Any]:
+    """Traced-memory growth (tracemalloc) of the stats-only pipeline between two simulated instants: what
+    a long run costs beyond a short one. Statistics are streamed, so it should stay near zero."""
+    import tracemalloc
+
+    from graphsim.msgs.std_msgs import Int32
+    from graphsim.world import World
+
+    spec = PipelineSpec(until_s=end_s)
+    world = World()
+    talker = world.create_node("talker")
+    pub = talker.create_publisher(Int32, "chatter", spec.depth)
+    msg = Int32(data=1)
+    talker.create_timer(1.0 / spec.rate_hz, lambda: pub.publish(msg))
+    for i in range(spec.subscribers):
+        world.create_node(f"listener{i}").create_subscription(Int32, "chatter", lambda m: None, spec.depth,
+                                                              cost=spec.cost_s)
+    t0 = time.perf_counter()
+    world.run(until=start_s)  # the first stretch untraced: only what is allocated afterwards counts
+    gc.collect()
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        world.run(until=end_s)
+        gc.collect()
+        after = tracemalloc.get_traced_memory()[0]
+    finally:
+        tracemalloc.stop()
+        world.close()
+    return {"start_s": start_s, "end_s": end_s, "traced_mb_at_start": before / 1e6, "traced_mb_at_end": after / 1e6,
+            "memory_growth_mb": (after - before) / 1e6, "wall_s": time.perf_counter() - t0}
+
+
 def humanoid_world() -> Any:
     """A 7-node humanoid-like graph: sensors at their usual rates, perception, planning, control."""
     from graphsim.msgs.geometry_msgs import PoseArray, Twist
@@ -565,6 +599,8 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
     services = bench_services(sim_s=2.0 if quick else 20.0)
     say("memory: a streamed trace, in a child process")
     memory = bench_memory(events=500_000 if quick else 10_000_000)
+    say("memory growth: a long stats-only run, traced")
+    growth = bench_memory_growth(*((10.0, 100.0) if quick else (100.0, 1000.0)))
     say("real-time factors")
     rtf = bench_rtf(humanoid_s=5.0 if quick else 60.0)
     say("start-up")
@@ -572,9 +608,10 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
     report.update(
         ratio_stats=pipeline["ratio_stats"], ratio_full_trace=pipeline["ratio_full_trace"],
         scale_flatness=scale["scale_flatness"], rtf=rtf["rtf"], peak_rss_mb=memory["peak_rss_mb"],
-        import_s=startup["import_s"], round_trips_per_s=services["round_trips_per_s"],
+        import_s=startup["import_s"], memory_growth_mb=growth["memory_growth_mb"],
+        round_trips_per_s=services["round_trips_per_s"],
         goals_per_s=services["goals_per_s"],
-        pipeline=pipeline, scale=scale, services=services, memory=memory, startup=startup,
+        pipeline=pipeline, scale=scale, services=services, memory=memory, startup=startup, growth=growth,
     )
     report["meets_targets"] = {name: report[name] <= bound for name, bound in TARGETS.items()}
     return report
@@ -582,7 +619,7 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
 
 def format_report(r: dict[str, Any]) -> str:
     """The report as the table the README quotes."""
-    p, sc, sv, m, st = r["pipeline"], r["scale"], r["services"], r["memory"], r["startup"]
+    p, sc, sv, m, st, g = r["pipeline"], r["scale"], r["services"], r["memory"], r["startup"], r["growth"]
     ok = r["meets_targets"]
 
     def mark(name: str) -> str:
@@ -622,6 +659,9 @@ def format_report(r: dict[str, Any]) -> str:
         f"memory: {m['events']} events streamed to a file ({m['file_mb']:.0f} MB, {m['sim_s']:g} simulated s, "
         f"{m['wall_s']:.1f} s wall)",
         f"  peak RSS {m['peak_rss_mb']:.0f} MB (after import {m['start_rss_mb']:.0f} MB)   {mark('peak_rss_mb')}",
+        f"memory growth: the pipeline, stats only, from {g['start_s']:g} to {g['end_s']:g} simulated s (tracemalloc)",
+        f"  {g['traced_mb_at_start']:.2f} MB -> {g['traced_mb_at_end']:.2f} MB: memory_growth_mb "
+        f"{r['memory_growth_mb']:.3f}   {mark('memory_growth_mb')}",
         "",
         "real-time factor (simulated s per wall s, full trace)",
         *(f"  {name:<26} {factor:12.0f}" for name, factor in r["rtf"].items()),
@@ -633,5 +673,6 @@ def format_report(r: dict[str, Any]) -> str:
 
 
 __all__ = ["TARGETS", "BenchError", "Counts", "HandWritten", "PipelineSpec", "baseline_pipeline", "baseline_scale",
-           "bench_memory", "bench_pipeline", "bench_rtf", "bench_scale", "bench_services", "bench_startup",
-           "format_report", "graphsim_pipeline", "humanoid_world", "peak_rss_mb", "run_bench", "stream_events"]
+           "bench_memory", "bench_memory_growth", "bench_pipeline", "bench_rtf", "bench_scale", "bench_services",
+           "bench_startup", "format_report", "graphsim_pipeline", "humanoid_world", "peak_rss_mb", "run_bench",
+           "stream_events"]

@@ -184,7 +184,7 @@ def _run(args: argparse.Namespace) -> int:
     result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until)
     if args.trace:
         result.write_trace(args.trace)
-    story = explain_run(result.world)
+    story = explain_run(result.world, result.trace)
     if result.scenario.explain is not None:
         story += result.scenario.explain(result)
     if args.json:

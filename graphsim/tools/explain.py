@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from graphsim.observe.trace import Recorder
 from graphsim.qos import HistoryPolicy, check_compatibility
 from graphsim.transport.actions import STATE_NAMES, ActionServer
 from graphsim.transport.topics import Publisher, Subscription
@@ -124,18 +125,29 @@ def explain_services(world: World) -> list[str]:
     return out
 
 
-def explain_actions(world: World) -> list[str]:
-    """Every goal's state timeline, e.g. ACCEPTED 0 s -> EXECUTING 0 s -> SUCCEEDED 4 s."""
+def explain_actions(world: World, trace: Recorder | None = None) -> list[str]:
+    """Every goal's state timeline, e.g. ACCEPTED 0 s -> EXECUTING 0 s -> SUCCEEDED 4 s.
+
+    From the trace when there is one (it has every goal); else from what the servers still
+    remember (their most recent goals, see ActionServer.recent_goals).
+    """
     out: list[str] = []
+    if trace is not None:
+        timelines: dict[tuple[str, str], list[str]] = {}
+        for event in trace.events():
+            if event["kind"] == "goal":
+                action = event["entity"].split(":", 1)[1]
+                timelines.setdefault((action, event["goal"]), []).append(f"{event['to']} {event['t'] / 1e9:.3f} s")
+        return [f"goal {goal[:8]} on {action}: {' -> '.join(steps)}" for (action, goal), steps in timelines.items()]
     for node in world.nodes:
         for waitable in node._action_waitables:
             if not isinstance(waitable, ActionServer):
                 continue
-            for handle in waitable.all_goals:
+            for handle in waitable.recent_goals:
                 steps = " -> ".join(f"{STATE_NAMES[s]} {t / 1e9:.3f} s" for t, s in handle.history)
                 out.append(f"goal {bytes(handle.goal_id.uuid).hex()[:8]} on {waitable.action_name}: {steps}")
     return out
 
 
-def explain_run(world: World) -> list[str]:
-    return [*explain_drops(world), *explain_services(world), *explain_actions(world)]
+def explain_run(world: World, trace: Recorder | None = None) -> list[str]:
+    return [*explain_drops(world), *explain_services(world), *explain_actions(world, trace)]

@@ -12,6 +12,7 @@ busy while it executes and a multi-threaded one runs several goals at once.
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable
 from enum import IntEnum
 from types import CoroutineType
@@ -53,6 +54,8 @@ class GoalEvent(IntEnum):
 
 
 # The only legal transitions (F2): (state, event) -> next state.
+RECENT_GOALS = 1000  # how many accepted goals an ActionServer remembers after they expire (F7)
+
 TRANSITIONS: dict[tuple[int, GoalEvent], int] = {
     (S.STATUS_ACCEPTED, GoalEvent.EXECUTE): S.STATUS_EXECUTING,
     (S.STATUS_ACCEPTED, GoalEvent.CANCEL_GOAL): S.STATUS_CANCELING,
@@ -219,7 +222,9 @@ class ActionServer:
             raise InvalidArgumentError(f"result_timeout must be >= 0 seconds, got {result_timeout!r}")
         self._result_timeout = round(result_timeout * 1e9)
         self._goals: dict[bytes, ServerGoalHandle] = {}  # insertion order = acceptance order
-        self.all_goals: list[ServerGoalHandle] = []  # every goal ever accepted, expired ones too
+        # The most recent goals accepted, expired ones too (for explanations and checks): bounded, so a
+        # server taking goals for days keeps O(1) memory; a Recorder, if attached, has every goal's history.
+        self.recent_goals: deque[ServerGoalHandle] = deque(maxlen=RECENT_GOALS)
         self._expired: list[bytes] = []
         self.runs = 0
         self.busy_ns = 0
@@ -281,7 +286,7 @@ class ActionServer:
             handle = ServerGoalHandle(self, req.goal_id, req.goal, self._kernel.now)
             response.stamp = handle.stamp
             self._goals[key] = handle
-            self.all_goals.append(handle)
+            self.recent_goals.append(handle)
         self._trace_goal(req.goal_id, "ACCEPT" if accepted else "REJECT", "",
                          "ACCEPTED" if accepted else "REJECTED")
         self._goal_srv.respond(env, response)
@@ -529,9 +534,12 @@ class ActionClient:
 
     def _on_status(self, msg: Any) -> None:
         for status in msg.status_list:
-            handle = self._handles.get(bytes(status.goal_info.goal_id.uuid))
+            key = bytes(status.goal_info.goal_id.uuid)
+            handle = self._handles.get(key)
             if handle is not None:
                 handle._status = status.status
+                if status.status >= S.STATUS_SUCCEEDED:  # terminal: no more updates to track (O(1) memory)
+                    del self._handles[key]
 
     # -- rclpy surface ---------------------------------------------------------------------------
     def server_is_ready(self) -> bool:

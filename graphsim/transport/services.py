@@ -17,10 +17,10 @@ from typing import Any
 import simpy
 
 from graphsim.errors import GraphsimError
-from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, Kernel, current_thread
+from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, Kernel, current_thread, seconds_to_ns
 from graphsim.msgs import Message, ServiceType, type_name_of
 from graphsim.qos import QoSProfile
-from graphsim.stats import ClientStatistics, ServiceStatistics, merge_counts, percentile
+from graphsim.stats import ClientStatistics, LatencySketch, ServiceStatistics, merge_counts
 from graphsim.transport.futures import Future
 from graphsim.transport.topics import EndpointOwner, Publisher, Subscription, TopicGraph
 
@@ -211,7 +211,7 @@ class Client(_ServiceEndpoint):
                                      callback_group=callback_group, type_name=type_name)
         self._seq = 0
         self._pending: dict[int, tuple[Future, int]] = {}  # seq -> (future, sent at)
-        self.latencies: list[int] = []
+        self.latencies = LatencySketch()  # request -> response round trips, streamed
         self.timed_out = 0
 
     def _attach(self) -> None:
@@ -236,17 +236,20 @@ class Client(_ServiceEndpoint):
                 "call it from a callback, or check service_is_ready() and use world.run()"
             )
         kernel = self._kernel
-        deadline = None if timeout_sec is None else kernel.now + round(timeout_sec * 1e9)
+        deadline = None if timeout_sec is None else kernel.now + seconds_to_ns(timeout_sec, what="timeout_sec")
+        changed = self._channels.changed
         while not self.service_is_ready():
+            left = None if deadline is None else deadline - kernel.now
+            if left is not None and left <= 0:
+                return False
             ev = kernel.env.event()
-            self._channels.changed.append(ev)
-            if deadline is None:
+            changed.append(ev)
+            if left is None:
                 kernel.block(ev)
             else:
-                left = deadline - kernel.now
-                if left <= 0:
-                    return False
                 kernel.block(kernel.env.any_of([ev, kernel.env.timeout(left)]))
+                if not ev.triggered:
+                    changed.remove(ev)  # timed out: a waiter polling every 0.25 s must not pile events up
         return True
 
     def call_async(self, request: Any, *, timeout_sec: float | None = None) -> Future:
@@ -325,7 +328,10 @@ class Client(_ServiceEndpoint):
                 kernel.emit("drop", self.owner.fqn, self.entity_id, "reason", "unmatched_response", "seq", env.seq)
             return
         future, sent_at = pending
-        self.latencies.append(kernel.now - sent_at)
+        lat = self.latencies
+        lat.add(kernel.now - sent_at)
+        if lat.full():
+            lat.fold()
         future.set_result(env.body)
 
     def _destroy(self) -> None:
@@ -335,7 +341,7 @@ class Client(_ServiceEndpoint):
         self._channels.replies.remove(self._replies)
 
     def statistics(self) -> ClientStatistics:
-        lat = sorted(self.latencies)
+        lat = self.latencies
         return ClientStatistics(node=self.owner.fqn, service=self.srv_name, sent=self._seq,
-                                answered=len(self.latencies), pending=len(self._pending), timed_out=self.timed_out,
-                                round_trip_p50_ns=percentile(lat, 50), round_trip_p99_ns=percentile(lat, 99))
+                                answered=len(lat), pending=len(self._pending), timed_out=self.timed_out,
+                                round_trip_p50_ns=lat.quantile(50), round_trip_p99_ns=lat.quantile(99))

@@ -15,7 +15,6 @@ subscribers hold the same object.
 
 from __future__ import annotations
 
-from array import array
 from collections import deque
 from collections.abc import Callable
 from dataclasses import asdict
@@ -36,7 +35,7 @@ from graphsim.qos import (
     resolve_offered,
     resolve_requested,
 )
-from graphsim.stats import PublisherStatistics, SubscriptionStatistics, TopicStatistics, merge_counts, percentile
+from graphsim.stats import LatencySketch, PublisherStatistics, SubscriptionStatistics, TopicStatistics, merge_counts
 from graphsim.transport.events import (
     EventQueue,
     PublisherEventCallbacks,
@@ -761,7 +760,7 @@ class Subscription:
         self.lost_count = 0  # BEST_EFFORT samples lost on links (the message-lost event's total_count)
         self.high_water = 0
         self.dropped: dict[str, int] = {}
-        self.latencies = array("q")
+        self.latencies = LatencySketch()  # publish -> take, streamed (O(1) memory)
         self.runs = 0
         self.busy_ns = 0
         self._event_callbacks = event_callbacks
@@ -853,7 +852,10 @@ class Subscription:
                 self._drop("lifespan_expired", entry)
                 continue
             self.taken += 1
-            self.latencies.append(now - entry[0])
+            lat = self.latencies
+            lat.add(now - entry[0])
+            if lat.full():
+                lat.fold()
             if k.tracing:
                 k.sink([now, "take", self.owner.fqn, self.entity_id, 4, "pub", entry[2], "n", entry[3]])
             msg = entry[4]._copy() if entry[5] else entry[4]  # each taker of a shared snapshot its own copy
@@ -957,7 +959,7 @@ class Subscription:
             self._deadline.stopped = True
 
     def statistics(self) -> SubscriptionStatistics:
-        lat = sorted(self.latencies)
+        lat = self.latencies
         return SubscriptionStatistics(
             node=self.owner.fqn,
             topic=self.topic_name,
@@ -969,8 +971,8 @@ class Subscription:
             in_flight=self.in_flight,
             high_water=self.high_water,
             dropped_by_reason=dict(sorted(self.dropped.items())),
-            latency_p50_ns=percentile(lat, 50),
-            latency_p99_ns=percentile(lat, 99),
+            latency_p50_ns=lat.quantile(50),
+            latency_p99_ns=lat.quantile(99),
             callbacks=self.runs,
             busy_ns=self.busy_ns,
         )

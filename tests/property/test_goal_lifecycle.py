@@ -77,7 +77,7 @@ class GoalLifecycle(RuleBasedStateMachine):
 
     def _pick(self, i: int, active_only: bool = True):
         """A goal for a rule: an active one if any (that is where the interesting transitions are)."""
-        goals = self.server.all_goals
+        goals = self.server.recent_goals
         active = [g for g in goals if g.is_active]
         pool = active if (active and active_only) else goals
         return pool[i % len(pool)]
@@ -100,10 +100,10 @@ class GoalLifecycle(RuleBasedStateMachine):
     def _on_feedback(self, msg) -> None:
         self.feedback_times.setdefault(bytes(msg.goal_id.uuid), []).append(self.world.now)
 
-    @precondition(lambda self: self.server.all_goals)
+    @precondition(lambda self: self.server.recent_goals)
     @rule(i=st.integers(0, 20))
     def execute(self, i: int) -> None:
-        waiting = [g for g in self.server.all_goals if g.is_active and not getattr(g, "_started", False)]
+        waiting = [g for g in self.server.recent_goals if g.is_active and not getattr(g, "_started", False)]
         if waiting:
             gh = waiting[i % len(waiting)]
             gh._started = True
@@ -113,17 +113,17 @@ class GoalLifecycle(RuleBasedStateMachine):
     @precondition(lambda self: self.handles)
     @rule(i=st.integers(0, 20), accept=st.booleans())
     def cancel(self, i: int, accept: bool) -> None:
-        active = {bytes(g.goal_id.uuid) for g in self.server.all_goals if g.is_active}
+        active = {bytes(g.goal_id.uuid) for g in self.server.recent_goals if g.is_active}
         pool = [h for h in self.handles if bytes(h.goal_id.uuid) in active] or self.handles
         handle = pool[i % len(pool)]
-        server_goal = next((g for g in self.server.all_goals if g.goal_id == handle.goal_id), None)
+        server_goal = next((g for g in self.server.recent_goals if g.goal_id == handle.goal_id), None)
         if server_goal is not None and server_goal.status in (am.STATUS_ACCEPTED, am.STATUS_EXECUTING) and \
                 bytes(handle.goal_id.uuid) not in self.expired:
             self.cancel_verdicts.append(accept)  # the server asks its callback only for cancelable goals
         handle.cancel_goal_async()
         self._advance()
 
-    @precondition(lambda self: self.server.all_goals)
+    @precondition(lambda self: self.server.recent_goals)
     @rule(i=st.integers(0, 20), event=st.sampled_from([GoalEvent.SUCCEED, GoalEvent.ABORT, GoalEvent.CANCELED]),
           any_goal=st.booleans())
     def finish(self, i: int, event: GoalEvent, any_goal: bool) -> None:
@@ -142,7 +142,7 @@ class GoalLifecycle(RuleBasedStateMachine):
                 raise AssertionError(f"illegal {event.name} from {before} was allowed")
         self._advance()
 
-    @precondition(lambda self: self.server.all_goals)
+    @precondition(lambda self: self.server.recent_goals)
     @rule(i=st.integers(0, 20))
     def feedback(self, i: int) -> None:
         gh = self._pick(i)
@@ -159,7 +159,7 @@ class GoalLifecycle(RuleBasedStateMachine):
 
     @invariant()
     def only_legal_transitions_and_one_terminal_state(self) -> None:
-        for gh in self.server.all_goals:
+        for gh in self.server.recent_goals:
             states = [s for _, s in gh.history]
             assert states[0] == am.STATUS_ACCEPTED
             for a, b in pairwise(states):

@@ -1,0 +1,80 @@
+"""Everything that grows with run length is bounded or streamed (long runs stay flat in memory)."""
+
+from graphsim import ActionClient, ActionServer, World
+from graphsim.msgs.example_interfaces import AddTwoInts, Fibonacci
+from graphsim.msgs.std_msgs import Int32
+from graphsim.stats import LatencySketch, percentile
+
+
+def test_latency_quantiles_are_exact_while_few_and_bounded_beyond():
+    exact = LatencySketch()
+    values = [(i * 7919) % 1000 * 1000 for i in range(1000)]
+    for v in values:
+        exact.add(v)
+    assert exact.quantile(50) == percentile(sorted(values), 50) and exact.quantile(99) == percentile(sorted(values), 99)
+    many = LatencySketch()
+    for i in range(100_000):
+        many.add(1_000_000 + (i % 5000) * 1000)
+        if many.full():
+            many.fold()
+    assert len(many._buffer) < LatencySketch.BUFFER and len(many) == 100_000
+    true_p50 = 1_000_000 + 2500 * 1000
+    assert abs(many.quantile(50) - true_p50) <= 0.01 * true_p50  # 1% relative accuracy
+
+
+def test_a_long_pipeline_keeps_no_per_sample_state():
+    world = World()
+    talker = world.create_node("talker")
+    pub = talker.create_publisher(Int32, "chatter", 10)
+    talker.create_timer(0.001, lambda: pub.publish(Int32()))
+    subs = [world.create_node(f"l{i}").create_subscription(Int32, "chatter", lambda m: None, 10, cost=0.0015)
+            for i in range(3)]
+    world.run(until=20.0)
+    for sub in subs:
+        assert len(sub.latencies._buffer) < LatencySketch.BUFFER and sub.statistics().latency_p50_ns is not None
+
+
+def test_logs_are_a_bounded_ring():
+    world = World(log_history=50)
+    node = world.create_node("chatty")
+    node.create_timer(0.01, lambda: node.get_logger().info("hi"))
+    world.run(until=10.0)
+    assert len(world.logs) == 50 and world.logs[-1].t_ns == 9_990_000_000
+
+
+def test_goals_and_client_handles_do_not_accumulate():  # ROS2-BEHAVIOUR F7
+    from graphsim.transport import actions
+
+    world = World()
+    def execute(gh):
+        gh.succeed()
+        return Fibonacci.Result()
+
+    server = ActionServer(world.create_node("server"), Fibonacci, "fib", execute, result_timeout=1.0)
+    client = ActionClient(world.create_node("client"), Fibonacci, "fib")
+    node = world.create_node("sender")
+    node.create_timer(0.01, lambda: client.send_goal_async(Fibonacci.Goal(order=1)))
+    world.run(until=30.0)
+    assert len(server.goal_handles) <= 110  # only those within result_timeout (F7): ~100 per second
+    assert len(server.recent_goals) == actions.RECENT_GOALS
+    assert len(client._handles) <= 2  # terminal goals are forgotten by the client too
+
+
+def test_polling_wait_for_service_leaves_nothing_behind():
+    world = World()
+    client = world.create_node("c").create_client(AddTwoInts, "add")
+    node = world.create_node("poller")
+    answers = []
+    node.create_timer(0.5, lambda: answers.append(client.wait_for_service(timeout_sec=0.25)))
+    world.run(until=50.0)
+    assert answers and not any(answers) and world.services.changed == []
+
+
+def test_finished_threads_are_forgotten():
+    from graphsim import sleep
+
+    world = World()
+    node = world.create_node("n")
+    node.create_timer(0.01, lambda: sleep(0.001))  # a blocking callback: it keeps a driver while it sleeps
+    world.run(until=10.0)
+    assert len(world.kernel.threads) < 64
