@@ -99,7 +99,7 @@ class Node:
     __slots__ = ("__weakref__", "_action_waitables", "_clients", "_clock", "_destroyed", "_event_queues", "_executor",
                  "_fqn", "_guards", "_ids", "_kernel", "_logger", "_node_name", "_node_namespace", "_on_exception",
                  "_order", "_parameters", "_private_executor", "_publishers", "_remap", "_rosout", "_services",
-                 "_subscriptions", "_timers", "_wake", "_world", "crashed", "default_callback_group", "fqn")
+                 "_subscriptions", "_timers", "_wake", "_world", "crashed", "default_callback_group", "fqn", "gone")
 
     def __init__(
         self,
@@ -121,6 +121,7 @@ class Node:
         self._remap = Remapping(remappings)
         self._on_exception = on_exception
         self.crashed = False
+        self.gone = False  # crashed, and its participant lease ran out: its endpoints have left the graph
         self._destroyed = False
         logger_name = ".".join([*self._node_namespace.strip("/").split("/"), self._node_name]).lstrip(".")
         self._logger = Logger(logger_name, world)
@@ -645,6 +646,26 @@ class Node:
             q.clear()
         for waitable in self._action_waitables:
             waitable._crash()
+        # Peers' discovery notices a dead participant only when its lease runs out: until then its endpoints
+        # still match and count (nothing reaches them, nothing leaves them); then they leave the graph.
+        self._kernel.call_at(self._kernel.now + self._world.participant_lease_ns, self._participant_lost)
+
+    def _participant_lost(self, _: object = None) -> None:
+        if self._destroyed or self.gone:
+            return
+        self.gone = True
+        if self._kernel.tracing:
+            self._kernel.emit("participant_lost", self._fqn, "node", "lease_ns", self._world.participant_lease_ns)
+        for pub in list(self._publishers):
+            self.destroy_publisher(pub)
+        for sub in list(self._subscriptions):
+            self.destroy_subscription(sub)
+        for waitable in list(self._action_waitables):
+            waitable.destroy()
+        for srv in list(self._services):
+            self.destroy_service(srv)
+        for client in list(self._clients):
+            self.destroy_client(client)
 
     # -- helpers ---------------------------------------------------------------------------
     def _check_alive(self) -> None:

@@ -59,9 +59,12 @@ class World:
         max_blocking_time: float = 0.1,
         max_events_per_instant: int = 1_000_000,
         log_history: int | None = 1000,
+        participant_lease: float = 20.0,
     ) -> None:
         self.kernel = Kernel(seed, max_events_per_instant=max_events_per_instant)
         self.kernel.on_stuck = self._stuck
+        # How long after a node crashes its peers' discovery drops it (Fast DDS's participant lease, 20 s).
+        self.participant_lease_ns = seconds_to_ns(participant_lease, what="participant_lease")
         self._stuck_runs: dict[tuple[str, str], int] | None = None
         if isinstance(max_samples, bool) or not isinstance(max_samples, int) or not 1 <= max_samples <= MAX_DEPTH:
             raise InvalidArgumentError(f"max_samples must be an int in [1, {MAX_DEPTH}], got {max_samples!r}")

@@ -15,7 +15,7 @@ GOLDEN = {
     "greeting": "d13ad6c36ec1568937fff04e35267a45233ebc7ce32dd841ba3b31168f3aed50",
     "slow-subscriber": "a5c63756771af34eb3fcbf2c52c8372d56245f0cd770fd3d8724e4ec20679325",
     "no-subscriber": "16dc9e7b40084da436d361a7a2ceb72bd236edcc79f0ba540fe2e8cf4dbd2bf4",
-    "qos-mismatch": "d0f11ea5c049df5213e7d2222bfd0384f76ce9a7d534e997b9de109daad7e7e5",
+    "qos-mismatch": "9fc6f0f91f7fa59d12d131905dc14a019026133f5aa2f2091433e37ebe529661",
     "late-joiner": "9c541b257fbbb2056263cd810f32952b8e8ddbc301cbf1734467c70b948ae6b9",
 }
 

@@ -142,6 +142,8 @@ def test_incompatible_qos_never_connects_and_both_sides_warn():  # ROS2-BEHAVIOU
     mapper.create_subscription(String, "scan", got.append, 5)
     pub.publish(String(data="x"))
     assert got == [] and pub.get_subscription_count() == 0 and sensor.count_subscribers("scan") == 1
+    assert list(world.logs) == []  # the warning is an event handler: it runs when the executor takes it
+    world.run(until=0.001)
     warns = [(r.name, r.text) for r in world.logs if r.severity.name == "WARN"]
     assert ("mapper", "New publisher discovered on topic '/scan', offering incompatible QoS. No messages will be "
             "received from it. Last incompatible policy: RELIABILITY") in warns
@@ -294,11 +296,12 @@ def test_manual_liveliness_lost_and_regained():  # ROS2-BEHAVIOUR A6
     world.call_at(3.0, pub.assert_liveliness)  # alive again
     world.run(until=3.5)
     assert [(i.total_count, i.total_count_change) for i in lost] == [(1, 1)]
-    assert [(t, i.alive_count, i.not_alive_count, i.alive_count_change) for t, i in changed] == [
-        (1.5, 0, 1, -1), (3.0, 1, 0, 1)]
+    # Its first assertion makes it alive for the reader (alive +1, not_alive unchanged), then lost and regained.
+    assert [(t, i.alive_count, i.not_alive_count, i.alive_count_change, i.not_alive_count_change)
+            for t, i in changed] == [(0.5, 1, 0, 1, 0), (1.5, 0, 1, -1, 1), (3.0, 1, 0, 1, -1)]
     assert sub.alive_publisher_count == 1 and pub.liveliness_lost_count == 1
     assert [e["event"] for e in rec.events() if e["kind"] == "qos_event"] == [
-        "liveliness_lost", "liveliness_changed", "liveliness_changed"]
+        "liveliness_changed", "liveliness_lost", "liveliness_changed", "liveliness_changed"]
 
 
 def test_automatic_liveliness_is_lost_a_lease_after_the_node_dies():  # ROS2-BEHAVIOUR A6
@@ -312,4 +315,76 @@ def test_automatic_liveliness_is_lost_a_lease_after_the_node_dies():  # ROS2-BEH
         event_callbacks=SubscriptionEventCallbacks(liveliness=lambda i: changed.append((world.now, i.alive_count))))
     world.call_at(2.0, lambda: node.crash("killed"))
     world.run(until=5.0)
-    assert changed == [(2.5, 0)]
+    assert changed == [(0.0, 1), (2.5, 0)]  # alive from discovery on (AUTOMATIC), lost a lease after the crash
+
+
+def test_a_writer_destroyed_normally_leaves_the_alive_count():  # ROS2-BEHAVIOUR A6 (DDS's counts)
+    world = World()
+    node = world.create_node("talker")
+    pub = node.create_publisher(Int32, "beat", 1)  # an infinite lease: alive while it exists
+    changed = []
+    world.create_node("watch").create_subscription(
+        Int32, "beat", lambda m: None, 1,
+        event_callbacks=SubscriptionEventCallbacks(liveliness=lambda i: changed.append(
+            (world.now, i.alive_count, i.not_alive_count, i.alive_count_change, i.not_alive_count_change))))
+    world.call_at(1.0, lambda: node.destroy_publisher(pub))
+    world.run(until=2.0)
+    assert changed == [(0.0, 1, 0, 1, 0), (1.0, 0, 0, -1, 0)]
+
+
+def test_a_crashed_node_replays_nothing_and_leaves_after_its_participant_lease():
+    world = World(participant_lease=5.0)
+    node = world.create_node("map_server")
+    pub = node.create_publisher(Int32, "map", QoSProfile(depth=1, durability=TL))
+    world.call_at(0.0, lambda: pub.publish(Int32(data=7)))
+    world.call_at(1.0, lambda: node.crash("killed"))
+    got = []
+    late = world.create_node("late")
+    world.call_at(2.0, lambda: late.create_subscription(Int32, "map", lambda m: got.append(m.data),
+                                                        QoSProfile(depth=1, durability=TL)))
+    counts = []
+    world.call_at(3.0, lambda: counts.append(late.count_publishers("map")))
+    world.call_at(6.5, lambda: counts.append(late.count_publishers("map")))
+    world.run(until=7.0)
+    assert got == []  # nothing leaves a crashed node's process, its TRANSIENT_LOCAL history neither
+    assert counts == [1, 0] and node.gone  # still discovered until the lease (1 + 5 s) runs out, then gone
+
+
+def test_deadline_events_are_coalesced_while_the_executor_is_busy():  # ROS2-BEHAVIOUR A6, C6
+    # The case: a 10 ms deadline and a listener busy for one second: one callback, not ~100.
+    world = World()
+    events = []
+    listener = world.create_node("listener")
+    listener.create_subscription(String, "x", lambda m: None, QoSProfile(depth=1, deadline=0.01),
+                                 event_callbacks=SubscriptionEventCallbacks(deadline=events.append))
+    block_node_until(world, listener, 0.005, 1.0)
+    world.run(until=1.0)
+    assert events == []  # busy until 1.005 s: the handler has not run yet
+    world.run(until=1.006)
+    assert len(events) == 1
+    assert events[0].total_count == 100 and events[0].total_count_change == 100
+    world.run(until=1.0305)
+    assert [(e.total_count, e.total_count_change) for e in events[1:]] == [(101, 1), (102, 1), (103, 1)]
+
+
+def test_incompatible_events_coalesce_into_one_status():  # ROS2-BEHAVIOUR A7
+    world = World()
+    events = []
+    world.create_node("sub").create_subscription(
+        String, "x", lambda m: None, QoSProfile(depth=1, durability=TL),
+        event_callbacks=SubscriptionEventCallbacks(incompatible_qos=events.append))
+    for i in range(3):
+        world.create_node(f"pub{i}").create_publisher(String, "x", 1)
+    world.run(until=0.1)
+    assert [(e.total_count, e.total_count_change, e.last_policy_kind) for e in events] == [(3, 3, "DURABILITY")]
+
+
+def test_use_default_callbacks_false_silences_the_warning():
+    world = World()
+    world.create_node("sub").create_subscription(
+        String, "x", lambda m: None, QoSProfile(depth=1, durability=TL),
+        event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False))
+    world.create_node("pub").create_publisher(String, "x", 1, event_callbacks=PublisherEventCallbacks(
+        use_default_callbacks=False))
+    world.run(until=0.1)
+    assert list(world.logs) == []

@@ -27,6 +27,8 @@ def to_networkx(world: World) -> nx.MultiDiGraph:
 
     g = nx.MultiDiGraph()
     for node in world.nodes:
+        if node.gone:
+            continue  # crashed, and dropped by discovery after its participant lease
         g.add_node(node.fqn, kind="node", crashed=node.crashed)
     for name, topic in world.topics.topics.items():
         if not (topic.publishers or topic.subscriptions):

@@ -1,15 +1,17 @@
-"""Layer 3: QoS events (deadline missed, incompatible QoS) and their callbacks.
+"""Layer 3: QoS events (deadline missed, incompatible QoS, liveliness, message lost) and their callbacks.
 
 As in rclpy, events are delivered through the executor: an EventQueue is a
-waitable that is ready while it holds undelivered events (C1 runs waitables
-before a node's timers and subscriptions).
+waitable that is ready while it holds an event not yet handled (C1 runs
+waitables before a node's timers and subscriptions). Like an rmw event, each
+kind is a status taken when its handler runs: however many times the event
+happened since the last take, the callback runs once, its `*_change` fields
+adding them up and its counts as they are now.
 """
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 
@@ -62,6 +64,13 @@ class QoSLivelinessChangedInfo:
 Callback = Callable[[Any], None] | None
 
 
+def coalesce(pending: Any, new: Any) -> Any:
+    """One status for two occurrences not yet taken: the new counts, the changes added up."""
+    changes = {f.name: getattr(pending, f.name) + getattr(new, f.name) for f in fields(new)
+               if f.name.endswith("_change")}
+    return replace(new, **changes)
+
+
 class SubscriptionEventCallbacks:
     """rclpy's SubscriptionEventCallbacks(deadline=..., incompatible_qos=..., ...)."""
 
@@ -73,12 +82,14 @@ class SubscriptionEventCallbacks:
         liveliness: Callback = None,
         message_lost: Callback = None,
         incompatible_type: Callback = None,
+        use_default_callbacks: bool = True,
     ) -> None:
         self.deadline = deadline
         self.incompatible_qos = incompatible_qos
         self.liveliness = liveliness
         self.message_lost = message_lost
         self.incompatible_type = incompatible_type
+        self.use_default_callbacks = use_default_callbacks  # rclpy's: a warning when incompatible_qos is None
 
 
 class PublisherEventCallbacks:
@@ -91,17 +102,22 @@ class PublisherEventCallbacks:
         incompatible_qos: Callback = None,
         liveliness: Callback = None,
         incompatible_type: Callback = None,
+        use_default_callbacks: bool = True,
     ) -> None:
         self.deadline = deadline
         self.incompatible_qos = incompatible_qos
         self.liveliness = liveliness
         self.incompatible_type = incompatible_type
+        self.use_default_callbacks = use_default_callbacks
+
+
+EVENT_KINDS = ("deadline", "incompatible_qos", "liveliness", "message_lost", "incompatible_type")
 
 
 class EventQueue:
-    """Undelivered QoS events of one endpoint, dispatched by its executor."""
+    """The QoS event handlers of one endpoint: a waitable its executor runs (C1)."""
 
-    __slots__ = ("_pending", "busy_ns", "callback_group", "callbacks", "entity_id", "owner", "runs")
+    __slots__ = ("_handlers", "_pending", "busy_ns", "callback_group", "callbacks", "entity_id", "owner", "runs")
 
     def __init__(
         self,
@@ -114,18 +130,28 @@ class EventQueue:
         self.entity_id = entity_id + ":events"
         self.callbacks = callbacks
         self.callback_group = callback_group
-        self._pending: deque[tuple[Callable[[Any], None], Any]] = deque()
+        self._handlers: dict[str, Callable[[Any], None]] = {
+            kind: cb for kind in EVENT_KINDS if (cb := getattr(callbacks, kind, None)) is not None}
+        self._pending: dict[str, Any] = {}  # kind -> its status not yet taken (in the order they first happened)
         self.runs = 0
         self.busy_ns = 0
 
     def wants(self, kind: str) -> bool:
-        return getattr(self.callbacks, kind, None) is not None
+        return kind in self._handlers
+
+    def handle(self, kind: str, callback: Callable[[Any], None]) -> None:
+        """Add a handler for a kind the user gave none for (rclpy's default incompatible-QoS warning)."""
+        self._handlers.setdefault(kind, callback)
 
     def push(self, kind: str, info: Any) -> None:
-        cb = getattr(self.callbacks, kind, None)
-        if cb is not None:
-            self._pending.append((cb, info))
+        if kind not in self._handlers:
+            return
+        pending = self._pending.get(kind)
+        if pending is None:
+            self._pending[kind] = info
             self.owner._wake()
+        else:
+            self._pending[kind] = coalesce(pending, info)
 
     def is_ready(self, now: int) -> bool:
         return bool(self._pending)
@@ -134,7 +160,8 @@ class EventQueue:
         self._pending.clear()
 
     def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+        """The oldest kind's status, taken now: its handler runs once for every occurrence since the last."""
         if not self._pending:
             return None
-        cb, info = self._pending.popleft()
-        return cb, (info,), 0
+        kind = next(iter(self._pending))
+        return self._handlers[kind], (self._pending.pop(kind),), 0

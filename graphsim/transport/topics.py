@@ -64,6 +64,8 @@ class EndpointOwner(Protocol):
 
     def _endpoint_warning(self, text: str) -> None: ...
 
+    def _add_events(self, events: EventQueue | None) -> None: ...
+
 
 def raise_qos_event(endpoint: Publisher | Subscription, event: str, kind: str, info: Any,
                     **extra: Any) -> None:
@@ -74,6 +76,25 @@ def raise_qos_event(endpoint: Publisher | Subscription, event: str, kind: str, i
                *flat_fields({**extra, **asdict(info)}))
     if endpoint.events is not None:
         endpoint.events.push(kind, info)
+
+
+def _incompatible_event(endpoint: Publisher | Subscription, info: Any, warning: str) -> None:
+    """The incompatible-QoS event (A7). Without a callback of the user's, rclpy's default handler logs
+    `warning`; either way it runs when the endpoint's executor takes it, like any event handler. The
+    handler's waitable is made only now, when first needed: one that is never ready changes nothing."""
+    events = endpoint.events
+    user = endpoint._event_callbacks
+    if events is None or not events.wants("incompatible_qos"):
+        if user is not None and not user.use_default_callbacks:
+            return
+        if events is None:
+            events = endpoint.events = EventQueue(endpoint.owner, endpoint.entity_id,
+                                                  user or SubscriptionEventCallbacks(), endpoint.callback_group)
+            endpoint.owner._add_events(events)
+        owner = endpoint.owner
+        events.handle("incompatible_qos", lambda status: owner._endpoint_warning(warning.format(
+            status.last_policy_kind)))
+    events.push("incompatible_qos", info)
 
 
 class _Watchdog:
@@ -131,7 +152,7 @@ class LivelinessMonitor(_Watchdog):
     AUTOMATIC: alive while its node lives; lost one lease after the node crashes.
     """
 
-    __slots__ = ("_pub", "alive", "lost_count", "manual")
+    __slots__ = ("_pub", "alive", "lost_count", "manual", "unannounced")
 
     def __init__(self, kernel: Kernel, pub: Publisher, lease: int, manual: bool) -> None:
         super().__init__(kernel, lease)
@@ -139,6 +160,7 @@ class LivelinessMonitor(_Watchdog):
         self.manual = manual
         self.alive = True
         self.lost_count = 0
+        self.unannounced = False  # matched readers that have not seen it assert yet (MANUAL_BY_TOPIC)
         if manual:
             self._arm()
 
@@ -148,10 +170,16 @@ class LivelinessMonitor(_Watchdog):
 
     def assert_(self) -> None:
         self.last = self._kernel.now
-        if not self.alive and not self.stopped:
+        if self.stopped:
+            return
+        if not self.alive:
             self.alive = True
+            self.unannounced = False
             self._pub._liveliness_changed(alive=True)
             self._arm()
+        elif self.unannounced:
+            self.unannounced = False
+            self._pub._liveliness_changed(alive=True)  # its first assertion these readers see
 
     def _watching(self) -> bool:
         return self.alive
@@ -290,6 +318,8 @@ class TopicGraph:
             topic.publishers.remove(endpoint)
             for conn in endpoint._connections:
                 conn.sub._connections.remove(conn)
+                if endpoint.gid in conn.sub._alive_writers:
+                    conn.sub._writer_liveliness(endpoint.gid, None)  # left the graph
         else:
             topic.subscriptions.remove(endpoint)
             for pub in topic.publishers:
@@ -328,14 +358,19 @@ class TopicGraph:
         self._relink(conn)
         pub._connections.append(conn)
         sub._connections.append(conn)
-        if pub._liveliness is not None and pub._liveliness.alive:
-            sub._alive_writers[pub.gid] = True
+        if sub._tracks_liveliness(pub):
+            lively = pub._liveliness
+            if lively is None or not lively.manual:
+                sub._writer_liveliness(pub.gid, True)  # AUTOMATIC: its participant asserts it from discovery on
+            else:
+                lively.unannounced = True  # MANUAL_BY_TOPIC: alive for this reader at its next assertion
         pub._refresh_size_need()
         if k.tracing:
             k.emit("match", sub.owner.fqn, sub.entity_id, "pub", pub.gid, "sub", sub.gid)
         # A5: a late-joining TRANSIENT_LOCAL subscription gets the writer's history first.
         wants_history = sub.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
-        if late_subscriber and pub._writer is not None and wants_history:
+        if late_subscriber and pub._writer is not None and wants_history and not pub._blocked:
+            # (a crashed writer's history died with its process: nothing is replayed from it, A5)
             now = k.now
             for entry in pub._writer:
                 if entry[1] and now > entry[1]:
@@ -453,10 +488,40 @@ class Publisher:
     """A topic's writer: publish(), its writer history, its matched readers."""
 
     # Slots: publish() and the executor read these on every message.
-    __slots__ = ("_blocked", "_connections", "_deadline", "_destroyed", "_full", "_graph", "_incompatible",
-                 "_incompatible_count", "_keep_last", "_kernel", "_lifespan", "_liveliness", "_needs_size", "_pipes",
-                 "_space", "_writer", "blocked", "blocked_ns", "dropped", "entity_id", "events", "failed", "gid",
-                 "msg_type", "owner", "published", "qos_profile", "sent_count", "topic_name", "type_name")
+    __slots__ = (
+        "_blocked",
+        "_connections",
+        "_deadline",
+        "_destroyed",
+        "_event_callbacks",
+        "_full",
+        "_graph",
+        "_incompatible",
+        "_incompatible_count",
+        "_keep_last",
+        "_kernel",
+        "_lifespan",
+        "_liveliness",
+        "_needs_size",
+        "_pipes",
+        "_space",
+        "_writer",
+        "blocked",
+        "blocked_ns",
+        "callback_group",
+        "dropped",
+        "entity_id",
+        "events",
+        "failed",
+        "gid",
+        "msg_type",
+        "owner",
+        "published",
+        "qos_profile",
+        "sent_count",
+        "topic_name",
+        "type_name",
+    )
 
     def __init__(
         self,
@@ -504,6 +569,8 @@ class Publisher:
         if qos.durability == DurabilityPolicy.TRANSIENT_LOCAL:
             keep = qos.depth if qos.history == HistoryPolicy.KEEP_LAST else graph.max_samples
             self._writer = deque(maxlen=keep)
+        self._event_callbacks = event_callbacks
+        self.callback_group = callback_group
         self.events: EventQueue | None = None
         if event_callbacks is not None:
             self.events = EventQueue(owner, entity_id, event_callbacks, callback_group)
@@ -653,14 +720,9 @@ class Publisher:
 
     def _on_incompatible(self, policy: str) -> None:
         self._incompatible_count += 1
-        info = QoSOfferedIncompatibleQoSInfo(self._incompatible_count, 1, policy)
-        if self.events is not None and self.events.wants("incompatible_qos"):
-            self.events.push("incompatible_qos", info)
-        else:
-            self.owner._endpoint_warning(
-                f"New subscription discovered on topic '{self.topic_name}', requesting incompatible QoS. "
-                f"No messages will be sent to it. Last incompatible policy: {policy}"
-            )
+        text = (f"New subscription discovered on topic '{self.topic_name}', requesting incompatible QoS. "
+                "No messages will be sent to it. Last incompatible policy: {}")
+        _incompatible_event(self, QoSOfferedIncompatibleQoSInfo(self._incompatible_count, 1, policy), text)
 
     def _on_deadline_missed(self, total: int) -> None:
         raise_qos_event(self, "offered_deadline_missed", "deadline", QoSOfferedDeadlineMissedInfo(total, 1))
@@ -903,14 +965,9 @@ class Subscription:
     # -- events and lifecycle ------------------------------------------------------
     def _on_incompatible(self, policy: str) -> None:
         self._incompatible_count += 1
-        info = QoSRequestedIncompatibleQoSInfo(self._incompatible_count, 1, policy)
-        if self.events is not None and self.events.wants("incompatible_qos"):
-            self.events.push("incompatible_qos", info)
-        else:
-            self.owner._endpoint_warning(
-                f"New publisher discovered on topic '{self.topic_name}', offering incompatible QoS. "
-                f"No messages will be received from it. Last incompatible policy: {policy}"
-            )
+        text = (f"New publisher discovered on topic '{self.topic_name}', offering incompatible QoS. "
+                "No messages will be received from it. Last incompatible policy: {}")
+        _incompatible_event(self, QoSRequestedIncompatibleQoSInfo(self._incompatible_count, 1, policy), text)
 
     def _on_deadline_missed(self, total: int) -> None:
         raise_qos_event(self, "requested_deadline_missed", "deadline", QoSRequestedDeadlineMissedInfo(total, 1))
@@ -926,15 +983,26 @@ class Subscription:
     def deadline_missed_count(self) -> int:
         return self._deadline.total if self._deadline else 0
 
-    def _writer_liveliness(self, pub_gid: int, alive: bool) -> None:
-        """A matched writer became alive or not alive: the liveliness-changed event (A6)."""
-        was = self._alive_writers.get(pub_gid)
+    def _tracks_liveliness(self, pub: Publisher) -> bool:
+        """Liveliness is followed for writers with a lease, and for every writer when a callback listens."""
+        return pub._liveliness is not None or (self.events is not None and self.events.wants("liveliness"))
+
+    def _writer_liveliness(self, pub_gid: int, alive: bool | None) -> None:
+        """A matched writer became alive (first assertion, or again), not alive, or left (None): the
+        liveliness-changed event with DDS's counts (A6). A writer destroyed normally only leaves the alive
+        count; not_alive_count is unchanged."""
+        writers = self._alive_writers
+        was = writers.get(pub_gid)
         if was is alive:
             return
-        self._alive_writers[pub_gid] = alive
-        alive_n = sum(1 for v in self._alive_writers.values() if v)
-        info = QoSLivelinessChangedInfo(alive_n, len(self._alive_writers) - alive_n, 1 if alive else -1,
-                                        -1 if alive else 1)
+        if alive is None:
+            del writers[pub_gid]
+        else:
+            writers[pub_gid] = alive
+        alive_change = (1 if alive else 0) - (1 if was else 0)
+        not_alive_change = (1 if alive is False else 0) - (1 if was is False else 0)
+        alive_n = sum(1 for v in writers.values() if v)
+        info = QoSLivelinessChangedInfo(alive_n, len(writers) - alive_n, alive_change, not_alive_change)
         raise_qos_event(self, "liveliness_changed", "liveliness", info, pub=pub_gid)
 
     @property
