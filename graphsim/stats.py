@@ -1,7 +1,11 @@
 """Layer 2: statistics snapshots (frozen dataclasses) that entities return.
 
 Counters live on the entities themselves, so they are exact whatever the
-trace level; statistics() freezes them into these records.
+trace level; statistics() freezes them into these records. The counts use
+DDS's words: published (by a publisher), sent (copies to matched readers),
+received (entered a reader history), taken (handed to a callback), dropped (by
+reason), queued (in a reader history now), in flight (on a link, or held back
+by its writer behind a full KEEP_ALL reader).
 """
 
 from __future__ import annotations
@@ -18,7 +22,7 @@ from graphsim.kernel import NotFoundError
 DROP_REASONS = (
     "queue_full",  # a KEEP_LAST reader history was full: its oldest sample was discarded
     "resource_limit",  # a BEST_EFFORT KEEP_ALL reader hit max_samples: the new sample was refused
-    "lifespan_expired",  # older than the QoS lifespan when delivered or taken
+    "lifespan_expired",  # older than the QoS lifespan when received or taken
     "link_loss",  # lost on a lossy link (BEST_EFFORT; RELIABLE retransmits instead)
     "incompatible_type",  # a subscription on the topic with another message type
     "incompatible_qos",  # a subscription on the topic whose QoS does not match the publisher's
@@ -115,7 +119,7 @@ class SubscriptionStatistics:
     topic: str
     depth: int | None  # None for KEEP_ALL
     sent: int  # copies sent to it by matched publishers
-    delivered: int  # samples that entered its reader history
+    received: int  # samples that entered its reader history
     taken: int  # samples handed to its callback
     queued: int  # still in the reader history
     in_flight: int  # on a link or backed up behind a full KEEP_ALL history
@@ -173,7 +177,9 @@ class TopicStatistics:
     publishers: int
     subscriptions: int
     published: int
-    delivered: int  # samples handed to subscription callbacks (taken)
+    sent: int  # copies its publishers handed to matched subscriptions (a sample to three readers is three)
+    received: int  # copies that entered a reader history
+    taken: int  # copies handed to subscription callbacks
     dropped_by_reason: dict[str, int]
 
     @property

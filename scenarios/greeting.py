@@ -47,7 +47,7 @@ def check(result: ScenarioResult) -> dict[str, bool]:
     topic = result.statistics.topics["/greetings"]
     expected = [f"Hello ROS 2! Message #{i}" for i in range(topic.published)]
     return {
-        "every published greeting is received": topic.delivered == topic.published > 0,
+        "every published greeting is received": topic.taken == topic.published > 0,
         "greetings arrive in publish order": received == expected,
         "nothing is dropped": topic.dropped == 0,
     }

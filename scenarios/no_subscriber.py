@@ -38,7 +38,7 @@ def check(result: ScenarioResult) -> dict[str, bool]:
     kept = len(result.built["publisher"]._writer or ())
     return {
         "publish() returns without error": not result.built["errors"] and topic.published > 0,
-        "nobody receives anything": topic.delivered == 0,
+        "nobody receives anything": topic.taken == 0,
         "every VOLATILE message is dropped as no_subscribers (traced, not silent)":
             topic.dropped_by_reason.get("no_subscribers", 0) == (topic.published if volatile else 0),
         "a TRANSIENT_LOCAL publisher keeps its last depth messages for late joiners":

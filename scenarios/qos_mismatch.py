@@ -40,11 +40,11 @@ def check(result: ScenarioResult) -> dict[str, bool]:
                      for w in warns)
     if compatible:
         return {
-            "compatible QoS connects and messages flow": topic.delivered == topic.published > 0,
+            "compatible QoS connects and messages flow": topic.taken == topic.published > 0,
             "no incompatibility warning": not (sub_warned or pub_warned),
         }
     return {
-        "nothing is delivered": topic.delivered == 0 and not b["got"],
+        "nothing is received": topic.taken == 0 and not b["got"],
         "both sides log rclpy's incompatible-QoS warning": sub_warned and pub_warned,
         "get_subscription_count counts only compatible matches (0), count_subscribers all (1)":
             b["publisher"].get_subscription_count() == 0 and b["mapper"].count_subscribers("/scan") == 1,

@@ -24,7 +24,7 @@ def test_the_pipeline_drops_the_oldest_as_keep_last_says():  # ROS2-BEHAVIOUR A4
     spec = PipelineSpec(until_s=2.0)
     # 1 kHz for 2 s: 1999 messages (the one due at 2.0 s waits). Each reader takes one at 1 ms and then
     # one every 1.5 ms (its cost): 1333 takes; 10 stay queued; the rest were dropped as the oldest.
-    expected = Counts(published=1999, delivered=3 * 1333, dropped=3 * (1999 - 1333 - 10))
+    expected = Counts(published=1999, taken=3 * 1333, dropped=3 * (1999 - 1333 - 10))
     assert baseline_pipeline(spec) == expected
     assert graphsim_pipeline(spec)[1] == expected
     assert graphsim_pipeline(spec, trace=True)[1] == expected
@@ -64,16 +64,16 @@ def test_scale_graphs_give_every_node_the_same_work():
         world = bench._scale_world(kind, 10)
         world.run(until=1.0)
         topics = world.statistics().topics
-        delivered = sum(t.delivered for t in topics.values())
+        taken = sum(t.taken for t in topics.values())
         # 100 Hz from staggered starts in the first 10 ms: 99 or 100 messages per reader in 1 s.
-        assert 99 * readers <= delivered <= 100 * readers, (kind, delivered)
+        assert 99 * readers <= taken <= 100 * readers, (kind, taken)
         publishers = 10 if kind == "chain" else 1
         assert sum(t.published for t in topics.values()) in range(99 * publishers, 100 * publishers + 1)
 
 
 def test_scale_section_reports_flatness_per_kind():
     report = bench.bench_scale((10, 30), deliveries=3000, segments=1)
-    assert set(report["s_per_delivered"]) == set(report["simpy_s_per_delivered"]) == {"chain", "fanout"}
+    assert set(report["s_per_taken"]) == set(report["simpy_s_per_taken"]) == {"chain", "fanout"}
     assert report["scale_flatness"] == max(report["flatness"].values()) >= 1.0
     assert min(report["simpy_flatness"].values()) >= 1.0
 
@@ -82,11 +82,11 @@ def test_the_simpy_scale_model_delivers_what_graphsim_delivers():
     for kind in ("chain", "fanout"):
         world = bench._scale_world(kind, 20)
         world.run(until=0.02)  # both measure from two periods in
-        before = bench._delivered(world)
+        before = bench._taken(world)
         world.run(until=0.52)
-        samples, simpy_delivered = bench.baseline_scale(kind, 20, 0.5, 1)
+        samples, simpy_taken = bench.baseline_scale(kind, 20, 0.5, 1)
         assert len(samples) == 1
-        assert bench._delivered(world) - before == simpy_delivered > 0, kind
+        assert bench._taken(world) - before == simpy_taken > 0, kind
 
 
 def test_services_and_actions_make_progress():

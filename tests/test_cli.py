@@ -38,8 +38,10 @@ def test_list_one_scenario_shows_its_parameters(capsys):
 def test_run_human_output_explains_drops(capsys):
     assert main(["run", "slow-subscriber"]) == 0
     out = capsys.readouterr().out
+    # The publisher's period, not the run's length over the count (0.101 s "on average").
     assert ("/listener lost 49 of 99 messages on /chatter: its KEEP_LAST(10) history was full because each "
-            "callback took 0.25 s while messages came every") in out
+            "callback took 0.25 s while its publisher /talker sent one every 0.1 s; the oldest were dropped") in out
+    assert "published  received  taken  dropped" in out
     assert "[ok] conservation" in out and "trace digest a5c63756" in out
 
 
@@ -49,7 +51,7 @@ def test_run_json_contract(capsys, tmp_path):
     doc = json.loads(capsys.readouterr().out)
     assert {"scenario", "seed", "until", "trace_digest", "checks", "topics"} <= doc.keys()
     assert doc["scenario"] == "qos-mismatch" and doc["seed"] == 2 and doc["until"] == 1.0
-    assert set(doc["topics"]["/scan"]) >= {"published", "delivered", "dropped", "dropped_by_reason"}
+    assert set(doc["topics"]["/scan"]) >= {"published", "sent", "received", "taken", "dropped", "dropped_by_reason"}
     assert doc["topics"]["/scan"]["dropped_by_reason"] == {"incompatible_qos": 9}
     assert all(doc["checks"].values())
     assert trace.read_text().splitlines()[0].startswith('{"format": 1')

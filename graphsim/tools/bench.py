@@ -7,9 +7,9 @@ with like on whatever machine runs it (absolute seconds do not travel):
    1.5 ms callbacks, 60 simulated seconds; graphsim (stats only, then with the
    full in-memory trace) against `baseline_pipeline`, the same behaviour written
    directly on SimPy. Runs interleave A B C A B C, medians are compared, and the
-   three must agree on published, delivered and dropped counts.
+   three must agree on published, taken and dropped counts.
 2. scale: the same per-node workload on chains and fan-outs of 10 to 10^4
-   nodes; wall seconds per delivered message, and how flat that stays.
+   nodes; wall seconds per taken message, and how flat that stays.
 3. services and actions: round trips and goals per wall second.
 4. memory: peak RSS of a child process that streams a 10-million-event trace.
 5. real-time factor of the seed's graphs and of a humanoid-like graph.
@@ -68,7 +68,7 @@ class PipelineSpec:
 @dataclass(frozen=True)
 class Counts:
     published: int
-    delivered: int  # taken by a callback
+    taken: int  # taken by a callback
     dropped: int
 
 
@@ -78,7 +78,7 @@ class HandWritten:
     does with them, the baseline of the pipeline and of the scale workload.
 
     A deque per reader (its oldest sample dropped when full, KEEP_LAST), an
-    event per wake-up of an idle reader, a timeout per callback. Delivered
+    event per wake-up of an idle reader, a timeout per callback. Taken
     counts what callbacks took; what is still queued at the end is neither.
     """
 
@@ -88,7 +88,7 @@ class HandWritten:
         self.cost = cost_ns
         self.queues: dict[int, deque[int]] = {}
         self.waiting: dict[int, simpy.Event | None] = {}
-        self.published = self.delivered = self.dropped = 0
+        self.published = self.taken = self.dropped = 0
 
     def reader(self, r: int) -> None:
         self.queues[r] = deque()
@@ -99,7 +99,7 @@ class HandWritten:
         self.env.process(self._publish(first_ns, period_ns, readers))
 
     def counts(self) -> Counts:
-        return Counts(self.published, self.delivered, self.dropped)
+        return Counts(self.published, self.taken, self.dropped)
 
     def _publish(self, first_ns: int, period_ns: int, readers: list[int]) -> Generator[simpy.Event, None, None]:
         env, queues, waiting, depth = self.env, self.queues, self.waiting, self.depth
@@ -127,7 +127,7 @@ class HandWritten:
                 ev = waiting[r] = env.event()
                 yield ev
             q.popleft()
-            self.delivered += 1
+            self.taken += 1
             yield env.timeout(cost)
 
 
@@ -164,7 +164,7 @@ def graphsim_pipeline(spec: PipelineSpec = PipelineSpec(), *, trace: bool = Fals
     wall = time.perf_counter() - t0
     topic = world.statistics().topics["/chatter"]
     world.close()
-    return wall, Counts(topic.published, topic.delivered, topic.dropped), len(recorder) if recorder else 0
+    return wall, Counts(topic.published, topic.taken, topic.dropped), len(recorder) if recorder else 0
 
 
 def bench_pipeline(repetitions: int = 5, spec: PipelineSpec = PipelineSpec()) -> dict[str, Any]:
@@ -216,9 +216,9 @@ def _scale_topology(kind: str, nodes: int) -> tuple[list[int], list[list[int]]]:
 
 
 def baseline_scale(kind: str, nodes: int, segment_s: float, segments: int) -> tuple[list[float], int]:
-    """The scale workload hand-written on SimPy (see HandWritten): wall seconds per delivered message
+    """The scale workload hand-written on SimPy (see HandWritten): wall seconds per taken message
     for each segment, so the kernel's own growth with size can be told from graphsim's, and the
-    messages delivered in them."""
+    messages taken in them."""
     model = HandWritten(10, round(SCALE_COST_S * NS))
     period = round(NS / SCALE_RATE_HZ)
     publishers, readers = _scale_topology(kind, nodes)
@@ -229,15 +229,15 @@ def baseline_scale(kind: str, nodes: int, segment_s: float, segments: int) -> tu
         model.publisher(round(_phase_s(i) * NS) + period, period, group)
     until = 2 * period
     model.env.run(until=until)
-    start = model.delivered
+    start = model.taken
     samples = []
     for _ in range(segments):
-        before = model.delivered
+        before = model.taken
         until += round(segment_s * NS)
         t0 = time.perf_counter()
         model.env.run(until=until)
-        samples.append((time.perf_counter() - t0) / max(1, model.delivered - before))
-    return samples, model.delivered - start
+        samples.append((time.perf_counter() - t0) / max(1, model.taken - before))
+    return samples, model.taken - start
 
 
 def _scale_world(kind: str, nodes: int) -> Any:
@@ -274,13 +274,13 @@ def _scale_world(kind: str, nodes: int) -> Any:
     return world
 
 
-def _delivered(world: Any) -> int:
-    return sum(t.delivered for t in world.statistics().topics.values())
+def _taken(world: Any) -> int:
+    return sum(t.taken for t in world.statistics().topics.values())
 
 
 def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: int = 200_000,
                 segments: int = 3) -> dict[str, Any]:
-    """Wall seconds per delivered message per graph kind and size (median over run segments), for
+    """Wall seconds per taken message per graph kind and size (median over run segments), for
     graphsim and for the same workload hand-written on SimPy."""
     per_message: dict[str, dict[str, float]] = {}
     simpy_per_message: dict[str, dict[str, float]] = {}
@@ -295,11 +295,11 @@ def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: in
             samples = []
             for _ in range(segments):
                 gc.collect()
-                before = _delivered(world)
+                before = _taken(world)
                 t0 = time.perf_counter()
                 world.run(until=world.now + segment_s)
                 wall = time.perf_counter() - t0
-                samples.append(wall / max(1, _delivered(world) - before))
+                samples.append(wall / max(1, _taken(world) - before))
             per_message[kind][str(n)] = statistics.median(samples)
             world.close()
             gc.collect()
@@ -309,8 +309,8 @@ def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: in
         return {kind: max(v.values()) / min(v.values()) for kind, v in table.items()}
 
     own = flatness(per_message)
-    return {"sizes": list(sizes), "s_per_delivered": per_message, "flatness": own,
-            "scale_flatness": max(own.values()), "simpy_s_per_delivered": simpy_per_message,
+    return {"sizes": list(sizes), "s_per_taken": per_message, "flatness": own,
+            "scale_flatness": max(own.values()), "simpy_s_per_taken": simpy_per_message,
             "simpy_flatness": flatness(simpy_per_message)}
 
 
@@ -632,21 +632,21 @@ def format_report(r: dict[str, Any]) -> str:
         f"pipeline ({p['spec']['rate_hz']:g} Hz -> {p['spec']['subscribers']} subscribers, depth "
         f"{p['spec']['depth']}, {p['spec']['cost_s'] * 1000:g} ms callbacks, {p['spec']['until_s']:g} s; "
         f"median of {p['repetitions']}, interleaved)",
-        f"  counts (all three agree)   published {p['counts']['published']}, delivered "
-        f"{p['counts']['delivered']}, dropped {p['counts']['dropped']}",
+        f"  counts (all three agree)   published {p['counts']['published']}, taken "
+        f"{p['counts']['taken']}, dropped {p['counts']['dropped']}",
         f"  SimPy baseline             {p['wall_s']['baseline']:8.3f} s",
         f"  graphsim, stats only       {p['wall_s']['stats']:8.3f} s   ratio_stats      "
         f"{r['ratio_stats']:5.2f}   {mark('ratio_stats')}",
         f"  graphsim, full trace       {p['wall_s']['full_trace']:8.3f} s   ratio_full_trace "
         f"{r['ratio_full_trace']:5.2f}   {mark('ratio_full_trace')}   ({p['trace_events']} events)",
         "",
-        "scale (same work per node; microseconds of wall time per delivered message)",
+        "scale (same work per node; microseconds of wall time per taken message)",
         "  nodes        " + "".join(f"{n:>9}" for n in sc["sizes"]) + "   flatness",
     ]
-    for kind, per in sc["s_per_delivered"].items():
+    for kind, per in sc["s_per_taken"].items():
         lines.append(f"  {kind:<12} " + "".join(f"{per[str(n)] * 1e6:9.2f}" for n in sc["sizes"])
                      + f"   {sc['flatness'][kind]:5.2f}")
-    for kind, per in sc["simpy_s_per_delivered"].items():
+    for kind, per in sc["simpy_s_per_taken"].items():
         lines.append(f"  {kind + ' SimPy':<12} " + "".join(f"{per[str(n)] * 1e6:9.2f}" for n in sc["sizes"])
                      + f"   {sc['simpy_flatness'][kind]:5.2f}   (hand-written, for reference)")
     lines += [

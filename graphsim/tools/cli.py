@@ -208,14 +208,17 @@ def _run_json(result: Any, story: list[str]) -> dict[str, Any]:
             name: {
                 "type": t.type,
                 "published": t.published,
-                "delivered": t.delivered,
+                "sent": t.sent,
+                "received": t.received,
+                "taken": t.taken,
                 "dropped": t.dropped,
                 "dropped_by_reason": t.dropped_by_reason,
             }
             for name, t in stats.topics.items()
         },
         "subscriptions": [
-            {"node": s.node, "topic": s.topic, "sent": s.sent, "taken": s.taken, "dropped": s.dropped,
+            {"node": s.node, "topic": s.topic, "sent": s.sent, "received": s.received, "taken": s.taken,
+             "dropped": s.dropped, "dropped_by_reason": s.dropped_by_reason,
              "queued": s.queued, "in_flight": s.in_flight, "high_water": s.high_water,
              "latency_p50_ns": s.latency_p50_ns, "latency_p99_ns": s.latency_p99_ns}
             for s in stats.subscriptions
@@ -245,18 +248,19 @@ def _print_human(result: Any, story: list[str]) -> None:
     print(f"{result.scenario.name} (seed {result.seed}, until {result.until:g} s; {params})")
     print(result.scenario.description.strip().splitlines()[0])
     print()
-    rows = [["topic", "type", "pubs", "subs", "published", "delivered", "dropped", "reasons"]]
+    rows = [["topic", "type", "pubs", "subs", "published", "received", "taken", "dropped", "reasons"]]
     for name, t in stats.topics.items():
         reasons = " ".join(f"{k}={v}" for k, v in t.dropped_by_reason.items()) or "-"
         rows.append([name, t.type, str(t.publishers), str(t.subscriptions), str(t.published),
-                     str(t.delivered), str(t.dropped), reasons])
+                     str(t.received), str(t.taken), str(t.dropped), reasons])
     print(_table(rows) if len(rows) > 1 else "(no topics)")
     if stats.subscriptions:
         print()
-        rows = [["subscriber", "topic", "sent", "taken", "dropped", "queued", "max queue", "latency p50/p99 ms"]]
+        rows = [["subscriber", "topic", "sent", "received", "taken", "dropped", "queued", "in flight", "max queue",
+                 "latency p50/p99 ms"]]
         for s in stats.subscriptions:
-            rows.append([s.node, s.topic, str(s.sent), str(s.taken), str(s.dropped), str(s.queued),
-                         str(s.high_water), f"{_ms(s.latency_p50_ns)}/{_ms(s.latency_p99_ns)}"])
+            rows.append([s.node, s.topic, str(s.sent), str(s.received), str(s.taken), str(s.dropped), str(s.queued),
+                         str(s.in_flight), str(s.high_water), f"{_ms(s.latency_p50_ns)}/{_ms(s.latency_p99_ns)}"])
         print(_table(rows))
     if stats.clients:
         print()

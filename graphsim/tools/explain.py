@@ -18,10 +18,34 @@ def _history(sub: Subscription) -> str:
     return f"KEEP_LAST({q.depth})" if q.history == HistoryPolicy.KEEP_LAST else "KEEP_ALL"
 
 
+def _interval(sub: Subscription) -> tuple[float, str]:
+    """How often messages came to `sub`, from its publishers' own publish times: a 10 Hz timer's
+    publisher gives 0.1 s exactly (not the run's length over the count)."""
+    pubs = [c.pub for c in sub._connections if c.pub.published > 1]
+    if not pubs:
+        return 0.0, ""
+    total = sum(p.published for p in pubs)
+    span = max(p.last_ns for p in pubs) - min(p.first_ns for p in pubs)
+    if len(pubs) == 1:
+        return span / (total - 1), f"its publisher {pubs[0].owner.fqn} sent"
+    return span / (total - 1), f"its {len(pubs)} publishers together sent"
+
+
+def _backpressure(pub: Publisher) -> str | None:
+    """A RELIABLE KEEP_ALL writer that had to wait for a slow reader (A4)."""
+    if not pub.blocked:
+        return None
+    text = (f"{pub.owner.fqn}'s publishes on {pub.topic_name} waited {pub.blocked} time(s), "
+            f"{_s(pub.blocked_ns)} in all, for room in its RELIABLE KEEP_ALL writer history: a subscriber fell "
+            f"max_samples behind, so the publisher was slowed to its pace (back-pressure)")
+    if pub.failed:
+        text += f"; {pub.failed} publish(es) gave up after max_blocking_time and raised (rclpy: RCLError)"
+    return text
+
+
 def explain_drops(world: World) -> list[str]:
     """One sentence per (endpoint, reason) with drops, in graph order."""
     out: list[str] = []
-    now = world.now_ns
     retired = world.topics.retired
     subs = [*world.subscriptions(), *(e for e in retired if isinstance(e, Subscription))]
     pubs = [*world.publishers(), *(e for e in retired if isinstance(e, Publisher))]
@@ -30,10 +54,9 @@ def explain_drops(world: World) -> list[str]:
         for reason, n in sorted(sub.dropped.items()):
             if reason == "queue_full":
                 took = sub.busy_ns / sub.runs if sub.runs else 0
-                every = now / sub.sent if sub.sent else 0
-                if took >= every:
-                    why = (f"each callback took {_s(took)} while messages came every {_s(every)} on average "
-                           f"({sub.sent} in {_s(now)})")  # (an average: a timer's arrivals start one period in)
+                every, source = _interval(sub)
+                if every and took >= every:
+                    why = f"each callback took {_s(took)} while {source} one every {_s(every)}"
                 else:
                     why = (f"more than {sub.qos_profile.depth} arrived at once, before its executor got to them "
                            "(a burst, not a slow callback)")
@@ -61,7 +84,13 @@ def explain_drops(world: World) -> list[str]:
             elif reason == "node_crashed":
                 out.append(f"{node} crashed, so {n} messages for it on {topic} were discarded")
             elif reason == "destroyed":
-                out.append(f"{n} messages on {topic} were discarded because {node} destroyed its subscription")
+                out.append(f"{n} messages on {topic} were discarded because {node} destroyed its subscription "
+                           "(or their writer was destroyed before it could resend them)")
+            elif reason == "overwritten":
+                out.append(
+                    f"{n} of {sub.sent} messages to {node} on {topic} were gone before it had them: their "
+                    "publisher's KEEP_LAST writer history had replaced them while they waited to be resent (a "
+                    "lost transmission, or a full KEEP_ALL reader); a deeper writer history keeps more to resend")
         if sub.in_flight and not sub._keep_last and sub._reliable:
             out.append(
                 f"{node} on {topic} was too slow for its RELIABLE KEEP_ALL publishers: {sub.in_flight} messages "
@@ -69,6 +98,9 @@ def explain_drops(world: World) -> list[str]:
             )
     for pub in pubs:
         node, topic = pub.owner.fqn, pub.topic_name
+        pressure = _backpressure(pub)
+        if pressure:
+            out.append(pressure)
         for reason, n in sorted(pub.dropped.items()):
             if reason == "no_subscribers":
                 out.append(

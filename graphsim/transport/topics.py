@@ -210,12 +210,13 @@ class Topic:
 
     def statistics(self) -> TopicStatistics:
         dropped: dict[str, int] = {}
-        published = 0
-        taken = 0
+        published = sent = received = taken = 0
         for pub in self.publishers:
             published += pub.published
+            sent += pub.sent_count
             merge_counts(dropped, pub.dropped)
         for sub in self.subscriptions:
+            received += sub.received
             taken += sub.taken
             merge_counts(dropped, sub.dropped)
         return TopicStatistics(
@@ -224,7 +225,9 @@ class Topic:
             publishers=len(self.publishers),
             subscriptions=len(self.subscriptions),
             published=published,
-            delivered=taken,
+            sent=sent,
+            received=received,
+            taken=taken,
             dropped_by_reason=dict(sorted(dropped.items())),
         )
 
@@ -488,40 +491,11 @@ class Publisher:
     """A topic's writer: publish(), its writer history, its matched readers."""
 
     # Slots: publish() and the executor read these on every message.
-    __slots__ = (
-        "_blocked",
-        "_connections",
-        "_deadline",
-        "_destroyed",
-        "_event_callbacks",
-        "_full",
-        "_graph",
-        "_incompatible",
-        "_incompatible_count",
-        "_keep_last",
-        "_kernel",
-        "_lifespan",
-        "_liveliness",
-        "_needs_size",
-        "_pipes",
-        "_space",
-        "_writer",
-        "blocked",
-        "blocked_ns",
-        "callback_group",
-        "dropped",
-        "entity_id",
-        "events",
-        "failed",
-        "gid",
-        "msg_type",
-        "owner",
-        "published",
-        "qos_profile",
-        "sent_count",
-        "topic_name",
-        "type_name",
-    )
+    __slots__ = ("_blocked", "_connections", "_deadline", "_destroyed", "_event_callbacks", "_full", "_graph",
+                 "_incompatible", "_incompatible_count", "_keep_last", "_kernel", "_lifespan", "_liveliness",
+                 "_needs_size", "_pipes", "_space", "_writer", "blocked", "blocked_ns", "callback_group", "dropped",
+                 "entity_id", "events", "failed", "first_ns", "gid", "last_ns", "msg_type", "owner", "published",
+                 "qos_profile", "sent_count", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -546,6 +520,7 @@ class Publisher:
         self.entity_id = entity_id
         self.gid = graph.new_gid()
         self.published = 0
+        self.first_ns = self.last_ns = 0  # when it first and last published (its period, for explanations)
         self.sent_count = 0
         self.dropped: dict[str, int] = {}
         self._connections: list[Connection] = []
@@ -601,6 +576,9 @@ class Publisher:
         now = k.now
         self.published += 1
         n = self.published
+        if n == 1:
+            self.first_ns = now
+        self.last_ns = now
         conns = self._connections
         writer = self._writer
         # The snapshot (see the module's docstring); nobody to receive it: no copy needed.
@@ -776,9 +754,9 @@ class Subscription:
 
     __slots__ = ("_alive_writers", "_backlog", "_connections", "_cost", "_dead_reason", "_deadline",
                  "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel", "_limit",
-                 "_reliable", "busy_ns", "callback", "callback_group", "delivered", "dropped", "entity_id", "events",
+                 "_reliable", "busy_ns", "callback", "callback_group", "dropped", "entity_id", "events",
                  "gid", "high_water", "in_flight", "latencies", "lost_count", "msg_type", "owner", "qos_profile",
-                 "runs", "sent", "taken", "topic_name", "type_name")
+                 "received", "runs", "sent", "taken", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -816,7 +794,7 @@ class Subscription:
         self._alive_writers: dict[int, bool] = {}  # pub gid -> alive, for writers with a liveliness lease
         self._dead_reason = ""  # "destroyed" or "node_crashed" once it takes nothing more
         self.sent = 0
-        self.delivered = 0
+        self.received = 0  # samples that entered its reader history
         self.taken = 0
         self.in_flight = 0
         self.lost_count = 0  # BEST_EFFORT samples lost on links (the message-lost event's total_count)
@@ -885,7 +863,7 @@ class Subscription:
                 self._drop("resource_limit", entry)
                 return
         hist.append(entry)
-        self.delivered += 1
+        self.received += 1
         if len(hist) > self.high_water:
             self.high_water = len(hist)
         if k.tracing:
@@ -958,7 +936,7 @@ class Subscription:
         if conn.pub._full:
             conn.pub._room(conn)
         self._history.append(entry)
-        self.delivered += 1
+        self.received += 1
         if self._kernel.tracing:
             self._kernel.emit("deliver", self.owner.fqn, self.entity_id, "pub", entry[2], "n", entry[3])
 
@@ -1033,7 +1011,7 @@ class Subscription:
             topic=self.topic_name,
             depth=self.qos_profile.depth if self._keep_last else None,
             sent=self.sent,
-            delivered=self.delivered,
+            received=self.received,
             taken=self.taken,
             queued=len(self._history),
             in_flight=self.in_flight,
