@@ -54,7 +54,7 @@ def test_run_json_contract(capsys, tmp_path):
     assert set(doc["topics"]["/scan"]) >= {"published", "sent", "received", "taken", "dropped", "dropped_by_reason"}
     assert doc["topics"]["/scan"]["dropped_by_reason"] == {"incompatible_qos": 9}
     assert all(doc["checks"].values())
-    assert trace.read_text().splitlines()[0].startswith('{"format": 1')
+    assert trace.read_text().splitlines()[0].startswith('{"format": 2')
 
 
 @pytest.mark.parametrize("args, fragment", [
@@ -87,7 +87,7 @@ def test_replay_identical_and_diverged(tmp_path, capsys):
     lines[20] = json.dumps(ev)
     path.write_text("\n".join(lines) + "\n")
     assert main(["replay", str(path)]) == 1
-    assert "diverged at event 19" in capsys.readouterr().out
+    assert "diverged at line 21: recorded" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("fmt, marker", [("text", "/scan [std_msgs/msg/String]"), ("dot", "digraph"),

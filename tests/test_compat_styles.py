@@ -1,5 +1,6 @@
 """rclpy programs in the styles of the ROS 2 tutorials, run unmodified under the launcher."""
 
+import json
 import subprocess
 import sys
 
@@ -461,7 +462,8 @@ def test_cli_launch_writes_a_trace(tmp_path):
     p = subprocess.run([sys.executable, "-m", "graphsim", "launch", "--until", "1.1", "--trace", str(trace),
                         "pub.py"], capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 0 and p.stdout.count("Publishing") == 2
-    assert '"programs": ["pub.py"]' in trace.read_text().splitlines()[0]
+    header = json.loads(trace.read_text().splitlines()[0])
+    assert [p["command"] for p in header["programs"]] == ["pub.py"]
 
 
 TUTORIAL_ACTION_CLIENT = """
@@ -652,9 +654,9 @@ def test_launch_trace_is_independent_of_pythonhashseed_and_replays(tmp_path, has
                        capture_output=True, env=dict(os.environ, PYTHONHASHSEED=seed_env))
         digests.append(digest_of_events(read_jsonl(trace)[1]))
     assert digests[0] == digests[1]
-    replay = subprocess.run([sys.executable, "-m", "graphsim", "replay", str(tmp_path / "t0.jsonl")], cwd=tmp_path,
-                            capture_output=True, text=True)
-    assert replay.returncode == 0 and replay.stdout.startswith("identical:")
+    replay = subprocess.run([sys.executable, "-m", "graphsim", "replay", str(tmp_path / "t0.jsonl"),
+                             "--programs-from-trace"], cwd=tmp_path, capture_output=True, text=True)
+    assert replay.returncode == 0 and "identical:" in replay.stdout
 
 
 EXCEPTIONS_AND_PARAM_SERVICES = """

@@ -18,8 +18,10 @@ def test_jsonl_header_and_events(tmp_path):
     path = tmp_path / "t.jsonl"
     r.write_trace(path)
     header, events = read_jsonl(path)
-    assert header == {"format": 1, "graphsim": "0.1.0", "scenario": "greeting", "params": {"depth": 3, "rate_hz": 1.0},
+    assert header == {"format": 2, "graphsim": "0.1.0", "scenario": "greeting", "params": {"depth": 3, "rate_hz": 1.0},
                       "seed": 5, "until": 2.5}
+    last = json.loads(path.read_text().splitlines()[-1])
+    assert last == {"end": {"events": len(events), "digest": r.digest()}}
     assert [e["seq"] for e in events] == list(range(len(events)))
     assert all(isinstance(e["t"], int) and {"kind", "node", "entity"} <= e.keys() for e in events)
     assert digest_of_events(events) == r.digest()
@@ -47,14 +49,84 @@ def test_streamed_trace_has_the_same_digest(tmp_path):
         streamed.events()
 
 
-def test_bad_trace_files(tmp_path):
-    (tmp_path / "empty.jsonl").write_text("")
-    (tmp_path / "junk.jsonl").write_text("{not json\n")
-    (tmp_path / "other.jsonl").write_text('{"format": 99}\n')
-    for name, msg in [("empty", "is empty"), ("junk", "not JSON Lines"), ("other", "no format-1 header"),
-                      ("missing", "cannot read trace")]:
-        with pytest.raises(GraphsimError, match=msg):
-            read_jsonl(tmp_path / f"{name}.jsonl")
+HEADER = '{"format": 2, "graphsim": "0.1.0", "scenario": "greeting", "params": {}, "seed": 0, "until": 1.0}'
+EVENT = '{"entity":"node","kind":"create","node":"/a","seq":0,"t":0,"what":"node"}'
+
+
+@pytest.mark.parametrize("text, message", [
+    ("", "is empty"),
+    ("{not json\n", "line 1 is not JSON"),
+    ('{"format": 99}\n', "is trace format 99; this graphsim reads formats 1, 2; upgrade graphsim"),
+    ('[1, 2]\n', "line 1 is not a trace header"),
+    ('{"format": 2, "scenario": "g", "params": {}, "seed": "0", "until": 1}\n', "header field 'seed' must be int"),
+    ('{"format": 2, "scenario": 3, "params": {}, "seed": 0, "until": 1}\n', "'scenario' must be str or null"),
+    ('{"format": true, "seed": 0}\n', "format must be an int"),
+    (HEADER + "\n[1]\n", "line 2 is not an event object"),
+    (HEADER + "\n" + "[" * 100_000 + "\n", "line 2 is nested too deeply"),
+    (HEADER + '\n{"seq": 0, "t": "0", "kind": "k", "node": "n", "entity": "e"}\n',
+     "line 2: event field 't' must be int"),
+    (HEADER + "\n" + EVENT + "\n", "truncated at line 3: it has no end line"),
+    (HEADER + "\n" + EVENT, "truncated at line 2 (it ends mid-line)"),
+    (HEADER + "\n" + EVENT + '\n{"end": {"events": 5, "digest": "x"}}\n', "line 3: the end line says"),
+    (HEADER + '\n{"end": {"events": 0, "digest": "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"}}\n'
+     + EVENT + "\n", "lines after its end line"),
+])
+def test_malformed_traces_get_one_line_naming_the_line(tmp_path, text, message):
+    path = tmp_path / "bad.jsonl"
+    path.write_text(text)
+    with pytest.raises(GraphsimError, match=message.replace("(", r"\(").replace(")", r"\)").replace("[", r"\[")):
+        read_jsonl(path)
+
+
+def test_a_missing_trace_and_dev_zero(tmp_path):
+    with pytest.raises(GraphsimError, match="cannot read trace"):
+        read_jsonl(tmp_path / "missing.jsonl")
+    if os.path.exists("/dev/zero"):
+        with pytest.raises(GraphsimError, match="line 1 is longer than"):
+            read_jsonl("/dev/zero")
+
+
+def test_format_1_traces_are_still_read(tmp_path):
+    path = tmp_path / "old.jsonl"
+    path.write_text(HEADER.replace('"format": 2', '"format": 1') + "\n" + EVENT + "\n")
+    header, events = read_jsonl(path)
+    assert header["format"] == 1 and events[0]["kind"] == "create"
+
+
+def test_a_streaming_recorder_writes_header_and_end_line(tmp_path):
+    path = tmp_path / "s.jsonl"
+    with open(path, "w") as f:
+        rec = Recorder(keep=False, stream=f, header={"scenario": None, "params": {}, "seed": 1, "until": 1.0})
+        world = World(seed=1, instruments=[rec])
+        world.create_node("a").create_timer(0.1, lambda: None)
+        world.run(until=1.0)
+        rec.finish()
+    header, events = read_jsonl(path)
+    assert header["seed"] == 1 and len(events) == len(rec) > 0
+
+
+def test_writing_a_trace_is_atomic_and_refuses_inputs(tmp_path):
+    from graphsim.observe.trace import write_trace_file
+
+    target = tmp_path / "t.jsonl"
+    header = {"scenario": "x", "params": {}, "seed": 0, "until": 1.0}
+
+    def lines():
+        yield EVENT
+        raise RuntimeError("the run died mid-write")
+
+    with pytest.raises(RuntimeError):
+        write_trace_file(target, header, lines())
+    assert list(tmp_path.iterdir()) == []  # nothing half-written is left, under any name
+    program = tmp_path / "prog.py"
+    program.write_text("print('hi')\n")
+    with pytest.raises(GraphsimError, match="refusing to write the trace over"):
+        write_trace_file(program, header, [EVENT], protect=[program])
+    assert program.read_text() == "print('hi')\n"
+    with pytest.raises(GraphsimError, match="needs a file name"):
+        write_trace_file("", header, [EVENT])
+    with pytest.raises(GraphsimError, match="is a directory"):
+        write_trace_file(tmp_path, header, [EVENT])
 
 
 @pytest.mark.parametrize("hashseed, scenario", [("0", "late-joiner"), ("12345", "late-joiner"),

@@ -12,6 +12,7 @@ simulated time and the traceback; its nodes crash and the others run on.
 from __future__ import annotations
 
 import builtins
+import hashlib
 import os
 import shlex
 import sys
@@ -28,7 +29,7 @@ from graphsim.compat.rclpy.executors import ExternalShutdownException
 from graphsim.compat.watchdog import EXIT_STUCK, LaunchStuck, Watchdog
 from graphsim.errors import GraphsimError
 from graphsim.logs import LogRecord
-from graphsim.observe.trace import Recorder
+from graphsim.observe.trace import Recorder, make_header
 from graphsim.world import World
 
 _GRAPHSIM_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -55,6 +56,18 @@ class LaunchResult:
     ended_at: float
     failures: list[str] = field(default_factory=list)
     stuck: str | None = None  # the watchdog's one line, when a program kept simulated time from moving
+    commands: list[str] = field(default_factory=list)  # as given: "prog.py args"
+    sources: list[tuple[str, str]] = field(default_factory=list)  # (path, sha256 of its content) per program
+
+    def header(self) -> dict[str, Any]:
+        """The trace header: each program's command line and the hash of the file it ran, so that a replay
+        can check it runs the same code (it never runs code the user did not name)."""
+        return make_header(scenario=None, params={}, seed=self.seed, until=self.until, programs=[
+            {"command": c, "sha256": h} for c, (_, h) in zip(self.commands, self.sources, strict=True)])
+
+    def write_trace(self, path: str) -> None:
+        """The trace, atomically; never over one of the programs' own files."""
+        self.trace.write_jsonl(path, self.header(), protect=[p for p, _ in self.sources])
 
     @property
     def exit_code(self) -> int:
@@ -151,6 +164,8 @@ def launch(
     echo: bool = True,
     wall_timeout: float | None = DEFAULT_WALL_TIMEOUT,
     hard_exit: bool = False,
+    recorder: Recorder | None = None,
+    keep_logs: bool = True,
 ) -> LaunchResult:
     """Run rclpy programs ("prog.py args") together in one simulated world until `until` seconds.
 
@@ -168,13 +183,18 @@ def launch(
     cwd = os.getcwd()
     parsed = [parse_command(c, cwd) for c in commands]
     sources = []
+    hashes = []
     for path, _ in parsed:
-        with open(path, encoding="utf-8") as f:
-            sources.append(compile(f.read(), path, "exec"))
-    recorder = Recorder()
+        with open(path, "rb") as f:
+            data = f.read()
+        hashes.append((path, hashlib.sha256(data).hexdigest()))
+        sources.append(compile(data, path, "exec"))
+    if recorder is None:
+        recorder = Recorder()
     out = stdout or sys.stdout
+    # The result has every log line unless told otherwise (a replay keeps none: it only compares).
     world = World(seed=seed, instruments=[recorder], log_stream=out if echo else None,
-                  log_history=None)  # the result has every log line (the trace holds them all anyway)
+                  log_history=None if keep_logs else 0)
     programs: list[Program] = []
     done = {"n": 0}
 
@@ -223,7 +243,8 @@ def launch(
                         prog.status, prog.exit_code = "stuck", EXIT_STUCK
                 world.close()
                 return LaunchResult(programs, list(world.logs), recorder, float(until), seed, world.now,
-                                    [p.name for p in programs if p.status == "failed"], stuck=stuck)
+                                    [p.name for p in programs if p.status == "failed"], stuck=stuck,
+                                    commands=list(commands), sources=hashes)
             # The end of the launch: what Ctrl-C does to each program still running.
             for prog in programs:
                 if prog.status == "running":
@@ -240,4 +261,4 @@ def launch(
         sys.argv = saved_argv
         sys.path[:] = saved_path
     return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,
-                        [p.name for p in programs if p.status == "failed"])
+                        [p.name for p in programs if p.status == "failed"], commands=list(commands), sources=hashes)

@@ -93,8 +93,13 @@ def _parser() -> _Parser:
     launch.add_argument("--wall-timeout", type=_seconds_or_off, default=60.0, metavar="SECONDS",
                         help="stop the launch (exit 124) when a program stuck in pure Python keeps simulated time "
                              "from moving for this many wall seconds; 0 never does (default 60)")
-    replay = sub.add_parser("replay", help="re-run a trace's scenario and compare (exit 0 identical, 1 diverged)")
+    replay = sub.add_parser("replay", help="re-run a trace's scenario or programs and compare (exit 0 identical, "
+                                           "1 diverged)")
     replay.add_argument("file")
+    replay.add_argument("programs", nargs="*", metavar='"prog.py args"',
+                        help="for a launch's trace: the programs to run (a trace never runs code by itself)")
+    replay.add_argument("--programs-from-trace", action="store_true",
+                        help="run the command lines the trace lists, once each file's sha256 matches the recorded one")
     bench = sub.add_parser("bench", help="measure graphsim's speed against a hand-written SimPy model")
     bench.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     bench.add_argument("--quick", action="store_true",
@@ -165,7 +170,9 @@ def _dispatch(args: argparse.Namespace) -> int:
         print(render(result.world, args.format))
         return 0
     if args.command == "replay":
-        return _replay(args.file)
+        from graphsim.tools.replay import replay
+
+        return replay(args.file, args.programs, programs_from_header=args.programs_from_trace)
     if args.command == "launch":
         return _launch(args)
     if args.command == "bench":
@@ -181,6 +188,8 @@ def _run(args: argparse.Namespace) -> int:
     from graphsim.tools.explain import explain_run
     from graphsim.tools.scenario import run_scenario
 
+    if args.trace is not None and not args.trace:
+        raise GraphsimError("--trace needs a file name, got ''; e.g. --trace run.jsonl")
     result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until)
     if args.trace:
         result.write_trace(args.trace)
@@ -281,46 +290,13 @@ def _print_human(result: Any, story: list[str]) -> None:
 
 def _launch(args: argparse.Namespace) -> int:
     from graphsim.compat.launcher import launch
-    from graphsim.observe.trace import make_header
 
+    if args.trace is not None and not args.trace:
+        raise GraphsimError("--trace needs a file name, got ''; e.g. --trace run.jsonl")
     result = launch(args.programs, until=args.until, seed=args.seed, wall_timeout=args.wall_timeout,
                     hard_exit=True)
     if result.stuck is not None:
         print(f"graphsim: launch stopped: {result.stuck}", file=sys.stderr)
     if args.trace:
-        result.trace.write_jsonl(args.trace, make_header(scenario=None, params={}, seed=args.seed,
-                                                         until=args.until, programs=list(args.programs)))
+        result.write_trace(args.trace)
     return result.exit_code
-
-
-def _replay(path: str) -> int:
-    from graphsim.observe.trace import read_jsonl
-    from graphsim.tools.scenario import run_scenario
-
-    header, events = read_jsonl(path)
-    if header.get("programs"):  # a launch: run the same programs again (from the current folder)
-        import io
-
-        from graphsim.compat.launcher import launch
-
-        sink = io.StringIO()
-        launched = launch(header["programs"], until=float(header["until"]), seed=int(header["seed"]),
-                          stdout=sink, stderr=sink, echo=False)
-        fresh, digest = launched.trace.events(), launched.trace.digest()
-    elif header.get("scenario"):
-        result = run_scenario(header["scenario"], header.get("params") or {}, seed=int(header["seed"]),
-                              until=float(header["until"]))
-        fresh = result.trace.events() if result.trace else []
-        digest = result.digest() or ""
-    else:
-        raise GraphsimError(f"trace {path!r} names neither a scenario nor programs, so there is nothing to re-run")
-    for i, (a, b) in enumerate(zip(events, fresh, strict=False)):
-        if a != b:
-            print(f"diverged at event {i} (t={a.get('t')} ns): recorded {json.dumps(a, sort_keys=True)}")
-            print(f"{' ' * len(f'diverged at event {i} ')}now      {json.dumps(b, sort_keys=True)}")
-            return 1
-    if len(events) != len(fresh):
-        print(f"diverged: recorded {len(events)} events, the re-run has {len(fresh)}")
-        return 1
-    print(f"identical: {len(events)} events, digest {digest}")
-    return 0

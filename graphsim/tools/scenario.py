@@ -179,8 +179,10 @@ def run_scenario(
     seed: int = 0,
     until: float | None = None,
     trace: str = "full",
+    recorder: Recorder | None = None,
 ) -> ScenarioResult:
-    """Build and run a scenario; trace='full' keeps every event, 'stats' only counters."""
+    """Build and run a scenario; trace='full' keeps every event, 'stats' only counters; a `recorder` of
+    your own (e.g. a streaming one) replaces the default."""
     sc = load_scenario(scenario) if isinstance(scenario, str) else scenario
     values = sc.resolve_params(params or {})
     if trace not in ("full", "stats"):
@@ -190,7 +192,8 @@ def run_scenario(
     horizon = sc.until if until is None else until
     if isinstance(horizon, bool) or not isinstance(horizon, (int, float)) or not math.isfinite(horizon) or horizon <= 0:
         raise ScenarioError(f"until must be seconds > 0, got {horizon!r}")
-    recorder = Recorder() if trace == "full" else None
+    if recorder is None and trace == "full":
+        recorder = Recorder()
     world = World(seed=seed, instruments=[recorder] if recorder is not None else [])
     built = sc.build(world, **values)
     world.run(until=float(horizon))

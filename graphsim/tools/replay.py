@@ -1,0 +1,144 @@
+"""Layer 7: `graphsim replay`: re-run what a trace records and compare, line by line.
+
+A trace is data: replaying a scenario's trace runs graphsim's own scenario of
+that name; a launch's trace runs only programs the user names on the command
+line, or, with `programs_from_trace`, the command lines the header lists once
+each file's sha256 matches the one recorded. The fresh run streams its lines
+into a comparison with the file's (its canonical text: `1` and `true`, or
+`100000000` and `100000000.0`, differ), so memory stays bounded.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shlex
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+
+from graphsim.errors import GraphsimError
+from graphsim.observe.trace import Recorder, TraceReader
+
+
+class ReplayError(GraphsimError, ValueError):
+    """A trace that cannot be replayed as asked."""
+
+
+@dataclass
+class Divergence:
+    line: int  # in the recorded file
+    recorded: str | None  # None: the recorded trace had ended
+    fresh: str | None  # None: the re-run had ended
+
+
+class _Comparison:
+    """The stream a fresh Recorder writes to: each line is checked against the next recorded one."""
+
+    def __init__(self, recorded: Iterator[tuple[int, str, dict[str, object]]]) -> None:
+        self._recorded = recorded
+        self.first: Divergence | None = None
+        self.fresh_count = 0
+        self._last_line = 1
+
+    def write(self, text: str) -> int:
+        for line in text.splitlines():
+            self.fresh_count += 1
+            if self.first is not None:
+                continue  # the first divergence is what counts; keep counting
+            item = next(self._recorded, None)
+            if item is None:
+                self.first = Divergence(self._last_line + 1, None, line)
+                continue
+            self._last_line = item[0]
+            if item[1] != line:
+                self.first = Divergence(item[0], item[1], line)
+        return len(text)
+
+    def finish(self) -> int:
+        """After the re-run: what the recorded trace still has (all of it is checked, to its end line)."""
+        rest = 0
+        for lineno, text, _ in self._recorded:
+            if self.first is None:
+                self.first = Divergence(lineno, text, None)
+            rest += 1
+        return rest
+
+
+def programs_from_trace(header: dict[str, object], *, say: Callable[[str], None]) -> list[str]:
+    """The header's command lines, once every program file's content matches its recorded sha256."""
+    programs = header.get("programs")
+    assert isinstance(programs, list)
+    commands: list[str] = []
+    for entry in programs:
+        if not isinstance(entry, dict):
+            raise ReplayError("this trace (format 1) records no hashes of its programs, so it cannot say which "
+                              "files to trust; name the programs: graphsim replay TRACE \"prog.py args\" ...")
+        command, expected = str(entry["command"]), str(entry["sha256"])
+        path = shlex.split(command)[0] if command.strip() else ""
+        try:
+            with open(path, "rb") as f:
+                actual = hashlib.sha256(f.read()).hexdigest()
+        except OSError as exc:
+            raise ReplayError(f"program {path!r} named by the trace cannot be read ({exc.strerror}); run replay from "
+                              "the folder the launch ran in, or name the programs yourself") from None
+        if actual != expected:
+            raise ReplayError(f"program {path!r} is not the file the trace recorded (sha256 {actual[:12]}..., "
+                              f"recorded {expected[:12]}...); refusing to run it; name the programs yourself to "
+                              "replay them anyway")
+        commands.append(command)
+    for command in commands:
+        say(f"running {command}")
+    return commands
+
+
+def replay(path: str, programs: Sequence[str] = (), *, programs_from_header: bool = False,
+           say: Callable[[str], None] = print) -> int:
+    """Re-run the trace at `path` and compare: 0 identical, 1 diverged (said in words through `say`)."""
+    with TraceReader(path, strict_end=False) as reader:
+        header = reader.header
+        comparison = _Comparison(iter(reader))
+        fresh = Recorder(keep=False, stream=comparison)  # type: ignore[arg-type]
+        seed, until = int(header["seed"]), float(header["until"])
+        if header.get("programs"):
+            if programs:
+                commands = list(programs)
+            elif programs_from_header:
+                commands = programs_from_trace(header, say=say)
+            else:
+                listed = " ".join(shlex.quote(str(p["command"] if isinstance(p, dict) else p))
+                                  for p in header["programs"])  # type: ignore[attr-defined]
+                raise ReplayError("this is a launch's trace, and a trace never runs code by itself: name the "
+                                  f"programs (graphsim replay {path} {listed}) or pass --programs-from-trace, "
+                                  "which checks each file's hash first")
+            from graphsim.compat.launcher import launch
+
+            with open(os.devnull, "w") as sink:
+                launch(commands, until=until, seed=seed, stdout=sink, stderr=sink, echo=False, recorder=fresh,
+                       keep_logs=False)
+        elif header.get("scenario"):
+            if programs:
+                raise ReplayError("this is a scenario's trace: it re-runs graphsim's own scenario, with no programs")
+            from graphsim.tools.scenario import run_scenario
+
+            params = header.get("params") or {}
+            run_scenario(str(header["scenario"]), params, seed=seed, until=until,  # type: ignore[arg-type]
+                         recorder=fresh)
+        else:
+            raise ReplayError(f"trace {path!r} names neither a scenario nor programs, so there is nothing to re-run")
+        comparison.finish()
+        if reader.end_mismatch:
+            say(f"note: {reader.end_mismatch}")
+        first = comparison.first
+        if first is None:
+            say(f"identical: {reader.events} events, digest {fresh.digest()}")
+            return 0
+        if first.recorded is None:
+            say(f"diverged after line {first.line - 1}: the recorded trace ends there; the re-run goes on with "
+                f"{first.fresh}")
+        elif first.fresh is None:
+            say(f"diverged at line {first.line}: the re-run ended; the trace goes on with {first.recorded}")
+        else:
+            say(f"diverged at line {first.line}: recorded {first.recorded}")
+            say(f"{' ' * len(f'diverged at line {first.line}: ')}now      {first.fresh}")
+        say(f"recorded {reader.events} events, the re-run {comparison.fresh_count}")
+        return 1
