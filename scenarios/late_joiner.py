@@ -22,8 +22,10 @@ until = 5.0
 def build(world: World, *, depth: int, early: int, pub_durability: str, join_at: float) -> dict[str, Any]:
     node = world.create_node("map_server")
     pub = node.create_publisher(Int32, "map", QoSProfile(depth=depth, durability=_DUR[pub_durability]))
+    # The early messages are spread over [0, join_at): all published before anyone subscribes (with
+    # join_at=0 they come first at t=0, scheduled before the join).
     for i in range(early):
-        world.call_at(0.1 * i, lambda i=i: pub.publish(Int32(data=i)))
+        world.call_at(join_at * i / early, lambda i=i: pub.publish(Int32(data=i)))
     got: dict[str, list[int]] = {"transient_local": [], "volatile": []}
 
     def join() -> None:
@@ -41,9 +43,10 @@ def check(result: ScenarioResult) -> dict[str, bool]:
     p = result.params
     got = result.built["got"]
     early, depth = int(p["early"]), int(p["depth"])
+    joined = result.until > float(p["join_at"])
     late_new = [100] if result.until > float(p["join_at"]) + 1.0 else []
     if p["pub_durability"] == "transient_local":
-        replay = list(range(max(0, early - depth), early))
+        replay = list(range(max(0, early - depth), early)) if joined else []
         return {
             "a TRANSIENT_LOCAL late joiner gets the last depth messages, then new ones": got["transient_local"]
             == replay + late_new,

@@ -103,3 +103,47 @@ def test_graph_formats(capsys, fmt, marker):
 def test_python_dash_m_entry_point():
     p = gs("list")
     assert p.returncode == 0 and "late-joiner" in p.stdout
+
+
+def test_a_failing_check_fails_the_command(monkeypatch, capsys):
+    import scenarios.greeting as greeting
+
+    monkeypatch.setattr(greeting, "check", lambda result: {"an impossible lesson": False})
+    assert main(["run", "greeting"]) == 1
+    assert "[FAILED] an impossible lesson" in capsys.readouterr().out
+    assert main(["run", "greeting", "--json"]) == 1
+
+
+def test_graphsims_own_bug_is_a_traceback_and_exit_70(monkeypatch, capsys):
+    import graphsim.tools.scenario as sc
+
+    def broken(*args, **kwargs):
+        raise KeyError("an internal slip")
+
+    monkeypatch.setattr(sc, "run_scenario", broken)
+    assert main(["run", "greeting"]) == 70
+    err = capsys.readouterr().err
+    assert "Traceback" in err and "this is a bug in graphsim" in err
+
+
+def test_version_and_a_closed_pipe():
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "graphsim", "--version"], capture_output=True, text=True)
+    assert done.returncode == 0 and done.stdout.startswith("graphsim ")
+    piped = subprocess.run(f"{sys.executable} -m graphsim list | head -1", shell=True, capture_output=True,
+                           text=True)
+    assert piped.stderr == "" and len(piped.stdout.splitlines()) == 1
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["run", "greeting", "--until", "1e308"], "until must be at most"),
+    (["run", "slow-subscriber", "-p", "cost_s=1e300"], "must be at most"),
+    (["run", "slow-subscriber", "-p", f"depth={2**63}"], "QoS depth must be in [0, 2147483647]"),
+    (["run", "greeting", "--trace", ""], "--trace needs a file name"),
+])
+def test_bad_numbers_get_one_line(args, fragment, capsys):  # the hostile inputs
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and fragment in err and "Traceback" not in err

@@ -78,3 +78,23 @@ def test_finished_threads_are_forgotten():
     node.create_timer(0.01, lambda: sleep(0.001))  # a blocking callback: it keeps a driver while it sleeps
     world.run(until=10.0)
     assert len(world.kernel.threads) < 64
+
+
+def test_endpoints_destroyed_all_along_stay_bounded_and_counted():  # the topics.retired
+    from graphsim.transport.topics import RETIRED_PER_TOPIC
+
+    world = World()
+    talker = world.create_node("talker")
+    node = world.create_node("churn")
+    pub = talker.create_publisher(Int32, "t", 10)
+    talker.create_timer(0.01, lambda: pub.publish(Int32()))
+
+    def churn() -> None:
+        sub = node.create_subscription(Int32, "t", lambda m: None, 10)
+        world.call_at(world.now + 0.05, lambda: node.destroy_subscription(sub))
+
+    node.create_timer(0.1, churn)
+    world.run(until=60.0)
+    assert len(world.topics.topics["/t"].retired) == RETIRED_PER_TOPIC
+    topic = world.statistics().topics["/t"]
+    assert topic.taken > 500 and topic.received >= topic.taken  # counts of folded endpoints are kept

@@ -16,7 +16,7 @@ GOLDEN = {
     "slow-subscriber": "a5c63756771af34eb3fcbf2c52c8372d56245f0cd770fd3d8724e4ec20679325",
     "no-subscriber": "16dc9e7b40084da436d361a7a2ceb72bd236edcc79f0ba540fe2e8cf4dbd2bf4",
     "qos-mismatch": "9fc6f0f91f7fa59d12d131905dc14a019026133f5aa2f2091433e37ebe529661",
-    "late-joiner": "9c541b257fbbb2056263cd810f32952b8e8ddbc301cbf1734467c70b948ae6b9",
+    "late-joiner": "25155125d48ec85e14d411352529e5855d761403a32d84193a64349a5eea7252",
 }
 
 
@@ -93,3 +93,12 @@ def test_bad_scenario_input():
         run_scenario("slow-subscriber", {"history": "fifo"})
     with pytest.raises(ScenarioError, match="until must be seconds > 0"):
         run_scenario("greeting", until=-1)
+
+
+@pytest.mark.parametrize("params", [
+    {"early": 30}, {"join_at": 0.0}, {"join_at": 7.0}, {"early": 0}, {"depth": 50, "early": 3},
+    {"pub_durability": "volatile", "join_at": 0.0}, {"early": 100, "join_at": 0.5, "depth": 1},
+])
+def test_late_joiner_holds_for_valid_parameters(params):  # its checks used to fail for early=30, join_at=0
+    result = run_scenario("late-joiner", params)
+    assert result.ok, result.checks

@@ -200,7 +200,7 @@ def _run(args: argparse.Namespace) -> int:
         print(json.dumps(_run_json(result, story), sort_keys=True))
     else:
         _print_human(result, story)
-    return 0
+    return 0 if result.ok else 1  # a failed check fails the command
 
 
 def _run_json(result: Any, story: list[str]) -> dict[str, Any]:

@@ -199,23 +199,44 @@ class LivelinessMonitor(_Watchdog):
             self._kernel.call_at(self._kernel.now + self.period, lambda _: self._lose() if self.alive else None)
 
 
+RETIRED_PER_TOPIC = 100  # destroyed endpoints a topic keeps whole; older ones are folded into its counts
+
+
 class Topic:
-    __slots__ = ("name", "publishers", "subscriptions", "type_name")
+    __slots__ = ("_folded", "_folded_dropped", "name", "publishers", "retired", "subscriptions", "type_name")
 
     def __init__(self, name: str, type_name: str) -> None:
         self.name = name
         self.type_name = type_name
         self.publishers: list[Publisher] = []
         self.subscriptions: list[Subscription] = []
+        # Destroyed endpoints: the latest whole (their statistics), the rest only counted, so a run that
+        # creates and destroys endpoints all along stays bounded and its topic totals stay exact.
+        self.retired: deque[Publisher | Subscription] = deque()
+        self._folded = [0, 0, 0, 0]  # published, sent, received, taken
+        self._folded_dropped: dict[str, int] = {}
+
+    def retire(self, endpoint: Publisher | Subscription) -> None:
+        self.retired.append(endpoint)
+        if len(self.retired) > RETIRED_PER_TOPIC:
+            old = self.retired.popleft()
+            folded = self._folded
+            if isinstance(old, Publisher):
+                folded[0] += old.published
+                folded[1] += old.sent_count
+            else:
+                folded[2] += old.received
+                folded[3] += old.taken
+            merge_counts(self._folded_dropped, old.dropped)
 
     def statistics(self) -> TopicStatistics:
-        dropped: dict[str, int] = {}
-        published = sent = received = taken = 0
-        for pub in self.publishers:
+        dropped = dict(self._folded_dropped)
+        published, sent, received, taken = self._folded
+        for pub in (*self.publishers, *(e for e in self.retired if isinstance(e, Publisher))):
             published += pub.published
             sent += pub.sent_count
             merge_counts(dropped, pub.dropped)
-        for sub in self.subscriptions:
+        for sub in (*self.subscriptions, *(e for e in self.retired if isinstance(e, Subscription))):
             received += sub.received
             taken += sub.taken
             merge_counts(dropped, sub.dropped)
@@ -241,10 +262,13 @@ class TopicGraph:
         self.max_samples = max_samples  # DDS resource limits: a KEEP_ALL writer or reader history holds at most this
         self.max_blocking_ns = max_blocking_ns  # how long a RELIABLE writer's publish() waits for room
         self.topics: dict[str, Topic] = {}
-        # Endpoints keep their stats after they are destroyed or their topic empties.
-        self.retired: list[Publisher | Subscription] = []
         self.link_rules: list[LinkRule] = [] if link_rules is None else link_rules
         self._next_gid = 1
+
+    @property
+    def retired(self) -> list[Publisher | Subscription]:
+        """Destroyed endpoints still kept whole (the latest RETIRED_PER_TOPIC of each topic)."""
+        return [e for topic in self.topics.values() for e in topic.retired]
 
     def new_gid(self) -> int:
         gid = self._next_gid
@@ -329,7 +353,7 @@ class TopicGraph:
                 pub._connections = [c for c in pub._connections if c.sub is not endpoint]
                 pub._incompatible = [(s, r) for s, r in pub._incompatible if s is not endpoint]
                 pub._refresh_size_need()
-        self.retired.append(endpoint)
+        topic.retire(endpoint)
 
     def _match(self, pub: Publisher, sub: Subscription, *, late_subscriber: bool) -> None:
         k = self.kernel
