@@ -473,8 +473,10 @@ class Node:
         from graphsim.qos import qos_profile_parameter_events, qos_profile_rosout_default
 
         events = self.create_publisher(rcl.ParameterEvent, "/parameter_events", qos_profile_parameter_events)
+        events._snapshot = False  # built afresh for each change
         self._parameters._publish_event = events.publish
         self._rosout = self.create_publisher(rcl.Log, "/rosout", qos_profile_rosout_default)
+        self._rosout._snapshot = False  # built afresh for each log line
         self._logger = self._logger.__class__(self._logger.name, _RosoutSink(self._world, self),
                                               self._logger.get_effective_level())
         store = self._parameters

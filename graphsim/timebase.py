@@ -16,6 +16,8 @@ def _ns(seconds: float, nanoseconds: int, what: str) -> int:
     """seconds + nanoseconds as int nanoseconds; NaN, infinity and values past int64 are refused."""
     if isinstance(seconds, float) and not math.isfinite(seconds):
         raise InvalidArgumentError(f"{what} seconds must be finite, got {seconds!r}; use 0 for 'unspecified'")
+    if abs(seconds) > MAX_NS / NS_PER_S:
+        raise InvalidArgumentError(f"{what} of {seconds!r} s is outside int64 nanoseconds (about +-292 years)")
     ns = round(seconds * NS_PER_S) + int(nanoseconds)
     if not -MAX_NS - 1 <= ns <= MAX_NS:
         raise InvalidArgumentError(f"{what} of {ns} ns is outside int64 nanoseconds (about +-292 years)")

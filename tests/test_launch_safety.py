@@ -139,3 +139,46 @@ def test_the_cli_says_it_in_one_line_and_exits_124(tmp_path, capsys, monkeypatch
     assert main(["launch", "--until", "2", "--wall-timeout", "0.3", "busy.py"]) == 124
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("graphsim: launch stopped: program busy.py")
+
+
+BLOCKED_PUBLISHER = """
+import rclpy
+from rclpy._rclpy_pybind11 import RCLError
+from rclpy.impl.implementation_singleton import rclpy_implementation
+from rclpy.qos import HistoryPolicy, QoSProfile
+from std_msgs.msg import Int32
+
+assert rclpy_implementation.RCLError is RCLError
+rclpy.init()
+node = rclpy.create_node("flood")
+pub = node.create_publisher(Int32, "t", QoSProfile(history=HistoryPolicy.KEEP_ALL))
+for _ in range(10):
+    rclpy.spin_once(node, timeout_sec=0.01)  # let the slow subscriber appear
+sent = 0
+try:
+    while True:
+        pub.publish(Int32(data=sent))
+        sent += 1
+except RCLError as exc:
+    node.get_logger().info(f"after {sent}: {str(exc).split(' on ')[0]}")
+"""
+
+STUCK_SUBSCRIBER = """
+import time
+import rclpy
+from rclpy.qos import HistoryPolicy, QoSProfile
+from std_msgs.msg import Int32
+
+rclpy.init()
+node = rclpy.create_node("stuck")
+node.create_subscription(Int32, "t", lambda m: time.sleep(100), QoSProfile(history=HistoryPolicy.KEEP_ALL))
+rclpy.spin(node)
+"""
+
+
+def test_a_full_reliable_writer_raises_rclerror_in_a_program(tmp_path):  # ROS2-BEHAVIOUR A4
+    _, logs, out = run_programs(tmp_path, {"flood.py": BLOCKED_PUBLISHER, "stuck.py": STUCK_SUBSCRIBER},
+                                     ["stuck.py", "flood.py"], until=5)
+    mine = [(round(t, 3), text) for t, name, text in logs if name == "flood"]
+    # max_samples (5000) in the reader history and 5000 held back by the writer, then 0.1 s of blocking.
+    assert mine == [(0.2, "after 10001: Failed to publish: cannot publish data")], out

@@ -157,3 +157,38 @@ def test_parameter_events_are_snapshots():  # ROS2-BEHAVIOUR G4
     world.run(until=1.0)
     values = [e.changed_parameters[0].value.double_value for e in events if e.changed_parameters]
     assert values == [2.0, 3.0]
+
+
+def test_a_user_changing_the_action_status_array_changes_nothing_for_others():
+    # graphsim publishes status arrays without a copy (built afresh); any user reader still gets its own.
+    from graphsim.msgs.action_msgs import GoalStatusArray
+    from graphsim.qos import qos_profile_action_status_default
+
+    world = World()
+
+    def execute(gh):
+        from graphsim import sleep
+
+        sleep(0.5)
+        gh.succeed()
+        return Fibonacci.Result()
+
+    ActionServer(world.create_node("server"), Fibonacci, "fib", execute)
+    client = ActionClient(world.create_node("client"), Fibonacci, "fib")
+    seen: list[list[int]] = []
+
+    def vandal(msg: GoalStatusArray) -> None:
+        for status in msg.status_list:
+            status.status = 99
+
+    world.create_node("vandal").create_subscription(GoalStatusArray, "/fib/_action/status", vandal,
+                                                    qos_profile_action_status_default)
+    world.create_node("watcher").create_subscription(
+        GoalStatusArray, "/fib/_action/status", lambda m: seen.append([s.status for s in m.status_list]),
+        qos_profile_action_status_default)
+    handles = []
+    world.call_at(0.0, lambda: client.send_goal_async(Fibonacci.Goal(order=1)).add_done_callback(
+        lambda f: handles.append(f.result())))
+    world.run(until=2.0)
+    assert 99 not in [s for statuses in seen for s in statuses] and seen[-1] == [4]
+    assert handles[0].status == 4  # the client's own view (STATUS_SUCCEEDED)

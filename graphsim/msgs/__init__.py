@@ -211,9 +211,12 @@ def _make_copy(cls: type[Message], fields: dict[str, str]) -> Callable[[Message]
     for name in fields:
         if not name.isidentifier() or keyword.iskeyword(name):
             raise MessageFieldError(f"{cls._type} field name {name!r} is not an identifier; use e.g. 'my_field'")
-    body = "".join(f"    put(new, {name!r}, {_copy_expr(name, ros)})\n" for name, ros in fields.items())
+    # Each field is stored through its slot's own descriptor: no lookup by name, no __setattr__ checks.
+    body = "".join(f"    set_{i}(new, {_copy_expr(name, ros)})\n" for i, (name, ros) in enumerate(fields.items()))
     source = f"def _copy(self):\n    new = make(cls)\n{body}    return new\n"
-    namespace: dict[str, Any] = {"make": object.__new__, "put": object.__setattr__, "cls": cls}
+    namespace: dict[str, Any] = {"make": object.__new__, "cls": cls}
+    for i, name in enumerate(fields):
+        namespace[f"set_{i}"] = cls.__dict__[name].__set__
     exec(compile(source, f"<graphsim copy of {cls._type}>", "exec"), namespace)
     copy: Callable[[Message], Message] = namespace["_copy"]
     return copy

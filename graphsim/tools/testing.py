@@ -52,8 +52,14 @@ def graph_specs(*, max_nodes: int = 4, max_topics: int = 3) -> Any:
         "topic": topics, "latency": st.sampled_from([0.0, 0.001, 0.01]),
         "jitter": st.sampled_from([0.0, 0.005, 0.03]), "loss": st.sampled_from([0.0, 0.2, 0.5]),
     })
+    # A link rule changed mid-run (set_link while samples are in flight): order and conservation must hold.
+    relink = st.fixed_dictionaries({
+        "at": st.sampled_from([0.05, 0.3, 0.6]), "topic": topics, "latency": st.sampled_from([0.0, 0.002, 0.05]),
+        "jitter": st.sampled_from([0.0, 0.01]), "loss": st.sampled_from([0.0, 0.3]),
+    })
     return st.fixed_dictionaries({
         "seed": st.integers(0, 2**16),
+        "relinks": st.lists(relink, max_size=2),
         "until": st.sampled_from([0.5, 1.0, 2.0]),
         "max_samples": st.integers(2, 30),
         "multi_threaded": st.lists(st.booleans(), min_size=max_nodes, max_size=max_nodes),
@@ -74,6 +80,11 @@ def build(spec: Spec) -> tuple[World, Recorder, dict[int, list[tuple[int, int]]]
     groups = {i: ReentrantCallbackGroup() for i, multi in enumerate(spec["multi_threaded"]) if multi}
     for link in spec["links"]:
         world.set_link(topic=f"/t{link['topic']}", latency=link["latency"], jitter=link["jitter"], loss=link["loss"])
+    for r in spec.get("relinks", []):
+        def relink(r: dict[str, Any] = r) -> None:
+            world.set_link(topic=f"/t{r['topic']}", latency=r["latency"], jitter=r["jitter"], loss=r["loss"])
+
+        world.call_at(r["at"], relink)
     for p in spec["publishers"]:
         node = nodes[p["node"]]
         qos = QoSProfile(depth=p["depth"], reliability=_REL[p["reliability"]], durability=_DUR[p["durability"]])

@@ -243,6 +243,7 @@ class ActionServer:
         self._feedback_pub = node.create_publisher(impl.FeedbackMessage, f"{base}/feedback",
                                                    feedback_pub_qos_profile or QoSProfile(depth=10))
         self._status_pub = node.create_publisher(GoalStatusArray, f"{base}/status", status_pub_qos_profile)
+        self._status_pub._snapshot = False  # each array is built afresh from never-changed entries
         for srv in (self._goal_srv, self._cancel_srv, self._result_srv):
             srv._attach()
         if self._kernel.tracing:
@@ -503,6 +504,7 @@ class ActionClient:
         self._feedback_sub = subscribe("feedback", impl.FeedbackMessage,
                                        feedback_sub_qos_profile or QoSProfile(depth=10), self._on_feedback)
         self._status_sub = subscribe("status", GoalStatusArray, status_sub_qos_profile, self._on_status)
+        self._status_sub._copies = False  # _on_status only reads it
         for c in (self._goal_client, self._cancel_client, self._result_client):
             c._attach()
         if self._kernel.tracing:

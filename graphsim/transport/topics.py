@@ -517,9 +517,9 @@ class Publisher:
     # Slots: publish() and the executor read these on every message.
     __slots__ = ("_blocked", "_connections", "_deadline", "_destroyed", "_event_callbacks", "_full", "_graph",
                  "_incompatible", "_incompatible_count", "_keep_last", "_kernel", "_lifespan", "_liveliness",
-                 "_needs_size", "_pipes", "_space", "_writer", "blocked", "blocked_ns", "callback_group", "dropped",
-                 "entity_id", "events", "failed", "first_ns", "gid", "last_ns", "msg_type", "owner", "published",
-                 "qos_profile", "sent_count", "topic_name", "type_name")
+                 "_needs_size", "_pipes", "_snapshot", "_space", "_writer", "blocked", "blocked_ns", "callback_group",
+                 "dropped", "entity_id", "events", "failed", "first_ns", "gid", "last_ns", "msg_type", "owner",
+                 "published", "qos_profile", "sent_count", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -553,6 +553,9 @@ class Publisher:
         self._needs_size = False
         self._destroyed = False
         self._blocked = False  # destroyed, or its node crashed: checked first on the hot path
+        # False for graphsim's own publishers of messages it builds afresh and never changes (action status,
+        # parameter events, rosout): publish() then skips the snapshot; readers still copy for the user.
+        self._snapshot = True
         self._pipes: dict[int, Pipe] = {}  # link rule index -> this writer's uplink under that rule
         # Back-pressure (A4): connections whose reader holds back max_samples of this writer's samples,
         # which fill a KEEP_ALL writer's history; publish() then blocks until there is room.
@@ -606,8 +609,11 @@ class Publisher:
         conns = self._connections
         writer = self._writer
         # The snapshot (see the module's docstring); nobody to receive it: no copy needed.
-        entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n,
-                 msg._copy() if conns or writer is not None else msg, len(conns) > 1 or writer is not None)
+        if self._snapshot:
+            entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n,
+                     msg._copy() if conns or writer is not None else msg, len(conns) > 1 or writer is not None)
+        else:  # graphsim's own message, never changed after: shared by readers, copied for any user's
+            entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg, True)
         if k.tracing:
             k.sink([now, "publish", self.owner.fqn, self.entity_id, 4, "pub", self.gid, "n", n])  # emit(), inlined
         if self._deadline is not None:
@@ -776,11 +782,11 @@ class Publisher:
 class Subscription:
     """A topic's reader: its reader history, taken by the executor one sample at a time."""
 
-    __slots__ = ("_alive_writers", "_backlog", "_connections", "_cost", "_dead_reason", "_deadline",
-                 "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel", "_limit",
-                 "_reliable", "busy_ns", "callback", "callback_group", "dropped", "entity_id", "events",
-                 "gid", "high_water", "in_flight", "latencies", "lost_count", "msg_type", "owner", "qos_profile",
-                 "received", "runs", "sent", "taken", "topic_name", "type_name")
+    __slots__ = ("_alive_writers", "_backlog", "_connections", "_copies", "_cost", "_dead_reason", "_deadline",
+                 "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel",
+                 "_lat_buffer", "_limit", "_reliable", "busy_ns", "callback", "callback_group", "dropped", "entity_id",
+                 "events", "gid", "high_water", "in_flight", "latencies", "lost_count", "msg_type", "owner",
+                 "qos_profile", "received", "runs", "sent", "taken", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -825,6 +831,8 @@ class Subscription:
         self.high_water = 0
         self.dropped: dict[str, int] = {}
         self.latencies = LatencySketch()  # publish -> take, streamed (O(1) memory)
+        self._lat_buffer = self.latencies._buffer  # what take() appends to
+        self._copies = True  # False: a graphsim-internal reader that only reads what it takes
         self.runs = 0
         self.busy_ns = 0
         self._event_callbacks = event_callbacks
@@ -916,13 +924,14 @@ class Subscription:
                 self._drop("lifespan_expired", entry)
                 continue
             self.taken += 1
-            lat = self.latencies
-            lat.add(now - entry[0])
-            if lat.full():
-                lat.fold()
+            lat = self._lat_buffer
+            lat.append(now - entry[0])
+            if len(lat) >= 4096:  # LatencySketch.BUFFER
+                self.latencies.fold()
             if k.tracing:
                 k.sink([now, "take", self.owner.fqn, self.entity_id, 4, "pub", entry[2], "n", entry[3]])
-            msg = entry[4]._copy() if entry[5] else entry[4]  # each taker of a shared snapshot its own copy
+            # Each taker of a shared snapshot gets its own copy (graphsim's own read-only readers need none).
+            msg = entry[4]._copy() if entry[5] and self._copies else entry[4]
             cost = self._cost
             return self.callback, (msg,), cost if cost.__class__ is int else cost(msg)  # type: ignore[operator]
         return None
