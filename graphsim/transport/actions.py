@@ -535,13 +535,20 @@ class ActionClient:
             callback(msg)
 
     def _on_status(self, msg: Any) -> None:
-        for status in msg.status_list:
+        handles = self._handles
+        left = len(handles)
+        # The array lists every goal the server keeps (F7), oldest first; this client's active goals are
+        # among the newest, so look from the end and stop once each has been seen.
+        for status in reversed(msg.status_list):
+            if not left:
+                break
             key = bytes(status.goal_info.goal_id.uuid)
-            handle = self._handles.get(key)
+            handle = handles.get(key)
             if handle is not None:
+                left -= 1
                 handle._status = status.status
                 if status.status >= S.STATUS_SUCCEEDED:  # terminal: no more updates to track (O(1) memory)
-                    del self._handles[key]
+                    del handles[key]
 
     # -- rclpy surface ---------------------------------------------------------------------------
     def server_is_ready(self) -> bool:
