@@ -386,18 +386,7 @@ class Node:
     def destroy_node(self) -> None:
         if self._destroyed:
             return
-        for pub in list(self._publishers):
-            self.destroy_publisher(pub)
-        for sub in list(self._subscriptions):
-            self.destroy_subscription(sub)
-        for timer in list(self._timers):
-            self.destroy_timer(timer)
-        for waitable in list(self._action_waitables):
-            waitable.destroy()
-        for srv in list(self._services):
-            self.destroy_service(srv)
-        for client in list(self._clients):
-            self.destroy_client(client)
+        self._destroy_entities()
         if self._executor is not None:
             self._executor.remove_node(self)
         self._destroyed = True
@@ -658,10 +647,15 @@ class Node:
         self.gone = True
         if self._kernel.tracing:
             self._kernel.emit("participant_lost", self._fqn, "node", "lease_ns", self._world.participant_lease_ns)
+        self._destroy_entities()  # the node stays in the World's statistics, marked gone
+
+    def _destroy_entities(self) -> None:
         for pub in list(self._publishers):
             self.destroy_publisher(pub)
         for sub in list(self._subscriptions):
             self.destroy_subscription(sub)
+        for timer in list(self._timers):
+            self.destroy_timer(timer)
         for waitable in list(self._action_waitables):
             waitable.destroy()
         for srv in list(self._services):

@@ -143,14 +143,12 @@ def baseline_pipeline(spec: PipelineSpec = PipelineSpec()) -> Counts:
     return model.counts()
 
 
-def graphsim_pipeline(spec: PipelineSpec = PipelineSpec(), *, trace: bool = False) -> tuple[float, Counts, int]:
-    """The pipeline as a graphsim World: (wall seconds of world.run, counts, trace events)."""
+def pipeline_world(spec: PipelineSpec, instruments: list[Any]) -> Any:
+    """The pipeline as a graphsim World, not yet run."""
     from graphsim.msgs.std_msgs import Int32
-    from graphsim.observe.trace import Recorder
     from graphsim.world import World
 
-    recorder = Recorder() if trace else None
-    world = World(instruments=[recorder] if recorder is not None else [])
+    world = World(instruments=instruments)
     talker = world.create_node("talker")
     pub = talker.create_publisher(Int32, "chatter", spec.depth)
     msg = Int32(data=1)
@@ -158,6 +156,15 @@ def graphsim_pipeline(spec: PipelineSpec = PipelineSpec(), *, trace: bool = Fals
     for i in range(spec.subscribers):
         listener = world.create_node(f"listener{i}")
         listener.create_subscription(Int32, "chatter", lambda m: None, spec.depth, cost=spec.cost_s)
+    return world
+
+
+def graphsim_pipeline(spec: PipelineSpec = PipelineSpec(), *, trace: bool = False) -> tuple[float, Counts, int]:
+    """The pipeline as a graphsim World: (wall seconds of world.run, counts, trace events)."""
+    from graphsim.observe.trace import Recorder
+
+    recorder = Recorder() if trace else None
+    world = pipeline_world(spec, [recorder] if recorder is not None else [])
     gc.collect()
     t0 = time.perf_counter()
     world.run(until=spec.until_s)
@@ -408,23 +415,13 @@ def peak_rss_mb() -> float:
 
 def stream_events(events: int, path: str) -> dict[str, Any]:
     """Run the pipeline streaming its trace to `path` until `events` events; this process's peak RSS."""
-    from graphsim.msgs.std_msgs import Int32
     from graphsim.observe.trace import Recorder
-    from graphsim.world import World
 
     start_rss = peak_rss_mb()
     t0 = time.perf_counter()
     with open(path, "w", encoding="utf-8") as out:
         recorder = Recorder(keep=False, stream=out)
-        world = World(instruments=[recorder])
-        spec = PipelineSpec()
-        talker = world.create_node("talker")
-        pub = talker.create_publisher(Int32, "chatter", spec.depth)
-        msg = Int32(data=1)
-        talker.create_timer(1.0 / spec.rate_hz, lambda: pub.publish(msg))
-        for i in range(spec.subscribers):
-            world.create_node(f"listener{i}").create_subscription(Int32, "chatter", lambda m: None, spec.depth,
-                                                                   cost=spec.cost_s)
+        world = pipeline_world(PipelineSpec(), [recorder])
         while len(recorder) < events:
             world.run(until=world.now + 10.0)
         digest = recorder.digest()
@@ -452,18 +449,7 @@ def bench_memory_growth(start_s: float = 100.0, end_s: float = 1000.0) -> dict[s
     a long run costs beyond a short one. Statistics are streamed, so it should stay near zero."""
     import tracemalloc
 
-    from graphsim.msgs.std_msgs import Int32
-    from graphsim.world import World
-
-    spec = PipelineSpec(until_s=end_s)
-    world = World()
-    talker = world.create_node("talker")
-    pub = talker.create_publisher(Int32, "chatter", spec.depth)
-    msg = Int32(data=1)
-    talker.create_timer(1.0 / spec.rate_hz, lambda: pub.publish(msg))
-    for i in range(spec.subscribers):
-        world.create_node(f"listener{i}").create_subscription(Int32, "chatter", lambda m: None, spec.depth,
-                                                              cost=spec.cost_s)
+    world = pipeline_world(PipelineSpec(until_s=end_s), [])
     t0 = time.perf_counter()
     world.run(until=start_s)  # the first stretch untraced: only what is allocated afterwards counts
     gc.collect()
