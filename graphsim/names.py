@@ -45,82 +45,157 @@ def _error(what: str) -> type[InvalidNameError]:
     return InvalidNameError
 
 
-def _token_error(token: str, start: int) -> tuple[int, str] | None:
-    if not token:
-        return start, "must not contain an empty token (no '//' and no trailing '/')"
-    if token[0].isdigit():
-        return start, f"token {token!r} must not start with a digit"
-    for i, ch in enumerate(token):
-        if not (ch.isascii() and (ch.isalnum() or ch == "_")):
-            return start + i, f"character {ch!r} is not allowed (use letters, digits and '_')"
-    return None
+def _kind(what: str) -> str:
+    """rcl's word for the name in its messages: 'topic name', 'service name', 'node name', 'namespace'."""
+    return "service name" if what.startswith("service") else "topic name" if "name" not in what else what
 
 
 def validate_node_name(name: str) -> str:
+    """rmw's node name rules (rmw_validate_node_name), with its words."""
     if not isinstance(name, str):
         raise InvalidArgumentTypeError(f"node name must be a str, got {type(name).__name__} {name!r}")
     if not name:
-        raise InvalidNodeNameError("node name", name, 0, "must not be empty")
-    err = _token_error(name, 0)
-    if err:
-        raise InvalidNodeNameError("node name", name, *err)
+        raise InvalidNodeNameError("node name", name, 0, "node name must not be empty string")
+    for i, ch in enumerate(name):
+        if not (ch.isascii() and (ch.isalnum() or ch == "_")):
+            raise InvalidNodeNameError("node name", name, i,
+                                       "node name must not contain characters other than alphanumerics or '_'")
+    if name[0].isdigit():
+        raise InvalidNodeNameError("node name", name, 0, "node name must not start with a number")
     _too_long("node name", name, NODE_NAME_MAX_LENGTH)
     return name
 
 
-def validate_namespace(namespace: str) -> str:
-    """Return the absolute form ('' and '/' mean the root)."""
+def check_namespace(namespace: str) -> None:
+    """rmw's rules for an absolute namespace (rmw_validate_namespace), with its words."""
     if not isinstance(namespace, str):
         raise InvalidArgumentTypeError(f"namespace must be a str, got {type(namespace).__name__} {namespace!r}")
-    if namespace in ("", "/"):
-        return "/"
-    ns = namespace if namespace.startswith("/") else "/" + namespace
+    problem = _absolute_problem(namespace, "namespace")
+    if problem:
+        raise InvalidNamespaceError("namespace", namespace, *problem)
+    _too_long("namespace", namespace, NAMESPACE_MAX_LENGTH)
+
+
+def validate_namespace(namespace: str) -> str:
+    """A node's namespace in its absolute form: '' means the root, and a relative one is made absolute
+    (as rcl_node_init does); then rmw's rules."""
+    if not isinstance(namespace, str):
+        raise InvalidArgumentTypeError(f"namespace must be a str, got {type(namespace).__name__} {namespace!r}")
+    ns = "/" if namespace == "" else namespace if namespace.startswith("/") else "/" + namespace
     offset = 0 if namespace.startswith("/") else -1
-    _validate_tokens("namespace", ns, 1, offset, namespace)
+    problem = _absolute_problem(ns, "namespace")
+    if problem:
+        raise InvalidNamespaceError("namespace", namespace, max(0, problem[0] + offset), problem[1])
     _too_long("namespace", ns, NAMESPACE_MAX_LENGTH)
     return ns
 
 
-def _validate_tokens(what: str, name: str, start: int, offset: int, shown: str) -> None:
-    pos = start
-    for token in name[start:].split("/"):
-        err = _token_error(token, pos)
-        if err:
-            raise _error(what)(what, shown, max(0, err[0] + offset), err[1])
-        pos += len(token) + 1
+def _absolute_problem(name: str, kind: str) -> tuple[int, str] | None:
+    """rmw's rules for a fully qualified name (topic, service) or a namespace: (index, message) or None."""
+    if not name:
+        return 0, f"{kind} must not be empty"
+    if name[0] != "/":
+        return 0, f"{kind} must be absolute, it must lead with a '/'"
+    if len(name) > 1 and name.endswith("/"):
+        return len(name) - 1, (f"{kind} must not end with a '/', unless only a '/'" if kind == "namespace"
+                               else f"{kind} must not end with a '/'")
+    for i, ch in enumerate(name):
+        if not (ch.isascii() and (ch.isalnum() or ch in "_/")):
+            return i, f"{kind} must not contain characters other than alphanumerics, '_', or '/'"
+    for i in range(len(name) - 1):
+        if name[i] == "/" and name[i + 1] == "/":
+            return i + 1, f"{kind} must not contain repeated '/'"
+        if name[i] == "/" and name[i + 1].isdigit():
+            return i + 1, f"{kind} must not have a token that starts with a number"
+    if kind != "namespace" and name == "/":
+        return 0, f"{kind} must name something below '/'"
+    return None
+
+
+def _relative_problem(name: str, kind: str) -> tuple[int, str] | None:
+    """rcl's rules for a topic or service name as written (rcl_validate_topic_name): relative, absolute or
+    private (~), with {node}, {ns} and {namespace} substitutions."""
+    if not name:
+        return 0, f"{kind} must not be empty string"
+    if name.endswith("/"):
+        return len(name) - 1, f"{kind} must not end with a forward slash"
+    open_at = -1
+    for i, ch in enumerate(name):
+        if ch == "{":
+            if open_at >= 0:
+                return i, f"{kind} must not have unmatched (unbalanced) curly braces '{{}}'"
+            open_at = i
+        elif ch == "}":
+            if open_at < 0:
+                return i, f"{kind} must not have unmatched (unbalanced) curly braces '{{}}'"
+            inner = name[open_at + 1:i]
+            for j, c in enumerate(inner):
+                if not (c.isascii() and (c.isalnum() or c == "_")):
+                    return (open_at + 1 + j,
+                            "substitution name must not contain characters other than alphanumerics or '_'")
+            if inner[:1].isdigit():
+                return open_at + 1, "substitution name must not start with a number"
+            open_at = -1
+        elif open_at >= 0:
+            continue
+        elif ch == "~":
+            if i != 0:
+                return i, f"{kind} must not have tilde '~' unless it is the first character"
+        elif not (ch.isascii() and (ch.isalnum() or ch in "_/")):
+            return i, f"{kind} must not contain characters other than alphanumerics, '_', '~', '{{', or '}}'"
+    if open_at >= 0:
+        return open_at, f"{kind} must not have unmatched (unbalanced) curly braces '{{}}'"
+    if name[0].isdigit():
+        return 0, f"{kind} token must not start with a number"
+    for i in range(len(name) - 1):
+        if name[i] == "/" and name[i + 1].isdigit():
+            return i + 1, f"{kind} token must not start with a number"
+    if name[0] == "~" and len(name) > 1 and name[1] != "/":
+        return 1, f"{kind} must not have a tilde '~' that is not followed by a forward slash '/'"
+    return None
 
 
 def validate_topic_name(name: str, *, what: str = "topic name") -> None:
-    """Validate a relative, absolute or private (~) topic or service name."""
+    """Validate a relative, absolute or private (~) topic or service name as rcl does."""
     if not isinstance(name, str):
         raise InvalidArgumentTypeError(f"{what} must be a str, got {type(name).__name__} {name!r}")
-    if not name:
-        raise _error(what)(what, name, 0, "must not be empty")
-    if name.startswith("~"):
-        if name == "~":
-            return
-        if name[1] != "/":
-            raise _error(what)(what, name, 1, "'~' must be followed by '/'")
-        _validate_tokens(what, name, 2, 0, name)
-    elif name.startswith("/"):
-        if name == "/":
-            raise _error(what)(what, name, 0, "must name something below '/'")
-        _validate_tokens(what, name, 1, 0, name)
-    else:
-        _validate_tokens(what, name, 0, 0, name)
+    problem = _relative_problem(name, _kind(what))
+    if problem:
+        raise _error(what)(what, name, *problem)
+
+
+def validate_full_topic_name(name: str, *, what: str = "topic name") -> None:
+    """Validate a fully qualified topic or service name as rmw does."""
+    if not isinstance(name, str):
+        raise InvalidArgumentTypeError(f"{what} must be a str, got {type(name).__name__} {name!r}")
+    problem = _absolute_problem(name, _kind(what))
+    if problem:
+        raise _error(what)(what, name, *problem)
+    _too_long(what, name, TOPIC_NAME_MAX_LENGTH)
+
+
+_SUBSTITUTIONS = ("node", "ns", "namespace")
 
 
 def expand_topic_name(name: str, node_name: str, namespace: str, *, what: str = "topic name") -> str:
-    """The fully qualified form of `name` for a node `node_name` in `namespace`."""
+    """The fully qualified form of `name` for a node `node_name` in `namespace` (rcl_expand_topic_name):
+    `~` is the node's own name, {node}, {ns} and {namespace} are substituted; the result must be a valid
+    fully qualified name."""
     validate_topic_name(name, what=what)
     ns = "" if namespace in ("", "/") else namespace
-    if name.startswith("/"):
-        full = name
-    elif name.startswith("~"):
-        full = f"{ns}/{node_name}{name[1:]}"
-    else:
-        full = f"{ns}/{name}"
-    _too_long(what, full, TOPIC_NAME_MAX_LENGTH)
+    full = name
+    if "{" in full:
+        for key in _SUBSTITUTIONS:
+            full = full.replace("{" + key + "}", node_name if key == "node" else ns)
+        if "{" in full:
+            at = full.index("{")
+            raise _error(what)(what, name, at, f"unknown substitution {full[at:full.index('}', at) + 1]!r}; "
+                                               "rcl knows {node}, {ns} and {namespace}")
+    if full.startswith("~"):
+        full = f"{ns}/{node_name}{full[1:]}"
+    elif not full.startswith("/"):
+        full = f"{ns}/{full}"
+    validate_full_topic_name(full, what=what)
     return full
 
 

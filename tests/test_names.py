@@ -16,21 +16,39 @@ def test_root_namespace():  # ROS2-BEHAVIOUR H8
     assert validate_namespace("robot") == "/robot"
 
 
-@pytest.mark.parametrize("bad, index", [("a//b", 2), ("2fast", 0), ("a/9b", 2), ("ta lk", 2), ("ok/", 3), ("~x", 1)])
-def test_invalid_names_show_the_position(bad, index):  # ROS2-BEHAVIOUR H8
+@pytest.mark.parametrize("bad, shown, index, rule", [
+    ("a//b", "/a//b", 3, "topic name must not contain repeated '/'"),  # found in the expanded name, as rcl does
+    ("2fast", "2fast", 0, "topic name token must not start with a number"),
+    ("a/9b", "a/9b", 2, "topic name token must not start with a number"),
+    ("ta lk", "ta lk", 2, "topic name must not contain characters other than alphanumerics, '_', '~', '{', or '}'"),
+    ("ok/", "ok/", 2, "topic name must not end with a forward slash"),
+    ("~x", "~x", 1, "topic name must not have a tilde '~' that is not followed by a forward slash '/'"),
+    ("a~b", "a~b", 1, "topic name must not have tilde '~' unless it is the first character"),
+    ("{node", "{node", 0, "topic name must not have unmatched (unbalanced) curly braces '{}'"),
+    ("{no-de}/x", "{no-de}/x", 3, "substitution name must not contain characters other than alphanumerics or '_'"),
+])
+def test_invalid_names_show_the_position_and_rcls_words(bad, shown, index, rule):  # ROS2-BEHAVIOUR H8
     with pytest.raises(InvalidNameError) as info:
         expand_topic_name(bad, "node", "/")
     err = info.value
     assert err.index == index
     lines = str(err).splitlines()
-    assert lines[1] == f" '{bad}'" and lines[2].index("^") == index + 2
+    assert lines[0].endswith(rule) and lines[1] == f" '{shown}'" and lines[2].index("^") == index + 2
+
+
+def test_substitutions():  # rcl_expand_topic_name
+    assert expand_topic_name("{node}/state", "arm", "/robot") == "/robot/arm/state"
+    assert expand_topic_name("{ns}/x", "arm", "/robot") == "/robot/x"
+    assert expand_topic_name("{namespace}/x", "arm", "/") == "/x"
+    with pytest.raises(InvalidNameError, match=r"unknown substitution '\{foo\}'"):
+        expand_topic_name("{foo}/x", "arm", "/robot")
 
 
 def test_node_factories_validate_names():  # ROS2-BEHAVIOUR H8
     world = World()
-    with pytest.raises(InvalidNameError, match="must not start with a digit"):
+    with pytest.raises(InvalidNameError, match="node name must not start with a number"):
         world.create_node("1node")
-    with pytest.raises(InvalidNameError, match="character '-'"):
+    with pytest.raises(InvalidNameError, match="node name must not contain characters other than alphanumerics"):
         world.create_node("my-node")
     node = world.create_node("n", namespace="/robot")
     from graphsim.msgs.std_msgs import String

@@ -2,17 +2,9 @@
 
 from __future__ import annotations
 
-from enum import IntEnum
-
 from graphsim.compat.program import current_program
+from graphsim.compat.rclpy.clock_type import ClockType
 from graphsim.timebase import Clock as _SimClock
-
-
-class ClockType(IntEnum):
-    UNINITIALIZED = 0
-    ROS_TIME = 1
-    SYSTEM_TIME = 2
-    STEADY_TIME = 3
 
 
 class Clock(_SimClock):

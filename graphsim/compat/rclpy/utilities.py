@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
-from graphsim.compat.rclpy import ok, try_shutdown
+from graphsim.compat.rclpy import get_default_context, ok, try_shutdown
 from graphsim.compat.rosargs import parse_ros_args
+
+RMW_IMPLEMENTATION = "rmw_graphsim"  # no DDS underneath: graphsim's own simulated middleware
+
+
+def get_rmw_implementation_identifier() -> str:
+    return RMW_IMPLEMENTATION
 
 
 def remove_ros_args(args: list[str] | None = None) -> list[str]:
@@ -12,4 +18,4 @@ def remove_ros_args(args: list[str] | None = None) -> list[str]:
     return parse_ros_args(list(sys.argv if args is None else args))[1]
 
 
-__all__ = ["ok", "remove_ros_args", "try_shutdown"]
+__all__ = ["get_default_context", "get_rmw_implementation_identifier", "ok", "remove_ros_args", "try_shutdown"]
