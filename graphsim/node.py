@@ -383,6 +383,12 @@ class Node:
         self._trace_destroy(timer.entity_id)
         return True
 
+    def __enter__(self) -> Node:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.destroy_node()
+
     def destroy_node(self) -> None:
         if self._destroyed:
             return

@@ -23,6 +23,7 @@ class Context:
         self.program = program
         self._ok = False
         self._was_init = False
+        self.destroyed = False
         self.ended_by_launch = False
         self.ros_args = RosArgs()
         self.nodes: list[Any] = []
@@ -51,6 +52,11 @@ class Context:
     def try_shutdown(self) -> None:
         if self._ok:
             self._shutdown()
+
+    def destroy(self) -> None:
+        """rclpy's Context.destroy(): release it; shut down first if it is still initialized."""
+        self.try_shutdown()
+        self.destroyed = True
 
     def _shutdown(self) -> None:
         self._ok = False

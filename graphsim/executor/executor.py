@@ -445,6 +445,12 @@ class Executor:
     def _running(self) -> bool:
         return not self._is_shutdown and (self._ok is None or self._ok())
 
+    def __enter__(self) -> Executor:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.shutdown()  # as rclpy's executors do at the end of a `with` block
+
     def shutdown(self, timeout_sec: float | None = None) -> bool:
         """Stop: idle workers return, spins end; nodes stay attached until removed."""
         self._is_shutdown = True

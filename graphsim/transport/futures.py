@@ -14,7 +14,9 @@ from graphsim.kernel import Kernel, current_thread
 
 
 class Future:
-    def __init__(self) -> None:
+    def __init__(self, *, executor: Any = None) -> None:
+        # With an executor, done callbacks run as its tasks (rclpy's Future(executor=)); without, at once.
+        self._executor = executor
         self._done = False
         self._cancelled = False
         self._result: Any = None
@@ -60,9 +62,15 @@ class Future:
 
     def add_done_callback(self, callback: Callable[[Future], Any]) -> None:
         if self._done:
-            callback(self)
+            self._call(callback)
         else:
             self._callbacks.append(callback)
+
+    def _call(self, callback: Callable[[Future], Any]) -> None:
+        if self._executor is not None:
+            self._executor.create_task(callback, self)
+        else:
+            callback(self)
 
     def _complete(self) -> None:
         self._done = True
@@ -72,7 +80,7 @@ class Future:
         self._waiters.clear()
         callbacks, self._callbacks = self._callbacks, []
         for cb in callbacks:
-            cb(self)
+            self._call(cb)
 
     def wait(self, kernel: Kernel, timeout_ns: int | None = None) -> bool:
         """Block the calling simulated thread until done (True) or the timeout (False)."""

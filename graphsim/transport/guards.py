@@ -12,9 +12,12 @@ from typing import Any
 
 from graphsim.errors import GraphsimError
 from graphsim.kernel import Kernel, current_thread
+from graphsim.transport.entity import NodeEntity
 
 
-class GuardCondition:
+class GuardCondition(NodeEntity):
+    _destroy_with = "destroy_guard_condition"
+
     def __init__(self, owner: Any, callback: Callable[[], Any] | None, entity_id: str, *,
                  callback_group: Any) -> None:
         self.owner = owner

@@ -21,6 +21,7 @@ from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, Kern
 from graphsim.msgs import Message, ServiceType, type_name_of
 from graphsim.qos import QoSProfile
 from graphsim.stats import ClientStatistics, LatencySketch, ServiceStatistics, merge_counts
+from graphsim.transport.entity import NodeEntity
 from graphsim.transport.futures import Future
 from graphsim.transport.topics import EndpointOwner, Publisher, Subscription, TopicGraph
 
@@ -101,7 +102,8 @@ class _ServiceEndpoint:
         self.busy_ns = 0
 
 
-class Service(_ServiceEndpoint):
+class Service(_ServiceEndpoint, NodeEntity):
+    _destroy_with = "destroy_service"
     """A service server: callback(request, response) -> response, one request per wait cycle."""
 
     def __init__(
@@ -189,7 +191,8 @@ class Service(_ServiceEndpoint):
                                  dropped_by_reason=dict(sorted(dropped.items())))
 
 
-class Client(_ServiceEndpoint):
+class Client(_ServiceEndpoint, NodeEntity):
+    _destroy_with = "destroy_client"
     """A service client: call_async() -> Future, matched to its response by sequence number."""
 
     def __init__(

@@ -14,9 +14,11 @@ from typing import Any
 from graphsim.errors import DestroyedEntityError
 from graphsim.kernel import Kernel, Wakeup
 from graphsim.stats import TimerStatistics
+from graphsim.transport.entity import NodeEntity
 
 
-class Timer:
+class Timer(NodeEntity):
+    _destroy_with = "destroy_timer"
     __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_kernel", "_next", "_period", "busy_ns", "callback",
                  "callback_group", "calls", "entity_id", "owner", "runs")
 

@@ -36,6 +36,7 @@ from graphsim.qos import (
     resolve_requested,
 )
 from graphsim.stats import LatencySketch, PublisherStatistics, SubscriptionStatistics, TopicStatistics, merge_counts
+from graphsim.transport.entity import NodeEntity
 from graphsim.transport.events import (
     EventQueue,
     PublisherEventCallbacks,
@@ -511,8 +512,10 @@ class Connection:
             self.pub._refresh_size_need()
 
 
-class Publisher:
+class Publisher(NodeEntity):
     """A topic's writer: publish(), its writer history, its matched readers."""
+
+    _destroy_with = "destroy_publisher"
 
     # Slots: publish() and the executor read these on every message.
     __slots__ = ("_blocked", "_connections", "_deadline", "_destroyed", "_event_callbacks", "_full", "_graph",
@@ -779,8 +782,10 @@ class Publisher:
         )
 
 
-class Subscription:
+class Subscription(NodeEntity):
     """A topic's reader: its reader history, taken by the executor one sample at a time."""
+
+    _destroy_with = "destroy_subscription"
 
     __slots__ = ("_alive_writers", "_backlog", "_connections", "_copies", "_cost", "_dead_reason", "_deadline",
                  "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel",

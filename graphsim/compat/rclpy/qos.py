@@ -2,6 +2,7 @@
 
 from enum import Enum
 
+from graphsim.errors import QoSError
 from graphsim.qos import (
     DurabilityPolicy,
     HistoryPolicy,
@@ -20,6 +21,10 @@ from graphsim.qos import (
 from graphsim.qos import qos_profile_default as _default
 
 qos_profile_unknown = QoSProfile(depth=0, history=HistoryPolicy.UNKNOWN)
+
+
+# rclpy raises InvalidQoSProfileException for a profile it cannot use; graphsim raises its QoSError there.
+InvalidQoSProfileException = QoSError
 
 
 class QoSPresetProfiles(Enum):
@@ -56,9 +61,26 @@ QoSReliabilityPolicy = ReliabilityPolicy
 QoSDurabilityPolicy = DurabilityPolicy
 QoSLivelinessPolicy = LivelinessPolicy
 
-__all__ = ["DurabilityPolicy", "HistoryPolicy", "LivelinessPolicy", "QoSCompatibility", "QoSDurabilityPolicy",
-           "QoSHistoryPolicy", "QoSLivelinessPolicy", "QoSPresetProfiles", "QoSProfile", "QoSReliabilityPolicy",
-           "ReliabilityPolicy", "qos_check_compatible", "qos_profile_action_status_default",
-           "qos_profile_parameter_events", "qos_profile_parameters", "qos_profile_rosout_default",
-           "qos_profile_sensor_data", "qos_profile_services_default", "qos_profile_system_default",
-           "qos_profile_unknown"]
+__all__ = [
+    "DurabilityPolicy",
+    "HistoryPolicy",
+    "InvalidQoSProfileException",
+    "LivelinessPolicy",
+    "QoSCompatibility",
+    "QoSDurabilityPolicy",
+    "QoSHistoryPolicy",
+    "QoSLivelinessPolicy",
+    "QoSPresetProfiles",
+    "QoSProfile",
+    "QoSReliabilityPolicy",
+    "ReliabilityPolicy",
+    "qos_check_compatible",
+    "qos_profile_action_status_default",
+    "qos_profile_parameter_events",
+    "qos_profile_parameters",
+    "qos_profile_rosout_default",
+    "qos_profile_sensor_data",
+    "qos_profile_services_default",
+    "qos_profile_system_default",
+    "qos_profile_unknown",
+]

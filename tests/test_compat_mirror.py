@@ -1,0 +1,113 @@
+"""Pieces of rclpy's API the mirror gained for conformance (issue: rclpy conformance), each as rclpy behaves."""
+
+import pytest
+
+from graphsim.compat import activate
+
+
+def test_names_validate_and_expand_with_rcls_words():  # ROS2-BEHAVIOUR H8
+    with activate():
+        from rclpy.exceptions import InvalidNamespaceException, InvalidServiceNameException, InvalidTopicNameException
+        from rclpy.expand_topic_name import expand_topic_name
+        from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
+        from rclpy.validate_full_topic_name import validate_full_topic_name
+        from rclpy.validate_namespace import validate_namespace
+        from rclpy.validate_node_name import validate_node_name
+        from rclpy.validate_topic_name import validate_topic_name
+
+        assert expand_topic_name("~/chatter", "node_name", "/ns") == "/ns/node_name/chatter"
+        with pytest.raises(ValueError, match="namespace"):
+            expand_topic_name("topic", "node_name", "ns")
+        assert validate_topic_name("{node}/chatter") and validate_full_topic_name("/a/b")
+        with pytest.raises(InvalidServiceNameException, match="token must not start with a number"):
+            validate_topic_name("invalid/42service", is_service=True)
+        with pytest.raises(InvalidTopicNameException, match="must be absolute"):
+            validate_full_topic_name("relative")
+        with pytest.raises(InvalidNamespaceException, match="must not be empty"):
+            validate_namespace("")
+        assert validate_node_name("my_node")
+        assert topic_or_service_is_hidden("/more/_complex/chatter") and not topic_or_service_is_hidden("/chatter_")
+
+
+@pytest.mark.parametrize("text, kind, value", [
+    ("true", "bool_value", True), ("2", "integer_value", 2), ("2.5", "double_value", 2.5),
+    ("hello", "string_value", "hello"), ("[1, 2]", "integer_array_value", [1, 2]),
+    ("[1, 'a']", "string_value", "[1, 'a']"), ("{unclosed", "string_value", "{unclosed"),
+])
+def test_get_parameter_value_reads_yaml_as_rcl_does(text, kind, value):
+    with activate():
+        from rclpy.parameter import get_parameter_value
+
+        got = getattr(get_parameter_value(text), kind)
+        assert (list(got) if isinstance(value, list) else got) == value
+
+
+def test_duration_infinite_constants_and_event_types():
+    with activate():
+        from rclpy.clock_type import ClockType
+        from rclpy.constants import S_TO_NS
+        from rclpy.duration import Infinite
+        from rclpy.event_handler import QoSPublisherEventType, QoSSubscriptionEventType, UnsupportedEventTypeError
+        from rclpy.qos import InvalidQoSProfileException
+        from rclpy.utilities import get_rmw_implementation_identifier
+
+        assert Infinite.nanoseconds == 2**63 - 1 and S_TO_NS == 10**9 and ClockType.ROS_TIME == 1
+        assert QoSSubscriptionEventType.RCL_SUBSCRIPTION_MESSAGE_LOST == 3
+        assert QoSPublisherEventType.RCL_PUBLISHER_LIVELINESS_LOST == 1
+        assert issubclass(UnsupportedEventTypeError, Exception) and issubclass(InvalidQoSProfileException, ValueError)
+        assert get_rmw_implementation_identifier() == "rmw_graphsim"
+
+
+def test_entities_destroy_themselves_and_with_blocks_end_them():
+    with activate() as sim:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from std_msgs.msg import String
+
+        seen = {}
+
+        def main():
+            rclpy.init()
+            with rclpy.create_node("n") as node:
+                pub = node.create_publisher(String, "t", 1)
+                with node.create_subscription(String, "t", lambda m: None, 1):
+                    seen["inside"] = node.count_subscribers("t")
+                seen["after_with"] = node.count_subscribers("t")
+                pub.destroy()
+                seen["publishers"] = node.count_publishers("t")
+                timer = node.create_timer(1.0, lambda: None)
+                timer.destroy()
+                with SingleThreadedExecutor() as executor:
+                    executor.add_node(node)
+                seen["node_alive_in_with"] = True
+            context = rclpy.get_default_context()
+            context.destroy()
+            seen["ok_after_destroy"] = rclpy.ok()
+
+        sim.program(main)
+        sim.run(until=1.0)
+        assert seen == {"inside": 1, "after_with": 0, "publishers": 0, "node_alive_in_with": True,
+                        "ok_after_destroy": False}
+
+
+def test_a_future_with_an_executor_runs_its_done_callbacks_as_tasks():
+    from graphsim import World
+    from graphsim.executor.executor import SingleThreadedExecutor
+    from graphsim.transport.futures import Future
+
+    world = World()
+    executor = SingleThreadedExecutor(world)
+    called = []
+    future = Future(executor=executor)
+    future.add_done_callback(lambda f: called.append(world.now))
+    def complete() -> None:
+        future.set_result(1)
+        called.append("set")
+
+    world.call_at(0.5, complete)
+    world.run(until=0.5000001)
+    assert called == ["set", 0.5]  # run later, by the executor as a task, at the same instant
+    plain = Future()
+    plain.add_done_callback(lambda f: called.append("at once"))
+    plain.set_result(2)
+    assert called[-1] == "at once"
