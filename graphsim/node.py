@@ -477,6 +477,8 @@ class Node:
         store = self._parameters
         if not store.has("use_sim_time"):
             store.declare("use_sim_time", False)
+        if not store.has("start_type_description_service"):  # Jazzy's nodes have it, read-only
+            store.declare("start_type_description_service", True, rcl.ParameterDescriptor(read_only=True))
 
         def describe(req: Any, res: Any) -> Any:
             res.descriptors = [store.describe(n) for n in req.names if store.has(n)]

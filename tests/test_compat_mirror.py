@@ -111,3 +111,49 @@ def test_a_future_with_an_executor_runs_its_done_callbacks_as_tasks():
     plain.add_done_callback(lambda f: called.append("at once"))
     plain.set_result(2)
     assert called[-1] == "at once"
+
+
+def test_ros_time_from_a_time_source_and_jump_callbacks():
+    with activate() as sim:
+        import rclpy
+        from rclpy.clock import ClockChange, JumpThreshold, ROSClock
+        from rclpy.duration import Duration
+        from rclpy.time import Time
+        from rclpy.time_source import TimeSource
+
+        events = []
+
+        def main():
+            rclpy.init()
+            clock = ROSClock()
+            threshold = JumpThreshold(min_forward=Duration(seconds=1), min_backward=None, on_clock_change=True)
+            with clock.create_jump_callback(threshold, post_callback=lambda j: events.append(
+                    (j.clock_change, j.delta.nanoseconds))):
+                source = TimeSource()
+                source.attach_clock(clock)
+                source.ros_time_is_active = True  # ROS time: 0 until set
+                events.append(("now", clock.now().nanoseconds))
+                clock.set_ros_time_override(Time(seconds=5, clock_type=clock.clock_type))
+                clock.set_ros_time_override(Time(seconds=5.5, clock_type=clock.clock_type))  # below the threshold
+                source.ros_time_is_active = False
+            clock.set_ros_time_override(Time(seconds=50, clock_type=clock.clock_type))  # unregistered: no callback
+            events.append(("sleep", clock.sleep_for(Duration(seconds=0.25)), clock.now().nanoseconds))
+
+        sim.program(main)
+        sim.run(until=2.0)
+        assert events[0][0] is ClockChange.ROS_TIME_ACTIVATED and events[1] == ("now", 0)
+        assert events[2] == (ClockChange.ROS_TIME_NO_CHANGE, 5_000_000_000)
+        assert events[3][0] is ClockChange.ROS_TIME_DEACTIVATED and events[4] == ("sleep", True, 250_000_000)
+        with pytest.raises(ValueError, match="min_forward"):
+            JumpThreshold(min_forward=Duration(seconds=-1), min_backward=None)
+
+
+def test_bool_array_defaults_spelled_lowercase_define():
+    from graphsim.compat import register_interfaces
+
+    register_interfaces("bools_pkg", msg={"Flags": "bool[3] flags [false, true, false]\nstring s 'true'"})
+    with activate():
+        from bools_pkg.msg import Flags
+
+        msg = Flags()
+        assert list(msg.flags) == [False, True, False] and msg.s == "true"

@@ -39,6 +39,7 @@ INTERFACES: dict[str, str] = {
     "std_srvs.srv": "graphsim.msgs.std_srvs",
     "rcl_interfaces.msg": "graphsim.msgs.rcl_interfaces",
     "rcl_interfaces.srv": "graphsim.msgs.rcl_interfaces",
+    "rosgraph_msgs.msg": "graphsim.msgs.rosgraph_msgs",
 }
 _ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
 _KINDS = ("msg", "srv", "action")

@@ -53,7 +53,12 @@ def _field_type(ros: str, package: str) -> str:
     return f"{base}[{inside}]"
 
 
+_BOOL_WORD = re.compile(r"(?<![\w'\"])(true|false)(?![\w'\"])", re.IGNORECASE)
+
+
 def _value(text: str) -> Any:
+    """A default or constant's value as .msg files write them: Python-like literals, and bools spelled
+    true/false (also inside arrays, `[false, true]`, as rosidl accepts them). Only literals are read."""
     text = text.strip()
     try:
         return ast.literal_eval(text)
@@ -61,6 +66,11 @@ def _value(text: str) -> Any:
         low = text.lower()
         if low in ("true", "false"):
             return low == "true"
+        if text.startswith("["):
+            try:
+                return ast.literal_eval(_BOOL_WORD.sub(lambda m: m.group(1).capitalize(), text))
+            except (ValueError, SyntaxError):
+                pass
         return text
 
 
