@@ -157,3 +157,71 @@ def test_bool_array_defaults_spelled_lowercase_define():
 
         msg = Flags()
         assert list(msg.flags) == [False, True, False] and msg.s == "true"
+
+
+PARAMS_PROGRAM = """
+import rclpy
+from rclpy.exceptions import InvalidParameterTypeException
+
+rclpy.init()
+node = rclpy.create_node("camera", namespace="/robot")
+log = node.get_logger()
+log.info(f"rate {node.declare_parameter('rate', 1.0).value}")
+log.info(f"name {node.declare_parameter('name', 'x').value}")
+log.info(f"gains {node.declare_parameter('pid.gains', [0.0]).value}")
+log.info(f"flag {node.declare_parameter('flag', False).value}")
+try:
+    node.declare_parameter('count', 1.5)
+except InvalidParameterTypeException:
+    log.info("count refused: an int override for a double")
+"""
+
+PARAMS_FILE = """
+/**:
+  ros__parameters:
+    name: everyone
+    flag: true
+/robot/camera:
+  ros__parameters:
+    rate: 30.0
+    count: 3
+    pid:
+      gains: [1.0, 0.5]
+other_node:
+  ros__parameters:
+    rate: 99.0
+"""
+
+
+def test_a_params_file_with_wildcards_nesting_and_type_checks(tmp_path):
+    from tests.compat_helpers import run_programs
+
+    (tmp_path / "params.yaml").write_text(PARAMS_FILE)
+    result, logs, out = run_programs(tmp_path, {"camera.py": PARAMS_PROGRAM},
+                                     ["camera.py --ros-args --params-file params.yaml -p flag:=false"], until=1)
+    assert result.exit_code == 0, out
+    assert [text for _, _, text in logs] == [
+        "rate 30.0", "name everyone", "gains [1.0, 0.5]", "flag False",  # -p after the file wins
+        "count refused: an int override for a double"]
+
+
+def test_a_bad_params_file_is_one_clear_error(tmp_path):
+    from tests.compat_helpers import run_programs
+
+    (tmp_path / "bad.yaml").write_text("camera:\n  rate: 3\n")
+    result, _, out = run_programs(tmp_path, {"camera.py": PARAMS_PROGRAM},
+                                  ["camera.py --ros-args --params-file bad.yaml"], until=1)
+    assert result.exit_code == 1 and "'camera' has no 'ros__parameters' mapping" in out
+
+
+def test_parameter_dict_from_yaml_file(tmp_path):
+    (tmp_path / "p.yaml").write_text(PARAMS_FILE)
+    with activate():
+        from rclpy.parameter import parameter_dict_from_yaml_file
+
+        params = parameter_dict_from_yaml_file(str(tmp_path / "p.yaml"), use_wildcard=True,
+                                               target_nodes=["/robot/camera"])
+        assert sorted(params) == ["count", "flag", "name", "pid.gains", "rate"]
+        assert params["rate"].value.double_value == 30.0 and params["name"].value.string_value == "everyone"
+        with pytest.raises(RuntimeError, match="does not contain parameters for nobody"):
+            parameter_dict_from_yaml_file(str(tmp_path / "p.yaml"), target_nodes=["nobody"])

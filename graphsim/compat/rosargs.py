@@ -1,8 +1,11 @@
 """Layer 7: the --ros-args part of a program's command line.
 
-Supported: `-p/--param name:=value`, `-r/--remap [node:]from:=to` (including
-`__node:=` and `__ns:=`), `--log-level [name:=]level`. Values are read as
-YAML scalars and flow lists would be: true/false, ints, floats, [a, b], strings.
+Supported: `-p/--param [node:]name:=value`, `--params-file FILE` (rcl's layout:
+a node name, possibly with `*` and `**` wildcards such as `/**`, then
+`ros__parameters`, nested keys joined with '.'), `-r/--remap [node:]from:=to`
+(including `__node:=` and `__ns:=`), `--log-level [name:=]level`. Values are
+read with YAML's rules, as rcl reads them (through PyYAML): true/false, ints,
+floats, [a, b], strings. Later arguments win over earlier ones.
 """
 
 from __future__ import annotations
@@ -18,9 +21,12 @@ class RosArgsError(GraphsimError, ValueError):
     pass
 
 
+Matcher = str | re.Pattern[str] | None  # a node name (node:name:=value), a params file's node pattern, or all
+
+
 @dataclass
 class RosArgs:
-    params: list[tuple[str | None, str, Any]] = field(default_factory=list)  # (node or None, name, value)
+    params: list[tuple[Matcher, str, Any]] = field(default_factory=list)  # in command-line order
     remaps: list[tuple[str | None, str, str]] = field(default_factory=list)
     node_name: str | None = None
     namespace: str | None = None
@@ -30,28 +36,73 @@ class RosArgs:
     def remaps_for(self, node_name: str) -> list[tuple[str, str]]:
         return [(src, dst) for node, src, dst in self.remaps if node in (None, node_name)]
 
-    def params_for(self, node_name: str) -> dict[str, Any]:
-        return {name: value for node, name, value in self.params if node in (None, node_name)}
+    def params_for(self, node_name: str, fqn: str | None = None) -> dict[str, Any]:
+        """The overrides for one node, later ones winning (fqn: its fully qualified name, for file patterns)."""
+        out: dict[str, Any] = {}
+        for matcher, name, value in self.params:
+            if matcher is None or matcher == node_name or (
+                    isinstance(matcher, re.Pattern) and matcher.fullmatch(fqn or "/" + node_name)):
+                out[name] = value
+        return out
 
 
 def parse_value(text: str) -> Any:
-    """A parameter value as ROS reads it from the command line (YAML-ish)."""
-    t = text.strip()
-    low = t.lower()
-    if low in ("true", "yes", "on"):
-        return True
-    if low in ("false", "no", "off"):
-        return False
-    if re.fullmatch(r"[-+]?\d+", t):
-        return int(t)
-    if re.fullmatch(r"[-+]?(\d+\.\d*|\.\d+|\d+)([eE][-+]?\d+)?", t) or low in (".inf", "-.inf", ".nan"):
-        return float(t.replace(".inf", "inf").replace(".nan", "nan"))
-    if t.startswith("[") and t.endswith("]"):
-        inner = t[1:-1].strip()
-        return [parse_value(x) for x in inner.split(",")] if inner else []
-    if len(t) >= 2 and t[0] == t[-1] and t[0] in "'\"":
-        return t[1:-1]
-    return t
+    """A parameter value as rcl reads it from the command line: YAML (a mapping stays the text)."""
+    import yaml
+
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+    if value is None or isinstance(value, dict):
+        return text
+    return value
+
+
+def node_pattern(key: str) -> re.Pattern[str]:
+    """A params file's node key as a pattern over fully qualified names: `*` is one token, `**` any number."""
+    key = key if key.startswith("/") else "/" + key
+    parts = []
+    for token in key.split("/")[1:]:
+        if token == "**":
+            parts.append("(/[^/]+)*")
+        else:
+            parts.append("/" + "[^/]*".join(re.escape(piece) for piece in token.split("*")))
+    return re.compile("".join(parts) or "/")
+
+
+def _flatten(params: dict[str, Any], prefix: str) -> list[tuple[str, Any]]:
+    out: list[tuple[str, Any]] = []
+    for key, value in params.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out += _flatten(value, name + ".")
+        else:
+            out.append((name, value))
+    return out
+
+
+def read_params_file(path: str) -> list[tuple[re.Pattern[str], str, Any]]:
+    """Every (node pattern, parameter, value) of an rcl parameter file, in file order."""
+    import yaml
+
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = yaml.safe_load(f)
+    except OSError as exc:
+        raise RosArgsError(f"--params-file {path}: cannot read it ({exc.strerror})") from None
+    except yaml.YAMLError as exc:
+        raise RosArgsError(f"--params-file {path}: not YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(doc, dict):
+        raise RosArgsError(f"--params-file {path}: must map node names (or /**) to their ros__parameters")
+    out: list[tuple[re.Pattern[str], str, Any]] = []
+    for key, body in doc.items():
+        if not isinstance(body, dict) or not isinstance(body.get("ros__parameters"), dict):
+            raise RosArgsError(f"--params-file {path}: {key!r} has no 'ros__parameters' mapping; write "
+                               f"'{key}:\n  ros__parameters:\n    name: value'")
+        pattern = node_pattern(str(key))
+        out += [(pattern, name, value) for name, value in _flatten(body["ros__parameters"], "")]
+    return out
 
 
 def _split(rule: str, what: str) -> tuple[str | None, str, str]:
@@ -101,9 +152,9 @@ def parse_ros_args(argv: list[str]) -> tuple[RosArgs, list[str]]:
                 else:
                     ros.log_level = value
             elif arg == "--params-file":
-                raise RosArgsError(f"--params-file {value}: parameter files are not supported yet; pass each "
-                                   "parameter as -p name:=value")
+                ros.params += read_params_file(value)
         else:
-            raise RosArgsError(f"unknown --ros-args argument {arg!r}; graphsim knows -p, -r, --log-level")
+            raise RosArgsError(f"unknown --ros-args argument {arg!r}; graphsim knows -p, --params-file, -r, "
+                               "--log-level")
         i += 1
     return ros, rest

@@ -203,6 +203,11 @@ class ParameterStore:
         if isinstance(value, Parameter.Type):  # declare_parameter(name, Parameter.Type.INTEGER): typed, no value
             descriptor.type = int(value)
             value = None
+        # Static typing (G1): the declared default fixes the type, and an override (-p, a parameter file)
+        # must have it, as rclpy checks it: declare_parameter('rate', 1.0) with -p rate:=2 is refused.
+        default = Parameter(name, value=value)
+        if default.type_ != Parameter.Type.NOT_SET and not descriptor.dynamic_typing and descriptor.type == 0:
+            descriptor.type = int(default.type_)
         if name in self.overrides and not ignore_override:
             value = self.overrides[name]
         param = Parameter(name, value=value)

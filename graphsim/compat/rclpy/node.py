@@ -49,7 +49,8 @@ class Node(_CoreNode):
             if level.lower() not in _LEVELS:
                 raise GraphsimError(f"unknown log level {level!r}; use debug, info, warn, error or fatal")
             self.get_logger().set_level(_LEVELS[level.lower()])
-        overrides = {**args.params_for(name), **(local.params_for(name) if local else {})}
+        fqn = self.get_fully_qualified_name()
+        overrides = {**args.params_for(name, fqn), **(local.params_for(name, fqn) if local else {})}
         self._setup_parameters(overrides, parameter_overrides or [], allow_undeclared_parameters,
                                automatically_declare_parameters_from_overrides)
 
