@@ -225,3 +225,23 @@ def test_parameter_dict_from_yaml_file(tmp_path):
         assert params["rate"].value.double_value == 30.0 and params["name"].value.string_value == "everyone"
         with pytest.raises(RuntimeError, match="does not contain parameters for nobody"):
             parameter_dict_from_yaml_file(str(tmp_path / "p.yaml"), target_nodes=["nobody"])
+
+
+def test_rclpy_task_runs_its_handler_when_called():
+    with activate():
+        from rclpy.task import Task
+
+        plain = Task(lambda a, b=0: a + b, args=(1,), kwargs={"b": 2})
+        plain()
+        assert plain.done() and plain.result() == 3 and not plain.executing()
+
+        async def twice():
+            await Task(lambda: None)  # a Task is awaitable like a Future
+            return "done"
+
+        steps = Task(twice)
+        steps()
+        assert not steps.done()
+        failing = Task(lambda: 1 / 0)
+        failing()
+        assert isinstance(failing.exception(), ZeroDivisionError)
