@@ -388,3 +388,19 @@ def test_use_default_callbacks_false_silences_the_warning():
         use_default_callbacks=False))
     world.run(until=0.1)
     assert list(world.logs) == []
+
+
+def test_matched_events_count_connections_made_and_gone():  # rmw's matched status
+    world = World()
+    got = []
+    sub = world.create_node("l").create_subscription(
+        String, "t", lambda m: None, 10,
+        event_callbacks=SubscriptionEventCallbacks(matched=lambda i: got.append(
+            (world.now, i.total_count, i.total_count_change, i.current_count, i.current_count_change))))
+    talker = world.create_node("talker")
+    first = talker.create_publisher(String, "t", 10)
+    world.call_at(0.5, lambda: talker.create_publisher(String, "t", 10))
+    world.call_at(1.0, lambda: talker.destroy_publisher(first))
+    world.run(until=2.0)
+    assert got == [(0.0, 1, 1, 1, 1), (0.5, 2, 1, 2, 1), (1.0, 2, 0, 1, -1)]
+    assert sub.get_publisher_count() == 1

@@ -48,6 +48,22 @@ class QoSMessageLostInfo:
 
 
 @dataclass(frozen=True)
+class QoSPublisherMatchedInfo:
+    total_count: int  # subscriptions ever matched
+    total_count_change: int
+    current_count: int  # matched now
+    current_count_change: int
+
+
+@dataclass(frozen=True)
+class QoSSubscriptionMatchedInfo:
+    total_count: int  # publishers ever matched
+    total_count_change: int
+    current_count: int
+    current_count_change: int
+
+
+@dataclass(frozen=True)
 class QoSLivelinessLostInfo:
     total_count: int
     total_count_change: int
@@ -82,6 +98,7 @@ class SubscriptionEventCallbacks:
         liveliness: Callback = None,
         message_lost: Callback = None,
         incompatible_type: Callback = None,
+        matched: Callback = None,
         use_default_callbacks: bool = True,
     ) -> None:
         self.deadline = deadline
@@ -89,6 +106,7 @@ class SubscriptionEventCallbacks:
         self.liveliness = liveliness
         self.message_lost = message_lost
         self.incompatible_type = incompatible_type
+        self.matched = matched
         self.use_default_callbacks = use_default_callbacks  # rclpy's: a warning when incompatible_qos is None
 
 
@@ -102,22 +120,25 @@ class PublisherEventCallbacks:
         incompatible_qos: Callback = None,
         liveliness: Callback = None,
         incompatible_type: Callback = None,
+        matched: Callback = None,
         use_default_callbacks: bool = True,
     ) -> None:
         self.deadline = deadline
         self.incompatible_qos = incompatible_qos
         self.liveliness = liveliness
         self.incompatible_type = incompatible_type
+        self.matched = matched
         self.use_default_callbacks = use_default_callbacks
 
 
-EVENT_KINDS = ("deadline", "incompatible_qos", "liveliness", "message_lost", "incompatible_type")
+EVENT_KINDS = ("deadline", "incompatible_qos", "liveliness", "message_lost", "incompatible_type", "matched")
 
 
 class EventQueue:
     """The QoS event handlers of one endpoint: a waitable its executor runs (C1)."""
 
-    __slots__ = ("_handlers", "_pending", "busy_ns", "callback_group", "callbacks", "entity_id", "owner", "runs")
+    __slots__ = ("_handlers", "_pending", "busy_ns", "callback_group", "callbacks", "entity_id", "matched_total",
+                 "owner", "runs")
 
     def __init__(
         self,
@@ -133,6 +154,7 @@ class EventQueue:
         self._handlers: dict[str, Callable[[Any], None]] = {
             kind: cb for kind in EVENT_KINDS if (cb := getattr(callbacks, kind, None)) is not None}
         self._pending: dict[str, Any] = {}  # kind -> its status not yet taken (in the order they first happened)
+        self.matched_total = 0  # the matched event's total_count
         self.runs = 0
         self.busy_ns = 0
 

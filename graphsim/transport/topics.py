@@ -45,8 +45,10 @@ from graphsim.transport.events import (
     QoSMessageLostInfo,
     QoSOfferedDeadlineMissedInfo,
     QoSOfferedIncompatibleQoSInfo,
+    QoSPublisherMatchedInfo,
     QoSRequestedDeadlineMissedInfo,
     QoSRequestedIncompatibleQoSInfo,
+    QoSSubscriptionMatchedInfo,
     SubscriptionEventCallbacks,
 )
 from graphsim.transport.link import IDEAL, Link, LinkRule, LinkState, Pipe
@@ -77,6 +79,18 @@ def raise_qos_event(endpoint: Publisher | Subscription, event: str, kind: str, i
                *flat_fields({**extra, **asdict(info)}))
     if endpoint.events is not None:
         endpoint.events.push(kind, info)
+
+
+def _matched(endpoint: Publisher | Subscription, change: int, current: int) -> None:
+    """The matched event (a connection made or gone), for an endpoint with a matched callback: rmw's
+    counts, traced only when someone listens (the match itself is traced anyway)."""
+    events = endpoint.events
+    if events is None or not events.wants("matched"):
+        return
+    total_change = 1 if change > 0 else 0
+    events.matched_total += total_change
+    kind = QoSPublisherMatchedInfo if isinstance(endpoint, Publisher) else QoSSubscriptionMatchedInfo
+    raise_qos_event(endpoint, "matched", "matched", kind(events.matched_total, total_change, current, change))
 
 
 def _incompatible_event(endpoint: Publisher | Subscription, info: Any, warning: str) -> None:
@@ -346,12 +360,16 @@ class TopicGraph:
             topic.publishers.remove(endpoint)
             for conn in endpoint._connections:
                 conn.sub._connections.remove(conn)
+                _matched(conn.sub, -1, len(conn.sub._connections))
                 if endpoint.gid in conn.sub._alive_writers:
                     conn.sub._writer_liveliness(endpoint.gid, None)  # left the graph
         else:
             topic.subscriptions.remove(endpoint)
             for pub in topic.publishers:
+                before = len(pub._connections)
                 pub._connections = [c for c in pub._connections if c.sub is not endpoint]
+                if len(pub._connections) < before:
+                    _matched(pub, -1, len(pub._connections))
                 pub._incompatible = [(s, r) for s, r in pub._incompatible if s is not endpoint]
                 pub._refresh_size_need()
         topic.retire(endpoint)
@@ -386,6 +404,8 @@ class TopicGraph:
         self._relink(conn)
         pub._connections.append(conn)
         sub._connections.append(conn)
+        _matched(pub, +1, len(pub._connections))
+        _matched(sub, +1, len(sub._connections))
         if sub._tracks_liveliness(pub):
             lively = pub._liveliness
             if lively is None or not lively.manual:
