@@ -462,6 +462,15 @@ class Node:
         self._parameters.add_post_set(callback)
         return callback
 
+    def remove_pre_set_parameters_callback(self, callback: Callable[[list[Parameter]], list[Parameter]]) -> None:
+        self._parameters.remove_pre_set(callback)
+
+    def remove_post_set_parameters_callback(self, callback: Callable[[list[Parameter]], None]) -> None:
+        self._parameters.remove_post_set(callback)
+
+    def set_descriptor(self, name: str, descriptor: Any, alternative_value: Any = None) -> Any:
+        return self._parameters.set_descriptor(name, descriptor, alternative_value)
+
     def _setup_ros_endpoints(self) -> None:
         """What every rclpy node has (G5): use_sim_time, /parameter_events, /rosout, parameter services."""
         from graphsim.msgs import rcl_interfaces as rcl
@@ -558,6 +567,23 @@ class Node:
 
     def get_node_names_and_namespaces(self) -> list[tuple[str, str]]:
         return [(n.get_name(), n.get_namespace()) for n in self._world.nodes]
+
+    def get_fully_qualified_node_names(self) -> list[str]:
+        return [n.fqn for n in self._world.nodes if not n.gone]
+
+    def wait_for_node(self, fully_qualified_node_name: str, timeout: float) -> bool:
+        """True once a node of that name exists, checking every 0.1 simulated seconds as rclpy does; False
+        after `timeout` seconds."""
+        name = fully_qualified_node_name
+        if not name.startswith("/"):
+            name = "/" + name
+        deadline = self._kernel.now + seconds_to_ns(timeout, what="timeout")
+        while True:
+            if name in self.get_fully_qualified_node_names():
+                return True
+            if self._kernel.now >= deadline:
+                return False
+            self._kernel.sleep_ns(100_000_000)
 
     # -- what the transport and the executor call ------------------------------------------
     def _endpoint_warning(self, text: str) -> None:

@@ -245,3 +245,42 @@ def test_rclpy_task_runs_its_handler_when_called():
         failing = Task(lambda: 1 / 0)
         failing()
         assert isinstance(failing.exception(), ZeroDivisionError)
+
+
+def test_node_parameter_callbacks_descriptors_and_wait_for_node():
+    with activate() as sim:
+        import rclpy
+        from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+        from rclpy.exceptions import InvalidParameterTypeException
+        from rclpy.qos import QoSPolicyKind, qos_policy_name_from_kind
+
+        seen = {}
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("n")
+            callback = node.add_pre_set_parameters_callback(lambda params: params)
+            node.remove_pre_set_parameters_callback(callback)
+            with pytest.raises(ValueError):
+                node.remove_pre_set_parameters_callback(callback)
+            node.declare_parameter("gain", 1.0)
+            node.set_descriptor("gain", ParameterDescriptor(description="how much"))
+            seen["description"] = node.describe_parameter("gain").description
+            with pytest.raises(InvalidParameterTypeException):
+                node.set_descriptor("gain", ParameterDescriptor(type=ParameterType.PARAMETER_STRING))
+            seen["found"] = node.wait_for_node("/later", timeout=2.0)
+            seen["missing"] = node.wait_for_node("nobody", timeout=0.3)
+
+        def later():
+            import time
+
+            time.sleep(0.5)
+            rclpy.init()
+            rclpy.create_node("later")
+            time.sleep(10)
+
+        sim.program(main)
+        sim.program(later)
+        sim.run(until=3.0)
+        assert seen == {"description": "how much", "found": True, "missing": False}
+        assert qos_policy_name_from_kind(QoSPolicyKind.RELIABILITY) == "RELIABILITY"

@@ -353,3 +353,33 @@ class ParameterStore:
 
     def add_post_set(self, callback: Callable[[list[Parameter]], None]) -> None:
         self._post_set.append(callback)
+
+    def remove_pre_set(self, callback: Callable[[list[Parameter]], list[Parameter]]) -> None:
+        if callback not in self._pre_set:
+            raise InvalidArgumentError("that pre-set-parameters callback is not registered")
+        self._pre_set.remove(callback)
+
+    def remove_post_set(self, callback: Callable[[list[Parameter]], None]) -> None:
+        if callback not in self._post_set:
+            raise InvalidArgumentError("that post-set-parameters callback is not registered")
+        self._post_set.remove(callback)
+
+    def set_descriptor(self, name: str, descriptor: Any, alternative_value: Any = None) -> Message:
+        """A new descriptor for a declared parameter (rclpy's Node.set_descriptor); its value if the type
+        still fits, else `alternative_value`, which must fit."""
+        if name not in self._values:
+            raise ParameterNotDeclaredException(name)
+        if self._descriptors[name].read_only:
+            raise ParameterImmutableException(f"parameter {name!r} is read-only: its descriptor cannot change")
+        current = self._values[name]
+        if alternative_value is not None:
+            current = Parameter.from_parameter_msg(ParameterMsg(name=name, value=alternative_value))
+        if (descriptor.type and not descriptor.dynamic_typing
+                and current.type_ not in (Parameter.Type.NOT_SET, Parameter.Type(descriptor.type))):
+            raise InvalidParameterTypeException(
+                f"parameter {name!r}: descriptor type {Parameter.Type(descriptor.type)} does not match its value "
+                f"of {current.type_}; pass alternative_value")
+        descriptor.name = name
+        self._descriptors[name] = descriptor
+        self._values[name] = current
+        return current.get_parameter_value()

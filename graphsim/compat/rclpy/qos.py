@@ -1,6 +1,6 @@
 """rclpy.qos."""
 
-from enum import Enum
+from enum import Enum, IntEnum
 
 from graphsim.errors import QoSError
 from graphsim.qos import (
@@ -25,6 +25,28 @@ qos_profile_unknown = QoSProfile(depth=0, history=HistoryPolicy.UNKNOWN)
 
 # rclpy raises InvalidQoSProfileException for a profile it cannot use; graphsim raises its QoSError there.
 InvalidQoSProfileException = QoSError
+
+
+class QoSPolicyKind(IntEnum):
+    """rmw_qos_policy_kind_t: which policy made a pair incompatible (an event's last_policy_kind)."""
+
+    INVALID = 1 << 0
+    DURABILITY = 1 << 1
+    DEADLINE = 1 << 2
+    LIVELINESS = 1 << 3
+    RELIABILITY = 1 << 4
+    HISTORY = 1 << 5
+    LIFESPAN = 1 << 6
+    DEPTH = 1 << 7
+    LIVELINESS_LEASE_DURATION = 1 << 8
+    AVOID_ROS_NAMESPACE_CONVENTIONS = 1 << 9
+
+
+def qos_policy_name_from_kind(policy_kind: QoSPolicyKind | int | str) -> str:
+    """The policy's name as rclpy's warnings spell it (graphsim's events carry the name already)."""
+    if isinstance(policy_kind, str):
+        return policy_kind
+    return QoSPolicyKind(policy_kind).name
 
 
 class QoSPresetProfiles(Enum):
