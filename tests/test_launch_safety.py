@@ -182,3 +182,35 @@ def test_a_full_reliable_writer_raises_rclerror_in_a_program(tmp_path):  # ROS2-
     mine = [(round(t, 3), text) for t, name, text in logs if name == "flood"]
     # max_samples (5000) in the reader history and 5000 held back by the writer, then 0.1 s of blocking.
     assert mine == [(0.2, "after 10001: Failed to publish: cannot publish data")], out
+
+
+SYNTAX_ERROR = "import rclpy\ndef broken(:\n    pass\n"
+RANDOM_AND_INPUT = """
+import random, sys, uuid
+import rclpy
+
+rclpy.init()
+node = rclpy.create_node("dice")
+node.get_logger().info(f"{random.randint(0, 10**6)} {uuid.uuid4().hex[:8]} {sys.stdin.read()!r}")
+"""
+
+
+def test_a_syntax_error_is_that_programs_failure(tmp_path):
+    result, logs, out = run_programs(tmp_path, {"bad.py": SYNTAX_ERROR, "ticker.py": TICKER}, ["bad.py", "ticker.py"],
+                                     until=1.1)
+    assert [p.status for p in result.programs] == ["failed", "ended"]
+    assert "program bad.py raised SyntaxError" in out and [text for _, _, text in logs] == ["tick", "tick"]
+
+
+def test_random_uuid4_and_stdin_are_the_launchs(tmp_path):
+    import random
+    import uuid
+
+    before, original_uuid4 = random.getstate(), uuid.uuid4
+    lines = []
+    for seed in (1, 1, 2):
+        _, logs, _ = run_programs(tmp_path, {"dice.py": RANDOM_AND_INPUT}, ["dice.py"], until=1, seed=seed,
+                                  stdin="hello")
+        lines.append(logs[0][2])
+    assert lines[0] == lines[1] != lines[2] and lines[0].endswith("'hello'")
+    assert random.getstate() == before and uuid.uuid4 is original_uuid4  # both restored after the launch

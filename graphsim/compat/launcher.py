@@ -13,10 +13,13 @@ from __future__ import annotations
 
 import builtins
 import hashlib
+import io
 import os
+import random
 import shlex
 import sys
 import traceback
+import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import IO, Any
@@ -166,12 +169,15 @@ def launch(
     hard_exit: bool = False,
     recorder: Recorder | None = None,
     keep_logs: bool = True,
+    stdin: str = "",
 ) -> LaunchResult:
     """Run rclpy programs ("prog.py args") together in one simulated world until `until` seconds.
 
     `wall_timeout`: stop the launch when a program keeps simulated time from moving for that many
     wall seconds (stuck in pure Python); None never does. `hard_exit`: end the whole process (status 124)
-    if the program swallows being stopped (the CLI's choice; see graphsim.compat.watchdog).
+    if the program swallows being stopped (the CLI's choice; see graphsim.compat.watchdog). `stdin`: what
+    the programs read from standard input (end of file after it; never the terminal, which would block
+    the simulation). `random` and `uuid.uuid4` draw from streams of the World's seed, so a launch repeats.
     """
     if isinstance(until, bool) or not isinstance(until, (int, float)) or not until > 0:
         raise LaunchError(f"until must be seconds > 0, got {until!r}")
@@ -182,13 +188,16 @@ def launch(
         raise LaunchError("no programs to launch; pass at least one \"prog.py args\"")
     cwd = os.getcwd()
     parsed = [parse_command(c, cwd) for c in commands]
-    sources = []
+    sources: list[Any] = []  # compiled code, or the SyntaxError that program fails with
     hashes = []
     for path, _ in parsed:
         with open(path, "rb") as f:
             data = f.read()
         hashes.append((path, hashlib.sha256(data).hexdigest()))
-        sources.append(compile(data, path, "exec"))
+        try:
+            sources.append(compile(data, path, "exec"))
+        except SyntaxError as exc:  # that program's failure when it starts; the others run on
+            sources.append(exc)
     if recorder is None:
         recorder = Recorder()
     out = stdout or sys.stdout
@@ -217,6 +226,13 @@ def launch(
     previous_trace = greenlet.settrace(swap_argv)
     saved_streams = sys.stdout, sys.stderr
     sys.stdout = out  # programs' print() goes where the log lines go
+    saved_stdin = sys.stdin
+    sys.stdin = io.StringIO(stdin)
+    # Programs' randomness from the seed: the global random module and uuid4 (goal ids), restored after.
+    saved_random, saved_uuid4 = random.getstate(), uuid.uuid4
+    random.seed(world.rng("launch: random").getrandbits(64))
+    uuids = world.rng("launch: uuid4")
+    uuid.uuid4 = lambda: uuid.UUID(bytes=uuids.randbytes(16), version=4)
     sys.stderr = stderr or sys.stderr
     try:
         with mirror():
@@ -224,6 +240,8 @@ def launch(
                 module_globals: dict[str, Any] = {"__name__": "__main__", "__file__": path, "__builtins__": builtins,
                                                   "__package__": None, "__spec__": None}
                 def run_module(code: Any = code, g: dict[str, Any] = module_globals) -> None:
+                    if isinstance(code, SyntaxError):
+                        raise code
                     exec(code, g)
 
                 programs.append(start_program(world, os.path.basename(path), [path, *words[1:]], run_module,
@@ -258,6 +276,9 @@ def launch(
     finally:
         greenlet.settrace(previous_trace)
         sys.stdout, sys.stderr = saved_streams
+        sys.stdin = saved_stdin
+        random.setstate(saved_random)
+        uuid.uuid4 = saved_uuid4
         sys.argv = saved_argv
         sys.path[:] = saved_path
     return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,

@@ -90,6 +90,8 @@ def _parser() -> _Parser:
     launch.add_argument("--until", type=_seconds, default=10.0, metavar="SECONDS")
     launch.add_argument("--seed", type=_seed, default=0)
     launch.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
+    launch.add_argument("--stdin", default=None, metavar="FILE",
+                        help="what the programs read from standard input (default: nothing, end of file at once)")
     launch.add_argument("--wall-timeout", type=_seconds_or_off, default=60.0, metavar="SECONDS",
                         help="stop the launch (exit 124) when a program stuck in pure Python keeps simulated time "
                              "from moving for this many wall seconds; 0 never does (default 60)")
@@ -293,8 +295,12 @@ def _launch(args: argparse.Namespace) -> int:
 
     if args.trace is not None and not args.trace:
         raise GraphsimError("--trace needs a file name, got ''; e.g. --trace run.jsonl")
+    stdin = ""
+    if args.stdin is not None:
+        with open(args.stdin, encoding="utf-8") as f:
+            stdin = f.read()
     result = launch(args.programs, until=args.until, seed=args.seed, wall_timeout=args.wall_timeout,
-                    hard_exit=True)
+                    hard_exit=True, stdin=stdin)
     if result.stuck is not None:
         print(f"graphsim: launch stopped: {result.stuck}", file=sys.stderr)
     if args.trace:
