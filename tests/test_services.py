@@ -218,3 +218,22 @@ def test_crashed_server_mid_request_is_traced():  # ROS2-BEHAVIOUR E3
     crashed = [(e["t"], e["kind"]) for e in rec.events() if e.get("reason") == "node_crashed" or
                e["kind"] == "node_crashed"]
     assert crashed == [(500_000_000, "node_crashed"), (1_000_000_000, "drop")]
+
+
+def test_wait_for_service_polls_every_quarter_second_as_rclpy():  # ROS2-BEHAVIOUR E2 (rclpy's loop)
+    from graphsim import World
+
+    world = World()
+    client = world.create_node("c").create_client(AddTwoInts, "add")
+    found = []
+    node = world.create_node("waiter")
+
+    def wait() -> None:
+        timer.cancel()
+        found.append((client.wait_for_service(timeout_sec=10.0), world.now))
+        found.append((client.wait_for_service(timeout_sec=0.1), world.now))  # ready now: at once
+
+    timer = node.create_timer(0.001, wait)
+    world.call_at(2.2, lambda: world.create_node("s").create_service(AddTwoInts, "add", lambda q, r: r))
+    world.run(until=5.0)
+    assert found == [(True, 2.251), (True, 2.251)]  # checks at 0.001 + k * 0.25: 2.251 is the first after 2.2

@@ -14,8 +14,6 @@ from collections.abc import Callable
 from types import CoroutineType
 from typing import Any
 
-import simpy
-
 from graphsim.errors import GraphsimError
 from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, Kernel, current_thread, seconds_to_ns
 from graphsim.msgs import Message, ServiceType, type_name_of
@@ -41,6 +39,9 @@ class ServiceTimeoutError(GraphsimError, TimeoutError):
 
 class ServiceDeadlockError(GraphsimError, RuntimeError):
     """client.call() from a callback whose executor could never deliver the response (E4)."""
+
+
+WAIT_FOR_SERVICE_POLL_NS = 250_000_000  # rclpy's wait_for_service sleeps 0.25 s between checks
 
 
 class Envelope:
@@ -70,13 +71,6 @@ class ServiceChannels:
                   "link_rules": topics.link_rules}
         self.requests = TopicGraph(kernel, **limits)  # type: ignore[arg-type]
         self.replies = TopicGraph(kernel, **limits)  # type: ignore[arg-type]
-        self.changed: list[simpy.Event] = []  # woken when a server or client appears
-
-    def notify_changed(self) -> None:
-        waiting, self.changed = self.changed, []
-        for ev in waiting:
-            if not ev.triggered:
-                ev.succeed()
 
     def servers(self, name: str) -> list[Service]:
         topic = self.requests.topics.get(name)
@@ -139,7 +133,6 @@ class Service(_ServiceEndpoint, NodeEntity):
         self._channels.replies.add_publisher(self._replies)
         self._channels.requests.resolve_subscription(self._requests)
         self._channels.requests.add_subscription(self._requests)
-        self._channels.notify_changed()
 
     # -- executor side -------------------------------------------------------------
     def is_ready(self, now: int) -> bool:
@@ -221,14 +214,17 @@ class Client(_ServiceEndpoint, NodeEntity):
         self._channels.replies.resolve_subscription(self._replies)
         self._channels.replies.add_subscription(self._replies)
         self._channels.requests.add_publisher(self._requests)
-        self._channels.notify_changed()
 
     # -- rclpy surface -------------------------------------------------------------
     def service_is_ready(self) -> bool:
         return self._requests.get_subscription_count() > 0 and self._replies.get_publisher_count() > 0
 
     def wait_for_service(self, timeout_sec: float | None = None) -> bool:
-        """True once a server is there; False after timeout_sec of simulated time (None: forever)."""
+        """True once a server is there; False after timeout_sec of simulated time (None: forever) (E2).
+
+        As rclpy does it: check, then sleep 0.25 s, until the service is ready or the timeout is used up,
+        so a server that appears at 2.2 s is found at 2.25 s.
+        """
         if self.service_is_ready():
             return True
         if timeout_sec is not None and timeout_sec <= 0:
@@ -239,21 +235,12 @@ class Client(_ServiceEndpoint, NodeEntity):
                 "call it from a callback, or check service_is_ready() and use world.run()"
             )
         kernel = self._kernel
-        deadline = None if timeout_sec is None else kernel.now + seconds_to_ns(timeout_sec, what="timeout_sec")
-        changed = self._channels.changed
-        while not self.service_is_ready():
-            left = None if deadline is None else deadline - kernel.now
-            if left is not None and left <= 0:
-                return False
-            ev = kernel.env.event()
-            changed.append(ev)
-            if left is None:
-                kernel.block(ev)
-            else:
-                kernel.block(kernel.env.any_of([ev, kernel.env.timeout(left)]))
-                if not ev.triggered:
-                    changed.remove(ev)  # timed out: a waiter polling every 0.25 s must not pile events up
-        return True
+        left = None if timeout_sec is None else seconds_to_ns(timeout_sec, what="timeout_sec")
+        while not self.service_is_ready() and (left is None or left > 0):
+            kernel.sleep_ns(WAIT_FOR_SERVICE_POLL_NS)
+            if left is not None:
+                left -= WAIT_FOR_SERVICE_POLL_NS
+        return self.service_is_ready()
 
     def call_async(self, request: Any, *, timeout_sec: float | None = None) -> Future:
         """Send now, server or not (E3). `timeout_sec` is a graphsim extension: the future then
