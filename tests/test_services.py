@@ -237,3 +237,29 @@ def test_wait_for_service_polls_every_quarter_second_as_rclpy():  # ROS2-BEHAVIO
     world.call_at(2.2, lambda: world.create_node("s").create_service(AddTwoInts, "add", lambda q, r: r))
     world.run(until=5.0)
     assert found == [(True, 2.251), (True, 2.251)]  # checks at 0.001 + k * 0.25: 2.251 is the first after 2.2
+
+
+def test_a_blocking_call_with_a_timeout_gives_up_and_returns_none():  # rclpy's Client.call(request, timeout_sec)
+    from graphsim import World, sleep
+
+    world = World()
+
+    def slow(req, res):
+        sleep(1.0)
+        res.sum = req.a + req.b
+        return res
+
+    world.create_node("s").create_service(AddTwoInts, "add", slow)
+    client = world.create_node("c").create_client(AddTwoInts, "add")
+    got = []
+    node = world.create_node("caller")
+
+    def call() -> None:
+        timer.cancel()
+        got.append((client.call(AddTwoInts.Request(a=1, b=2), 0.5), world.now))
+        got.append((client.call(AddTwoInts.Request(a=1, b=2), 5.0).sum, world.now))
+
+    timer = node.create_timer(0.1, call)
+    world.run(until=5.0)
+    assert got == [(None, 0.6), (3, 2.1)]  # the second waits for the slow server's queue: 1.0 s each
+    assert client.statistics().pending == 0

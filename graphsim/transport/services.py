@@ -272,8 +272,9 @@ class Client(_ServiceEndpoint, NodeEntity):
             kernel.call_at(kernel.now + round(timeout_sec * 1e9), expire)
         return future
 
-    def call(self, request: Any, *, timeout_sec: float | None = None) -> Any:
-        """Block until the response arrives (in simulated time) and return it."""
+    def call(self, request: Any, timeout_sec: float | None = None) -> Any:
+        """Block until the response arrives (in simulated time) and return it (E4); as rclpy's call(), after
+        `timeout_sec` without one the request is given up (remove_pending_request) and None is returned."""
         thread = current_thread()
         if thread is None:
             raise GraphsimError(
@@ -293,8 +294,10 @@ class Client(_ServiceEndpoint, NodeEntity):
                 "call_async() with a done callback, or a MultiThreadedExecutor with the client in another "
                 "callback group"
             )
-        future = self.call_async(request, timeout_sec=timeout_sec)
-        future.wait(self._kernel)
+        future = self.call_async(request)
+        timeout_ns = None if timeout_sec is None else seconds_to_ns(max(0.0, timeout_sec), what="timeout_sec")
+        if not future.wait(self._kernel, timeout_ns):
+            self.remove_pending_request(future)
         return future.result()
 
     def remove_pending_request(self, future: Future) -> None:
