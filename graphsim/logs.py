@@ -37,63 +37,165 @@ class LogSink(Protocol):
     def log(self, severity: LoggingSeverity, name: str, text: str) -> None: ...
 
 
+class LogLevels:
+    """One process's logger severities (rcutils' severity map): levels by dotted name over a default.
+
+    A logger without a level of its own takes its nearest ancestor's ("a.b.c" -> "a.b" -> "a"), else the
+    default. The empty name is the root: setting it sets the default.
+    """
+
+    __slots__ = ("_levels", "default", "version")
+
+    def __init__(self, default: LoggingSeverity = LoggingSeverity.INFO) -> None:
+        self.default = default
+        self._levels: dict[str, LoggingSeverity] = {}
+        self.version = 0  # bumped on every change, so loggers can cache their effective level
+
+    def set(self, name: str, level: LoggingSeverity | int) -> None:
+        level = LoggingSeverity(level)
+        if not name:
+            self.default = level
+        elif level is LoggingSeverity.UNSET:
+            self._levels.pop(name, None)  # back to inheriting
+        else:
+            self._levels[name] = level
+        self.version += 1
+
+    def effective(self, name: str) -> LoggingSeverity:
+        while name:
+            level = self._levels.get(name)
+            if level is not None:
+                return level
+            name = name.rpartition(".")[0]
+        return self.default
+
+    def clear(self) -> None:
+        """rclpy.logging.clear_config(): every level forgotten, the default INFO again."""
+        self._levels.clear()
+        self.default = LoggingSeverity.INFO
+        self.version += 1
+
+
+class _Unset:
+    """The default of throttle_time_source_type: the simulated clock."""
+
+
+_SIM_CLOCK = _Unset()
+# rclpy's log filters in the order it applies them, each with its parameters and their defaults
+# (None: required once the filter is asked for).
+_FILTERS: dict[str, dict[str, Any]] = {
+    "throttle": {"throttle_duration_sec": None, "throttle_time_source_type": _SIM_CLOCK},
+    "skip_first": {"skip_first": None},
+    "once": {"once": None},
+}
+_OPTIONS = [p for params in _FILTERS.values() for p in params]
+
+
 class Logger:
-    """rclpy's RcutilsLogger surface: debug/info/warn/error/fatal, set_level."""
+    """rclpy's RcutilsLogger surface: debug/info/warn/error/fatal, levels by name, rclpy's log filters."""
 
-    __slots__ = ("_level", "_seen", "_sink", "name")
+    __slots__ = ("_cache", "_levels", "_seen", "_sink", "name")
 
-    def __init__(self, name: str, sink: LogSink, level: LoggingSeverity = LoggingSeverity.INFO) -> None:
+    def __init__(self, name: str, sink: LogSink, levels: LogLevels | None = None) -> None:
         self.name = name
         self._sink = sink
-        self._level = level
-        self._seen: dict[tuple[str, int], list[int]] = {}  # call site -> [calls, last emitted ns]
+        self._levels = levels if levels is not None else LogLevels()
+        self._cache = (-1, LoggingSeverity.INFO)  # (levels.version, effective level)
+        self._seen: dict[tuple[Any, int, int], dict[str, Any]] = {}  # call site -> its filters' state
 
     def set_level(self, level: LoggingSeverity | int) -> None:
-        self._level = LoggingSeverity(level)
+        self._levels.set(self.name, level)
 
     def get_effective_level(self) -> LoggingSeverity:
-        return self._level
+        version, level = self._cache
+        if version != self._levels.version:
+            level = self._levels.effective(self.name)
+            self._cache = (self._levels.version, level)
+        return level
 
     def is_enabled_for(self, severity: LoggingSeverity | int) -> bool:
-        return severity >= self._level
+        return severity >= self.get_effective_level()
 
-    def get_child(self, name: str) -> Logger:
-        return Logger(f"{self.name}.{name}", self._sink, self._level)
+    def get_child(self, name: str | None) -> Logger:
+        if not name:
+            raise ValueError("Child logger name must not be empty.")
+        return Logger(f"{self.name}.{name}" if self.name else name, self._sink, self._levels)
 
-    def log(self, message: object, severity: LoggingSeverity | int, *, once: bool = False,
-            skip_first: bool = False, throttle_duration_sec: float | None = None,
-            throttle_time_source_type: Any = None, _depth: int = 1) -> bool:
-        """rclpy's options: once, skip_first and throttle_duration_sec (simulated time), per call site."""
-        if severity < self._level:
+    def log(self, message: object, severity: LoggingSeverity | int, _depth: int = 1, **options: Any) -> bool:
+        """Log unless below the level or held back by a filter (once, skip_first, throttle_duration_sec).
+
+        As in rclpy, a call site's severity, name and filters are fixed by its first call; `name=` logs
+        under another logger name. Throttling reads `throttle_time_source_type` (a Clock), else sim time.
+        """
+        if not self.is_enabled_for(severity):
             return False
-        if once or skip_first or throttle_duration_sec:
-            frame = sys._getframe(_depth)
-            site = self._seen.setdefault((frame.f_code.co_filename, frame.f_lineno), [0, -1])
-            site[0] += 1
-            if (once and site[0] > 1) or (skip_first and site[0] == 1):
-                return False
-            if throttle_duration_sec:
-                t = getattr(self._sink, "now_ns", 0)
-                if site[1] >= 0 and t - site[1] < round(throttle_duration_sec * 1e9):
-                    return False
-                site[1] = t
-        self._sink.log(LoggingSeverity(severity), self.name, str(message))
+        severity = LoggingSeverity(severity)
+        name = options.pop("name", self.name)
+        if not self._pass_filters(severity, name, options, _depth + 1):
+            return False
+        self._sink.log(severity, name, str(message))
         return True
 
+    def _pass_filters(self, severity: LoggingSeverity, name: str, options: dict[str, Any], depth: int) -> bool:
+        for option in options:
+            if option not in _OPTIONS:
+                raise TypeError(f'parameter "{option}" is not one of the recognized logging options {_OPTIONS}')
+        chosen = [f for f, params in _FILTERS.items() if any(options.get(p) for p in params)] if options else []
+        wanted: dict[str, Any] = {}
+        for f in chosen:
+            for param, default in _FILTERS[f].items():
+                if param not in options and default is None:
+                    raise TypeError(f'required parameter "{param}" not specified but is required for the '
+                                    f'logging filter "{f}"')
+                wanted[param] = options.get(param, default)
+        frame = sys._getframe(depth)
+        site = (frame.f_code, frame.f_lineno, frame.f_lasti)
+        state = self._seen.get(site)
+        if state is None:
+            state = self._seen[site] = {"severity": severity, "name": name, "filters": chosen, **wanted,
+                                        "calls": 0, "last": self._never_logged(wanted)}
+        elif severity != state["severity"]:
+            raise ValueError("Logger severity cannot be changed between calls.")
+        elif name != state["name"]:
+            raise ValueError("Logger name cannot be changed between calls.")
+        elif chosen != state["filters"] or any(state[p] != v for p, v in wanted.items()):
+            raise ValueError("Logging filter parameters cannot be changed between calls.")
+        if "throttle" in chosen:
+            clock = state["throttle_time_source_type"]
+            now = clock.now().nanoseconds if clock is not _SIM_CLOCK else getattr(self._sink, "now_ns", 0)
+            if now < state["last"] + round(state["throttle_duration_sec"] * 1e9):
+                return False
+            state["last"] = now
+        state["calls"] += 1
+        if "skip_first" in chosen and state["calls"] == 1:
+            return False
+        if "once" in chosen:
+            if state.get("logged"):
+                return False
+            state["logged"] = True
+        return True
+
+    @staticmethod
+    def _never_logged(wanted: dict[str, Any]) -> int:
+        # rclpy starts a throttle at time 0, which real system and steady clocks are far past; simulated
+        # ones start at 0, so only a ROS clock driven by /clock (whose readings are the real ones) keeps 0.
+        clock = wanted.get("throttle_time_source_type")
+        return 0 if getattr(clock, "ros_time_is_active", False) else -(1 << 62)
+
     def debug(self, message: object, **kwargs: Any) -> bool:
-        return self.log(message, LoggingSeverity.DEBUG, _depth=2, **kwargs)
+        return self.log(message, LoggingSeverity.DEBUG, 2, **kwargs)
 
     def info(self, message: object, **kwargs: Any) -> bool:
-        return self.log(message, LoggingSeverity.INFO, _depth=2, **kwargs)
+        return self.log(message, LoggingSeverity.INFO, 2, **kwargs)
 
     def warn(self, message: object, **kwargs: Any) -> bool:
-        return self.log(message, LoggingSeverity.WARN, _depth=2, **kwargs)
+        return self.log(message, LoggingSeverity.WARN, 2, **kwargs)
 
     def warning(self, message: object, **kwargs: Any) -> bool:
-        return self.log(message, LoggingSeverity.WARN, _depth=2, **kwargs)
+        return self.log(message, LoggingSeverity.WARN, 2, **kwargs)
 
     def error(self, message: object, **kwargs: Any) -> bool:
-        return self.log(message, LoggingSeverity.ERROR, _depth=2, **kwargs)
+        return self.log(message, LoggingSeverity.ERROR, 2, **kwargs)
 
     def fatal(self, message: object, **kwargs: Any) -> bool:
-        return self.log(message, LoggingSeverity.FATAL, _depth=2, **kwargs)
+        return self.log(message, LoggingSeverity.FATAL, 2, **kwargs)

@@ -124,7 +124,7 @@ class Node:
         self.gone = False  # crashed, and its participant lease ran out: its endpoints have left the graph
         self._destroyed = False
         logger_name = ".".join([*self._node_namespace.strip("/").split("/"), self._node_name]).lstrip(".")
-        self._logger = Logger(logger_name, world)
+        self._logger = Logger(logger_name, world, world.log_levels)
         self._clock = Clock(world.kernel)
         self.default_callback_group: CallbackGroup = MutuallyExclusiveCallbackGroup()
         self._executor: Executor | None = None
@@ -481,8 +481,7 @@ class Node:
         self._parameters._publish_event = events.publish
         self._rosout = self.create_publisher(rcl.Log, "/rosout", qos_profile_rosout_default)
         self._rosout._snapshot = False  # built afresh for each log line
-        self._logger = self._logger.__class__(self._logger.name, _RosoutSink(self._world, self),
-                                              self._logger.get_effective_level())
+        self._logger = Logger(self._logger.name, _RosoutSink(self._world, self), self._logger._levels)
         store = self._parameters
         if not store.has("use_sim_time"):
             store.declare("use_sim_time", False)

@@ -33,7 +33,7 @@ from graphsim.kernel import (
     ns_to_seconds,
     seconds_to_ns,
 )
-from graphsim.logs import LoggingSeverity, LogRecord
+from graphsim.logs import LoggingSeverity, LogLevels, LogRecord
 from graphsim.node import Node
 from graphsim.qos import MAX_DEPTH
 from graphsim.stats import WorldStatistics
@@ -79,6 +79,7 @@ class World:
                                         or log_history < 0):
             raise InvalidArgumentError(f"log_history must be an int >= 0 or None, got {log_history!r}")
         self.logs: deque[LogRecord] = deque(maxlen=log_history)
+        self.log_levels = LogLevels()  # the severities of graphsim's own nodes' loggers
         self._log_stream = log_stream
         self._failure: BaseException | None = None
         for inst in instruments:

@@ -284,3 +284,33 @@ def test_node_parameter_callbacks_descriptors_and_wait_for_node():
         sim.run(until=3.0)
         assert seen == {"description": "how much", "found": True, "missing": False}
         assert qos_policy_name_from_kind(QoSPolicyKind.RELIABILITY) == "RELIABILITY"
+
+
+def test_logging_levels_are_hierarchical_per_program_and_filters_follow_rclpy():
+    with activate():
+        import rclpy.logging as logging
+        from rclpy.logging import LoggingSeverity as S
+
+        root = logging._root_logger
+        assert root is logging._root_logger and root.get_effective_level() == S.INFO
+        parent = logging.get_logger("a")
+        child = parent.get_child("b")
+        parent.set_level(S.ERROR)
+        assert child.get_effective_level() == S.ERROR and logging.get_logger_effective_level("a.b.c") == S.ERROR
+        child.set_level(S.DEBUG)
+        assert child.get_effective_level() == S.DEBUG and parent.get_effective_level() == S.ERROR
+        child.set_level(S.UNSET)  # back to inheriting
+        assert child.get_effective_level() == S.ERROR
+        logging.clear_config()
+        assert parent.get_effective_level() == S.INFO
+        with pytest.raises(ValueError, match="must not be empty"):
+            logging.get_logger("")
+        with pytest.raises(RuntimeError):
+            logging.get_logging_severity_from_string("loud")
+        # Filters in rclpy's order: throttle, then skip_first, then once.
+        assert [root.info("x", skip_first=True, once=True) for _ in range(4)] == [False, True, False, False]
+        with pytest.raises(TypeError, match="not one of the recognized"):
+            root.info("x", every=2)
+        with pytest.raises(ValueError, match="severity cannot be changed"):
+            for severity in (S.INFO, S.WARN):
+                root.log("same call site", severity)

@@ -12,6 +12,7 @@ from typing import Any
 from graphsim.compat.rosargs import RosArgs, parse_ros_args
 from graphsim.errors import GraphsimError
 from graphsim.kernel import current_thread
+from graphsim.logs import LogLevels
 from graphsim.world import World
 
 
@@ -84,6 +85,8 @@ class Program:
         self.name = name
         self.argv = argv
         self.context = Context(world, self)
+        self.log_levels = LogLevels()  # rcutils' severities are per process
+        self._root_logger: Any = None  # rclpy.logging._root_logger, made on first use
         self.status = "created"  # running, exited, ended (by the launch), failed
         self.exit_code: int | None = None
         self.error: str | None = None

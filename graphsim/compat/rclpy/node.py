@@ -7,7 +7,7 @@ from typing import Any
 from graphsim.compat.program import Context, current_context
 from graphsim.compat.rosargs import parse_ros_args
 from graphsim.errors import GraphsimError
-from graphsim.logs import LoggingSeverity
+from graphsim.logs import Logger, LoggingSeverity
 from graphsim.node import Node as _CoreNode
 
 _LEVELS = {"debug": LoggingSeverity.DEBUG, "info": LoggingSeverity.INFO, "warn": LoggingSeverity.WARN,
@@ -45,6 +45,7 @@ class Node(_CoreNode):
         level = args.log_levels.get(name) or args.log_level
         if local is not None:
             level = local.log_levels.get(name) or local.log_level or level
+        self._logger = Logger(self._logger.name, ctx.world, ctx.program.log_levels if ctx.program else None)
         if level:
             if level.lower() not in _LEVELS:
                 raise GraphsimError(f"unknown log level {level!r}; use debug, info, warn, error or fatal")
