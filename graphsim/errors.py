@@ -20,6 +20,10 @@ class GraphsimInternalError(GraphsimError):
     """A bug in graphsim itself, not in the simulated program: please report it."""
 
 
+class NodeNotFoundError(NotFoundError):
+    """A graph query named a node that is not in the graph (rclpy's NodeNameNonExistentError)."""
+
+
 class InvalidNameError(GraphsimError, ValueError):
     """A node, namespace or topic name breaks the ROS 2 naming rules (H8)."""
 
@@ -27,7 +31,7 @@ class InvalidNameError(GraphsimError, ValueError):
         self.name = name
         self.index = index
         caret = " " * (index + 2) + "^"
-        super().__init__(f"invalid {what} {name!r} at index {index}: {rule}\n '{name}'\n{caret}")
+        super().__init__(f"{what} {name!r} is invalid at index {index}: {rule}\n '{name}'\n{caret}")
 
 
 class InvalidTopicNameError(InvalidNameError):
@@ -82,5 +86,5 @@ __all__ = [
     "CallbackError", "DestroyedEntityError", "GraphsimError", "GraphsimInternalError", "InstantLoopError",
     "InvalidArgumentError", "InvalidArgumentTypeError", "InvalidNameError", "InvalidNamespaceError",
     "InvalidNodeNameError", "InvalidServiceNameError", "InvalidTopicNameError", "KernelError", "MessageFieldError",
-    "NotFoundError", "PublishError", "QoSError",
+    "NodeNotFoundError", "NotFoundError", "PublishError", "QoSError",
 ]

@@ -11,7 +11,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from graphsim.errors import DestroyedEntityError, GraphsimError
+from graphsim.errors import DestroyedEntityError, GraphsimError, NodeNotFoundError
 from graphsim.executor.costs import CostSpec, compile_cost
 from graphsim.executor.executor import Dispatchable, Executor
 from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
@@ -30,7 +30,12 @@ from graphsim.stats import NodeStatistics
 from graphsim.timebase import Clock
 from graphsim.transport.events import EventQueue, PublisherEventCallbacks, SubscriptionEventCallbacks
 from graphsim.transport.guards import GuardCondition, Rate
-from graphsim.transport.parameters import Parameter, ParameterStore
+from graphsim.transport.parameters import (
+    Parameter,
+    ParameterNotDeclaredException,
+    ParameterStore,
+    ParameterUninitializedException,
+)
 from graphsim.transport.services import Client, Service
 from graphsim.transport.timers import Timer
 from graphsim.transport.topics import Publisher, Subscription
@@ -170,6 +175,9 @@ class Node:
     def resolve_topic_name(self, topic: str, *, only_expand: bool = False, what: str = "topic name") -> str:
         fqn = expand_topic_name(topic, self._node_name, self._node_namespace, what=what)
         return fqn if only_expand or not self._remap else self._remap.apply(fqn, self._node_name, self._node_namespace)
+
+    def resolve_service_name(self, service: str, *, only_expand: bool = False) -> str:
+        return self.resolve_topic_name(service, only_expand=only_expand, what="service name")
 
     # -- factories ---------------------------------------------------------------------
     def create_publisher(
@@ -407,13 +415,7 @@ class Node:
 
     def declare_parameters(self, namespace: str, parameters: Sequence[tuple[Any, ...]],
                            ignore_override: bool = False) -> list[Parameter]:
-        out = []
-        for spec in parameters:
-            name = f"{namespace}.{spec[0]}" if namespace else spec[0]
-            value = spec[1] if len(spec) > 1 else None
-            descriptor = spec[2] if len(spec) > 2 else None
-            out.append(self._parameters.declare(name, value, descriptor, ignore_override))
-        return out
+        return self._parameters.declare_many(namespace, parameters, ignore_override)
 
     def undeclare_parameter(self, name: str) -> None:
         self._parameters.undeclare(name)
@@ -424,15 +426,30 @@ class Node:
     def get_parameter(self, name: str) -> Parameter:
         return self._parameters.get(name)
 
-    def get_parameter_or(self, name: str, alternative_value: Parameter | None = None) -> Parameter | None:
-        return self._parameters.get(name) if self._parameters.has(name) else alternative_value
+    def get_parameter_or(self, name: str, alternative_value: Parameter | None = None) -> Parameter:
+        return self._parameters.get_or(name, alternative_value)
 
     def get_parameters(self, names: Sequence[str]) -> list[Parameter]:
+        if not all(isinstance(n, str) for n in names):
+            raise TypeError(f"parameter names must all be str, got {names!r}")
         return [self._parameters.get(n) for n in names]
+
+    def get_parameter_type(self, name: str) -> Parameter.Type:
+        if self._parameters.has(name):
+            return self._parameters._values[name].type_
+        if self._parameters.allow_undeclared:
+            return Parameter.Type.NOT_SET
+        raise ParameterNotDeclaredException(name)
+
+    def get_parameter_types(self, names: Sequence[str]) -> list[Parameter.Type]:
+        return [self.get_parameter_type(n) for n in names]
 
     def get_parameters_by_prefix(self, prefix: str) -> dict[str, Parameter]:
         start = f"{prefix}." if prefix else ""
-        return {n[len(start):]: self._parameters.get(n) for n in self._parameters.names() if n.startswith(start)}
+        return {n[len(start):]: self._parameters._values[n] for n in self._parameters.names() if n.startswith(start)}
+
+    def list_parameters(self, prefixes: list[str], depth: int) -> Any:
+        return self._parameters.list_names(prefixes, depth)
 
     def set_parameters(self, parameter_list: Sequence[Parameter]) -> list[Any]:
         """One SetParametersResult per parameter; rejections are results, not exceptions (G3)."""
@@ -488,30 +505,38 @@ class Node:
         if not store.has("start_type_description_service"):  # Jazzy's nodes have it, read-only
             store.declare("start_type_description_service", True, rcl.ParameterDescriptor(read_only=True))
 
+        # As rclpy's parameter service: one unknown (or, for get, uninitialized) name empties the answer.
         def describe(req: Any, res: Any) -> Any:
-            res.descriptors = [store.describe(n) for n in req.names if store.has(n)]
+            res.descriptors = [store.describe(n) for n in req.names] if all(map(store.has, req.names)) else []
             return res
 
         def get(req: Any, res: Any) -> Any:
-            res.values = [store.get(n).get_parameter_value() for n in req.names if store.has(n)]
+            try:
+                res.values = [store.get(n).get_parameter_value() for n in req.names]
+            except (ParameterNotDeclaredException, ParameterUninitializedException):
+                res.values = []
             return res
 
         def get_types(req: Any, res: Any) -> Any:
-            res.types = [int(store.get(n).type_) if store.has(n) else 0 for n in req.names]
+            res.types = [int(store._values[n].type_) for n in req.names] if all(map(store.has, req.names)) else []
             return res
 
         def list_(req: Any, res: Any) -> Any:
-            names = [n for n in store.names() if not req.prefixes or any(n.startswith(p) for p in req.prefixes)]
-            res.result = rcl.ListParametersResult(names=names, prefixes=sorted({n.rsplit(".", 1)[0] for n in names
-                                                                                if "." in n}))
+            res.result = store.list_names(list(req.prefixes), req.depth)
             return res
 
+        def set_one(params: list[Parameter]) -> Any:
+            try:
+                return store.set_atomically(params)
+            except ParameterNotDeclaredException as exc:
+                return rcl.SetParametersResult(successful=False, reason=str(exc))
+
         def set_(req: Any, res: Any) -> Any:
-            res.results = store.set_each([Parameter.from_parameter_msg(p) for p in req.parameters])
+            res.results = [set_one([Parameter.from_parameter_msg(p)]) for p in req.parameters]
             return res
 
         def set_atomically(req: Any, res: Any) -> Any:
-            res.result = store.set_atomically([Parameter.from_parameter_msg(p) for p in req.parameters])
+            res.result = set_one([Parameter.from_parameter_msg(p) for p in req.parameters])
             return res
 
         for name, srv_type, callback in (
@@ -546,12 +571,54 @@ class Node:
         topic = self._world.topics.topics.get(self.resolve_topic_name(topic_name))
         return len(topic.subscriptions) if topic else 0
 
-    def get_topic_names_and_types(self) -> list[tuple[str, list[str]]]:
-        return [
-            (name, [t.type_name])
-            for name, t in sorted(self._world.topics.topics.items())
-            if t.publishers or t.subscriptions
-        ]
+    def get_topic_names_and_types(self, no_demangle: bool = False) -> list[tuple[str, list[str]]]:
+        return self._names_and_types(self._world.topics, ("publishers", "subscriptions"))
+
+    def get_publisher_names_and_types_by_node(self, node_name: str, node_namespace: str,
+                                              no_demangle: bool = False) -> list[tuple[str, list[str]]]:
+        return self._names_and_types(self._world.topics, ("publishers",), self._remote(node_name, node_namespace))
+
+    def get_subscriber_names_and_types_by_node(self, node_name: str, node_namespace: str,
+                                               no_demangle: bool = False) -> list[tuple[str, list[str]]]:
+        return self._names_and_types(self._world.topics, ("subscriptions",),
+                                     self._remote(node_name, node_namespace))
+
+    def get_service_names_and_types_by_node(self, node_name: str, node_namespace: str) -> list[tuple[str, list[str]]]:
+        return self._names_and_types(self._world.services.requests, ("subscriptions",),
+                                     self._remote(node_name, node_namespace))
+
+    def get_client_names_and_types_by_node(self, node_name: str, node_namespace: str) -> list[tuple[str, list[str]]]:
+        return self._names_and_types(self._world.services.requests, ("publishers",),
+                                     self._remote(node_name, node_namespace))
+
+    def count_clients(self, service_name: str) -> int:
+        topic = self._world.services.requests.topics.get(self.resolve_topic_name(service_name, what="service name"))
+        return len(topic.publishers) if topic else 0
+
+    def count_services(self, service_name: str) -> int:
+        topic = self._world.services.requests.topics.get(self.resolve_topic_name(service_name, what="service name"))
+        return len(topic.subscriptions) if topic else 0
+
+    def _remote(self, node_name: str, node_namespace: str) -> Node:
+        """The node a by-node graph query names."""
+        namespace = node_namespace if node_namespace.startswith("/") else "/" + node_namespace
+        for node in self._world.nodes:
+            if node.get_name() == node_name and node.get_namespace() == namespace and not node.gone:
+                return node
+        known = ", ".join(n.fqn for n in self._world.nodes) or "none"
+        raise NodeNotFoundError(f"node {node_name!r} in namespace {namespace!r} is not in the graph (nodes: {known})")
+
+    @staticmethod
+    def _names_and_types(graph: Any, sides: tuple[str, ...], owner: Node | None = None) -> list[tuple[str, list[str]]]:
+        """(name, [type]) of each topic of `graph` with an endpoint on `sides` (of `owner`, if given), by name."""
+        out = []
+        for name, topic in sorted(graph.topics.items()):
+            ends = [e for side in sides for e in getattr(topic, side)]
+            if owner is not None:
+                ends = [e for e in ends if e.owner is owner]
+            if ends:
+                out.append((name, [topic.type_name]))
+        return out
 
     def get_publishers_info_by_topic(self, topic_name: str, no_mangle: bool = False) -> list[TopicEndpointInfo]:
         topic = self._world.topics.topics.get(topic_name if no_mangle else self.resolve_topic_name(topic_name))
@@ -566,6 +633,9 @@ class Node:
 
     def get_node_names_and_namespaces(self) -> list[tuple[str, str]]:
         return [(n.get_name(), n.get_namespace()) for n in self._world.nodes]
+
+    def get_node_names_and_namespaces_with_enclaves(self) -> list[tuple[str, str, str]]:
+        return [(n.get_name(), n.get_namespace(), "/") for n in self._world.nodes]  # one enclave: the root
 
     def get_fully_qualified_node_names(self) -> list[str]:
         return [n.fqn for n in self._world.nodes if not n.gone]
@@ -616,8 +686,7 @@ class Node:
             self._entities_changed()
 
     def get_service_names_and_types(self) -> list[tuple[str, list[str]]]:
-        topics = self._world.services.requests.topics
-        return [(name, [t.type_name]) for name, t in sorted(topics.items()) if t.subscriptions]
+        return self._names_and_types(self._world.services.requests, ("subscriptions",))
 
     def _attach_executor(self, executor: Executor | None) -> None:
         if executor is not None and self._executor is not None and self._executor is not executor:

@@ -165,9 +165,10 @@ def qos_from(qos: QoSProfile | int, *, what: str = "qos_profile") -> QoSProfile:
         return qos
     if isinstance(qos, int) and not isinstance(qos, bool):
         if qos < 0:
-            raise QoSError(f"{what} depth must be >= 0, got {qos}; use e.g. 10")
+            raise QoSError(f"{what}: history depth must be greater than or equal to zero, got {qos}; use e.g. 10")
         return QoSProfile(depth=qos)  # (its own range check names the upper bound)
-    raise InvalidArgumentTypeError(f"{what} must be a QoSProfile or an int depth, got {type(qos).__name__} {qos!r}")
+    raise InvalidArgumentTypeError(f"{what}: Expected QoSProfile or int, but received {type(qos)!r} ({qos!r}); pass "
+                                   "a QoSProfile or a history depth such as 10")
 
 
 # -- presets (ROS2-BEHAVIOUR A3) --------------------------------------------

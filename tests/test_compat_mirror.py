@@ -251,7 +251,7 @@ def test_node_parameter_callbacks_descriptors_and_wait_for_node():
     with activate() as sim:
         import rclpy
         from rcl_interfaces.msg import ParameterDescriptor, ParameterType
-        from rclpy.exceptions import InvalidParameterTypeException
+        from rclpy.exceptions import InvalidParameterValueException
         from rclpy.qos import QoSPolicyKind, qos_policy_name_from_kind
 
         seen = {}
@@ -264,10 +264,13 @@ def test_node_parameter_callbacks_descriptors_and_wait_for_node():
             with pytest.raises(ValueError):
                 node.remove_pre_set_parameters_callback(callback)
             node.declare_parameter("gain", 1.0)
-            node.set_descriptor("gain", ParameterDescriptor(description="how much"))
+            double = ParameterType.PARAMETER_DOUBLE
+            node.set_descriptor("gain", ParameterDescriptor(type=double, description="how much"))
             seen["description"] = node.describe_parameter("gain").description
-            with pytest.raises(InvalidParameterTypeException):
-                node.set_descriptor("gain", ParameterDescriptor(type=ParameterType.PARAMETER_STRING))
+            # As in rclpy, a descriptor the value does not fit (no type given is type NOT_SET) is refused.
+            for descriptor in (ParameterDescriptor(type=ParameterType.PARAMETER_STRING), ParameterDescriptor()):
+                with pytest.raises(InvalidParameterValueException):
+                    node.set_descriptor("gain", descriptor)
             seen["found"] = node.wait_for_node("/later", timeout=2.0)
             seen["missing"] = node.wait_for_node("nobody", timeout=0.3)
 
@@ -314,3 +317,83 @@ def test_logging_levels_are_hierarchical_per_program_and_filters_follow_rclpy():
         with pytest.raises(ValueError, match="severity cannot be changed"):
             for severity in (S.INFO, S.WARN):
                 root.log("same call site", severity)
+
+
+def test_parameters_follow_rclpys_typing_and_undeclared_rules(tmp_path):  # ROS2-BEHAVIOUR G1, G3
+    import warnings
+
+    with activate() as sim:
+        import rclpy
+        from rcl_interfaces.msg import ParameterDescriptor
+        from rclpy.exceptions import (
+            InvalidParameterTypeException,
+            ParameterNotDeclaredException,
+            ParameterUninitializedException,
+        )
+        from rclpy.parameter import Parameter
+
+        seen: dict[str, object] = {}
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("n", parameter_overrides=[Parameter("typed", value="text")])
+            assert node.declare_parameter("rate", Parameter.Type.INTEGER).type_ == Parameter.Type.NOT_SET
+            with pytest.raises(ParameterUninitializedException):
+                node.get_parameter("rate")  # statically typed, never given a value
+            assert node.get_parameter_or("rate", Parameter("rate", value=5)).value == 5
+            with pytest.raises(InvalidParameterTypeException):
+                node.declare_parameter("typed", Parameter.Type.INTEGER)  # the override is a string
+            with pytest.raises(ValueError):
+                node.declare_parameter("no_default", None, ParameterDescriptor())
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                node.declare_parameter("only_a_name")  # deprecated: dynamically typed, no value
+            seen["warned"] = [w.category for w in caught] == [UserWarning]
+            node.declare_parameter("any", 1, ParameterDescriptor(dynamic_typing=True))
+            seen["dynamic"] = node.set_parameters([Parameter("any", value="now text")])[0].successful
+            with pytest.raises(ParameterNotDeclaredException):
+                node.set_parameters([Parameter("never_declared", value=1)])
+            with pytest.raises(TypeError):
+                node.set_parameters([42])
+            node.declare_parameters("pid", [("p", 1.0), ("i", 0.0)])
+            listed = node.list_parameters(["pid"], 0)
+            seen["listed"] = (list(listed.names), list(listed.prefixes))
+
+        sim.program(main)
+        sim.run(until=1.0)
+        assert seen == {"warned": True, "dynamic": True, "listed": (["pid.p", "pid.i"], ["pid"])}
+
+
+def test_contexts_reinit_domain_ids_and_node_graph_queries():
+    with activate() as sim:
+        import rclpy
+        from rclpy.action import ActionServer, get_action_server_names_and_types_by_node
+        from rclpy.exceptions import NotInitializedException
+        from std_srvs.srv import Trigger
+
+        from graphsim.msgs.action_tutorials_interfaces import Fibonacci
+
+        seen: dict[str, object] = {}
+
+        def main():
+            with pytest.raises(NotInitializedException):
+                rclpy.create_node("early", context=rclpy.Context())
+            with rclpy.init(domain_id=7) as init:
+                seen["domain"] = init.context.get_domain_id()
+            rclpy.init()  # the default context is fresh again after a shutdown
+            with pytest.raises(RuntimeError):
+                rclpy.init(context=rclpy.Context(), domain_id=-1)
+            node = rclpy.create_node("n", namespace="/ns")
+            node.create_service(Trigger, "reset", lambda req, res: res)
+            node.create_client(Trigger, "other")
+            ActionServer(node, Fibonacci, "fib", lambda goal: Fibonacci.Result())
+            seen["counts"] = (node.count_services("reset"), node.count_clients("other"))
+            seen["actions"] = get_action_server_names_and_types_by_node(node, "n", "/ns")
+            seen["clients"] = [name for name, _ in node.get_client_names_and_types_by_node("n", "/ns")]
+            rclpy.shutdown()
+
+        sim.program(main)
+        sim.run(until=1.0)
+        assert seen == {"domain": 7, "counts": (1, 1),
+                        "actions": [("/ns/fib", ["action_tutorials_interfaces/action/Fibonacci"])],
+                        "clients": ["/ns/other"]}

@@ -87,9 +87,11 @@ def test_set_parameters_vs_atomically():  # ROS2-BEHAVIOUR G3
 def test_parameter_events_and_by_prefix():  # ROS2-BEHAVIOUR G4
     _, node, events = node_with_events()
     node.declare_parameters("pid", [("p", 1.0), ("i", 0.1)])
-    node.undeclare_parameter("pid.i")
+    node.undeclare_parameter("pid.i")  # rclpy publishes no event for an undeclare
+    node.declare_parameter("d", 0.0, ParameterDescriptor(dynamic_typing=True))
+    node.set_parameters([Parameter("d", Parameter.Type.NOT_SET)])  # a NOT_SET value deletes a dynamic one
     assert [([p.name for p in e.new_parameters], [p.name for p in e.deleted_parameters]) for e in events] == [
-        (["pid.p"], []), (["pid.i"], []), ([], ["pid.i"])]
+        (["pid.p"], []), (["pid.i"], []), (["d"], []), ([], ["d"])]
     assert events[0].stamp.sec == 0 and node.get_parameters_by_prefix("pid") == {"p": node.get_parameter("pid.p")}
 
 

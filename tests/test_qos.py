@@ -36,9 +36,9 @@ def test_int_means_keep_last_reliable_volatile():  # ROS2-BEHAVIOUR A2
 
 
 def test_bad_profiles():  # ROS2-BEHAVIOUR A2
-    with pytest.raises(ValueError, match="depth must be >= 0"):
+    with pytest.raises(ValueError, match="depth must be greater than or equal to zero"):
         qos_from(-1)
-    with pytest.raises(TypeError, match="QoSProfile or an int depth"):
+    with pytest.raises(TypeError, match="Expected QoSProfile or int"):
         qos_from("10")  # type: ignore[arg-type]
     with pytest.raises(QoSError, match="history and/or a depth"):
         QoSProfile()

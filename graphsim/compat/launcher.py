@@ -132,8 +132,7 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
             for node in list(prog.nodes):  # the process is gone, and its nodes with it
                 if not node._destroyed:
                     node.destroy_node()
-            prog.context.ended_by_launch = prog.context.ended_by_launch or not prog.context.ok()
-            prog.context.try_shutdown()
+            prog.end_contexts()
             if on_done is not None:
                 on_done(prog)
 
@@ -266,8 +265,9 @@ def launch(
             # The end of the launch: what Ctrl-C does to each program still running.
             for prog in programs:
                 if prog.status == "running":
-                    prog.context.ended_by_launch = True
-                    prog.context.try_shutdown()
+                    for ctx in prog.contexts:
+                        ctx.ended_by_launch = True
+                    prog.end_contexts()
             for prog in programs:
                 if prog.status == "running" and prog.thread and not prog.thread.dead:
                     prog.thread.throw(LaunchEnded())

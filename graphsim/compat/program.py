@@ -7,6 +7,7 @@ program's context, as separate processes would.
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 from graphsim.compat.rosargs import RosArgs, parse_ros_args
@@ -15,11 +16,21 @@ from graphsim.kernel import current_thread
 from graphsim.logs import LogLevels
 from graphsim.world import World
 
+# rmw's upper bound for a domain id (DDS maps it to ports: 232 is the largest that fits).
+MAX_DOMAIN_ID = 232
+
+
+class ContextError(GraphsimError, RuntimeError):
+    """rclpy's RuntimeError from rcl for a context used wrongly (not initialized, bad domain id)."""
+
 
 class Context:
     """An rclpy context: init/shutdown state, the ROS arguments, its nodes and executors."""
 
-    def __init__(self, world: World, program: Program | None = None) -> None:
+    def __init__(self, world: World | None = None, program: Program | None = None) -> None:
+        if world is None:  # rclpy.Context(): a further context of the calling program
+            program = current_program()
+            world = program.world
         self.world = world
         self.program = program
         self._ok = False
@@ -31,14 +42,32 @@ class Context:
         self.executors: list[Any] = []
         self.global_executor: Any = None
         self._on_shutdown: list[Any] = []
+        self._domain_id = 0
+        if program is not None:
+            # Forget contexts that are over and hold no nodes, so a program making contexts in a loop stays flat.
+            program.contexts = [c for c in program.contexts if c._ok or not c._was_init or c.nodes]
+            program.contexts.append(self)
 
     def init(self, args: list[str] | None = None, *, domain_id: int | None = None) -> None:
         if self._was_init:
-            raise RuntimeError("Context.init() must only be called once")
+            raise RuntimeError("Context.init() must only be called once; make a new rclpy.Context() instead")
         argv = list(args) if args is not None else list(self.program.argv if self.program else [])
+        for arg in argv:
+            arg.encode("utf-8")  # rcl takes C strings: an undecodable argument raises UnicodeEncodeError
+        if domain_id is None:
+            domain_id = int(os.environ.get("ROS_DOMAIN_ID") or 0)
+        if isinstance(domain_id, bool) or not isinstance(domain_id, int) or not 0 <= domain_id <= MAX_DOMAIN_ID:
+            raise ContextError(f"domain_id must be an int from 0 to {MAX_DOMAIN_ID}, got {domain_id!r}")
         self.ros_args, _ = parse_ros_args(argv)
+        self._domain_id = domain_id
         self._was_init = True
         self._ok = True
+
+    def get_domain_id(self) -> int:
+        """The ROS domain id given to init() (or ROS_DOMAIN_ID, or 0); graphsim runs one domain per launch."""
+        if not self._was_init:
+            raise ContextError("the context is not initialized: call rclpy.init(context=...) first")
+        return self._domain_id
 
     def ok(self) -> bool:
         return self._ok
@@ -69,8 +98,10 @@ class Context:
     def on_shutdown(self, callback: Any) -> None:
         self._on_shutdown.append(callback)
 
-    # `with rclpy.init():` shuts down on exit, as rclpy's InitContextManager does.
+    # `with Context() as ctx:` initialises it (without arguments) and shuts it down at the end.
     def __enter__(self) -> Context:
+        if not self._was_init:
+            self.init()
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -84,8 +115,10 @@ class Program:
         self.world = world
         self.name = name
         self.argv = argv
-        self.context = Context(world, self)
+        self.contexts: list[Context] = []  # every context it made (each Context() adds itself)
+        self.context = Context(world, self)  # the default context (a fresh one after each shutdown)
         self.log_levels = LogLevels()  # rcutils' severities are per process
+        self.signal_handlers = 0  # rclpy.signals.SignalHandlerOptions: NO until init() installs them
         self._root_logger: Any = None  # rclpy.logging._root_logger, made on first use
         self.status = "created"  # running, exited, ended (by the launch), failed
         self.exit_code: int | None = None
@@ -95,7 +128,13 @@ class Program:
 
     @property
     def nodes(self) -> list[Any]:
-        return self.context.nodes
+        return [node for ctx in self.contexts for node in ctx.nodes]
+
+    def end_contexts(self) -> None:
+        """What the launch's end (Ctrl-C) does to the program's contexts: shut them down."""
+        for ctx in list(self.contexts):
+            ctx.ended_by_launch = ctx.ended_by_launch or not ctx.ok()
+            ctx.try_shutdown()
 
     def __repr__(self) -> str:
         return f"<Program {self.name} {self.status}>"

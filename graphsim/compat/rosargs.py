@@ -21,6 +21,14 @@ class RosArgsError(GraphsimError, ValueError):
     pass
 
 
+class InvalidRosArgsError(RosArgsError):
+    """rclpy's RCLInvalidROSArgsError: a ROS argument that does not parse."""
+
+
+class UnknownRosArgsError(RosArgsError):
+    """rclpy's UnknownROSArgsError: arguments after --ros-args that are not ROS arguments."""
+
+
 Matcher = str | re.Pattern[str] | None  # a node name (node:name:=value), a params file's node pattern, or all
 
 
@@ -88,26 +96,43 @@ def read_params_file(path: str) -> list[tuple[re.Pattern[str], str, Any]]:
 
     try:
         with open(path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
+            root = yaml.compose(f, Loader=yaml.SafeLoader)  # nodes, not dicts: repeated keys all count
     except OSError as exc:
         raise RosArgsError(f"--params-file {path}: cannot read it ({exc.strerror})") from None
     except yaml.YAMLError as exc:
         raise RosArgsError(f"--params-file {path}: not YAML: {str(exc).splitlines()[0]}") from None
-    if not isinstance(doc, dict):
-        raise RosArgsError(f"--params-file {path}: must map node names (or /**) to their ros__parameters")
+    loader = yaml.SafeLoader("")
     out: list[tuple[re.Pattern[str], str, Any]] = []
-    for key, body in doc.items():
-        if not isinstance(body, dict) or not isinstance(body.get("ros__parameters"), dict):
-            raise RosArgsError(f"--params-file {path}: {key!r} has no 'ros__parameters' mapping; write "
-                               f"'{key}:\n  ros__parameters:\n    name: value'")
-        pattern = node_pattern(str(key))
-        out += [(pattern, name, value) for name, value in _flatten(body["ros__parameters"], "")]
+
+    def walk(node: Any, keys: list[str]) -> None:
+        # rcl's layout: namespace and node keys nest (`/ns:` then `node:`) down to `ros__parameters`.
+        where = "/".join(keys) or "the top level"
+        if not isinstance(node, yaml.MappingNode):
+            raise RosArgsError(f"--params-file {path}: {where!r} has no 'ros__parameters' mapping; write "
+                               f"'{where}:\n  ros__parameters:\n    name: value'")
+        for key_node, value_node in node.value:
+            key = str(key_node.value)
+            if key != "ros__parameters":
+                if not isinstance(value_node, yaml.MappingNode):
+                    where = "/".join(keys) or key  # the section that should have held ros__parameters
+                    raise RosArgsError(f"--params-file {path}: {where!r} has no 'ros__parameters' mapping; write "
+                                       f"'{where}:\n  ros__parameters:\n    name: value'")
+                walk(value_node, [*keys, key])
+                continue
+            if not keys or not isinstance(value_node, yaml.MappingNode):
+                raise RosArgsError(f"--params-file {path}: 'ros__parameters' at {where} must be a mapping under "
+                                   "a node name (or /**)")
+            params = loader.construct_object(value_node, deep=True)
+            pattern = node_pattern("/" + "/".join(k.strip("/") for k in keys))
+            out.extend((pattern, name, value) for name, value in _flatten(params, ""))
+
+    walk(root, [])
     return out
 
 
 def _split(rule: str, what: str) -> tuple[str | None, str, str]:
     if ":=" not in rule:
-        raise RosArgsError(f"{what} {rule!r} must have the form name:=value")
+        raise InvalidRosArgsError(f"Failed to parse ROS arguments: {what} {rule!r} must have the form name:=value")
     left, value = rule.split(":=", 1)
     node = None
     if ":" in left:
@@ -119,6 +144,7 @@ def parse_ros_args(argv: list[str]) -> tuple[RosArgs, list[str]]:
     """(ROS arguments, the program's own arguments without them)."""
     ros = RosArgs()
     rest: list[str] = []
+    unknown: list[str] = []
     i = 0
     inside = False
     while i < len(argv):
@@ -154,7 +180,9 @@ def parse_ros_args(argv: list[str]) -> tuple[RosArgs, list[str]]:
             elif arg == "--params-file":
                 ros.params += read_params_file(value)
         else:
-            raise RosArgsError(f"unknown --ros-args argument {arg!r}; graphsim knows -p, --params-file, -r, "
-                               "--log-level")
+            unknown.append(arg)
         i += 1
+    if unknown:
+        raise UnknownRosArgsError(f"Found unknown ROS arguments: {unknown!r}; the ROS arguments are -p, "
+                                  "--params-file, -r, --log-level and -e")
     return ros, rest

@@ -25,7 +25,6 @@ from graphsim.kernel import InvalidArgumentTypeError, NotFoundError
 _INT_RANGES = {
     "int8": (-(2**7), 2**7 - 1),
     "uint8": (0, 2**8 - 1),
-    "byte": (0, 2**8 - 1),
     "char": (0, 2**8 - 1),
     "int16": (-(2**15), 2**15 - 1),
     "uint16": (0, 2**16 - 1),
@@ -236,6 +235,12 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
                 raise fail("of type 'bool'", v)
             return v
         return check_bool, lambda: False
+    if ros == "byte":
+        def check_byte(v: Any) -> bytes:  # rclpy's byte is a bytes of length 1, b'\x00' by default
+            if not isinstance(v, bytes) or len(v) != 1:
+                raise fail("of type 'bytes' with length 1", v)
+            return v
+        return check_byte, lambda: b"\x00"
     if ros in _INT_RANGES:
         lo, hi = _INT_RANGES[ros]
 

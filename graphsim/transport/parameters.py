@@ -10,6 +10,7 @@ raises for a rejection); set_parameters_atomically() all or nothing, one event.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable, Sequence
 from enum import IntEnum
 from typing import Any
@@ -17,13 +18,14 @@ from typing import Any
 from graphsim.errors import GraphsimError
 from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError
 from graphsim.msgs import Message
-from graphsim.msgs.rcl_interfaces import Parameter as ParameterMsg
 from graphsim.msgs.rcl_interfaces import (
+    ListParametersResult,
     ParameterDescriptor,
     ParameterEvent,
     ParameterValue,
     SetParametersResult,
 )
+from graphsim.msgs.rcl_interfaces import Parameter as ParameterMsg
 
 
 class ParameterException(GraphsimError):
@@ -105,7 +107,7 @@ class Parameter:
 
         def check(self, value: Any) -> bool:
             try:
-                return Parameter.Type.from_parameter_value(value) == self or (self == Parameter.Type.NOT_SET)
+                return Parameter.Type.from_parameter_value(value) == self
             except InvalidParameterTypeException:
                 return False
 
@@ -117,7 +119,9 @@ class Parameter:
             type_ = Parameter.Type.from_parameter_value(value)
         if not isinstance(type_, Parameter.Type):
             raise InvalidArgumentTypeError(f"type_ must be a Parameter.Type, got {type_!r}")
-        if value is not None and not type_.check(value):
+        if isinstance(value, ParameterValue):
+            value = value_of(value)
+        if not type_.check(value):
             raise InvalidArgumentError(f"type {type_} does not match the value {value!r} of parameter {name!r}")
         self._name = name
         self._type = type_
@@ -177,12 +181,19 @@ def _result(ok: bool, reason: str = "") -> Message:
 
 
 class ParameterStore:
-    """One node's declared parameters, descriptors, callbacks and events."""
+    """One node's declared parameters, descriptors, callbacks and events, with rclpy's rules.
+
+    A declared parameter has a descriptor; statically typed ones (the default) keep the type of their
+    default value, dynamically typed ones take any. Setting runs, in order: the pre-set callbacks (they may
+    rewrite the list), the undeclared check (ParameterNotDeclaredException unless undeclared parameters are
+    allowed), the descriptors (read-only, type, range), the on-set callbacks (G2), then stores, publishes one
+    ParameterEvent (G4) and runs the post-set callbacks. A NOT_SET value undeclares a dynamic parameter.
+    """
 
     def __init__(self, node_fqn: str, *, overrides: dict[str, Any] | None = None, allow_undeclared: bool = False,
                  publish_event: Callable[[Message], None] | None = None, now: Callable[[], Any]) -> None:
         self._node_fqn = node_fqn
-        self._values: dict[str, Parameter] = {}
+        self._values: dict[str, Parameter] = {}  # in declaration order, as rclpy lists them
         self._descriptors: dict[str, Any] = {}
         self.overrides = dict(overrides or {})
         self.allow_undeclared = allow_undeclared
@@ -194,70 +205,138 @@ class ParameterStore:
 
     # -- declaring ----------------------------------------------------------------------
     def declare(self, name: str, value: Any = None, descriptor: Any = None, ignore_override: bool = False) -> Parameter:
-        if not isinstance(name, str) or not name:
-            raise InvalidParameterValueException(f"a parameter name must be a non-empty str, got {name!r}")
-        if name in self._values:
-            raise ParameterAlreadyDeclaredException(name)
-        descriptor = descriptor if descriptor is not None else ParameterDescriptor()
-        descriptor.name = name
-        if isinstance(value, Parameter.Type):  # declare_parameter(name, Parameter.Type.INTEGER): typed, no value
-            descriptor.type = int(value)
+        """declare_parameter(name, value, descriptor): only a name (no value, no descriptor) declares a
+        dynamically typed parameter without a value, which rclpy warns is deprecated."""
+        spec: tuple[Any, ...] = (name,) if value is None and descriptor is None else (
+            name, value, descriptor if descriptor is not None else ParameterDescriptor())
+        return self.declare_many("", [spec], ignore_override)[0]
+
+    def declare_many(self, namespace: str, specs: Sequence[tuple[Any, ...]],
+                     ignore_override: bool = False) -> list[Parameter]:
+        """declare_parameters(namespace, [(name,), (name, type), (name, value, descriptor)]): all checked first."""
+        params: list[Parameter] = []
+        descriptors: dict[str, Any] = {}
+        for index, spec in enumerate(specs):
+            if not isinstance(spec, tuple) or not 1 <= len(spec) <= 3:
+                raise TypeError(f"parameter tuple at index {index} is {spec!r}; expecting (name,), (name, type) "
+                                "or (name, value, descriptor)")
+            name = spec[0]
+            if not isinstance(name, str):
+                raise TypeError(f"parameter name at index {index} must be a str, got {name!r}")
+            name = f"{namespace}.{name}" if namespace else name
+            if not name:
+                raise ParameterException("a parameter name must not be empty; give the parameter a name")
+            second = spec[1] if len(spec) > 1 else None
+            descriptor = spec[2] if len(spec) > 2 else ParameterDescriptor()
+            if not isinstance(descriptor, ParameterDescriptor):
+                raise TypeError(f"the descriptor of parameter {name!r} must be a ParameterDescriptor, got "
+                                f"{type(descriptor).__name__}")
             value = None
-        # Static typing (G1): the declared default fixes the type, and an override (-p, a parameter file)
-        # must have it, as rclpy checks it: declare_parameter('rate', 1.0) with -p rate:=2 is refused.
-        default = Parameter(name, value=value)
-        if default.type_ != Parameter.Type.NOT_SET and not descriptor.dynamic_typing and descriptor.type == 0:
-            descriptor.type = int(default.type_)
-        if name in self.overrides and not ignore_override:
-            value = self.overrides[name]
-        param = Parameter(name, value=value)
-        if param.type_ != Parameter.Type.NOT_SET and not descriptor.dynamic_typing and descriptor.type == 0:
-            descriptor.type = int(param.type_)
-        if descriptor.type and param.type_ not in (Parameter.Type.NOT_SET, Parameter.Type(descriptor.type)):
-            raise InvalidParameterTypeException(
-                f"parameter {name!r} declared as {Parameter.Type(descriptor.type)} with a value of "
-                f"{param.type_}: {value!r}")
-        problem = self._range_problem(param, descriptor)
-        if problem:
-            raise InvalidParameterValueException(problem)
-        if param.type_ != Parameter.Type.NOT_SET:
-            verdict = self._run_callbacks([param])
+            if len(spec) == 1:
+                warnings.warn(f"declaring parameter {name!r} with only its name is deprecated: give a default "
+                              "value, a Parameter.Type, or a descriptor with dynamic_typing=True", UserWarning,
+                              stacklevel=4)
+                descriptor.dynamic_typing = True
+            if isinstance(second, Parameter.Type):
+                if second == Parameter.Type.NOT_SET:
+                    raise ValueError(f"cannot declare parameter {name!r} statically typed as NOT_SET; give "
+                                     "it a real type")
+                if descriptor.dynamic_typing:
+                    raise ValueError(f"parameter {name!r}: a type together with dynamic_typing=True is not "
+                                     "allowed; drop one of them")
+                descriptor.type = int(second)
+            else:
+                value = value_of(second) if isinstance(second, ParameterValue) else second
+                if not descriptor.dynamic_typing:
+                    descriptor.type = (second.type if isinstance(second, ParameterValue)
+                                       else int(Parameter.Type.from_parameter_value(value)))
+                    if descriptor.type == Parameter.Type.NOT_SET:
+                        raise ValueError(f"cannot declare statically typed parameter {name!r} without a default "
+                                         "value: give a value, a Parameter.Type, or dynamic_typing=True")
+            if not ignore_override and name in self.overrides:
+                value = self.overrides[name]
+            params.append(Parameter(name, value=value))
+            descriptors[name] = descriptor
+        declared = [p.name for p in params if p.name in self._values]
+        if declared:
+            raise ParameterAlreadyDeclaredException(", ".join(declared))
+        for param in params:
+            verdict = self._apply([param], descriptors, allow_not_set=True)
             if not verdict.successful:
-                raise InvalidParameterValueException(f"parameter {name!r}: {verdict.reason}")
-        self._values[name] = param
-        self._descriptors[name] = descriptor
-        self._event(new=[param])
-        return param
+                if verdict.reason.startswith("Wrong parameter type"):
+                    raise InvalidParameterTypeException(
+                        f"parameter {param.name!r} must be of type "
+                        f"{Parameter.Type(descriptors[param.name].type).name}, got {param.type_.name}: "
+                        f"{param.value!r}")
+                raise InvalidParameterValueException(
+                    f"parameter {param.name!r} cannot be {param.value!r}: {verdict.reason}")
+        return [self._values[p.name] for p in params]
 
     def undeclare(self, name: str) -> None:
         if name not in self._values:
             raise ParameterNotDeclaredException(name)
         if self._descriptors[name].read_only:
             raise ParameterImmutableException(f"parameter {name!r} is read-only and cannot be undeclared")
-        param = self._values.pop(name)
+        del self._values[name]
         del self._descriptors[name]
-        self._event(deleted=[param])
 
     # -- reading -------------------------------------------------------------------------
     def has(self, name: str) -> bool:
         return name in self._values
 
     def get(self, name: str) -> Parameter:
-        if name in self._values:
-            return self._values[name]
+        param = self._values.get(name)
+        if param is not None:
+            if param.type_ != Parameter.Type.NOT_SET or self._descriptors[name].dynamic_typing:
+                return param
+            raise ParameterUninitializedException(name)  # statically typed, never given a value
         if self.allow_undeclared:
             return Parameter(name, Parameter.Type.NOT_SET)
         raise ParameterNotDeclaredException(name)
 
+    def get_or(self, name: str, alternative: Parameter | None = None) -> Parameter:
+        """The parameter, or `alternative` (a NOT_SET one if None) if undeclared or without a value."""
+        param = self._values.get(name)
+        if param is None or param.type_ == Parameter.Type.NOT_SET:
+            return alternative if alternative is not None else Parameter(name, Parameter.Type.NOT_SET)
+        return param
+
     def names(self) -> list[str]:
-        return sorted(self._values)
+        return list(self._values)
 
     def describe(self, name: str) -> Any:
         if name not in self._descriptors:
             if self.allow_undeclared:
-                return ParameterDescriptor(name=name)
+                return ParameterDescriptor()
             raise ParameterNotDeclaredException(name)
         return self._descriptors[name]
+
+    def list_names(self, prefixes: list[str], depth: int) -> Message:
+        """rclpy's list_parameters: names under `prefixes` (all if none) at most `depth` levels deep
+        (0: any depth), and the prefixes of the names found."""
+        if not isinstance(prefixes, list) or not all(isinstance(p, str) for p in prefixes):
+            raise TypeError(f"prefixes must be a list of str, got {prefixes!r}")
+        if isinstance(depth, bool) or not isinstance(depth, int):
+            raise TypeError(f"depth must be an int, got {depth!r}")
+        if depth < 0:
+            raise ValueError(f"depth must be 0 (any depth) or more, got {depth}")
+
+        def shallow(name: str) -> bool:
+            return depth == 0 or name.count(".") < depth
+
+        result = ListParametersResult()
+        for name in self._values:
+            if prefixes or depth:
+                wanted = (not prefixes and shallow(name)) or any(
+                    name == prefix or (name.startswith(prefix + ".") and shallow(name[len(prefix) + 1:]))
+                    for prefix in prefixes)
+                if not wanted:
+                    continue
+            result.names.append(name)
+            prefix = name.rpartition(".")[0]
+            if prefix and prefix not in result.prefixes:
+                result.prefixes.append(prefix)
+        return result
 
     # -- setting -------------------------------------------------------------------------
     def set_each(self, params: Sequence[Parameter]) -> list[Message]:
@@ -267,12 +346,29 @@ class ParameterStore:
         return self._set(list(params))
 
     def _set(self, params: list[Parameter]) -> Message:
-        for pre in self._pre_set:
-            params = list(pre(params))
+        if self._pre_set:
+            rewritten: list[Parameter] = []
+            for pre in self._pre_set:
+                rewritten.extend(pre(params))
+            params = rewritten
+            if not params:
+                return _result(False, "parameter list cannot be empty, this might be due to "
+                                      "pre_set_parameters_callback modifying the original parameters list.")
+        if not all(isinstance(p, Parameter) for p in params):
+            raise TypeError(f"set_parameters takes Parameter objects, got {params!r}")
+        undeclared = [p.name for p in params if p.name not in self._values]
+        if undeclared and not self.allow_undeclared:
+            raise ParameterNotDeclaredException(", ".join(undeclared))
+        return self._apply(params, None, allow_not_set=False)
+
+    def _apply(self, params: list[Parameter], descriptors: dict[str, Any] | None, *, allow_not_set: bool) -> Message:
+        """Check against the descriptors (new ones when declaring), run the on-set callbacks, store, publish."""
         for p in params:
-            problem = self._check(p)
-            if problem:
-                return _result(False, problem)
+            descriptor = descriptors[p.name] if descriptors is not None else self._descriptors.get(p.name)
+            if descriptor is not None:
+                problem = self._check(p, descriptor, read_only_matters=descriptors is None)
+                if problem:
+                    return _result(False, problem)
         verdict = self._run_callbacks(params)
         if not verdict.successful:
             return verdict
@@ -280,42 +376,52 @@ class ParameterStore:
         changed: list[Parameter] = []
         deleted: list[Parameter] = []
         for p in params:
-            if p.type_ == Parameter.Type.NOT_SET and p.name in self._values:
-                deleted.append(self._values.pop(p.name))
+            if not allow_not_set and p.type_ == Parameter.Type.NOT_SET:
+                deleted.append(p)
+                self._values.pop(p.name, None)
                 self._descriptors.pop(p.name, None)
                 continue
-            (changed if p.name in self._values else new).append(p)
-            if p.name not in self._descriptors:
-                self._descriptors[p.name] = ParameterDescriptor(name=p.name, type=int(p.type_))
+            if descriptors is not None:
+                self._descriptors[p.name] = descriptors[p.name]
+            elif p.name not in self._descriptors:
+                self._descriptors[p.name] = ParameterDescriptor(name=p.name, type=int(p.type_), dynamic_typing=True)
+            (new if self.get_or(p.name).type_ == Parameter.Type.NOT_SET else changed).append(p)
             self._values[p.name] = p
         self._event(new=new, changed=changed, deleted=deleted)
         for post in self._post_set:
             post(params)
         return _result(True)
 
-    def _check(self, p: Parameter) -> str:
-        if p.name not in self._values and not self.allow_undeclared:
-            return f"Parameter {p.name!r} is not declared"
-        descriptor = self._descriptors.get(p.name)
-        if descriptor is None:
-            return ""
-        if descriptor.read_only:
+    def _check(self, p: Parameter, descriptor: Any, *, read_only_matters: bool) -> str:
+        descriptor.name = p.name
+        if read_only_matters and descriptor.read_only:
             return f"Trying to set a read-only parameter: {p.name}."
-        if descriptor.type and not descriptor.dynamic_typing and p.type_ != Parameter.Type(descriptor.type):
+        if descriptor.dynamic_typing:
+            descriptor.type = int(p.type_)
+        elif p.name in self._values and p.type_ == Parameter.Type.NOT_SET:
+            return "Static parameter cannot be undeclared"
+        elif p.type_ != Parameter.Type.NOT_SET and int(p.type_) != descriptor.type:
             return f"Wrong parameter type, expected '{Parameter.Type(descriptor.type)}' got '{p.type_}'"
         return self._range_problem(p, descriptor)
 
     @staticmethod
     def _range_problem(p: Parameter, descriptor: Any) -> str:
-        for ranges, kind in ((descriptor.integer_range, int), (descriptor.floating_point_range, float)):
-            if not ranges or not isinstance(p.value, kind) or isinstance(p.value, bool):
+        # Either end of a range is always allowed; between them, a value must sit on a step (rclpy's rule).
+        for ranges, kind in ((descriptor.integer_range, Parameter.Type.INTEGER),
+                             (descriptor.floating_point_range, Parameter.Type.DOUBLE)):
+            if not ranges or p.type_ != kind:
                 continue
             r = ranges[0]
-            lo, hi, step = r.from_value, r.to_value, r.step
-            ok = lo <= p.value <= hi
-            if ok and step:
-                k = (p.value - lo) / step
-                ok = math.isclose(k, round(k)) or math.isclose(p.value, hi)
+            lo, hi, step = min(r.from_value, r.to_value), max(r.from_value, r.to_value), r.step
+            if kind == Parameter.Type.INTEGER:
+                if p.value in (lo, hi):
+                    return ""
+                ok = lo < p.value < hi and (step == 0 or (p.value - lo) % step == 0)
+            else:
+                if math.isclose(p.value, lo, rel_tol=1e-6) or math.isclose(p.value, hi, rel_tol=1e-6):
+                    return ""
+                ok = lo < p.value < hi and (step == 0 or math.isclose(
+                    lo + round((p.value - lo) / step) * step, p.value, rel_tol=1e-6))
             if not ok:
                 return (f"Parameter {p.name!r} value {p.value!r} is outside its range [{lo}, {hi}]"
                         + (f" with step {step}" if step else ""))
@@ -365,21 +471,26 @@ class ParameterStore:
         self._post_set.remove(callback)
 
     def set_descriptor(self, name: str, descriptor: Any, alternative_value: Any = None) -> Message:
-        """A new descriptor for a declared parameter (rclpy's Node.set_descriptor); its value if the type
-        still fits, else `alternative_value`, which must fit."""
+        """A new descriptor for a declared parameter (rclpy's Node.set_descriptor): the value stays if it
+        fits, else `alternative_value` (a ParameterValue) must."""
         if name not in self._values:
-            raise ParameterNotDeclaredException(name)
+            if not self.allow_undeclared:
+                raise ParameterNotDeclaredException(name)
+            return self.get(name).get_parameter_value()
         if self._descriptors[name].read_only:
             raise ParameterImmutableException(f"parameter {name!r} is read-only: its descriptor cannot change")
-        current = self._values[name]
+        current = self.get(name)
+        candidates = [current]
         if alternative_value is not None:
-            current = Parameter.from_parameter_msg(ParameterMsg(name=name, value=alternative_value))
-        if (descriptor.type and not descriptor.dynamic_typing
-                and current.type_ not in (Parameter.Type.NOT_SET, Parameter.Type(descriptor.type))):
-            raise InvalidParameterTypeException(
-                f"parameter {name!r}: descriptor type {Parameter.Type(descriptor.type)} does not match its value "
-                f"of {current.type_}; pass alternative_value")
-        descriptor.name = name
+            candidates.append(Parameter.from_parameter_msg(ParameterMsg(name=name, value=alternative_value)))
+        problem = ""
+        for candidate in candidates:
+            problem = self._check(candidate, descriptor, read_only_matters=False)
+            if not problem:
+                self._values[name] = candidate
+                break
+        else:
+            raise InvalidParameterValueException(
+                f"parameter {name!r}: neither its value nor the alternative fits the new descriptor: {problem}")
         self._descriptors[name] = descriptor
-        self._values[name] = current
-        return current.get_parameter_value()
+        return self.get(name).get_parameter_value()

@@ -8,23 +8,54 @@ from __future__ import annotations
 
 from typing import Any
 
-from graphsim.compat.program import Context, current_context
+from graphsim.compat.program import Context, current_context, current_program
+
+
+class InitContextManager:
+    """What init() returns: `with rclpy.init():` shuts the context down at the end of the block."""
+
+    def __init__(self, context: Context, uninstall_handlers: bool) -> None:
+        self.context = context
+        self._uninstall = uninstall_handlers
+
+    def __enter__(self) -> InitContextManager:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        try_shutdown(context=self.context, uninstall_handlers=self._uninstall)
 
 
 def init(*, args: list[str] | None = None, context: Context | None = None, domain_id: int | None = None,
-         signal_handler_options: Any = None) -> Context:
-    """Initialise the program's context; usable as `with rclpy.init():`."""
+         signal_handler_options: Any = None) -> InitContextManager:
+    """Initialise the program's context (the default one unless `context` is given)."""
     ctx = context or current_context()
     ctx.init(args, domain_id=domain_id)
-    return ctx
+    if signal_handler_options is None:  # rclpy installs them for the default context only
+        signal_handler_options = 3 if ctx is current_context() else 0
+    current_program().signal_handlers = int(signal_handler_options)
+    return InitContextManager(ctx, bool(signal_handler_options))
 
 
 def shutdown(*, context: Context | None = None, uninstall_handlers: bool | None = None) -> None:
-    (context or current_context()).shutdown()
+    _shut(context, uninstall_handlers, lambda ctx: ctx.shutdown())
 
 
 def try_shutdown(*, context: Context | None = None, uninstall_handlers: bool | None = None) -> None:
-    (context or current_context()).try_shutdown()
+    _shut(context, uninstall_handlers, lambda ctx: ctx.try_shutdown())
+
+
+def _shut(context: Context | None, uninstall_handlers: bool | None, how: Any) -> None:
+    program = current_program()
+    default = context is None or context is program.context
+    ctx = context or program.context
+    try:
+        how(ctx)
+    finally:
+        if default and not ctx.ended_by_launch and not ctx.ok():
+            # As rclpy's default context: after a shutdown the next init() gets a fresh one.
+            program.context = Context(program.world, program)
+        if uninstall_handlers or (uninstall_handlers is None and default):
+            program.signal_handlers = 0
 
 
 def ok(*, context: Context | None = None) -> bool:

@@ -1,9 +1,13 @@
 """rclpy._rclpy_pybind11: the errors rclpy's C extension raises that a program may catch."""
 
-from graphsim.errors import PublishError
+from graphsim.compat.rosargs import InvalidRosArgsError, UnknownRosArgsError
+from graphsim.errors import NodeNotFoundError, PublishError
 
 # rclpy raises RCLError("Failed to publish: ...") when rmw fails a publish; in graphsim that happens when a
 # RELIABLE KEEP_ALL writer history stays full for max_blocking_time (ROS2-BEHAVIOUR A4; see the README).
 RCLError = PublishError
+RCLInvalidROSArgsError = InvalidRosArgsError
+UnknownROSArgsError = UnknownRosArgsError
+NodeNameNonExistentError = NodeNotFoundError
 
-__all__ = ["RCLError"]
+__all__ = ["NodeNameNonExistentError", "RCLError", "RCLInvalidROSArgsError", "UnknownROSArgsError"]

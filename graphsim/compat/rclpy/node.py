@@ -31,8 +31,10 @@ class Node(_CoreNode):
     ) -> None:
         ctx = context or current_context()
         if not ctx.ok():
-            raise GraphsimError(f"cannot create node {node_name!r}: rclpy.init() was not called (or the context "
-                                "was shut down); call rclpy.init() first")
+            from graphsim.compat.rclpy.exceptions import NotInitializedException
+
+            raise NotInitializedException(f"cannot create node {node_name!r}: rclpy.init() was not called (or the "
+                                          "context was shut down); call rclpy.init() first")
         args = ctx.ros_args if use_global_arguments else parse_ros_args([])[0]
         local = parse_ros_args(["--ros-args", *cli_args])[0] if cli_args else None
         name = (local.node_name if local and local.node_name else None) or args.node_name or node_name
@@ -58,7 +60,8 @@ class Node(_CoreNode):
     def _setup_parameters(self, overrides: dict[str, Any], parameter_overrides: list[Any],
                           allow_undeclared: bool, auto_declare: bool) -> None:
         store = self._parameters
-        store.overrides = {**{p.name: p.value for p in parameter_overrides}, **overrides}
+        # Overrides given to the constructor win over the command line and parameter files, as in rclpy.
+        store.overrides = {**overrides, **{p.name: p.value for p in parameter_overrides}}
         store.allow_undeclared = allow_undeclared
         self._setup_ros_endpoints()
         if auto_declare:
@@ -70,16 +73,38 @@ class Node(_CoreNode):
     def context(self) -> Context:
         return self._context
 
+    # rclpy keeps the parameter callbacks in these lists; programs and tests look at them.
+    @property
+    def _on_set_parameters_callbacks(self) -> list[Any]:
+        return self._parameters._on_set
+
+    @property
+    def _pre_set_parameters_callbacks(self) -> list[Any]:
+        return self._parameters._pre_set
+
+    @property
+    def _post_set_parameters_callbacks(self) -> list[Any]:
+        return self._parameters._post_set
+
+    def destroy_node(self) -> None:
+        super().destroy_node()
+        if self in self._context.nodes:
+            self._context.nodes.remove(self)  # a program making and destroying nodes for days stays flat
+
     @property
     def executor(self) -> Any:
         return self._executor
 
     @executor.setter
     def executor(self, new_executor: Any) -> None:
+        if new_executor is self._executor:
+            return
         if self._executor is not None:
             self._executor.remove_node(self)
+            self._executor = None
         if new_executor is not None:
             new_executor.add_node(self)
+            self._executor = new_executor  # graphsim's executors attach themselves; any other kind is kept too
 
     @property
     def handle(self) -> Node:

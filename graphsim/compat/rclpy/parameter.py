@@ -7,7 +7,10 @@ from typing import Any
 from graphsim.transport.parameters import Parameter, value_of
 
 
-def parameter_value_to_python(parameter_value: object) -> object:
+def parameter_value_to_python(parameter_value: Any) -> Any:
+    if parameter_value.type not in Parameter.Type._value2member_map_:
+        raise RuntimeError(f"unknown parameter type {parameter_value.type} in {parameter_value!r}; "
+                           "use one of rcl_interfaces/msg/ParameterType's constants")
     return value_of(parameter_value)
 
 
