@@ -20,6 +20,10 @@ class GraphsimInternalError(GraphsimError):
     """A bug in graphsim itself, not in the simulated program: please report it."""
 
 
+class SleepInterruptedError(GraphsimError):
+    """A Rate.sleep() ended by its rate's destruction or its context's shutdown (rclpy's ROSInterruptException)."""
+
+
 class NodeNotFoundError(NotFoundError):
     """A graph query named a node that is not in the graph (rclpy's NodeNameNonExistentError)."""
 
@@ -86,5 +90,5 @@ __all__ = [
     "CallbackError", "DestroyedEntityError", "GraphsimError", "GraphsimInternalError", "InstantLoopError",
     "InvalidArgumentError", "InvalidArgumentTypeError", "InvalidNameError", "InvalidNamespaceError",
     "InvalidNodeNameError", "InvalidServiceNameError", "InvalidTopicNameError", "KernelError", "MessageFieldError",
-    "NodeNotFoundError", "NotFoundError", "PublishError", "QoSError",
+    "NodeNotFoundError", "NotFoundError", "PublishError", "QoSError", "SleepInterruptedError",
 ]

@@ -198,6 +198,7 @@ class Node:
         group = callback_group or self.default_callback_group
         pub = Publisher(self._world.topics, self, msg_type, name, qos, self._entity_id("pub", name),
                         event_callbacks=event_callbacks, callback_group=group)
+        pub.given_name = topic
         self._publishers.append(pub)
         self._add_events(pub.events)
         self._trace_create(pub.entity_id, "publisher", pub.type_name, pub.qos_profile, pub.gid)
@@ -232,6 +233,7 @@ class Node:
         sub = Subscription(self._world.topics, self, msg_type, name, callback, qos, entity_id,
                            callback_group=callback_group or self.default_callback_group, cost=compiled,
                            event_callbacks=event_callbacks)
+        sub.given_name = topic
         self._subscriptions.append(sub)
         self._entities_changed()
         self._add_events(sub.events)
@@ -353,7 +355,9 @@ class Node:
 
     def create_rate(self, frequency: float, clock: Any = None) -> Rate:
         """A Rate ticking at `frequency` Hz; its sleep() needs this node to be spun (I8)."""
-        if isinstance(frequency, bool) or not isinstance(frequency, (int, float)) or not frequency > 0:
+        if isinstance(frequency, bool) or not isinstance(frequency, (int, float)):
+            raise InvalidArgumentTypeError(f"frequency must be a number of Hz, got {frequency!r}")
+        if not frequency > 0:
             raise InvalidArgumentError(f"frequency must be > 0 Hz, got {frequency!r}")  # D4
         return Rate(self._kernel, self.create_timer(1.0 / frequency, lambda: None))
 

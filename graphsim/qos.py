@@ -5,6 +5,7 @@ Enum values are ROS 2's (ROS2-BEHAVIOUR A1); presets are A3; matching is A7.
 
 from __future__ import annotations
 
+import warnings
 from enum import IntEnum
 from typing import Any, NamedTuple
 
@@ -13,7 +14,23 @@ from graphsim.kernel import InvalidArgumentTypeError
 from graphsim.timebase import Duration, as_duration
 
 
-class HistoryPolicy(IntEnum):
+class _Policy(IntEnum):
+    """rclpy's QoSPolicyEnum: short keys are the lowercase names (the old RMW_ aliases left out)."""
+
+    @classmethod
+    def short_keys(cls) -> list[str]:
+        return [name.lower() for name in cls.__members__ if not name.startswith("RMW_")]
+
+    @classmethod
+    def get_from_short_key(cls, name: str) -> int:
+        return cls[name.upper()].value
+
+    @property
+    def short_key(self) -> str:
+        return self.name.lower()
+
+
+class HistoryPolicy(_Policy):
     SYSTEM_DEFAULT = 0
     KEEP_LAST = 1
     KEEP_ALL = 2
@@ -24,7 +41,7 @@ class HistoryPolicy(IntEnum):
     RMW_QOS_POLICY_HISTORY_KEEP_ALL = 2
 
 
-class ReliabilityPolicy(IntEnum):
+class ReliabilityPolicy(_Policy):
     SYSTEM_DEFAULT = 0
     RELIABLE = 1
     BEST_EFFORT = 2
@@ -35,7 +52,7 @@ class ReliabilityPolicy(IntEnum):
     RMW_QOS_POLICY_RELIABILITY_BEST_EFFORT = 2
 
 
-class DurabilityPolicy(IntEnum):
+class DurabilityPolicy(_Policy):
     SYSTEM_DEFAULT = 0
     TRANSIENT_LOCAL = 1
     VOLATILE = 2
@@ -46,7 +63,7 @@ class DurabilityPolicy(IntEnum):
     RMW_QOS_POLICY_DURABILITY_VOLATILE = 2
 
 
-class LivelinessPolicy(IntEnum):
+class LivelinessPolicy(_Policy):
     SYSTEM_DEFAULT = 0
     AUTOMATIC = 1
     MANUAL_BY_TOPIC = 3
@@ -70,9 +87,9 @@ class QoSProfile:
     """
 
     __slots__ = (
+        "_depth",
         "avoid_ros_namespace_conventions",
         "deadline",
-        "depth",
         "durability",
         "history",
         "lifespan",
@@ -103,12 +120,9 @@ class QoSProfile:
             history = HistoryPolicy.KEEP_LAST
         self.history = _policy(HistoryPolicy, history, "history")
         if depth is None:
+            if self.history == HistoryPolicy.KEEP_LAST:
+                raise QoSError("QoSProfile(history=KEEP_LAST) needs a depth: pass depth=N")
             depth = 0
-        if isinstance(depth, bool) or not isinstance(depth, int):
-            raise InvalidArgumentTypeError(f"QoS depth must be an int, got {type(depth).__name__} {depth!r}")
-        if depth < 0 or depth > MAX_DEPTH:
-            raise QoSError(f"QoS depth must be in [0, {MAX_DEPTH}] (DDS's history depth is an int32), got {depth}; "
-                           "use e.g. depth=10")
         self.depth = depth
         self.reliability = _policy(ReliabilityPolicy, reliability, "reliability")
         self.durability = _policy(DurabilityPolicy, durability, "durability")
@@ -117,6 +131,22 @@ class QoSProfile:
         self.lifespan = as_duration(lifespan, what="QoS lifespan")
         self.liveliness_lease_duration = as_duration(liveliness_lease_duration, what="QoS liveliness_lease_duration")
         self.avoid_ros_namespace_conventions = bool(avoid_ros_namespace_conventions)
+
+    @property
+    def depth(self) -> int:
+        return self._depth
+
+    @depth.setter
+    def depth(self, depth: int) -> None:
+        if isinstance(depth, bool) or not isinstance(depth, int):
+            raise InvalidArgumentTypeError(f"QoS depth must be an int, got {type(depth).__name__} {depth!r}")
+        if depth < 0 or depth > MAX_DEPTH:
+            raise QoSError(f"QoS depth must be in [0, {MAX_DEPTH}] (DDS's history depth is an int32), got {depth}; "
+                           "use e.g. depth=10")
+        if depth == 0 and self.history == HistoryPolicy.KEEP_LAST:
+            warnings.warn("A zero depth with KEEP_LAST doesn't make sense; no data could be stored. This will be "
+                          "interpreted as SYSTEM_DEFAULT", UserWarning, stacklevel=3)
+        self._depth = depth
 
     def _fields(self) -> tuple[Any, ...]:
         return tuple(getattr(self, s) for s in self.__slots__)
@@ -136,9 +166,13 @@ class QoSProfile:
         )
 
     def copy(self, **changes: Any) -> QoSProfile:
-        values: dict[str, Any] = {s: getattr(self, s) for s in self.__slots__}
+        values: dict[str, Any] = {s.lstrip("_"): getattr(self, s) for s in self.__slots__}
         values.update(changes)
         return QoSProfile(**values)
+
+    def get_c_qos_profile(self) -> _RmwProfile:
+        """rclpy's view of the profile as rmw holds it; `to_dict()` gives QoSProfile(**...) back."""
+        return _RmwProfile({s.lstrip("_"): getattr(self, s) for s in self.__slots__})
 
     def short(self) -> str:
         """Compact text for tables and traces, e.g. 'KEEP_LAST(10) RELIABLE VOLATILE'."""
@@ -149,6 +183,18 @@ class QoSProfile:
         if self.lifespan.nanoseconds:
             text += f" lifespan={self.lifespan.seconds():g}s"
         return text
+
+
+class _RmwProfile:
+    """A QoS profile's values, frozen (what rclpy's rmw_qos_profile_t is to Python code)."""
+
+    __slots__ = ("_values",)
+
+    def __init__(self, values: dict[str, Any]) -> None:
+        self._values = values
+
+    def to_dict(self) -> dict[str, Any]:
+        return dict(self._values)
 
 
 def _policy(enum: type[IntEnum], value: int, what: str) -> Any:

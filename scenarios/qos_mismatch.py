@@ -34,9 +34,9 @@ def check(result: ScenarioResult) -> dict[str, bool]:
     compatible = check_compatibility(b["publisher"].qos_profile, b["subscription"].qos_profile).compatible
     topic = result.statistics.topics["/scan"]
     warns = [r.text for r in result.world.logs if r.severity.name == "WARN"]
-    sub_warned = any(w.startswith("New publisher discovered on topic '/scan', offering incompatible QoS")
+    sub_warned = any(w.startswith("New publisher discovered on topic 'scan', offering incompatible QoS")
                      for w in warns)
-    pub_warned = any(w.startswith("New subscription discovered on topic '/scan', requesting incompatible QoS")
+    pub_warned = any(w.startswith("New subscription discovered on topic 'scan', requesting incompatible QoS")
                      for w in warns)
     if compatible:
         return {

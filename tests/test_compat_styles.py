@@ -612,7 +612,7 @@ node.create_timer(0.3, lambda: pub.publish(String(data='flash')))
 ok, msg = wait_for_message(String, node, 'news', time_to_wait=1.0)
 t = node.get_clock().now()
 h = Header(stamp=t.to_msg(), frame_id='base')
-elapsed = Clock(clock_type=ClockType.STEADY_TIME).now() - Time(seconds=0.1)
+elapsed = Clock(clock_type=ClockType.STEADY_TIME).now() - Time(seconds=0.1, clock_type=ClockType.STEADY_TIME)
 node.get_logger().info(f'{ok} {msg.data} at {t.nanoseconds} stamp {h.stamp.nanosec} elapsed {elapsed.nanoseconds}')
 cmd = Twist()
 cmd.linear.x = 0.5

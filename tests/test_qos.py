@@ -1,3 +1,5 @@
+import warnings
+
 import pytest
 
 from graphsim import QoSError
@@ -97,5 +99,8 @@ def test_best_available_and_system_default_resolution():
     sys = resolve_offered(QoSProfile(history=HistoryPolicy.SYSTEM_DEFAULT, reliability=ReliabilityPolicy.SYSTEM_DEFAULT,
                                      durability=DurabilityPolicy.SYSTEM_DEFAULT))
     assert sys.short() == "KEEP_LAST(10) RELIABLE VOLATILE"
-    with pytest.raises(QoSError, match="depth 0 keeps no samples"):
-        resolve_offered(QoSProfile(depth=0))
+    with pytest.warns(UserWarning, match="A zero depth with KEEP_LAST doesn't make sense"):
+        zero = QoSProfile(depth=0)  # rclpy warns here; graphsim refuses it when an endpoint is made
+    with pytest.raises(QoSError, match="depth 0 keeps no samples"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        resolve_offered(zero)

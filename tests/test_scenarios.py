@@ -15,7 +15,7 @@ GOLDEN = {
     "greeting": "d13ad6c36ec1568937fff04e35267a45233ebc7ce32dd841ba3b31168f3aed50",
     "slow-subscriber": "a5c63756771af34eb3fcbf2c52c8372d56245f0cd770fd3d8724e4ec20679325",
     "no-subscriber": "16dc9e7b40084da436d361a7a2ceb72bd236edcc79f0ba540fe2e8cf4dbd2bf4",
-    "qos-mismatch": "9fc6f0f91f7fa59d12d131905dc14a019026133f5aa2f2091433e37ebe529661",
+    "qos-mismatch": "27bac64e9d27b1305f109577e371ea60fc7c5d5ebe335ccbe4ec8639d1f1fa1a",
     "late-joiner": "25155125d48ec85e14d411352529e5855d761403a32d84193a64349a5eea7252",
 }
 

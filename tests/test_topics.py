@@ -145,9 +145,9 @@ def test_incompatible_qos_never_connects_and_both_sides_warn():  # ROS2-BEHAVIOU
     assert list(world.logs) == []  # the warning is an event handler: it runs when the executor takes it
     world.run(until=0.001)
     warns = [(r.name, r.text) for r in world.logs if r.severity.name == "WARN"]
-    assert ("mapper", "New publisher discovered on topic '/scan', offering incompatible QoS. No messages will be "
+    assert ("mapper", "New publisher discovered on topic 'scan', offering incompatible QoS. No messages will be "
             "received from it. Last incompatible policy: RELIABILITY") in warns
-    assert ("sensor", "New subscription discovered on topic '/scan', requesting incompatible QoS. No messages will be "
+    assert ("sensor", "New subscription discovered on topic 'scan', requesting incompatible QoS. No messages will be "
             "sent to it. Last incompatible policy: RELIABILITY") in warns
     assert pub.statistics().dropped_by_reason == {"incompatible_qos": 1}
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from graphsim.errors import GraphsimError
+from graphsim.errors import GraphsimError, SleepInterruptedError
 from graphsim.kernel import Kernel, current_thread
 from graphsim.transport.entity import NodeEntity
 
@@ -69,16 +69,27 @@ class Rate:
         self._waiters.clear()
 
     def sleep(self) -> None:
+        """Until the next tick; SleepInterruptedError if the rate is destroyed (or its context shut down)."""
         if self._destroyed:
-            raise GraphsimError("this Rate was destroyed; create a new one with node.create_rate()")
+            raise SleepInterruptedError("this Rate was destroyed (or its context shut down); create a new one "
+                                        "with node.create_rate()")
         if current_thread() is None:
             raise GraphsimError("Rate.sleep() blocks in simulated time, so it must run in a program or callback")
         if not self._fired:
             ev = self._kernel.env.event()
             self._waiters.append(ev)
             self._kernel.block(ev)
+            if self._destroyed:
+                raise SleepInterruptedError("the Rate was destroyed (or its context shut down) during sleep()")
         self._fired = False
 
     def destroy(self) -> None:
+        """Stop ticking; a sleep() in progress wakes and raises."""
+        if self._destroyed:
+            return
         self._destroyed = True
         self._timer.cancel()
+        waiters, self._waiters = self._waiters, []
+        for ev in waiters:
+            if not ev.triggered:
+                ev.succeed()

@@ -541,8 +541,8 @@ class Publisher(NodeEntity):
     __slots__ = ("_blocked", "_connections", "_deadline", "_destroyed", "_event_callbacks", "_full", "_graph",
                  "_incompatible", "_incompatible_count", "_keep_last", "_kernel", "_lifespan", "_liveliness",
                  "_needs_size", "_pipes", "_snapshot", "_space", "_writer", "blocked", "blocked_ns", "callback_group",
-                 "dropped", "entity_id", "events", "failed", "first_ns", "gid", "last_ns", "msg_type", "owner",
-                 "published", "qos_profile", "sent_count", "topic_name", "type_name")
+                 "dropped", "entity_id", "events", "failed", "first_ns", "gid", "given_name", "last_ns", "msg_type",
+                 "owner", "published", "qos_profile", "sent_count", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -563,6 +563,7 @@ class Publisher(NodeEntity):
         self.msg_type: type[Any] = msg_type
         self.type_name = type_name or type_name_of(msg_type)
         self.topic_name = topic_name
+        self.given_name = topic_name  # as the program wrote it (rclpy warns with that); its node sets it
         self.qos_profile = resolve_offered(qos_profile)
         self.entity_id = entity_id
         self.gid = graph.new_gid()
@@ -751,7 +752,7 @@ class Publisher(NodeEntity):
 
     def _on_incompatible(self, policy: str) -> None:
         self._incompatible_count += 1
-        text = (f"New subscription discovered on topic '{self.topic_name}', requesting incompatible QoS. "
+        text = (f"New subscription discovered on topic '{self.given_name}', requesting incompatible QoS. "
                 "No messages will be sent to it. Last incompatible policy: {}")
         _incompatible_event(self, QoSOfferedIncompatibleQoSInfo(self._incompatible_count, 1, policy), text)
 
@@ -810,8 +811,8 @@ class Subscription(NodeEntity):
     __slots__ = ("_alive_writers", "_backlog", "_connections", "_copies", "_cost", "_dead_reason", "_deadline",
                  "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel",
                  "_lat_buffer", "_limit", "_reliable", "busy_ns", "callback", "callback_group", "dropped", "entity_id",
-                 "events", "gid", "high_water", "in_flight", "latencies", "lost_count", "msg_type", "owner",
-                 "qos_profile", "received", "runs", "sent", "taken", "topic_name", "type_name")
+                 "events", "gid", "given_name", "high_water", "in_flight", "latencies", "lost_count", "msg_type",
+                 "owner", "qos_profile", "received", "runs", "sent", "taken", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -834,6 +835,7 @@ class Subscription(NodeEntity):
         self.msg_type = msg_type
         self.type_name = type_name or type_name_of(msg_type)
         self.topic_name = topic_name
+        self.given_name = topic_name  # as the program wrote it (rclpy warns with that); its node sets it
         self.callback = callback
         self.callback_group = callback_group
         self.qos_profile = qos_profile
@@ -1001,7 +1003,7 @@ class Subscription(NodeEntity):
     # -- events and lifecycle ------------------------------------------------------
     def _on_incompatible(self, policy: str) -> None:
         self._incompatible_count += 1
-        text = (f"New publisher discovered on topic '{self.topic_name}', offering incompatible QoS. "
+        text = (f"New publisher discovered on topic '{self.given_name}', offering incompatible QoS. "
                 "No messages will be received from it. Last incompatible policy: {}")
         _incompatible_event(self, QoSRequestedIncompatibleQoSInfo(self._incompatible_count, 1, policy), text)
 

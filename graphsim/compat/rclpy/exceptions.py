@@ -5,6 +5,7 @@ from graphsim.errors import (
     InvalidNodeNameError,
     InvalidServiceNameError,
     InvalidTopicNameError,
+    SleepInterruptedError,
 )
 
 
@@ -18,8 +19,8 @@ InvalidNodeNameException = InvalidNodeNameError
 InvalidNamespaceException = InvalidNamespaceError
 
 
-class ROSInterruptException(Exception):
-    pass
+# Raised by Rate.sleep() when the rate is destroyed or its context shuts down.
+ROSInterruptException = SleepInterruptedError
 
 
 from graphsim.transport.parameters import (  # noqa: E402

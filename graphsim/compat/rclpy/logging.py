@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import sys
+import types
 from pathlib import Path
 from typing import Any
 
@@ -10,11 +12,18 @@ from graphsim.compat.program import current_program
 from graphsim.logs import Logger, LoggingSeverity
 
 
-def get_logger(name: str) -> Logger:
+def get_logger(name: str) -> Any:
+    """A named logger: a child of the program's root logger, as in rclpy."""
     if not name:
         raise ValueError("Logger name must not be empty.")
+    return _root().get_child(name)
+
+
+def _root() -> Any:
     program = current_program()
-    return Logger(name, program.world, program.log_levels)
+    if program._root_logger is None:
+        program._root_logger = Logger("", program.world, program.log_levels)
+    return program._root_logger
 
 
 def set_logger_level(name: str, level: LoggingSeverity | int, detailed_error: bool = False) -> None:
@@ -56,15 +65,20 @@ def get_logging_directory() -> Path:
     return Path(home) / ".ros" / "log"
 
 
-def __getattr__(name: str) -> Any:
-    # rclpy.logging._root_logger: the unnamed root of the current program's loggers.
-    if name == "_root_logger":
-        program = current_program()
-        root: Logger | None = program._root_logger
-        if root is None:
-            root = program._root_logger = Logger("", program.world, program.log_levels)
-        return root
-    raise AttributeError(f"module 'rclpy.logging' has no attribute {name!r}")
+class _LoggingModule(types.ModuleType):
+    """rclpy.logging._root_logger is a process global: here each program has its own, read and replaced
+    (a test may swap in a mock) per program, so one program's swap is not another's."""
+
+    @property
+    def _root_logger(self) -> Any:
+        return _root()
+
+    @_root_logger.setter
+    def _root_logger(self, logger: Any) -> None:
+        current_program()._root_logger = logger
+
+
+sys.modules[__name__].__class__ = _LoggingModule
 
 
 __all__ = ["LoggingSeverity", "clear_config", "get_logger", "get_logger_effective_level",

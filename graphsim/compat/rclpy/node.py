@@ -73,6 +73,17 @@ class Node(_CoreNode):
     def context(self) -> Context:
         return self._context
 
+    def create_rate(self, frequency: float, clock: Any = None) -> Any:
+        rate = super().create_rate(frequency, clock)
+        self._context.on_shutdown(rate.destroy)  # shutdown wakes a sleeping Rate, as in rclpy
+        return rate
+
+    def _endpoint_warning(self, text: str) -> None:
+        # rclpy's default QoS-event callbacks warn through rclpy.logging, under the node's logger name.
+        from graphsim.compat.rclpy.logging import get_logger
+
+        get_logger(self.get_logger().name or "rclpy").warn(text)
+
     # rclpy keeps the parameter callbacks in these lists; programs and tests look at them.
     @property
     def _on_set_parameters_callbacks(self) -> list[Any]:

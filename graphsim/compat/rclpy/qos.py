@@ -71,10 +71,24 @@ class QoSCompatibility(Enum):
 
 
 def qos_check_compatible(publisher_qos: QoSProfile, subscription_qos: QoSProfile) -> tuple[QoSCompatibility, str]:
+    """ERROR if they cannot match; WARNING if a SYSTEM_DEFAULT policy may turn out not to (rmw's rule: the
+    middleware's default is not known up front); else OK."""
     from graphsim.qos import resolve_offered, resolve_requested
 
     c = check_compatibility(resolve_offered(publisher_qos), resolve_requested(subscription_qos, [publisher_qos]))
-    return (QoSCompatibility.OK, "") if c.compatible else (QoSCompatibility.ERROR, c.reason)
+    if not c.compatible:
+        return QoSCompatibility.ERROR, c.reason
+    default = 0  # SYSTEM_DEFAULT in every policy
+    maybe = []
+    for policy, clash_pub, clash_sub in (("reliability", ReliabilityPolicy.BEST_EFFORT, ReliabilityPolicy.RELIABLE),
+                                         ("durability", DurabilityPolicy.VOLATILE, DurabilityPolicy.TRANSIENT_LOCAL),
+                                         ("liveliness", LivelinessPolicy.AUTOMATIC, LivelinessPolicy.MANUAL_BY_TOPIC)):
+        pub, sub = getattr(publisher_qos, policy), getattr(subscription_qos, policy)
+        if (pub == default and sub == clash_sub) or (sub == default and pub == clash_pub):
+            maybe.append(f"Publisher {policy} is {pub.name} and subscription {policy} is {sub.name}")
+    if maybe:
+        return QoSCompatibility.WARNING, "; ".join(maybe)
+    return QoSCompatibility.OK, ""
 
 
 # rclpy's older names
