@@ -235,6 +235,7 @@ class Node:
                            event_callbacks=event_callbacks)
         sub.given_name = topic
         self._subscriptions.append(sub)
+        sub.callback_group.add_entity(sub)
         self._entities_changed()
         self._add_events(sub.events)
         self._world.topics.resolve_subscription(sub)
@@ -263,6 +264,7 @@ class Node:
                       callback_group=callback_group or self.default_callback_group,
                       autostart=autostart, cost=compiled)
         self._timers.append(timer)
+        timer.callback_group.add_entity(timer)
         self._entities_changed()
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id, "what", "timer", "period", period)
@@ -291,6 +293,7 @@ class Node:
         srv = Service(self._world.services, self, srv_type, name, callback, qos_from(qos_profile), entity_id,
                       callback_group=callback_group or self.default_callback_group, cost=compiled)
         self._services.append(srv)
+        srv.callback_group.add_entity(srv)
         self._entities_changed()
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id, "what", "service", "type", srv_type._type)
@@ -313,6 +316,7 @@ class Node:
         client = Client(self._world.services, self, srv_type, name, qos_from(qos_profile), entity_id,
                         callback_group=callback_group or self.default_callback_group)
         self._clients.append(client)
+        client.callback_group.add_entity(client)
         self._entities_changed()
         if self._kernel.tracing:
             self._kernel.emit("create", self._fqn, entity_id, "what", "client", "type", srv_type._type)
@@ -343,6 +347,7 @@ class Node:
         guard = GuardCondition(self, callback, self._entity_id("guard", str(len(self._guards))),
                                callback_group=callback_group or self.default_callback_group)
         self._guards.append(guard)
+        guard.callback_group.add_entity(guard)
         self._entities_changed()
         return guard
 

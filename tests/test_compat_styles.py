@@ -289,14 +289,16 @@ rclpy.spin(node)
 """
 
 
-@pytest.mark.parametrize("policy, first_at", [("queue", 0.0), ("defer", 2.0)])
-def test_action_servers_that_queue_or_defer(tmp_path, policy, first_at):
+# Deferred goals start as executor tasks, and rclpy's executor takes the newest task first: goal 5 runs first.
+@pytest.mark.parametrize("policy, first_at, first, second", [("queue", 0.0, 3, 5), ("defer", 2.0, 5, 3)])
+def test_action_servers_that_queue_or_defer(tmp_path, policy, first_at, first, second):
     _, logs, _ = run_programs(tmp_path, {"server.py": QUEUE_AND_DEFER_SERVER, "sender.py": GOAL_SENDER},
                               [f"server.py {policy}", "sender.py"], until=5)
     execs = [(t, x) for t, n, x in logs if x.startswith("executing")]
     results = [(round(t, 3), x) for t, n, x in logs if x.startswith("result")]
-    assert execs[0] == (first_at, "executing order 3")
-    assert results == [(round(first_at + 0.3, 3), "result [3]"), (round(first_at + 0.8, 3), "result [5]")]
+    assert execs[0] == (first_at, f"executing order {first}")
+    assert results == [(round(first_at + first / 10, 3), f"result [{first}]"),
+                       (round(first_at + 0.8, 3), f"result [{second}]")]
 
 
 GUARDS_AND_GROUPS = """

@@ -169,7 +169,7 @@ class CoroutineTask(Task):
             self.set_exception(exc)
             raise
         if isinstance(awaited, Future):
-            awaited.add_done_callback(self._resume)  # at once if it is already done
+            awaited._wake_when_done(self._resume)  # at once if it is already done
         elif awaited is None:
             self._resume(None)  # a bare yield: continue in the next wait cycle
         else:
@@ -286,6 +286,13 @@ class _Worker:
                 wakeup.callbacks = wakeup.reusable  # Kernel.schedule(wakeup, cost), inlined
                 heappush(queue, (t0 + job[2], NORMAL, next(kernel.eid), wakeup))
                 return
+
+
+def _timeout_ns(timeout_sec: float | None) -> int | None:
+    """A spin timeout: None or negative waits for ever (rcl's rule), 0 does not wait."""
+    if timeout_sec is None or timeout_sec < 0:
+        return None
+    return seconds_to_ns(timeout_sec, what="timeout_sec")
 
 
 class Executor:
@@ -515,7 +522,7 @@ class Executor:
     def spin_once(self, timeout_sec: float | None = None) -> None:
         """Run at most one callback on the calling thread; None waits forever, 0 does not wait (C2)."""
         thread = self._caller("spin_once")
-        timeout = None if timeout_sec is None else seconds_to_ns(max(0.0, timeout_sec), what="timeout_sec")
+        timeout = _timeout_ns(timeout_sec)
         entity = self._next_ready(timeout)
         if entity is not None:
             self._run_on(thread, entity, raw=True)
@@ -539,8 +546,8 @@ class Executor:
         """Return when the future is done, at the timeout or at shutdown; raises nothing (C3)."""
         self._caller("spin_until_future_complete")
         kernel = self._kernel
-        deadline = None if timeout_sec is None else kernel.now + seconds_to_ns(max(0.0, timeout_sec),
-                                                                               what="timeout_sec")
+        timeout = _timeout_ns(timeout_sec)
+        deadline = None if timeout is None else kernel.now + timeout
         future.add_done_callback(lambda _: self.notify())
         while self._running() and not future._done:
             left = None if deadline is None else deadline - kernel.now
@@ -583,7 +590,7 @@ class Executor:
         tasks = self._tasks
         if tasks:
             tasks = self._tasks = [t for t in tasks if not t._done]
-            for t in tasks:
+            for t in reversed(tasks):  # the newest task first, as rclpy yields them
                 if t.is_ready(now):
                     if first is None:
                         first = t

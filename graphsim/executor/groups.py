@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import weakref
 from typing import Any
 
 
 class CallbackGroup:
-    """Base of the two group kinds; counts callbacks of the group now running."""
+    """Base of the two group kinds; counts callbacks of the group now running, knows its entities."""
 
-    __slots__ = ("running",)
+    __slots__ = ("_entities", "running")
     # True when beginning/ending_execution only count (these hooks, not overridden): the World's
     # executor then counts itself instead of calling them, twice per callback on the hot path.
     counts_only = True
@@ -20,12 +21,23 @@ class CallbackGroup:
 
     def __init__(self) -> None:
         self.running = 0
+        self._entities: weakref.WeakSet[Any] = weakref.WeakSet()  # a destroyed entity drops out by itself
+
+    def add_entity(self, entity: Any) -> None:
+        self._entities.add(entity)
+
+    def has_entity(self, entity: Any) -> bool:
+        return entity in self._entities
 
     def can_execute(self, entity: Any = None) -> bool:
         raise NotImplementedError
 
-    def beginning_execution(self, entity: Any = None) -> None:
+    def beginning_execution(self, entity: Any = None) -> bool:
+        """Claim the group for a callback: False (and nothing claimed) if it cannot run now."""
+        if not self.can_execute(entity):
+            return False
         self.running += 1
+        return True
 
     def ending_execution(self, entity: Any = None) -> None:
         self.running -= 1

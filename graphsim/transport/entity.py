@@ -9,7 +9,7 @@ from typing import Any, ClassVar
 class NodeEntity:
     """destroy() asks the owning node's destroy_* (so the node forgets it, as rclpy's does)."""
 
-    __slots__ = ()
+    __slots__ = ("__weakref__",)  # callback groups know their entities weakly
     _destroy_with: ClassVar[str]  # the node's method that destroys one of these
     owner: Any
 

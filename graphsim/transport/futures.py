@@ -23,6 +23,7 @@ class Future:
         self._exception: BaseException | None = None
         self._callbacks: list[Callable[[Future], Any]] = []
         self._waiters: list[Any] = []
+        self._wakers: list[Callable[[Future], Any]] = []  # graphsim's own: told at once, never as tasks
 
     def done(self) -> bool:
         if not self._done:
@@ -72,12 +73,22 @@ class Future:
         else:
             callback(self)
 
+    def _wake_when_done(self, waker: Callable[[Future], Any]) -> None:
+        """Tell `waker` the moment this completes (an awaiting coroutine task resumes in the same spin)."""
+        if self._done:
+            waker(self)
+        else:
+            self._wakers.append(waker)
+
     def _complete(self) -> None:
         self._done = True
         for ev in self._waiters:
             if not ev.triggered:
                 ev.succeed()
         self._waiters.clear()
+        wakers, self._wakers = self._wakers, []
+        for waker in wakers:
+            waker(self)
         callbacks, self._callbacks = self._callbacks, []
         for cb in callbacks:
             self._call(cb)
