@@ -130,7 +130,7 @@ class SimThread(greenlet):  # type: ignore[misc]
     """
 
     # Slots: the executor marks the thread running a callback (executor, entity) twice per callback.
-    __slots__ = ("_paying", "_polls", "driving", "entity", "executor", "kernel", "killed", "name", "program")
+    __slots__ = ("_paying", "_polls", "driving", "entity", "executor", "kernel", "killed", "name", "program", "view")
 
     def __init__(self, kernel: Kernel, name: str, run: Callable[[], None], *, driving: bool = False) -> None:
         super().__init__(run)
@@ -145,6 +145,7 @@ class SimThread(greenlet):  # type: ignore[misc]
         self._polls = 0  # non-blocking polls since this thread last really waited (see busy_poll)
         self._paying = False
         self.killed = False  # its process ended: it unwinds (GreenletExit) when next resumed
+        self.view: Any = None  # the threading.Thread that programs see for it (made when first asked for)
 
     # A loop that polls without ever blocking would run forever at one simulated instant (and hang the
     # wall clock). After this many polls at one instant, each further poll costs this much simulated time.

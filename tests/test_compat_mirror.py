@@ -397,3 +397,92 @@ def test_contexts_reinit_domain_ids_and_node_graph_queries():
         assert seen == {"domain": 7, "counts": (1, 1),
                         "actions": [("/ns/fib", ["action_tutorials_interfaces/action/Fibonacci"])],
                         "clients": ["/ns/other"]}
+
+
+MT_POOL = """
+import threading, time
+import rclpy
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import MultiThreadedExecutor, ShutdownException
+from rclpy.task import Future
+from std_msgs.msg import Empty
+
+rclpy.init()
+node = rclpy.create_node('n')
+executor = MultiThreadedExecutor(num_threads=2)
+executor.add_node(node)
+up, down, seen = Future(), Future(), []
+
+def slow(msg):
+    seen.append(('slow', threading.current_thread().name, time.monotonic()))
+    up.set_result(None)
+    time.sleep(2.0)  # a second ready callback must not wait for this one
+    down.set_result(None)
+
+def quick(msg):
+    seen.append(('quick', threading.current_thread().name, time.monotonic()))
+
+group = ReentrantCallbackGroup()
+node.create_subscription(Empty, 'slow', slow, 1, callback_group=group)
+node.create_subscription(Empty, 'quick', quick, 1, callback_group=group)
+node.create_publisher(Empty, 'slow', 1).publish(Empty())
+executor.spin_until_future_complete(up)
+node.create_publisher(Empty, 'quick', 1).publish(Empty())
+executor.spin_until_future_complete(down, timeout_sec=-1)  # negative: no timeout
+names = sorted(t.name for t in threading.enumerate())
+node.get_logger().info(f'{seen} {names} {threading.current_thread().name}')
+executor.shutdown()
+try:
+    executor.wait_for_ready_callbacks()
+except ShutdownException:
+    node.get_logger().info('shut down')
+"""
+
+
+def test_multi_threaded_spin_once_hands_callbacks_to_a_named_pool(tmp_path):  # ROS2-BEHAVIOUR C4
+    from tests.compat_helpers import run_programs
+
+    _, logs, _ = run_programs(tmp_path, {"mt.py": MT_POOL}, ["mt.py"], until=5)
+    texts = [text for _, _, text in logs]
+    assert texts[0] == ("[('slow', 'ThreadPoolExecutor-0_0', 0.0), ('quick', 'ThreadPoolExecutor-0_1', 0.0)] "
+                        "['MainThread', 'ThreadPoolExecutor-0_0', 'ThreadPoolExecutor-0_1'] MainThread")
+    assert texts[1] == "shut down"
+
+
+def test_time_duration_qos_and_groups_as_rclpy():
+    with activate():
+        from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+        from rclpy.clock_type import ClockType
+        from rclpy.duration import Duration, Infinite
+        from rclpy.qos import (
+            HistoryPolicy,
+            InvalidQoSProfileException,
+            QoSCompatibility,
+            QoSPresetProfiles,
+            QoSProfile,
+            ReliabilityPolicy,
+            qos_check_compatible,
+        )
+        from rclpy.time import Time
+
+        steady = Time(nanoseconds=5, clock_type=ClockType.STEADY_TIME)
+        assert (Duration(nanoseconds=1) + steady).clock_type == ClockType.STEADY_TIME
+        with pytest.raises(TypeError):
+            steady < Time(nanoseconds=6)  # noqa: B015 -- different clock types
+        with pytest.raises(OverflowError):
+            Duration(nanoseconds=2**63)
+        with pytest.raises(ValueError):
+            Time(nanoseconds=1) - Duration(nanoseconds=2)
+        assert str(Infinite) == "Infinite" and Duration(seconds=1) != 1
+        with pytest.raises(InvalidQoSProfileException):
+            QoSProfile(history=HistoryPolicy.KEEP_LAST)
+        with pytest.warns(UserWarning, match="zero depth"):
+            QoSProfile(depth=0)
+        assert HistoryPolicy.short_keys() == ["system_default", "keep_last", "keep_all", "unknown"]
+        verdict, _ = qos_check_compatible(QoSPresetProfiles.SYSTEM_DEFAULT.value,
+                                          QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
+        assert verdict == QoSCompatibility.WARNING
+        group = MutuallyExclusiveCallbackGroup()
+        assert group.beginning_execution("a") and not group.beginning_execution("b")
+        group.ending_execution("a")
+        assert group.can_execute("b")

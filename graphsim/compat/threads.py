@@ -37,6 +37,9 @@ _REAL_EVENT = threading.Event
 _REAL_CONDITION = threading.Condition
 _REAL_SIMPLE_QUEUE = queue.SimpleQueue
 _REAL_MONOTONIC = time.monotonic
+_REAL_CURRENT_THREAD = threading.current_thread
+_REAL_ENUMERATE = threading.enumerate
+_REAL_ACTIVE_COUNT = threading.active_count
 _REAL_THREADING_TIME = threading._time  # type: ignore[attr-defined]
 _REAL_QUEUE_TIME = queue.time  # type: ignore[attr-defined]
 
@@ -279,6 +282,7 @@ class Thread(_REAL_THREAD):
                     self._sim_done.succeed()
 
         self._sim_thread: SimThread = creator.kernel.spawn(f"thread {self.name}", body)
+        self._sim_thread.view = self
 
     def join(self, timeout: float | None = None) -> None:
         done = getattr(self, "_sim_done", None)
@@ -295,16 +299,61 @@ class Thread(_REAL_THREAD):
         return not done.triggered
 
 
+class _ThreadView(_REAL_THREAD):
+    """What threading.current_thread() and enumerate() show for a simulated thread no Thread() started:
+    a program's MainThread, an executor's pool threads (ThreadPoolExecutor-K_N)."""
+
+    def __init__(self, sim: SimThread, name: str) -> None:
+        super().__init__(name=name, daemon=name != "MainThread")
+        self._sim = sim
+
+    def is_alive(self) -> bool:
+        return not self._sim.dead
+
+    def join(self, timeout: float | None = None) -> None:
+        raise RuntimeError("graphsim: this simulated thread was not started with threading.Thread; it cannot be "
+                           "joined")
+
+
+def _view(sim: SimThread) -> Any:
+    if sim.view is None:
+        program = sim.program
+        main = program is not None and getattr(program, "thread", None) is sim
+        sim.view = _ThreadView(sim, "MainThread" if main else sim.name)
+    return sim.view
+
+
+def sim_current_thread() -> Any:
+    """threading.current_thread(): the simulated thread's Thread in a launch, else the real one."""
+    sim = current_thread()
+    return _REAL_CURRENT_THREAD() if sim is None else _view(sim)
+
+
+def sim_enumerate() -> list[Any]:
+    """threading.enumerate(): the live threads of the calling program (a process sees only its own)."""
+    sim = current_thread()
+    if sim is None:
+        return _REAL_ENUMERATE()
+    return [_view(t) for t in sim.kernel.threads if t.program is sim.program and not t.dead and not t.driving]
+
+
+def sim_active_count() -> int:
+    return len(sim_enumerate())
+
+
 # (module, attribute) -> simulated / real. threading's Semaphore, BoundedSemaphore and Barrier build on its
 # Condition, Lock and _time; queue's classes on threading's Lock and Condition and queue.time.
 PATCHES: dict[tuple[Any, str], Any] = {
     (threading, "Thread"): Thread, (threading, "Lock"): make_lock, (threading, "RLock"): make_rlock,
     (threading, "Event"): make_event, (threading, "Condition"): make_condition, (threading, "_time"): _clock,
     (queue, "time"): _clock, (queue, "SimpleQueue"): make_simple_queue,
+    (threading, "current_thread"): sim_current_thread, (threading, "enumerate"): sim_enumerate,
+    (threading, "active_count"): sim_active_count,
 }
 REAL: dict[tuple[Any, str], Any] = {
     (threading, "Thread"): _REAL_THREAD, (threading, "Lock"): _REAL_LOCK, (threading, "RLock"): _REAL_RLOCK,
     (threading, "Event"): _REAL_EVENT, (threading, "Condition"): _REAL_CONDITION,
     (threading, "_time"): _REAL_THREADING_TIME, (queue, "time"): _REAL_QUEUE_TIME,
-    (queue, "SimpleQueue"): _REAL_SIMPLE_QUEUE,
+    (queue, "SimpleQueue"): _REAL_SIMPLE_QUEUE, (threading, "current_thread"): _REAL_CURRENT_THREAD,
+    (threading, "enumerate"): _REAL_ENUMERATE, (threading, "active_count"): _REAL_ACTIVE_COUNT,
 }

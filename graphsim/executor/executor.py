@@ -288,7 +288,7 @@ class _Worker:
                 return
 
 
-def _timeout_ns(timeout_sec: float | None) -> int | None:
+def spin_timeout_ns(timeout_sec: float | None) -> int | None:
     """A spin timeout: None or negative waits for ever (rcl's rule), 0 does not wait."""
     if timeout_sec is None or timeout_sec < 0:
         return None
@@ -521,9 +521,14 @@ class Executor:
 
     def spin_once(self, timeout_sec: float | None = None) -> None:
         """Run at most one callback on the calling thread; None waits forever, 0 does not wait (C2)."""
-        thread = self._caller("spin_once")
-        timeout = _timeout_ns(timeout_sec)
-        entity = self._next_ready(timeout)
+        self._caller("spin_once")
+        self._spin_once(spin_timeout_ns(timeout_sec))
+
+    def _spin_once(self, timeout: int | None, until: Callable[[], bool] | None = None) -> None:
+        """One wait (at most `timeout` ns, or until `until()` holds) and the callback it finds, on this thread."""
+        thread = current_thread()
+        assert thread is not None
+        entity = self._next_ready(timeout, until)
         if entity is not None:
             self._run_on(thread, entity, raw=True)
         elif timeout == 0:
@@ -546,22 +551,30 @@ class Executor:
         """Return when the future is done, at the timeout or at shutdown; raises nothing (C3)."""
         self._caller("spin_until_future_complete")
         kernel = self._kernel
-        timeout = _timeout_ns(timeout_sec)
+        timeout = spin_timeout_ns(timeout_sec)
         deadline = None if timeout is None else kernel.now + timeout
-        future.add_done_callback(lambda _: self.notify())
+        future._wake_when_done(lambda _: self.notify())
+        def done() -> bool:
+            return future._done
+
         while self._running() and not future._done:
             left = None if deadline is None else deadline - kernel.now
             if left is not None and left <= 0:
                 return
-            self.spin_once(None if left is None else left / 1e9)
+            self._caller("spin_until_future_complete")
+            self._spin_once(left, done)
 
     spin_once_until_future_complete = spin_until_future_complete
 
-    def _next_ready(self, timeout_ns: int | None = None) -> Dispatchable | None:
-        """The next entity to run, waiting for one (at most timeout_ns); None at shutdown or timeout."""
+    def _next_ready(self, timeout_ns: int | None = None,
+                    until: Callable[[], bool] | None = None) -> Dispatchable | None:
+        """The next entity to run, waiting for one (at most timeout_ns, or until `until()` holds); None at
+        shutdown, timeout or `until`."""
         kernel = self._kernel
         deadline = None if timeout_ns is None else kernel.now + timeout_ns
         while not self._is_shutdown and (self._ok is None or self._ok()):
+            if until is not None and until():
+                return None
             entity = self._pick()
             if entity is not None:
                 return entity
