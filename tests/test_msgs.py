@@ -34,7 +34,7 @@ def test_user_types_with_sequences_and_nesting():
     Point = define_message("demo/msg/Point", {"x": "float64", "y": "float64"})
     Path = define_message("demo/msg/Path", {"points": "sequence<demo/msg/Point>", "ids": "int32[3]"})
     p = Path(points=[Point(x=1.0)])
-    assert p.ids == [0, 0, 0]
+    assert p.ids.tolist() == [0, 0, 0] and str(p.ids.dtype) == "int32"  # a numpy array, as in rclpy
     assert lookup_type("demo/msg/Path") is Path
     with pytest.raises(MessageFieldError, match="exactly 3"):
         p.ids = [1]

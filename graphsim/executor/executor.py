@@ -307,8 +307,8 @@ class Executor:
     """
 
     __slots__ = ("_autostart", "_cycle", "_deferred", "_idle_workers", "_is_shutdown", "_kernel", "_nodes",
-                 "_num_threads", "_ok", "_only", "_order", "_policy", "_started", "_tasks", "_wake_event", "busy_ns",
-                 "callbacks", "name")
+                 "_num_threads", "_ok", "_only", "_order", "_policy", "_started", "_tasks", "_tasks_ran", "_wake_event",
+                 "busy_ns", "callbacks", "name")
 
     def __init__(
         self,
@@ -340,6 +340,7 @@ class Executor:
         self._is_shutdown = False
         self._deferred: list[BaseException] = []  # worker errors a spinning caller re-raises (C5)
         self._tasks: list[Task] = []
+        self._tasks_ran = False  # the last wait cycle was the tasks' turn (see _pick)
         self._order: Sequence[Dispatchable] | None = None  # the policy's scan order over the nodes' entities
         self._only: Dispatchable | None = None  # its one entity, when the order has just one
         self.callbacks = 0
@@ -599,22 +600,38 @@ class Executor:
         if self._order is None:  # an entity or node came or went: scan in the new order
             self._order = self._policy.order(self._nodes)
             self._only = self._order[0] if len(self._order) == 1 else None
+        # rclpy's loop: the ready tasks (the newest first), then a wait for entities whose readiness is read
+        # after those tasks ran (a task's publish is seen by that wait), then tasks again.
+        tasks_turn = not self._tasks_ran
+        if self._tasks:
+            self._tasks = [t for t in self._tasks if not t._done]
+            if tasks_turn:
+                task = self._ready_tasks(now)
+                if task is not None:
+                    return task
+        self._tasks_ran = False
         first: Dispatchable | None = None
-        tasks = self._tasks
-        if tasks:
-            tasks = self._tasks = [t for t in tasks if not t._done]
-            for t in reversed(tasks):  # the newest task first, as rclpy yields them
-                if t.is_ready(now):
-                    if first is None:
-                        first = t
-                    else:
-                        cycle.append(t)
         for e in self._order:
             if e.is_ready(now) and e.callback_group.can_execute(e):
                 if first is None:
                     first = e
                 else:
                     cycle.append(e)
+        if first is None and self._tasks and not tasks_turn:
+            return self._ready_tasks(now)  # no entity is ready: the tasks' turn comes round at once
+        return first
+
+    def _ready_tasks(self, now: int) -> Dispatchable | None:
+        """A wait cycle of the ready tasks, the newest first: the first of them (the rest queued)."""
+        first: Dispatchable | None = None
+        for t in reversed(self._tasks):
+            if t.is_ready(now):
+                if first is None:
+                    first = t
+                else:
+                    self._cycle.append(t)
+        if first is not None:
+            self._tasks_ran = True
         return first
 
     def _execute(self, thread: SimThread, entity: Dispatchable, raw: bool) -> None:

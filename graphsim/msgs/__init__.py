@@ -40,6 +40,8 @@ _SEQ = re.compile(r"^sequence<(.+?)(?:, ?\d+)?>$")
 _TYPECODES = {"int8": "b", "uint8": "B", "int16": "h", "uint16": "H", "int32": "i", "uint32": "I", "int64": "q",
               "uint64": "Q", "float32": "f", "float64": "d"}
 _ARRAY = re.compile(r"^(.+)\[(\d*)\]$")
+_DTYPES = {"int8": "int8", "uint8": "uint8", "int16": "int16", "uint16": "uint16", "int32": "int32",
+           "uint32": "uint32", "int64": "int64", "uint64": "uint64", "float32": "float32", "float64": "float64"}
 
 _REGISTRY: dict[str, type[Message]] = {}
 
@@ -109,7 +111,14 @@ class Message:
     def __eq__(self, other: object) -> bool:
         if type(other) is not type(self):
             return NotImplemented
-        return all(getattr(self, f) == getattr(other, f) for f in self._fields_and_field_types)
+        for f in self._fields_and_field_types:
+            a, b = getattr(self, f), getattr(other, f)
+            if hasattr(a, "dtype") or hasattr(b, "dtype"):  # numpy arrays compare element by element
+                if len(a) != len(b) or any(x != y for x, y in zip(a, b, strict=True)):
+                    return False
+            elif a != b:
+                return False
+        return True
 
     __hash__ = None  # type: ignore[assignment]  # mutable, like rclpy's messages
 
@@ -141,6 +150,11 @@ def _as_declared(ros: str, value: Any) -> Any:
     """A default from interface text: `float64 w 1` means 1.0."""
     if ros in ("float32", "float64") and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
+    if ros == "byte" and isinstance(value, int):
+        return bytes([value])  # `byte b 50`: rclpy's byte is a bytes of length 1
+    inner = _SEQ.match(ros) or _ARRAY.match(ros)
+    if inner and isinstance(value, list):
+        return [_as_declared(inner.group(1), v) for v in value]
     return value
 
 
@@ -189,6 +203,8 @@ def _copy_expr(field: str, ros: str) -> str:
     arr = _ARRAY.match(ros)
     if seq or arr:
         inner = seq.group(1) if seq else arr.group(1)  # type: ignore[union-attr]
+        if arr and arr.group(2) and inner in _TYPECODES:
+            return f"{get}.copy()"  # a numpy array (a slice would be a view of the same memory)
         if _is_primitive(inner):
             return f"{get}[:]"  # a list or an array.array of immutable items: a slice copies it
         return f"[x._copy() for x in {get}]"
@@ -219,6 +235,34 @@ def _make_copy(cls: type[Message], fields: dict[str, str]) -> Callable[[Message]
     exec(compile(source, f"<graphsim copy of {cls._type}>", "exec"), namespace)
     copy: Callable[[Message], Message] = namespace["_copy"]
     return copy
+
+
+def _fixed_numeric_array(inner: str, size: int, item_check: Callable[[Any], Any],
+                         fail: Callable[[str, Any], MessageFieldError]
+                         ) -> tuple[Callable[[Any], Any], Callable[[], Any]]:
+    """A fixed-size numeric array is a numpy array, as rclpy makes it (numpy is imported on first use)."""
+    dtype = _DTYPES[inner]
+
+    def check_fixed(v: Any) -> Any:
+        import numpy
+
+        if isinstance(v, numpy.ndarray):
+            if v.dtype != numpy.dtype(dtype) or v.shape != (size,):
+                raise fail(f"a numpy array of {size} {dtype}", v)
+            return v
+        if isinstance(v, str) or not hasattr(v, "__iter__"):
+            raise fail(f"a sequence of exactly {size} {inner}", v)
+        items = list(v)
+        if len(items) != size:
+            raise fail(f"a sequence of exactly {size} {inner}", v)
+        return numpy.array([item_check(x) for x in items], dtype=dtype)
+
+    def zeros() -> Any:
+        import numpy
+
+        return numpy.zeros(size, dtype=dtype)
+
+    return check_fixed, zeros
 
 
 def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any], Callable[[], Any]]:
@@ -269,6 +313,8 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
         inner = seq.group(1) if seq else arr.group(1)  # type: ignore[union-attr]
         size = int(arr.group(2)) if arr and arr.group(2) else None
         item_check, item_default = _checker(msg_type, field + "[]", inner)
+        if size is not None and inner in _TYPECODES:
+            return _fixed_numeric_array(inner, size, item_check, fail)
         code = _TYPECODES.get(inner) if size is None else None
         if code is not None:
             def check_array(v: Any) -> array[Any]:

@@ -222,6 +222,7 @@ class ActionServer:
             raise InvalidArgumentError(f"result_timeout must be >= 0 seconds, got {result_timeout!r}")
         self._result_timeout = round(result_timeout * 1e9)
         self._goals: dict[bytes, ServerGoalHandle] = {}  # insertion order = acceptance order
+        self._goal_handles = self._goals  # rclpy's name for it: programs and tests count the live goals
         # The most recent goals accepted, expired ones too (for explanations and checks): bounded, so a
         # server taking goals for days keeps O(1) memory; a Recorder, if attached, has every goal's history.
         self.recent_goals: deque[ServerGoalHandle] = deque(maxlen=RECENT_GOALS)

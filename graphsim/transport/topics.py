@@ -532,6 +532,25 @@ class Connection:
             self.pub._refresh_size_need()
 
 
+class EntityHandle:
+    """What rclpy's `entity.handle` is to Python code: `with sub.handle:` only holds it (here: nothing to
+    lock), and the entity's methods are reachable through it."""
+
+    __slots__ = ("_entity",)
+
+    def __init__(self, entity: Any) -> None:
+        self._entity = entity
+
+    def __enter__(self) -> EntityHandle:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._entity, name)
+
+
 class Publisher(NodeEntity):
     """A topic's writer: publish(), its writer history, its matched readers."""
 
@@ -727,14 +746,30 @@ class Publisher(NodeEntity):
         """Only QoS-compatible matches count (B2)."""
         return len(self._connections)
 
+    # How often wait_for_all_acked() looks again while samples are still on their way.
+    ACK_POLL_NS = 1_000_000
+
+    def wait_for_all_acked(self, timeout: Any = None) -> bool:
+        """True once every RELIABLE reader holds all it was sent (none in flight, none refused and held
+        back); False after `timeout` (a Duration; None or negative: no limit). BEST_EFFORT readers never ack."""
+        kernel = self._kernel
+        ns = getattr(timeout, "nanoseconds", timeout)
+        deadline = None if ns is None or ns < 0 else kernel.now + int(ns)
+        while any(c._flight or c.backlogged for c in self._connections if c.reliable):
+            if deadline is not None and kernel.now >= deadline:
+                return False
+            step = self.ACK_POLL_NS if deadline is None else min(self.ACK_POLL_NS, deadline - kernel.now)
+            kernel.sleep_ns(step)
+        return True
+
     def assert_liveliness(self) -> None:
         """Manual liveliness (A6): counts like a publish for the lease."""
         if self._liveliness is not None:
             self._liveliness.assert_()
 
     @property
-    def handle(self) -> Publisher:
-        return self
+    def handle(self) -> EntityHandle:
+        return EntityHandle(self)
 
     # -- internals ---------------------------------------------------------------
     def _count_drop(self, reason: str, n: int, sub: Subscription | None) -> None:
@@ -811,8 +846,8 @@ class Subscription(NodeEntity):
     __slots__ = ("_alive_writers", "_backlog", "_connections", "_copies", "_cost", "_dead_reason", "_deadline",
                  "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel",
                  "_lat_buffer", "_limit", "_reliable", "busy_ns", "callback", "callback_group", "dropped", "entity_id",
-                 "events", "gid", "given_name", "high_water", "in_flight", "latencies", "lost_count", "msg_type",
-                 "owner", "qos_profile", "received", "runs", "sent", "taken", "topic_name", "type_name")
+                 "events", "gid", "given_name", "high_water", "in_flight", "last_source_ns", "latencies", "lost_count",
+                 "msg_type", "owner", "qos_profile", "received", "runs", "sent", "taken", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -836,6 +871,7 @@ class Subscription(NodeEntity):
         self.type_name = type_name or type_name_of(msg_type)
         self.topic_name = topic_name
         self.given_name = topic_name  # as the program wrote it (rclpy warns with that); its node sets it
+        self.last_source_ns = 0  # the publish time of the sample taken last
         self.callback = callback
         self.callback_group = callback_group
         self.qos_profile = qos_profile
@@ -891,8 +927,18 @@ class Subscription(NodeEntity):
         return queued, flight
 
     @property
-    def handle(self) -> Subscription:
-        return self
+    def handle(self) -> EntityHandle:
+        return EntityHandle(self)
+
+    def take_message(self, msg_type: Any = None, raw: bool = False) -> tuple[Any, dict[str, int]] | None:
+        """rclpy's handle.take_message(): the oldest sample without running the callback, as (message,
+        {'source_timestamp', 'received_timestamp'} in ns), or None when there is none."""
+        if raw:
+            raise GraphsimError("take_message(raw=True) needs serialised bytes, which graphsim does not model")
+        job = self.take()
+        if job is None:
+            return None
+        return job[1][0], {"source_timestamp": self.last_source_ns, "received_timestamp": self._kernel.now}
 
     # -- the hot path ------------------------------------------------------------
     def _arrive(self, entry: Entry, conn: Connection) -> None:
@@ -951,6 +997,7 @@ class Subscription(NodeEntity):
                 self._drop("lifespan_expired", entry)
                 continue
             self.taken += 1
+            self.last_source_ns = entry[0]
             lat = self._lat_buffer
             lat.append(now - entry[0])
             if len(lat) >= 4096:  # LatencySketch.BUFFER

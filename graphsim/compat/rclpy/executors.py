@@ -40,6 +40,12 @@ class Executor(_CoreExecutor):
     def context(self) -> Context:
         return self._context
 
+    def remove_node(self, node: Any) -> None:
+        was_here = node in self._nodes
+        super().remove_node(node)
+        if was_here and hasattr(node, "_last_executor"):
+            node._last_executor = self  # rclpy's node still names this executor (see Node.executor)
+
     def wait_for_ready_callbacks(self, timeout_sec: float | None = None, nodes: Any = None,
                                  condition: Any = None) -> tuple[Any, Any, Any]:
         """(handler, entity, node) for the next ready callback; calling handler() runs it on the calling

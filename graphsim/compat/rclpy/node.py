@@ -42,6 +42,7 @@ class Node(_CoreNode):
         remaps = [*(local.remaps_for(name) if local else []), *args.remaps_for(name)]
         super().__init__(ctx.world, name, ns, on_exception="raise", remappings=remaps)
         self._context = ctx
+        self._last_executor: Any = None  # the executor it was last removed from (see the executor property)
         ctx.world._register_node(self, allow_duplicate=True)
         ctx.nodes.append(self)
         level = args.log_levels.get(name) or args.log_level
@@ -104,7 +105,9 @@ class Node(_CoreNode):
 
     @property
     def executor(self) -> Any:
-        return self._executor
+        # rclpy's node keeps its executor after executor.remove_node() (rclpy.spin_until_future_complete()
+        # removes it at the end): goal_handle.execute() between spins still schedules on it.
+        return self._executor if self._executor is not None else self._last_executor
 
     @executor.setter
     def executor(self, new_executor: Any) -> None:
@@ -113,6 +116,7 @@ class Node(_CoreNode):
         if self._executor is not None:
             self._executor.remove_node(self)
             self._executor = None
+        self._last_executor = None
         if new_executor is not None:
             new_executor.add_node(self)
             self._executor = new_executor  # graphsim's executors attach themselves; any other kind is kept too
