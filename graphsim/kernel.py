@@ -447,7 +447,13 @@ class Kernel:
         if not me._paying:
             me._polls = 0  # it really waits: whatever it polls next starts a new count
         event.callbacks.append(me.resume)
-        self._suspend(me)
+        try:
+            self._suspend(me)
+        except BaseException:
+            # Raised into it while it waited (the launch's end): the event must not resume it later.
+            if event.callbacks is not None and me.resume in event.callbacks:
+                event.callbacks.remove(me.resume)
+            raise
         if me.killed:
             raise GreenletExit  # its program is gone; unwind quietly back to the event loop
         return event.value

@@ -214,3 +214,93 @@ def test_random_uuid4_and_stdin_are_the_launchs(tmp_path):
         lines.append(logs[0][2])
     assert lines[0] == lines[1] != lines[2] and lines[0].endswith("'hello'")
     assert random.getstate() == before and uuid.uuid4 is original_uuid4  # both restored after the launch
+
+
+INTERRUPTED = """
+import rclpy
+rclpy.init()
+raise KeyboardInterrupt
+"""
+EXITS_3 = "import sys\nsys.exit(3)\n"
+HARD_EXIT = "import os, time\ntime.sleep(0.5)\nos._exit(4)\nprint('never')\n"
+LIVES_ON = """
+import time
+import rclpy
+rclpy.init()
+node = rclpy.create_node('other')
+for i in range(3):
+    time.sleep(0.4)
+    node.get_logger().info(f'alive {i}')
+"""
+JOINS_ITS_SPIN_THREAD = """
+import threading, time
+import rclpy
+rclpy.init()
+node = rclpy.create_node('bg')
+spinner = threading.Thread(target=rclpy.spin, args=(node,), daemon=True)
+spinner.start()
+try:
+    while rclpy.ok():
+        time.sleep(0.1)
+finally:
+    spinner.join()
+    node.get_logger().info('joined')
+"""
+NEVER_ENDS = """
+import time
+try:
+    while True:
+        time.sleep(0.5)
+finally:
+    while True:
+        time.sleep(1.0)
+"""
+
+
+def test_launched_programs_end_as_processes_do(tmp_path):
+    from tests.compat_helpers import run_programs
+
+    result, logs, out = run_programs(tmp_path, {"ki.py": INTERRUPTED, "ex3.py": EXITS_3, "hard.py": HARD_EXIT,
+                                                "other.py": LIVES_ON, "bg.py": JOINS_ITS_SPIN_THREAD},
+                                     ["ki.py", "ex3.py", "hard.py", "other.py", "bg.py"], until=2)
+    codes = {p.name: (p.status, p.exit_code) for p in result.programs}
+    assert codes == {"ki.py": ("failed", 130), "ex3.py": ("exited", 3), "hard.py": ("exited", 4),
+                     "other.py": ("exited", 0), "bg.py": ("ended", 0)}
+    assert "program ex3.py exited with code 3" in out and "program hard.py exited with code 4" in out
+    assert "program ki.py was interrupted" in out and "never" not in out
+    assert [text for _, _, text in logs] == ["alive 0", "alive 1", "alive 2", "joined"]  # os._exit ended one
+    assert result.exit_code == 1
+
+
+def test_a_program_that_will_not_end_is_named_after_the_grace_period(tmp_path):
+    from graphsim.compat.launcher import END_GRACE_S
+    from tests.compat_helpers import run_programs
+
+    result, _, out = run_programs(tmp_path, {"stuck.py": NEVER_ENDS}, ["stuck.py"], until=1)
+    assert [(p.status, p.exit_code) for p in result.programs] == [("killed", -15)]
+    assert f"program stuck.py did not end within {END_GRACE_S:g} s of the launch's end" in out
+    assert "stuck.py:8 in <module>" in out and result.exit_code == 1  # its endless finally: block
+
+
+SET_ORDER = """
+import rclpy
+rclpy.init()
+node = rclpy.create_node('s')
+node.get_logger().info(' '.join({'alpha', 'beta', 'gamma', 'delta', 'epsilon', 'zeta'}))
+"""
+
+
+def test_the_cli_fixes_the_hash_seed_from_the_launch_seed(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    (tmp_path / "sets.py").write_text(SET_ORDER)
+    outputs = set()
+    for hash_seed in ("1", "2", "random"):  # whatever the caller's hash seed, one --seed gives one order
+        env = dict(os.environ, PYTHONHASHSEED=hash_seed)
+        done = subprocess.run([sys.executable, "-m", "graphsim", "launch", "--until", "1", "--seed", "5", "sets.py"],
+                              cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
+        assert done.returncode == 0, done.stderr
+        outputs.add(done.stdout)
+    assert len(outputs) == 1

@@ -22,7 +22,7 @@ import traceback
 import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import IO, Any
+from typing import IO, Any, NoReturn
 
 import greenlet
 
@@ -47,6 +47,34 @@ class LaunchEnded(KeyboardInterrupt, ExternalShutdownException):
 
 class LaunchError(GraphsimError, ValueError):
     pass
+
+
+class ProgramExit(BaseException):
+    """os._exit(n) in a launched program: that program (only) ends at once with status n."""
+
+    def __init__(self, code: int) -> None:
+        super().__init__(code)
+        self.code = code
+
+
+EXIT_INTERRUPTED = 130  # a program killed by its own KeyboardInterrupt, as a shell reports SIGINT
+
+
+def sim_os_exit(code: int) -> NoReturn:
+    """os._exit inside a launch: end the calling program, not graphsim's process."""
+    from graphsim.kernel import current_thread
+
+    thread = current_thread()
+    if thread is None or thread.program is None:
+        _REAL_OS_EXIT(code)
+    program = thread.program
+    if thread is not program.thread:  # from another of its threads: the main thread ends, this one parks
+        program.thread.throw(ProgramExit(int(code)))
+        thread.kernel.block(thread.kernel.env.event())
+    raise ProgramExit(int(code))
+
+
+_REAL_OS_EXIT = os._exit
 
 
 @dataclass
@@ -99,6 +127,10 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
     prog = Program(world, name, argv)
     err = stderr or sys.stderr
 
+    def stamp() -> str:
+        sec, nsec = divmod(world.now_ns, 1_000_000_000)
+        return f"{sec}.{nsec:09d}"
+
     def main() -> None:
         prog.status = "running"
         try:
@@ -110,8 +142,16 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
             prog.exit_code = code if isinstance(code, int) else (0 if code is None else 1)
             if isinstance(code, str):
                 print(code, file=err)
-        except KeyboardInterrupt:  # LaunchEnded included: the launch ended it
+        except LaunchEnded:  # the launch's end (its Ctrl-C) ended it: a clean end
             prog.status, prog.exit_code = "ended", 0
+        except KeyboardInterrupt as exc:  # the program's own: Python dies of it (SIGINT, shell status 130)
+            prog.status, prog.exit_code = "failed", EXIT_INTERRUPTED
+            prog.error = _user_traceback(exc)
+            print(f"[ERROR] [{stamp()}] [launch]: program {name} was interrupted (KeyboardInterrupt escaped it): "
+                  f"exit code {EXIT_INTERRUPTED}; the other programs run on", file=err)
+            print(prog.error, file=err, end="")
+        except ProgramExit as exc:  # os._exit(n): this program ends now, the others run on
+            prog.status, prog.exit_code = "exited", exc.code
         except (greenlet.GreenletExit, LaunchStuck):
             raise
         except BaseException as exc:
@@ -126,6 +166,8 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
                 node.crash(f"its program {name} raised {type(exc).__name__}")
         finally:
             prog.ended_at = world.now
+            if prog.exit_code and prog.status not in ("failed", "killed"):  # those have said so already
+                print(f"[ERROR] [{stamp()}] [launch]: program {name} exited with code {prog.exit_code}", file=err)
             for other in world.kernel.threads:  # the process ends, and its threads with it
                 if other.program is prog and other is not prog.thread:
                     other.killed = True
@@ -140,6 +182,51 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
     thread.program = prog
     prog.thread = thread
     return prog
+
+
+# How long programs have to end after the launch's end, in simulated seconds: ros2 launch waits this long
+# after SIGINT before it sends SIGTERM.
+END_GRACE_S = 5.0
+EXIT_KILLED = -15  # how ros2 launch reports a process it had to SIGTERM
+
+
+def _end_programs(world: World, programs: list[Program], err: IO[str]) -> None:
+    """The end of the launch, as Ctrl-C under ros2 launch: each running program's contexts shut down (its
+    spins return) and KeyboardInterrupt (LaunchEnded) is raised in each of its threads where it waits;
+    then simulated time runs on until they have all ended, for at most END_GRACE_S. A program still
+    running then is named with where it is, and counts as killed."""
+    running = [p for p in programs if p.status == "running"]
+    for prog in running:
+        for ctx in prog.contexts:
+            ctx.ended_by_launch = True
+        prog.end_contexts()
+    from graphsim.compat.threads import Thread
+
+    for prog in running:
+        # Its main thread and the threads it started itself; executors' own threads return as their spins do.
+        threads = [t for t in world.kernel.threads if t.program is prog and isinstance(t.view, Thread)]
+        for thread in [prog.thread, *threads]:
+            if thread is not None and not thread.dead and thread.gr_frame is not None:
+                try:
+                    thread.throw(LaunchEnded())
+                except LaunchEnded:
+                    pass  # it did not catch it: that thread is over
+    deadline = world.kernel.now + round(END_GRACE_S * 1e9)
+    step = 1  # first the wind-down at this same instant, then in growing steps
+    while any(p.status == "running" for p in programs) and world.kernel.now < deadline:
+        world.kernel.run(min(deadline, world.kernel.now + step))
+        step = min(step * 10, 100_000_000)
+    for prog in programs:
+        if prog.status != "running":
+            continue
+        prog.status, prog.exit_code = "killed", EXIT_KILLED
+        frame = prog.thread.gr_frame if prog.thread is not None else None
+        where = "; ".join(f"{os.path.basename(f.filename)}:{f.lineno} in {f.name}"
+                          for f in traceback.extract_stack(frame) if not f.filename.startswith(_GRAPHSIM_DIR)
+                          ) if frame is not None else "unknown"
+        sec, nsec = divmod(world.now_ns, 1_000_000_000)
+        print(f"[ERROR] [{sec}.{nsec:09d}] [launch]: program {prog.name} did not end within {END_GRACE_S:g} s "
+              f"of the launch's end (ros2 launch would now SIGTERM it): it is at {where or 'graphsim'}", file=err)
 
 
 def parse_command(command: str, cwd: str) -> tuple[str, list[str]]:
@@ -232,6 +319,7 @@ def launch(
     random.seed(world.rng("launch: random").getrandbits(64))
     uuids = world.rng("launch: uuid4")
     uuid.uuid4 = lambda: uuid.UUID(bytes=uuids.randbytes(16), version=4)
+    os._exit = sim_os_exit  # ends only the program that calls it
     sys.stderr = stderr or sys.stderr
     try:
         with mirror():
@@ -262,15 +350,7 @@ def launch(
                 return LaunchResult(programs, list(world.logs), recorder, float(until), seed, world.now,
                                     [p.name for p in programs if p.status == "failed"], stuck=stuck,
                                     commands=list(commands), sources=hashes)
-            # The end of the launch: what Ctrl-C does to each program still running.
-            for prog in programs:
-                if prog.status == "running":
-                    for ctx in prog.contexts:
-                        ctx.ended_by_launch = True
-                    prog.end_contexts()
-            for prog in programs:
-                if prog.status == "running" and prog.thread and not prog.thread.dead:
-                    prog.thread.throw(LaunchEnded())
+            _end_programs(world, programs, stderr or sys.stderr)
             ended_at = world.now
             world.close()
     finally:
@@ -279,6 +359,7 @@ def launch(
         sys.stdin = saved_stdin
         random.setstate(saved_random)
         uuid.uuid4 = saved_uuid4
+        os._exit = _REAL_OS_EXIT
         sys.argv = saved_argv
         sys.path[:] = saved_path
     return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,

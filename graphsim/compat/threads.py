@@ -274,7 +274,11 @@ class Thread(_REAL_THREAD):
                 target()
             except greenlet.GreenletExit:
                 raise
-            except BaseException:  # as Python's threading does: report it, the process goes on
+            except BaseException as exc:  # as Python's threading does: report it, the process goes on
+                from graphsim.compat.launcher import LaunchEnded
+
+                if isinstance(exc, LaunchEnded):
+                    return  # the launch's end woke it: the thread just ends
                 print(f"Exception in thread {self.name}:", file=sys.stderr)
                 traceback.print_exc(file=sys.stderr)
             finally:

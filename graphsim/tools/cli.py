@@ -118,6 +118,8 @@ EXIT_BUG = 70
 def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = _parser().parse_args(argv)
+        if argv is None:
+            _fix_hash_seed(args)
         return _dispatch(args)
     except UsageError as exc:
         print(str(exc), file=sys.stderr)
@@ -141,6 +143,33 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"graphsim {__version__}: this is a bug in graphsim, not in your input; please report it with the "
               "traceback above", file=sys.stderr)
         return EXIT_BUG
+
+
+def _fix_hash_seed(args: argparse.Namespace) -> None:
+    """Launched programs run in this interpreter, so the order in which they iterate sets of strings
+    follows its hash seed: a launch (or its replay) re-executes itself once with PYTHONHASHSEED taken from
+    --seed, so one seed gives one run."""
+    if args.command == "launch":
+        seed = args.seed
+    elif args.command == "replay":
+        from graphsim.observe.trace import TraceReader
+
+        try:
+            with TraceReader(args.file) as reader:
+                if not reader.header.get("programs"):
+                    return  # a scenario's trace: graphsim's own code iterates no sets
+                seed = int(reader.header["seed"])
+        except (OSError, GraphsimError, KeyError, ValueError, TypeError):
+            return  # replay itself says what is wrong with the file
+    else:
+        return
+    want = str(seed % 2**32)
+    if os.environ.get("PYTHONHASHSEED") == want:
+        return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    env = dict(os.environ, PYTHONHASHSEED=want)
+    os.execve(sys.executable, [sys.executable, "-m", "graphsim", *sys.argv[1:]], env)
 
 
 def _dispatch(args: argparse.Namespace) -> int:
