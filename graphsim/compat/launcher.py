@@ -60,18 +60,18 @@ class ProgramExit(BaseException):
 EXIT_INTERRUPTED = 130  # a program killed by its own KeyboardInterrupt, as a shell reports SIGINT
 
 
-def sim_os_exit(code: int) -> NoReturn:
+def sim_os_exit(status: int) -> NoReturn:
     """os._exit inside a launch: end the calling program, not graphsim's process."""
     from graphsim.kernel import current_thread
 
     thread = current_thread()
     if thread is None or thread.program is None:
-        _REAL_OS_EXIT(code)
+        _REAL_OS_EXIT(status)
     program = thread.program
     if thread is not program.thread:  # from another of its threads: the main thread ends, this one parks
-        program.thread.throw(ProgramExit(int(code)))
+        program.thread.throw(ProgramExit(int(status)))
         thread.kernel.block(thread.kernel.env.event())
-    raise ProgramExit(int(code))
+    raise ProgramExit(int(status))
 
 
 _REAL_OS_EXIT = os._exit
