@@ -75,10 +75,14 @@ class CallbackError(GraphsimError):
         )
 
 
-class PublishError(GraphsimError, RuntimeError):
+class RclError(GraphsimError, RuntimeError):
+    """What rcl would refuse with an error code (rclpy raises RCLError): the rclpy mirror's RCLError."""
+
+
+class PublishError(RclError):
     """publish() failed: a RELIABLE KEEP_ALL writer history stayed full for max_blocking_time.
 
-    rmw reports it and rclpy raises RCLError("Failed to publish: ..."); the rclpy mirror's RCLError is this.
+    rmw reports it and rclpy raises RCLError("Failed to publish: ...").
     """
 
 
@@ -90,5 +94,5 @@ __all__ = [
     "CallbackError", "DestroyedEntityError", "GraphsimError", "GraphsimInternalError", "InstantLoopError",
     "InvalidArgumentError", "InvalidArgumentTypeError", "InvalidNameError", "InvalidNamespaceError",
     "InvalidNodeNameError", "InvalidServiceNameError", "InvalidTopicNameError", "KernelError", "MessageFieldError",
-    "NodeNotFoundError", "NotFoundError", "PublishError", "QoSError", "SleepInterruptedError",
+    "NodeNotFoundError", "NotFoundError", "PublishError", "QoSError", "RclError", "SleepInterruptedError",
 ]

@@ -191,13 +191,15 @@ class Node:
         qos_overriding_options: Any = None,
         publisher_class: Any = None,
     ) -> Publisher:
-        """rclpy's signature; qos_overriding_options and publisher_class are accepted and ignored."""
+        """rclpy's signature; `publisher_class` (a Publisher subclass, e.g. a lifecycle publisher) is what
+        is made. qos_overriding_options is accepted and ignored."""
         self._check_alive()
         name = self.resolve_topic_name(topic)
         qos = qos_from(qos_profile)
         group = callback_group or self.default_callback_group
-        pub = Publisher(self._world.topics, self, msg_type, name, qos, self._entity_id("pub", name),
-                        event_callbacks=event_callbacks, callback_group=group)
+        cls = publisher_class or Publisher
+        pub = cls(self._world.topics, self, msg_type, name, qos, self._entity_id("pub", name),
+                  event_callbacks=event_callbacks, callback_group=group)
         pub.given_name = topic
         self._publishers.append(pub)
         self._add_events(pub.events)

@@ -486,3 +486,125 @@ def test_time_duration_qos_and_groups_as_rclpy():
         assert group.beginning_execution("a") and not group.beginning_execution("b")
         group.ending_execution("a")
         assert group.can_execute("b")
+
+
+LIFECYCLE_TALKER = """
+import rclpy
+from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
+from std_msgs.msg import String
+
+
+class Talker(LifecycleNode):
+    def __init__(self):
+        super().__init__('lc_talker')
+        self.pub = None
+
+    def on_configure(self, state):
+        self.pub = self.create_lifecycle_publisher(String, 'lifecycle_chatter', 10)
+        self.create_timer(1.0, lambda: self.pub.publish(String(data='hi')))
+        self.get_logger().info(f'on_configure() from {state.label}')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state):
+        self.get_logger().info('on_activate()')
+        return super().on_activate(state)
+
+    def on_shutdown(self, state):
+        self.get_logger().info(f'on_shutdown() from {state.label}')
+        return TransitionCallbackReturn.SUCCESS
+
+
+rclpy.init()
+rclpy.spin(Talker())
+"""
+
+LIFECYCLE_MANAGER = """
+import rclpy
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetAvailableTransitions, GetState
+from std_msgs.msg import String
+
+rclpy.init()
+node = rclpy.create_node('manager')
+node.create_subscription(String, 'lifecycle_chatter', lambda m: node.get_logger().info('heard ' + m.data), 10)
+events = []
+from lifecycle_msgs.msg import TransitionEvent
+node.create_subscription(TransitionEvent, '/lc_talker/transition_event',
+                         lambda e: events.append(f'{e.start_state.label}->{e.goal_state.label}'), 10)
+change = node.create_client(ChangeState, '/lc_talker/change_state')
+get = node.create_client(GetState, '/lc_talker/get_state')
+available = node.create_client(GetAvailableTransitions, '/lc_talker/get_available_transitions')
+change.wait_for_service()
+
+def call(client, request):
+    future = client.call_async(request)
+    rclpy.spin_until_future_complete(node, future)
+    return future.result()
+
+def go(transition_id):
+    return call(change, ChangeState.Request(transition=Transition(id=transition_id))).success
+
+log = node.get_logger().info
+log(f'configure {go(Transition.TRANSITION_CONFIGURE)}')
+log(f'activate again? {go(Transition.TRANSITION_CONFIGURE)}')
+log(f'state {call(get, GetState.Request()).current_state.label}')
+choices = call(available, GetAvailableTransitions.Request()).available_transitions
+log('can ' + ' '.join(sorted(d.transition.label for d in choices)))
+def spin_until(t):
+    while node.get_clock().now().nanoseconds < t * 1e9:
+        rclpy.spin_once(node, timeout_sec=0.1)
+
+spin_until(1.5)  # the talker's timer ticks at 1 s while it is inactive: nothing is sent
+log(f'activate {go(Transition.TRANSITION_ACTIVATE)}')
+spin_until(3.2)
+log(f'deactivate {go(Transition.TRANSITION_DEACTIVATE)}')
+log(f'shutdown {go(Transition.TRANSITION_INACTIVE_SHUTDOWN)}')
+rclpy.spin_once(node, timeout_sec=0.1)
+log(' '.join(events))
+"""
+
+
+def test_lifecycle_node_services_events_and_managed_publisher(tmp_path):
+    from tests.compat_helpers import run_programs
+
+    _, logs, out = run_programs(tmp_path, {"talker.py": LIFECYCLE_TALKER, "manager.py": LIFECYCLE_MANAGER},
+                                ["talker.py", "manager.py"], until=6)
+    texts = [text for _, _, text in logs]
+    assert texts[:5] == ["on_configure() from unconfigured", "configure True", "activate again? False",
+                         "state inactive", "can activate cleanup shutdown"], out
+    assert [(round(t, 1), text) for t, _, text in logs[5:-1]] == [
+        (1.5, "on_activate()"), (1.5, "activate True"), (2.0, "heard hi"), (3.0, "heard hi"),  # not at 1.0
+        (3.2, "deactivate True"), (3.2, "on_shutdown() from inactive"), (3.2, "shutdown True")]
+    assert texts[-1] == ("unconfigured->configuring configuring->inactive inactive->activating activating->active "
+                         "active->deactivating deactivating->inactive inactive->shuttingdown "
+                         "shuttingdown->finalized")
+
+
+def test_lifecycle_transitions_and_errors():
+    with activate():
+        import rclpy
+        from rclpy._rclpy_pybind11 import RCLError
+        from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
+
+        rclpy.init()
+
+        class Fails(LifecycleNode):
+            def on_configure(self, state):
+                raise RuntimeError("no camera")
+
+            def on_error(self, state):
+                return TransitionCallbackReturn.FAILURE
+
+        node = LifecycleNode("plain", enable_communication_interface=False)
+        assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+        assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
+        with pytest.raises(RCLError, match="no transition 'configure' from state 'active'"):
+            node.trigger_configure()
+        assert node.trigger_shutdown() == TransitionCallbackReturn.SUCCESS
+        assert node._state_machine.current_state == (4, "finalized")
+        failing = Fails("fails", enable_communication_interface=False)
+        assert failing.trigger_configure() == TransitionCallbackReturn.ERROR
+        assert failing._state_machine.current_state == (4, "finalized")  # on_error failed too
+        with pytest.raises(TypeError):
+            LifecycleNode("bad", enable_communication_interface="yes")
+        rclpy.shutdown()

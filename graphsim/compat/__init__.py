@@ -40,6 +40,8 @@ INTERFACES: dict[str, str] = {
     "rcl_interfaces.msg": "graphsim.msgs.rcl_interfaces",
     "rcl_interfaces.srv": "graphsim.msgs.rcl_interfaces",
     "rosgraph_msgs.msg": "graphsim.msgs.rosgraph_msgs",
+    "lifecycle_msgs.msg": "graphsim.msgs.lifecycle_msgs",
+    "lifecycle_msgs.srv": "graphsim.msgs.lifecycle_msgs",
 }
 _ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
 _KINDS = ("msg", "srv", "action")
