@@ -608,3 +608,67 @@ def test_lifecycle_transitions_and_errors():
         with pytest.raises(TypeError):
             LifecycleNode("bad", enable_communication_interface="yes")
         rclpy.shutdown()
+
+
+PARAMS_LOGGERS_INTROSPECTION = """
+import rclpy
+from rcl_interfaces.msg import LoggerLevel, ParameterDescriptor
+from rcl_interfaces.srv import GetLoggerLevels, SetLoggerLevels
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from rclpy.qos import qos_profile_system_default
+from rclpy.service_introspection import ServiceIntrospectionState
+from service_msgs.msg import ServiceEventInfo
+from std_srvs.srv import Trigger
+
+rclpy.init()
+target = rclpy.create_node('target', enable_logger_service=True)
+target.declare_parameter('gain', 1.5)
+target.declare_parameter('mode', 'auto', ParameterDescriptor(dynamic_typing=True))
+me = rclpy.create_node('me')
+log = me.get_logger().info
+executor = rclpy.executors.SingleThreadedExecutor()
+executor.add_node(me)
+executor.add_node(target)
+
+def done(future):
+    executor.spin_until_future_complete(future)
+    return future.result()
+
+client = AsyncParameterClient(me, 'target')
+assert client.wait_for_services(timeout_sec=1.0)
+log('get ' + str(done(client.get_parameters(['gain'])).values[0].double_value))
+log('set ' + str([r.successful for r in done(client.set_parameters([Parameter('gain', value=2.5),
+                                                                     Parameter('gain', value='text')])).results]))
+log('now ' + str(target.get_parameter('gain').value))
+log('delete ' + str([(r.successful, r.reason) for r in done(client.delete_parameters(['gain', 'mode'])).results]))
+setter = me.create_client(SetLoggerLevels, '/target/set_logger_levels')
+getter = me.create_client(GetLoggerLevels, '/target/get_logger_levels')
+request = SetLoggerLevels.Request(levels=[LoggerLevel(name='target', level=10), LoggerLevel(name='x', level=7)])
+log('levels ' + str([r.reason for r in done(setter.call_async(request)).results]))
+log('debug on ' + str(target.get_logger().get_effective_level().name))
+log('read ' + str(done(getter.call_async(GetLoggerLevels.Request(names=['target']))).levels[0].level))
+service = target.create_service(Trigger, 'reset', lambda req, res: Trigger.Response(success=True, message='ok'))
+caller = me.create_client(Trigger, '/reset')
+events = []
+me.create_subscription(Trigger.Event, '/reset/_service_event', events.append, 10)
+service.configure_introspection(target.get_clock(), qos_profile_system_default, ServiceIntrospectionState.CONTENTS)
+caller.configure_introspection(me.get_clock(), qos_profile_system_default, ServiceIntrospectionState.METADATA)
+future = caller.call_async(Trigger.Request())
+executor.spin_until_future_complete(future)
+for _ in range(5):
+    executor.spin_once(timeout_sec=0.01)
+log('events ' + str(sorted((e.info.event_type, len(e.request) + len(e.response)) for e in events)))
+"""
+
+
+def test_parameter_client_logger_service_and_service_introspection(tmp_path):
+    from tests.compat_helpers import run_programs
+
+    _, logs, out = run_programs(tmp_path, {"p.py": PARAMS_LOGGERS_INTROSPECTION}, ["p.py"], until=3)
+    assert [text for _, _, text in logs] == [
+        "get 1.5", "set [True, False]", "now 2.5",
+        "delete [(False, 'Static parameter cannot be undeclared'), (True, '')]",
+        "levels ['', 'Failed reason: Invalid logger level.']", "debug on DEBUG", "read 10",
+        # the client's events carry only metadata (METADATA), the server's its request or response (CONTENTS)
+        "events [(0, 0), (1, 1), (2, 1), (3, 0)]"], out

@@ -42,6 +42,7 @@ INTERFACES: dict[str, str] = {
     "rosgraph_msgs.msg": "graphsim.msgs.rosgraph_msgs",
     "lifecycle_msgs.msg": "graphsim.msgs.lifecycle_msgs",
     "lifecycle_msgs.srv": "graphsim.msgs.lifecycle_msgs",
+    "service_msgs.msg": "graphsim.msgs.service_msgs",
 }
 _ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
 _KINDS = ("msg", "srv", "action")

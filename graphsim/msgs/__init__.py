@@ -382,21 +382,28 @@ def define_message(
 
 
 class ServiceType:
-    """A service type: .Request and .Response message classes (rclpy's srv module shape)."""
+    """A service type: .Request, .Response and .Event message classes (rclpy's srv module shape)."""
 
     _type: str
     Request: type[Message]
     Response: type[Message]
+    Event: type[Message]
 
 
 def define_service(type_name: str, request: dict[str, str], response: dict[str, str], *,
                    request_constants: dict[str, Any] | None = None,
                    response_constants: dict[str, Any] | None = None) -> type[ServiceType]:
     """Create a service type named like 'pkg/srv/Name'."""
+    from graphsim.msgs import service_msgs  # noqa: F401  (the events' ServiceEventInfo)
+
     pkg, _, short = type_name.split("/")
     req = define_message(f"{type_name}_Request", request, module=f"{pkg}.srv", constants=request_constants)
     res = define_message(f"{type_name}_Response", response, module=f"{pkg}.srv", constants=response_constants)
-    return type(short, (ServiceType,), {"_type": type_name, "Request": req, "Response": res,
+    # Service introspection publishes these: the event's metadata, and the request or response (CONTENTS).
+    event = define_message(f"{type_name}_Event", {
+        "info": "service_msgs/msg/ServiceEventInfo", "request": f"sequence<{type_name}_Request, 1>",
+        "response": f"sequence<{type_name}_Response, 1>"}, module=f"{pkg}.srv")
+    return type(short, (ServiceType,), {"_type": type_name, "Request": req, "Response": res, "Event": event,
                                         "__module__": f"{pkg}.srv", "__qualname__": short})
 
 

@@ -52,3 +52,14 @@ SetParameters = define_service("rcl_interfaces/srv/SetParameters",
 SetParametersAtomically = define_service("rcl_interfaces/srv/SetParametersAtomically",
                                          {"parameters": "sequence<rcl_interfaces/msg/Parameter>"},
                                          {"result": "rcl_interfaces/msg/SetParametersResult"})
+
+LoggerLevel = define_message("rcl_interfaces/msg/LoggerLevel", {"name": "string", "level": "uint32"},
+                             constants={"LOG_LEVEL_UNKNOWN": 0, "LOG_LEVEL_DEBUG": 10, "LOG_LEVEL_INFO": 20,
+                                        "LOG_LEVEL_WARN": 30, "LOG_LEVEL_ERROR": 40, "LOG_LEVEL_FATAL": 50})
+SetLoggerLevelsResult = define_message("rcl_interfaces/msg/SetLoggerLevelsResult",
+                                       {"successful": "bool", "reason": "string"})
+GetLoggerLevels = define_service("rcl_interfaces/srv/GetLoggerLevels", {"names": "sequence<string>"},
+                                 {"levels": "sequence<rcl_interfaces/msg/LoggerLevel>"})
+SetLoggerLevels = define_service("rcl_interfaces/srv/SetLoggerLevels",
+                                 {"levels": "sequence<rcl_interfaces/msg/LoggerLevel>"},
+                                 {"results": "sequence<rcl_interfaces/msg/SetLoggerLevelsResult>"})

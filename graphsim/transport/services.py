@@ -94,6 +94,36 @@ class _ServiceEndpoint:
         self._type_name = type_name_of(srv_type)
         self.runs = 0
         self.busy_ns = 0
+        self._introspection: tuple[Any, int, Any] | None = None  # (event publisher, state, clock)
+
+    def configure_introspection(self, clock: Any, service_event_pub_qos_profile: QoSProfile,
+                                introspection_state: int) -> None:
+        """rclpy's service introspection: OFF (0), METADATA (1: events without the messages) or CONTENTS
+        (2: with them), published on `<service>/_service_event` stamped by `clock`."""
+        state = int(introspection_state)
+        if state not in (0, 1, 2):
+            raise InvalidArgumentError(f"introspection_state must be OFF, METADATA or CONTENTS, got {state!r}")
+        current = self._introspection
+        owner: Any = self.owner  # a node: it makes and destroys the event publisher
+        if state == 0:
+            if current is not None:
+                owner.destroy_publisher(current[0])
+            self._introspection = None
+            return
+        events = current[0] if current is not None else owner.create_publisher(
+            self.srv_type.Event, f"{self.srv_name}/_service_event", service_event_pub_qos_profile)
+        self._introspection = (events, state, clock)
+
+    def _introspect(self, event_type: int, client_gid: int, seq: int, request: Any = None,
+                    response: Any = None) -> None:
+        events, state, clock = self._introspection  # type: ignore[misc]
+        from graphsim.msgs.service_msgs import ServiceEventInfo
+
+        info = ServiceEventInfo(event_type=event_type, stamp=clock.now().to_msg(),
+                                client_gid=list(client_gid.to_bytes(16, "big")), sequence_number=seq)
+        contents = state == 2
+        events.publish(self.srv_type.Event(info=info, request=[request] if contents and request is not None else [],
+                                           response=[response] if contents and response is not None else []))
 
 
 class Service(_ServiceEndpoint, NodeEntity):
@@ -143,6 +173,8 @@ class Service(_ServiceEndpoint, NodeEntity):
 
     def _handle(self, env: Envelope) -> Any:
         self.received += 1
+        if self._introspection is not None:
+            self._introspect(1, env.client, env.seq, request=env.body)  # REQUEST_RECEIVED
         response = self.callback(env.body, self.srv_type.Response())
         if isinstance(response, CoroutineType):  # an async server callback: respond when it ends
             return self._respond_after(env, response)
@@ -167,6 +199,8 @@ class Service(_ServiceEndpoint, NodeEntity):
             return
         self.answered += 1
         self._replies.send_to(env.client, Envelope(env.client, env.seq, response, self._kernel.now))
+        if self._introspection is not None:
+            self._introspect(2, env.client, env.seq, response=response)  # RESPONSE_SENT
 
     def _destroy(self) -> None:
         self._destroyed = True
@@ -255,6 +289,8 @@ class Client(_ServiceEndpoint, NodeEntity):
         kernel = self._kernel
         self._pending[seq] = (future, kernel.now)
         self._requests.publish(Envelope(self._replies.gid, seq, request, kernel.now))
+        if self._introspection is not None:
+            self._introspect(0, self._replies.gid, seq, request=request)  # REQUEST_SENT
         if timeout_sec is not None:
             if timeout_sec <= 0:
                 raise InvalidArgumentError(f"timeout_sec must be > 0 seconds, got {timeout_sec!r}")
@@ -321,6 +357,8 @@ class Client(_ServiceEndpoint, NodeEntity):
                 kernel.emit("drop", self.owner.fqn, self.entity_id, "reason", "unmatched_response", "seq", env.seq)
             return
         future, sent_at = pending
+        if self._introspection is not None:
+            self._introspect(3, self._replies.gid, env.seq, response=env.body)  # RESPONSE_RECEIVED
         lat = self.latencies
         lat.add(kernel.now - sent_at)
         if lat.full():

@@ -28,6 +28,7 @@ class Node(_CoreNode):
         parameter_overrides: list[Any] | None = None,
         allow_undeclared_parameters: bool = False,
         automatically_declare_parameters_from_overrides: bool = False,
+        enable_logger_service: bool = False,
     ) -> None:
         ctx = context or current_context()
         if not ctx.ok():
@@ -57,6 +58,8 @@ class Node(_CoreNode):
         overrides = {**args.params_for(name, fqn), **(local.params_for(name, fqn) if local else {})}
         self._setup_parameters(overrides, parameter_overrides or [], allow_undeclared_parameters,
                                automatically_declare_parameters_from_overrides)
+        if enable_logger_service:
+            self._start_logger_service()
 
     def _setup_parameters(self, overrides: dict[str, Any], parameter_overrides: list[Any],
                           allow_undeclared: bool, auto_declare: bool) -> None:
@@ -84,6 +87,31 @@ class Node(_CoreNode):
         from graphsim.compat.rclpy.logging import get_logger
 
         get_logger(self.get_logger().name or "rclpy").warn(text)
+
+    def _start_logger_service(self) -> None:
+        """~/get_logger_levels and ~/set_logger_levels over the program's logger severities (rclpy's
+        enable_logger_service=True)."""
+        from graphsim.compat.rclpy.logging import get_logger_effective_level, set_logger_level
+        from graphsim.msgs import rcl_interfaces as rcl
+
+        def get_levels(req: Any, res: Any) -> Any:
+            res.levels = [rcl.LoggerLevel(name=n, level=int(get_logger_effective_level(n))) for n in req.names]
+            return res
+
+        def set_levels(req: Any, res: Any) -> Any:
+            results = []
+            for level in req.levels:
+                if level.level not in LoggingSeverity._value2member_map_:
+                    results.append(rcl.SetLoggerLevelsResult(successful=False,
+                                                             reason="Failed reason: Invalid logger level."))
+                    continue
+                set_logger_level(level.name, level.level)
+                results.append(rcl.SetLoggerLevelsResult(successful=True))
+            res.results = results
+            return res
+
+        self.create_service(rcl.GetLoggerLevels, "~/get_logger_levels", get_levels)
+        self.create_service(rcl.SetLoggerLevels, "~/set_logger_levels", set_levels)
 
     # rclpy keeps the parameter callbacks in these lists; programs and tests look at them.
     @property
