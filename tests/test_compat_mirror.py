@@ -672,3 +672,36 @@ def test_parameter_client_logger_service_and_service_introspection(tmp_path):
         "levels ['', 'Failed reason: Invalid logger level.']", "debug on DEBUG", "read 10",
         # the client's events carry only metadata (METADATA), the server's its request or response (CONTENTS)
         "events [(0, 0), (1, 1), (2, 1), (3, 0)]"], out
+
+
+def test_clock_kinds_thresholds_and_a_sleep_across_a_ros_time_switch():
+    with activate() as sim:
+        import rclpy
+        from rclpy.clock import Clock, ClockType, JumpThreshold, ROSClock
+        from rclpy.duration import Duration
+
+        assert isinstance(Clock(clock_type=ClockType.ROS_TIME), ROSClock)  # as rclpy's Clock.__new__
+        with pytest.raises(ValueError, match="must be enabled"):
+            JumpThreshold(min_forward=None, min_backward=None, on_clock_change=False)
+        seen = {}
+
+        def main():
+            rclpy.init()
+            clock = ROSClock()
+            seen["no wait"] = clock.sleep_for(Duration(seconds=-1))
+
+            def flip():
+                import time
+
+                time.sleep(0.2)
+                clock._set_ros_time_is_active(True)
+
+            import threading
+
+            threading.Thread(target=flip).start()
+            seen["across the switch"] = clock.sleep_for(Duration(seconds=10))
+            seen["woke at"] = sim.world.now
+
+        sim.program(main)
+        sim.run(until=1.0)
+        assert seen == {"no wait": True, "across the switch": False, "woke at": 0.2}

@@ -37,6 +37,9 @@ class JumpThreshold:
             raise ValueError("min_forward must be a positive duration, or None to disable")
         if min_backward is not None and min_backward.nanoseconds >= 0:
             raise ValueError("min_backward must be a negative duration, or None to disable")
+        if min_forward is None and min_backward is None and not on_clock_change:
+            raise ValueError("At least one jump threshold must be enabled: give min_forward, min_backward or "
+                             "on_clock_change=True")
         self.min_forward = min_forward
         self.min_backward = min_backward
         self.on_clock_change = on_clock_change
@@ -83,12 +86,19 @@ class JumpHandle:
 class Clock(_SimClock):
     """Clock(clock_type=...) as user code makes it: the program's simulated clock."""
 
+    def __new__(cls, *, clock_type: ClockType = ClockType.SYSTEM_TIME) -> Clock:
+        # As rclpy's: Clock(clock_type=ROS_TIME) is a ROSClock.
+        if clock_type == ClockType.ROS_TIME and cls is Clock:
+            return super().__new__(ROSClock)
+        return super().__new__(cls)
+
     def __init__(self, *, clock_type: ClockType = ClockType.SYSTEM_TIME) -> None:
         if not isinstance(clock_type, ClockType):
             raise TypeError(f"clock_type must be a ClockType, got {clock_type!r}")
         super().__init__(current_program().world.kernel, int(clock_type))
         self._jump_handles: list[JumpHandle] = []
         self._sleepers: list[Any] = []  # simulated events woken when the time jumps or ROS time toggles
+        self._toggles = 0  # times ROS time was switched on or off: a sleep across one returns False
 
     def __repr__(self) -> str:
         return f"Clock(clock_type={ClockType(self.clock_type).name})"
@@ -105,6 +115,8 @@ class Clock(_SimClock):
                 elif not pre and handle.post_callback is not None:
                     handle.post_callback(jump)
         if not pre:
+            if jump.clock_change in (ClockChange.ROS_TIME_ACTIVATED, ClockChange.ROS_TIME_DEACTIVATED):
+                self._toggles += 1
             sleepers, self._sleepers = self._sleepers, []
             for ev in sleepers:
                 if not ev.triggered:
@@ -123,7 +135,10 @@ class Clock(_SimClock):
         if not context.ok():
             raise NotInitializedException()
         kernel = self._kernel
+        toggles = self._toggles
         while context.ok():
+            if self._toggles != toggles:
+                return False  # ROS time was switched on or off meanwhile (rcl ends the sleep)
             now = self.now()
             if now.nanoseconds >= until.nanoseconds:
                 return True
@@ -148,6 +163,10 @@ class Clock(_SimClock):
         return False
 
     def sleep_for(self, rel_time: Duration, context: Any = None) -> bool:
+        if not isinstance(rel_time, Duration):
+            raise TypeError(f"rel_time must be a Duration, got {type(rel_time).__name__}")
+        if rel_time.nanoseconds <= 0:  # nothing to wait for (and no negative Time near the clock's start)
+            return self.sleep_until(self.now(), context)
         return self.sleep_until(self.now() + rel_time, context)
 
     def _ros_time_active(self) -> bool:
@@ -157,7 +176,9 @@ class Clock(_SimClock):
 class ROSClock(Clock):
     """The ROS-time clock: the simulated clock, or, with ROS time active, the time last set from /clock."""
 
-    def __init__(self) -> None:
+    def __init__(self, *, clock_type: ClockType = ClockType.ROS_TIME) -> None:
+        if clock_type != ClockType.ROS_TIME:
+            raise ValueError(f"a ROSClock's clock type is ROS_TIME, got {clock_type!r}")
         super().__init__(clock_type=ClockType.ROS_TIME)
         self._active = False
         self._override = 0
