@@ -304,3 +304,36 @@ def test_the_cli_fixes_the_hash_seed_from_the_launch_seed(tmp_path):
         assert done.returncode == 0, done.stderr
         outputs.add(done.stdout)
     assert len(outputs) == 1
+
+
+COUNTER_MODULE = """
+count = 0
+
+
+def bump():
+    global count
+    count += 1
+    return count
+"""
+BUMPS = """
+import sys, time
+import counter
+import rclpy
+rclpy.init()
+node = rclpy.create_node(sys.argv[1])
+for _ in range(3):
+    node.get_logger().info(f'{counter.bump()}')
+    time.sleep(0.1)
+"""
+
+
+def test_each_program_imports_its_own_copy_of_its_modules(tmp_path):
+    import sys
+
+    from tests.compat_helpers import run_programs
+
+    (tmp_path / "counter.py").write_text(COUNTER_MODULE)
+    _, logs, out = run_programs(tmp_path, {"bumps.py": BUMPS}, ["bumps.py a", "bumps.py b"], until=1)
+    assert [(name, text) for _, name, text in logs] == [
+        ("a", "1"), ("b", "1"), ("a", "2"), ("b", "2"), ("a", "3"), ("b", "3")], out  # two states, not one
+    assert "counter" not in sys.modules  # the launch leaves none of them behind

@@ -27,6 +27,7 @@ from typing import IO, Any, NoReturn
 import greenlet
 
 from graphsim.compat import mirror
+from graphsim.compat.modules import ProgramModules
 from graphsim.compat.program import Program
 from graphsim.compat.rclpy.executors import ExternalShutdownException
 from graphsim.compat.watchdog import EXIT_STUCK, LaunchStuck, Watchdog
@@ -304,10 +305,13 @@ def launch(
         if folder not in sys.path:
             sys.path.insert(0, folder)
 
+    own_modules = ProgramModules()
+
     def swap_argv(event: str, args: Any) -> None:
         if event in ("switch", "throw"):
             prog = getattr(args[1], "program", None)
             sys.argv = prog.argv if prog is not None else saved_argv
+            own_modules.switch(prog)
 
     previous_trace = greenlet.settrace(swap_argv)
     saved_streams = sys.stdout, sys.stderr
@@ -323,6 +327,7 @@ def launch(
     sys.stderr = stderr or sys.stderr
     try:
         with mirror():
+            sys.meta_path.insert(1, own_modules)  # after the mirror's finder: rclpy and interfaces are shared
             for (path, words), code in zip(parsed, sources, strict=True):
                 module_globals: dict[str, Any] = {"__name__": "__main__", "__file__": path, "__builtins__": builtins,
                                                   "__package__": None, "__spec__": None}
@@ -354,6 +359,9 @@ def launch(
             ended_at = world.now
             world.close()
     finally:
+        own_modules.switch(None)
+        if own_modules in sys.meta_path:
+            sys.meta_path.remove(own_modules)
         greenlet.settrace(previous_trace)
         sys.stdout, sys.stderr = saved_streams
         sys.stdin = saved_stdin

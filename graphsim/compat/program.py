@@ -120,6 +120,7 @@ class Program:
         self.log_levels = LogLevels()  # rcutils' severities are per process
         self.signal_handlers = 0  # rclpy.signals.SignalHandlerOptions: NO until init() installs them
         self._root_logger: Any = None  # rclpy.logging._root_logger, made on first use
+        self.modules: dict[str, Any] = {}  # its own modules by name (see graphsim.compat.modules)
         self.thread_pools = 0  # thread pools started (multi-threaded executors): their threads' names count them
         self.status = "created"  # running, exited, ended (by the launch), failed
         self.exit_code: int | None = None
