@@ -220,13 +220,15 @@ class Node:
         qos_overriding_options: Any = None,
         raw: bool = False,
     ) -> Subscription:
-        """rclpy's signature plus `cost`. raw=True is refused: graphsim has no serialised bytes to hand over."""
-        if raw:
-            raise GraphsimError("raw=True subscriptions need serialised bytes, which graphsim does not model; "
-                                "subscribe to the message type instead")
+        """rclpy's signature plus `cost`. raw=True hands the callback each message's CDR bytes."""
         self._check_alive()
         if not callable(callback):
             raise InvalidArgumentTypeError(f"subscription callback on {topic!r} must be callable, got {callback!r}")
+        if raw:
+            from graphsim.msgs.cdr import serialize
+
+            user_callback = callback
+            callback = lambda msg: user_callback(serialize(msg))  # noqa: E731
         name = self.resolve_topic_name(topic)
         qos = qos_from(qos_profile)
         entity_id = self._entity_id("sub", name)

@@ -705,3 +705,29 @@ def test_clock_kinds_thresholds_and_a_sleep_across_a_ros_time_switch():
         sim.program(main)
         sim.run(until=1.0)
         assert seen == {"no wait": True, "across the switch": False, "woke at": 0.2}
+
+
+RAW = """
+import rclpy
+from rclpy.serialization import deserialize_message, serialize_message
+from std_msgs.msg import String
+
+rclpy.init()
+node = rclpy.create_node('raw')
+got = []
+node.create_subscription(String, 'chatter', got.append, 10, raw=True)
+pub = node.create_publisher(String, 'chatter', 10)
+pub.publish(String(data='hi'))
+pub.publish(serialize_message(String(data='as bytes')))  # rclpy publishes serialised messages as they are
+rclpy.spin_once(node, timeout_sec=0.1)
+rclpy.spin_once(node, timeout_sec=0.1)
+node.get_logger().info(f'{got[0].hex()} {deserialize_message(got[1], String).data}')
+"""
+
+
+def test_raw_subscriptions_get_cdr_bytes_and_bytes_can_be_published(tmp_path):
+    from tests.compat_helpers import run_programs
+
+    _, logs, out = run_programs(tmp_path, {"raw.py": RAW}, ["raw.py"], until=1)
+    # CDR little-endian header 00 01 00 00, length 3, 'hi\\0'
+    assert [text for _, _, text in logs] == ["0001000003000000686900 as bytes"], out

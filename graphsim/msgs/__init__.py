@@ -131,8 +131,9 @@ class Message:
         return f"{self._type.replace('/', '.')}({body})"
 
     def serialized_size(self) -> int:
-        """Estimated CDR size in bytes: 4-byte encapsulation header plus fields."""
-        return 4 + _size_of(self, 4) - 4
+        """The CDR size in bytes, as rmw sends it: the 4-byte encapsulation header, then the fields
+        aligned from the start of the data (computed, not encoded; graphsim.msgs.cdr encodes)."""
+        return 4 + _size_of(self, 0)
 
     def _copy(self) -> Any:
         """A deep copy that shares only immutable values: what a subscriber receives (rclpy serializes

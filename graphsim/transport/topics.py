@@ -636,9 +636,13 @@ class Publisher(NodeEntity):
             self._count_drop("node_crashed", self.published, None)
             return
         if not isinstance(msg, self.msg_type):
-            raise InvalidArgumentTypeError(
-                f"publisher on {self.topic_name} expects {self.type_name}, got {type(msg).__name__} {msg!r}"
-            )
+            if not isinstance(msg, (bytes, bytearray)):
+                raise InvalidArgumentTypeError(
+                    f"publisher on {self.topic_name} expects {self.type_name}, got {type(msg).__name__} {msg!r}"
+                )
+            from graphsim.msgs.cdr import deserialize  # rclpy publishes serialised bytes as they are
+
+            msg = deserialize(msg, self.msg_type)
         if self._full:
             self._wait_for_room()
         # The hot path: kept inline (send_to repeats these lines on purpose).
