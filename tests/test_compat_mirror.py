@@ -731,3 +731,36 @@ def test_raw_subscriptions_get_cdr_bytes_and_bytes_can_be_published(tmp_path):
     _, logs, out = run_programs(tmp_path, {"raw.py": RAW}, ["raw.py"], until=1)
     # CDR little-endian header 00 01 00 00, length 3, 'hi\\0'
     assert [text for _, _, text in logs] == ["0001000003000000686900 as bytes"], out
+
+
+QOS_OVERRIDES = """
+import rclpy
+from rclpy.qos_overriding_options import QosCallbackResult, QoSOverridingOptions
+from std_msgs.msg import String
+
+def depth_at_most_20(qos):
+    return QosCallbackResult(successful=qos.depth <= 20, reason='depth must be at most 20')
+
+rclpy.init()
+node = rclpy.create_node('n')
+options = QoSOverridingOptions.with_default_policies(callback=depth_at_most_20)
+pub = node.create_publisher(String, 'chatter', 10, qos_overriding_options=options)
+node.get_logger().info(f'{pub.qos_profile.depth} {pub.qos_profile.reliability.name}')
+try:
+    node.create_subscription(String, 'scan', print, 10, qos_overriding_options=options)
+except Exception as exc:
+    node.get_logger().info(f'{type(exc).__name__}: {exc}')
+"""
+
+
+def test_qos_overrides_from_parameters_with_their_validation(tmp_path):
+    from tests.compat_helpers import run_programs
+
+    _, logs, out = run_programs(
+        tmp_path, {"q.py": QOS_OVERRIDES},
+        ["q.py --ros-args -p qos_overrides./chatter.publisher.depth:=5 "
+         "-p qos_overrides./chatter.publisher.reliability:=best_effort "
+         "-p qos_overrides./scan.subscription.depth:=50"], until=1)
+    assert [text for _, _, text in logs] == [
+        "5 BEST_EFFORT", "InvalidQosOverridesError: subscription QoS setting of topic '/scan': depth must be at "
+                         "most 20"], out

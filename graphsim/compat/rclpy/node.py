@@ -77,6 +77,31 @@ class Node(_CoreNode):
     def context(self) -> Context:
         return self._context
 
+    def create_publisher(self, msg_type: Any, topic: str, qos_profile: Any, *, qos_overriding_options: Any = None,
+                         **kwargs: Any) -> Any:
+        from graphsim.transport.topics import Publisher
+
+        qos = self._overridden_qos(Publisher, topic, qos_profile, qos_overriding_options)
+        return super().create_publisher(msg_type, topic, qos, **kwargs)
+
+    def create_subscription(self, msg_type: Any, topic: str, callback: Any, qos_profile: Any, *,
+                            qos_overriding_options: Any = None, **kwargs: Any) -> Any:
+        from graphsim.transport.topics import Subscription
+
+        qos = self._overridden_qos(Subscription, topic, qos_profile, qos_overriding_options)
+        return super().create_subscription(msg_type, topic, callback, qos, **kwargs)
+
+    def _overridden_qos(self, entity_type: type, topic: str, qos_profile: Any, options: Any) -> Any:
+        """The profile with its qos_overrides.* parameters applied (declared now), when options are given."""
+        if options is None:
+            return qos_profile
+        from graphsim.compat.rclpy.qos_overriding_options import _declare_qos_parameters
+        from graphsim.qos import qos_from
+
+        qos = qos_from(qos_profile).copy()
+        _declare_qos_parameters(entity_type, self, self.resolve_topic_name(topic), qos, options)
+        return qos
+
     def create_rate(self, frequency: float, clock: Any = None) -> Any:
         rate = super().create_rate(frequency, clock)
         self._context.on_shutdown(rate.destroy)  # shutdown wakes a sleeping Rate, as in rclpy
