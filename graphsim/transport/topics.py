@@ -93,6 +93,18 @@ def _matched(endpoint: Publisher | Subscription, change: int, current: int) -> N
     raise_qos_event(endpoint, "matched", "matched", kind(events.matched_total, total_change, current, change))
 
 
+_EVENT_KINDS = ("deadline", "liveliness", "incompatible_qos", "message_lost", "incompatible_type", "matched")
+
+
+def event_handler_kinds(callbacks: Any) -> list[str]:
+    """The QoS events an endpoint handles, as rclpy makes its event handlers: one per callback given, and
+    (unless use_default_callbacks is False) its default incompatible-QoS and incompatible-type ones."""
+    kinds = [k for k in _EVENT_KINDS if getattr(callbacks, k, None) is not None] if callbacks is not None else []
+    if callbacks is None or getattr(callbacks, "use_default_callbacks", True):
+        kinds += [k for k in ("incompatible_qos", "incompatible_type") if k not in kinds]
+    return kinds
+
+
 def _incompatible_event(endpoint: Publisher | Subscription, info: Any, warning: str) -> None:
     """The incompatible-QoS event (A7). Without a callback of the user's, rclpy's default handler logs
     `warning`; either way it runs when the endpoint's executor takes it, like any event handler. The
@@ -775,6 +787,11 @@ class Publisher(NodeEntity):
     def handle(self) -> EntityHandle:
         return EntityHandle(self)
 
+    @property
+    def event_handlers(self) -> list[str]:
+        """The kinds of QoS event handled for it (rclpy lists its EventHandler objects here)."""
+        return event_handler_kinds(self._event_callbacks)
+
     # -- internals ---------------------------------------------------------------
     def _count_drop(self, reason: str, n: int, sub: Subscription | None) -> None:
         self.dropped[reason] = self.dropped.get(reason, 0) + 1
@@ -933,6 +950,11 @@ class Subscription(NodeEntity):
     @property
     def handle(self) -> EntityHandle:
         return EntityHandle(self)
+
+    @property
+    def event_handlers(self) -> list[str]:
+        """The kinds of QoS event handled for it (rclpy lists its EventHandler objects here)."""
+        return event_handler_kinds(self._event_callbacks)
 
     def take_message(self, msg_type: Any = None, raw: bool = False) -> tuple[Any, dict[str, int]] | None:
         """rclpy's handle.take_message(): the oldest sample without running the callback, as (message,
