@@ -764,3 +764,30 @@ def test_qos_overrides_from_parameters_with_their_validation(tmp_path):
     assert [text for _, _, text in logs] == [
         "5 BEST_EFFORT", "InvalidQosOverridesError: subscription QoS setting of topic '/scan': depth must be at "
                          "most 20"], out
+
+
+def test_a_cycle_takes_waitables_after_a_nodes_subscriptions():  # ROS2-BEHAVIOUR C1, as rclpy Jazzy orders it
+    with activate() as sim:
+        import rclpy
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from std_msgs.msg import String
+
+        order: list[str] = []
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("n")
+            node.create_subscription(String, "a", lambda m: order.append(f"subscription, {len(sim.world.logs)} logged"),
+                                     10)
+            # A reliable reader and a best-effort writer: the QoS event is a waitable of the node.
+            node.create_subscription(String, "b", lambda m: None, 10)
+            node.create_publisher(String, "b", QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
+            node.create_publisher(String, "a", 10).publish(String(data="x"))
+            for _ in range(3):
+                rclpy.spin_once(node, timeout_sec=0)
+            order.extend(r.text.split(",")[0] for r in sim.world.logs)
+
+        sim.program(main)
+        sim.run(until=1.0)
+        assert order == ["subscription, 0 logged", "New publisher discovered on topic 'b'",
+                         "New subscription discovered on topic 'b'"]

@@ -187,15 +187,15 @@ class CoroutineTask(Task):
 
 
 class RclpyWaitSetOrder:
-    """The dispatch order of ROS2-BEHAVIOUR C1, as a named policy.
+    """The dispatch order of ROS2-BEHAVIOUR C1 as rclpy (Jazzy) runs it, as a named policy.
 
-    One wait cycle: tasks not yet started, oldest first; then ready waitables
-    (QoS events, action servers and clients) of all nodes; then per node, in
-    the order nodes were added:
-    timers, subscriptions, guard conditions, clients, services, each in
-    creation order. Every ready entity yields ONE callback per cycle, so two
-    busy subscriptions alternate (round robin, not FIFO). rclpy keeps nodes in
-    a set; graphsim fixes their order to executor add order.
+    Ready tasks come first, the newest first, in a wait cycle of their own (see
+    Executor._pick). Then per node, in the order nodes were added: timers,
+    subscriptions, guard conditions, clients, services, then waitables (QoS
+    events, action servers and clients), each in creation order. Every ready
+    entity yields ONE callback per cycle, so two busy subscriptions alternate
+    (round robin, not FIFO). rclpy keeps nodes in a set; graphsim fixes their
+    order to executor add order.
     """
 
     name = "rclpy"
@@ -206,9 +206,12 @@ class RclpyWaitSetOrder:
         The executor caches it until an entity or node comes or goes, and builds
         each cycle from it: the ready entities whose callback group lets them run.
         """
-        orders = [node._dispatch_order() for node in nodes]
-        return (*(w for waitables, _ in orders for w in waitables),
-                *(e for _, entities in orders for e in entities))
+        order: list[Dispatchable] = []
+        for node in nodes:
+            waitables, entities = node._dispatch_order()
+            order += entities
+            order += waitables
+        return tuple(order)
 
 
 class _Worker:
