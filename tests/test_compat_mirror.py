@@ -791,3 +791,36 @@ def test_a_cycle_takes_waitables_after_a_nodes_subscriptions():  # ROS2-BEHAVIOU
         sim.run(until=1.0)
         assert order == ["subscription, 0 logged", "New publisher discovered on topic 'b'",
                          "New subscription discovered on topic 'b'"]
+
+
+def test_timer_info_and_bytes_parameters():  # ROS2-BEHAVIOUR D1, G1
+    with activate() as sim:
+        import time
+
+        import rclpy
+        from rclpy.parameter import Parameter
+
+        seen: dict[str, object] = {}
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("n")
+            infos = []
+
+            def tick(info):
+                infos.append((info.expected_call_time.nanoseconds, info.actual_call_time.nanoseconds))
+                time.sleep(0.7)  # the executor is busy past the next due time: that call comes late
+
+            node.create_timer(0.5, tick)
+            for _ in range(2):
+                rclpy.spin_once(node)
+            seen["infos"] = infos
+            node.declare_parameter("blob", b"\x01\x02")
+            msg = node.get_parameter("blob").to_parameter_msg()
+            seen["blob"] = (node.get_parameter("blob").type_, list(msg.value.byte_array_value))
+            seen["round trip"] = Parameter.from_parameter_msg(msg).value
+
+        sim.program(main)
+        sim.run(until=3.0)
+        assert seen == {"infos": [(500_000_000, 500_000_000), (1_000_000_000, 1_200_000_000)],
+                        "blob": (Parameter.Type.BYTE_ARRAY, [b"\x01", b"\x02"]), "round trip": [b"\x01", b"\x02"]}

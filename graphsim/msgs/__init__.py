@@ -327,6 +327,8 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
             return check_array, lambda: array(code)
 
         def check_seq(v: Any) -> list[Any]:
+            if inner == "byte" and isinstance(v, (bytes, bytearray)):
+                v = [bytes([b]) for b in v]  # a byte sequence takes a bytes object, as in rclpy
             if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
                 raise fail(f"a sequence of {inner}", v)
             items = [item_check(x) for x in v]

@@ -8,19 +8,50 @@ kept. cancel() stops calls; reset() restarts from now (and un-cancels).
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from typing import Any
 
 from graphsim.errors import DestroyedEntityError
 from graphsim.kernel import Kernel, Wakeup
 from graphsim.stats import TimerStatistics
+from graphsim.timebase import ClockType, Time
 from graphsim.transport.entity import NodeEntity
+
+
+class TimerInfo:
+    """What a timer callback that takes one argument receives (rclpy's TimerInfo): when the call was due,
+    and when it is made (later if the executor was busy)."""
+
+    __slots__ = ("_actual", "_expected")
+
+    def __init__(self, *, expected_call_time: int = 0, actual_call_time: int = 0,
+                 clock_type: ClockType = ClockType.ROS_TIME) -> None:
+        self._expected = Time(nanoseconds=expected_call_time, clock_type=clock_type)
+        self._actual = Time(nanoseconds=actual_call_time, clock_type=clock_type)
+
+    @property
+    def expected_call_time(self) -> Time:
+        return self._expected
+
+    @property
+    def actual_call_time(self) -> Time:
+        return self._actual
+
+
+def _wants_info(callback: Callable[..., Any]) -> bool:
+    """Does the callback take a TimerInfo (a positional parameter without a default)?"""
+    try:
+        parameters = inspect.signature(callback).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    return any(p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) and p.default is p.empty for p in parameters)
 
 
 class Timer(NodeEntity):
     _destroy_with = "destroy_timer"
-    __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_kernel", "_next", "_period", "busy_ns", "callback",
-                 "callback_group", "calls", "entity_id", "owner", "runs")
+    __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_info", "_kernel", "_next", "_period", "busy_ns",
+                 "callback", "callback_group", "calls", "entity_id", "owner", "runs")
 
     def __init__(
         self,
@@ -44,6 +75,7 @@ class Timer(NodeEntity):
         self._next = kernel.now + period_ns
         self._cancelled = not autostart
         self._destroyed = False
+        self._info = _wants_info(callback)  # rclpy hands such a callback a TimerInfo
         self._armed: Wakeup | None = None  # the pending wake-up; an older one that fires is ignored
         self.calls = 0
         self.runs = 0
@@ -100,6 +132,7 @@ class Timer(NodeEntity):
         if self._cancelled or now < self._next:
             return None
         period = self._period
+        due = self._next
         nxt = self._next + period
         if nxt <= now and period:
             nxt += ((now - nxt) // period + 1) * period
@@ -109,7 +142,8 @@ class Timer(NodeEntity):
         self.calls += 1
         self._arm()
         cost = self._cost
-        return self.callback, (), cost if cost.__class__ is int else cost(None)  # type: ignore[operator]
+        args = (TimerInfo(expected_call_time=due, actual_call_time=now),) if self._info else ()
+        return self.callback, args, cost if cost.__class__ is int else cost(None)  # type: ignore[operator]
 
     def _arm(self) -> None:
         armed = self._armed

@@ -1,6 +1,6 @@
 """rclpy.timer."""
 
 from graphsim.transport.guards import Rate
-from graphsim.transport.timers import Timer
+from graphsim.transport.timers import Timer, TimerInfo
 
-__all__ = ["Rate", "Timer"]
+__all__ = ["Rate", "Timer", "TimerInfo"]
