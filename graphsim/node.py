@@ -501,17 +501,19 @@ class Node:
     def set_descriptor(self, name: str, descriptor: Any, alternative_value: Any = None) -> Any:
         return self._parameters.set_descriptor(name, descriptor, alternative_value)
 
-    def _setup_ros_endpoints(self) -> None:
-        """What every rclpy node has (G5): use_sim_time, /parameter_events, /rosout, parameter services."""
+    def _setup_ros_endpoints(self, *, rosout: bool = True, parameter_services: bool = True) -> None:
+        """What every rclpy node has (G5): use_sim_time, /parameter_events, /rosout, parameter services
+        (rclpy's enable_rosout=False and start_parameter_services=False leave out the last two)."""
         from graphsim.msgs import rcl_interfaces as rcl
         from graphsim.qos import qos_profile_parameter_events, qos_profile_rosout_default
 
         events = self.create_publisher(rcl.ParameterEvent, "/parameter_events", qos_profile_parameter_events)
         events._snapshot = False  # built afresh for each change
         self._parameters._publish_event = events.publish
-        self._rosout = self.create_publisher(rcl.Log, "/rosout", qos_profile_rosout_default)
-        self._rosout._snapshot = False  # built afresh for each log line
-        self._logger = Logger(self._logger.name, _RosoutSink(self._world, self), self._logger._levels)
+        if rosout:
+            self._rosout = self.create_publisher(rcl.Log, "/rosout", qos_profile_rosout_default)
+            self._rosout._snapshot = False  # built afresh for each log line
+            self._logger = Logger(self._logger.name, _RosoutSink(self._world, self), self._logger._levels)
         store = self._parameters
         if not store.has("use_sim_time"):
             store.declare("use_sim_time", False)
@@ -560,7 +562,8 @@ class Node:
             ("set_parameters", rcl.SetParameters, set_),
             ("set_parameters_atomically", rcl.SetParametersAtomically, set_atomically),
         ):
-            self.create_service(srv_type, f"~/{name}", callback)
+            if parameter_services:
+                self.create_service(srv_type, f"~/{name}", callback)
 
     # -- graph queries -------------------------------------------------------------------
     @property

@@ -824,3 +824,18 @@ def test_timer_info_and_bytes_parameters():  # ROS2-BEHAVIOUR D1, G1
         sim.run(until=3.0)
         assert seen == {"infos": [(500_000_000, 500_000_000), (1_000_000_000, 1_200_000_000)],
                         "blob": (Parameter.Type.BYTE_ARRAY, [b"\x01", b"\x02"]), "round trip": [b"\x01", b"\x02"]}
+
+
+def test_nodes_without_rosout_or_parameter_services():  # ROS2-BEHAVIOUR G5 and rclpy's opt-outs
+    with activate():
+        import rclpy
+
+        rclpy.init()
+        bare = rclpy.create_node("bare", start_parameter_services=False, enable_rosout=False)
+        full = rclpy.create_node("full")
+        services = [name for name, _ in full.get_service_names_and_types()]
+        assert services and all(name.startswith("/full/") for name in services)
+        assert [name for name, _ in full.get_publisher_names_and_types_by_node("bare", "/")] == ["/parameter_events"]
+        assert "/rosout" in [name for name, _ in full.get_publisher_names_and_types_by_node("full", "/")]
+        bare.destroy_node()
+        rclpy.shutdown()

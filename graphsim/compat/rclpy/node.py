@@ -57,17 +57,19 @@ class Node(_CoreNode):
         fqn = self.get_fully_qualified_name()
         overrides = {**args.params_for(name, fqn), **(local.params_for(name, fqn) if local else {})}
         self._setup_parameters(overrides, parameter_overrides or [], allow_undeclared_parameters,
-                               automatically_declare_parameters_from_overrides)
+                               automatically_declare_parameters_from_overrides, enable_rosout,
+                               start_parameter_services)
         if enable_logger_service:
             self._start_logger_service()
 
     def _setup_parameters(self, overrides: dict[str, Any], parameter_overrides: list[Any],
-                          allow_undeclared: bool, auto_declare: bool) -> None:
+                          allow_undeclared: bool, auto_declare: bool, rosout: bool = True,
+                          parameter_services: bool = True) -> None:
         store = self._parameters
         # Overrides given to the constructor win over the command line and parameter files, as in rclpy.
         store.overrides = {**overrides, **{p.name: p.value for p in parameter_overrides}}
         store.allow_undeclared = allow_undeclared
-        self._setup_ros_endpoints()
+        self._setup_ros_endpoints(rosout=rosout, parameter_services=parameter_services)
         if auto_declare:
             for name, value in store.overrides.items():
                 if not store.has(name):
