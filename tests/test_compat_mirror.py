@@ -839,3 +839,19 @@ def test_nodes_without_rosout_or_parameter_services():  # ROS2-BEHAVIOUR G5 and 
         assert "/rosout" in [name for name, _ in full.get_publisher_names_and_types_by_node("full", "/")]
         bare.destroy_node()
         rclpy.shutdown()
+
+
+def test_bad_qos_overrides_and_domain_ids_say_what_to_use(tmp_path, monkeypatch):
+    from tests.compat_helpers import run_programs
+
+    program = ("import rclpy\nfrom rclpy.qos_overriding_options import QoSOverridingOptions\n"
+               "from std_msgs.msg import String\nrclpy.init()\nnode = rclpy.create_node('n')\n"
+               "node.create_publisher(String, 'chatter', 10,\n"
+               "                      qos_overriding_options=QoSOverridingOptions.with_default_policies())\n")
+    result, _, out = run_programs(tmp_path, {"q.py": program},
+                                  ["q.py --ros-args -p qos_overrides./chatter.publisher.reliability:=bogus"], until=1)
+    assert result.programs[0].status == "failed"
+    assert "'bogus' is not a QoS reliability: use one of system_default, reliable, best_effort" in out
+    monkeypatch.setenv("ROS_DOMAIN_ID", "abc")
+    result, _, out = run_programs(tmp_path, {"q.py": program}, ["q.py"], until=1)
+    assert "ROS_DOMAIN_ID='abc' is not a domain id; set it to a number from 0 to 232" in out

@@ -55,7 +55,11 @@ class Context:
         for arg in argv:
             arg.encode("utf-8")  # rcl takes C strings: an undecodable argument raises UnicodeEncodeError
         if domain_id is None:
-            domain_id = int(os.environ.get("ROS_DOMAIN_ID") or 0)
+            text = os.environ.get("ROS_DOMAIN_ID") or "0"
+            if not text.strip().isdigit():
+                raise ContextError(f"ROS_DOMAIN_ID={text!r} is not a domain id; set it to a number from 0 to "
+                                   f"{MAX_DOMAIN_ID}, or unset it")
+            domain_id = int(text)
         if isinstance(domain_id, bool) or not isinstance(domain_id, int) or not 0 <= domain_id <= MAX_DOMAIN_ID:
             raise ContextError(f"domain_id must be an int from 0 to {MAX_DOMAIN_ID}, got {domain_id!r}")
         self.ros_args, _ = parse_ros_args(argv)

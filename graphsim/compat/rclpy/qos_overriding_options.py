@@ -61,16 +61,24 @@ def _get_qos_policy_parameter(qos: QoSProfile, policy: QoSPolicyKind) -> Any:
     raise ValueError(f"QoS policy {policy!r} cannot be overridden")
 
 
-def _override_qos_policy_with_param(qos: QoSProfile, policy: QoSPolicyKind, value: Any) -> None:
-    if policy in _ENUMS:
-        attribute, enum = _ENUMS[policy]
-        setattr(qos, attribute, enum(enum.get_from_short_key(value)))
-    elif policy == QoSPolicyKind.DEPTH:
-        qos.depth = value
-    elif policy in _DURATIONS:
-        setattr(qos, _DURATIONS[policy], Duration(nanoseconds=value))
-    else:
-        qos.avoid_ros_namespace_conventions = bool(value)
+def _override_qos_policy_with_param(qos: QoSProfile, policy: QoSPolicyKind, value: Any, name: str = "") -> None:
+    try:
+        if policy in _ENUMS:
+            attribute, enum = _ENUMS[policy]
+            if not isinstance(value, str) or value.upper() not in enum.__members__:
+                raise ValueError(f"use one of {', '.join(enum.short_keys())}")
+            setattr(qos, attribute, enum(enum.get_from_short_key(value)))
+        elif policy == QoSPolicyKind.DEPTH:
+            qos.depth = value
+        elif policy in _DURATIONS:
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise ValueError("use a number of nanoseconds >= 0")
+            setattr(qos, _DURATIONS[policy], Duration(nanoseconds=value))
+        else:
+            qos.avoid_ros_namespace_conventions = bool(value)
+    except (ValueError, TypeError) as exc:
+        raise InvalidQosOverridesError(f"parameter {name or policy.name.lower()!r} = {value!r} is not a QoS "
+                                       f"{policy.name.lower()}: {exc}") from None
 
 
 def _declare_qos_parameters(entity_type: type, node: Any, topic_name: str, qos: QoSProfile,
@@ -91,7 +99,7 @@ def _declare_qos_parameters(entity_type: type, node: Any, topic_name: str, qos: 
             descriptor = ParameterDescriptor(description=f"{policy.name.lower()} of the {description}",
                                              read_only=True)
             value = node.declare_parameter(name, _get_qos_policy_parameter(qos, policy), descriptor).value
-        _override_qos_policy_with_param(qos, policy, value)
+        _override_qos_policy_with_param(qos, policy, value, name)
     if options.callback is not None:
         result = options.callback(qos)
         if not result.successful:
