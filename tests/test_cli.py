@@ -147,3 +147,15 @@ def test_bad_numbers_get_one_line(args, fragment, capsys):  # the issue's hostil
     assert main(args) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and fragment in err and "Traceback" not in err
+
+
+def test_launch_help_documents_every_option_with_its_default():
+    import argparse
+
+    from graphsim.tools.cli import _parser
+
+    sub = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
+    options = [a for a in sub.choices["launch"]._actions if a.option_strings and a.dest != "help"]
+    assert {a.dest for a in options} == {"until", "seed", "trace", "stdin", "wall_timeout"}
+    for action in options:
+        assert action.help and "default" in action.help, action.dest

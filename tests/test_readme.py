@@ -9,3 +9,19 @@ def test_the_readme_tour_runs(capsys):
     code = re.search(r"## A tour of the Python API\n\n```python\n(.*?)```", text, re.S).group(1)
     exec(compile(code, "README.md tour", "exec"), {})
     assert "SubscriptionStatistics(node='/robot/listener'" in capsys.readouterr().out
+
+
+def test_the_readme_launch_examples_run_as_written(tmp_path, monkeypatch, capsys):
+    import shlex
+
+    from graphsim.tools.cli import main
+
+    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    block = re.search(r"## Unmodified rclpy programs: `graphsim launch`\n\n```\n(.*?)```", text, re.S).group(1)
+    monkeypatch.chdir(Path(__file__).parent / "programs" / "seed")  # the textbook's programs
+    for line in block.splitlines():
+        words = shlex.split(line)[1:]  # after "graphsim"
+        words = [str(tmp_path / w) if w.endswith(".jsonl") else w for w in words]
+        assert main(words) == 0, line
+        out = capsys.readouterr().out
+        assert "Usage:" not in out and "[INFO]" in out, (line, out)

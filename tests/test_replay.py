@@ -32,7 +32,8 @@ def test_a_launch_trace_records_each_program_and_its_hash(tmp_path, monkeypatch,
     trace = _launch_trace(tmp_path, monkeypatch, capsys)
     header = json.loads(trace.read_text().splitlines()[0])
     digest = hashlib.sha256((tmp_path / "talker.py").read_bytes()).hexdigest()
-    assert header["programs"] == [{"command": "talker.py", "sha256": digest}] and header["format"] == 2
+    assert header["programs"] == [{"command": "talker.py", "sha256": digest, "path": str(tmp_path / "talker.py")}]
+    assert header["format"] == 2
 
 
 def test_replay_never_runs_what_the_trace_names_by_itself(tmp_path, monkeypatch, capsys):
@@ -52,7 +53,7 @@ def test_programs_from_trace_checks_each_hash(tmp_path, monkeypatch, capsys):
     trace = _launch_trace(tmp_path, monkeypatch, capsys)
     assert main(["replay", str(trace), "--programs-from-trace"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("running talker.py\nidentical:")
+    assert out.startswith(f"running {tmp_path / 'talker.py'}\nidentical:")
     (tmp_path / "talker.py").write_text(TALKER + "\nimport os  # a changed program\n")
     assert main(["replay", str(trace), "--programs-from-trace"]) == 2
     assert "is not the file the trace recorded" in capsys.readouterr().err
@@ -101,6 +102,7 @@ def test_replay_works_from_another_folder(tmp_path, monkeypatch, capsys):
     other.mkdir()
     monkeypatch.chdir(other)
     assert main(["replay", str(trace), str(tmp_path / "talker.py")]) == 0
+    assert main(["replay", str(trace), "--programs-from-trace"]) == 0  # the header knows where the program is
 
 
 def test_a_scenario_trace_replays_in_a_fresh_process(tmp_path):

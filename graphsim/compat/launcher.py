@@ -92,10 +92,11 @@ class LaunchResult:
     sources: list[tuple[str, str]] = field(default_factory=list)  # (path, sha256 of its content) per program
 
     def header(self) -> dict[str, Any]:
-        """The trace header: each program's command line and the hash of the file it ran, so that a replay
-        can check it runs the same code (it never runs code the user did not name)."""
+        """The trace header: each program's command line, the absolute path and hash of the file it ran, so
+        that a replay (from any folder) can check it runs the same code (it never runs code the user did not
+        name)."""
         return make_header(scenario=None, params={}, seed=self.seed, until=self.until, programs=[
-            {"command": c, "sha256": h} for c, (_, h) in zip(self.commands, self.sources, strict=True)])
+            {"command": c, "sha256": h, "path": p} for c, (p, h) in zip(self.commands, self.sources, strict=True)])
 
     def write_trace(self, path: str) -> None:
         """The trace, atomically; never over one of the programs' own files."""

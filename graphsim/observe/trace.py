@@ -2,8 +2,9 @@
 
 Line 1 of a trace file is a header {"format": 2, "graphsim", "scenario",
 "params", "seed", "until"} (a launch's also lists its "programs", each with
-the sha256 of its file); then one line per event {"seq", "t" (int ns), "kind",
-"node", "entity", ...}; the last line is {"end": {"events": N, "digest": D}},
+its command line, the sha256 of its file and its absolute path, which older
+traces lack); then one line per event {"seq", "t" (int ns), "kind", "node",
+"entity", ...}; the last line is {"end": {"events": N, "digest": D}},
 so a file cut short says so. The digest is sha256 over the canonical event
 lines (compact JSON, sorted keys, one '\\n' after each); header and end line
 are not part of it. Format-1 files (no end line, programs as plain command

@@ -85,11 +85,19 @@ def _parser() -> _Parser:
     graph.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE")
     graph.add_argument("--format", choices=("text", "dot", "mermaid", "json"), default="text")
     graph.add_argument("--until", type=_seconds, default=None, metavar="SECONDS")
-    launch = sub.add_parser("launch", help="run unmodified rclpy programs together in simulated time")
-    launch.add_argument("programs", nargs="+", metavar='"prog.py args"')
-    launch.add_argument("--until", type=_seconds, default=10.0, metavar="SECONDS")
-    launch.add_argument("--seed", type=_seed, default=0)
-    launch.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
+    launch = sub.add_parser("launch", help="run unmodified rclpy programs together in simulated time",
+                            description="Run each quoted command as its own simulated process, all from t=0; at "
+                                        "--until the launch ends them as Ctrl-C would. Exit 0 when every program "
+                                        "ended cleanly, 1 when one failed, 124 when the watchdog stopped it.")
+    launch.add_argument("programs", nargs="+", metavar='"prog.py args"',
+                        help="a Python file and its arguments (--ros-args ... included), quoted as one word")
+    launch.add_argument("--until", type=_seconds, default=10.0, metavar="SECONDS",
+                        help="simulated seconds to run before the launch's end (default 10)")
+    launch.add_argument("--seed", type=_seed, default=0,
+                        help="the seed of every random stream: links, costs, the programs' random and uuid4, and "
+                             "the interpreter's hash seed (default 0)")
+    launch.add_argument("--trace", default=None, metavar="FILE.jsonl",
+                        help="write the trace as JSON Lines (default: none)")
     launch.add_argument("--stdin", default=None, metavar="FILE",
                         help="what the programs read from standard input (default: nothing, end of file at once)")
     launch.add_argument("--wall-timeout", type=_seconds_or_off, default=60.0, metavar="SECONDS",

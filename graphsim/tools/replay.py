@@ -74,7 +74,12 @@ def programs_from_trace(header: dict[str, object], *, say: Callable[[str], None]
             raise ReplayError("this trace (format 1) records no hashes of its programs, so it cannot say which "
                               "files to trust; name the programs: graphsim replay TRACE \"prog.py args\" ...")
         command, expected = str(entry["command"]), str(entry["sha256"])
-        path = shlex.split(command)[0] if command.strip() else ""
+        words = shlex.split(command) if command.strip() else [""]
+        recorded = entry.get("path")
+        if isinstance(recorded, str) and os.path.isabs(recorded) and os.path.isfile(recorded):
+            words[0] = recorded  # where the launch found it: replay works from any folder
+            command = shlex.join(words)
+        path = words[0]
         try:
             with open(path, "rb") as f:
                 actual = hashlib.sha256(f.read()).hexdigest()
