@@ -17,6 +17,12 @@ GOLDEN = {
     "no-subscriber": "16dc9e7b40084da436d361a7a2ceb72bd236edcc79f0ba540fe2e8cf4dbd2bf4",
     "qos-mismatch": "27bac64e9d27b1305f109577e371ea60fc7c5d5ebe335ccbe4ec8639d1f1fa1a",
     "late-joiner": "25155125d48ec85e14d411352529e5855d761403a32d84193a64349a5eea7252",
+    "node-isolation": "fc11cb25ba5fa21f8ae7a8926ada6d13e1b8a646b463b847e208ff1fcc16b226",
+    "queue-size": "4c0284810f27fc10ab96c39b7ec9821ca8d4274d63a6c1a6e8255053774875fe",
+    "timer-overrun": "b158c8296f81dfb917bbe55a9469949c8aa5e1d5d0567ccd251ab8f99ed987ba",
+    "executor-starvation": "062e60f6967b1bbe2a2e93e263a3ee823c008385a262f0a01b1e4d5f106aa3ad",
+    "one-to-many": "066b6c56883d8db41b7106e0e8a436faaa403ab7d275dd97ae6e6a92d5e7d06b",
+    "many-to-one": "9a2d8e2b855cfbac979e4f2492cb0081fc9d503e92821ca75f91cfe972acb441",
 }
 
 
@@ -38,6 +44,12 @@ VARIANTS = [
     ("slow-subscriber", {"depth": 1, "rate_hz": 50.0, "cost_s": 0.1}),
     ("no-subscriber", {"durability": "transient_local"}),
     ("qos-mismatch", {"pub_reliability": "reliable"}),  # reliable pub serves a reliable sub
+    ("executor-starvation", {"executor": "multi"}),  # threads and groups keep the control timer on time
+    ("timer-overrun", {"first_cost_s": 0.0}),  # no overrun: every tick on the grid
+    ("timer-overrun", {"period_s": 0.3, "first_cost_s": 1.0}),
+    ("node-isolation", {"crash_at_s": 0.0}),
+    ("one-to-many", {"subscribers": 7}),
+    ("queue-size", {"rate_hz": 5.0}),
     ("qos-mismatch", {"pub_reliability": "reliable", "sub_reliability": "best_effort"}),
     ("late-joiner", {"pub_durability": "volatile"}),
     ("late-joiner", {"depth": 10, "early": 4}),
