@@ -8,7 +8,8 @@ from graphsim import DurabilityPolicy, QoSProfile, World
 from graphsim.msgs.std_msgs import String
 from graphsim.tools.scenario import Param, ScenarioResult
 
-description = "Publishing with nobody listening: no error, no queue; the message is simply gone."
+description = ("Publishing with nobody listening: no error; a VOLATILE message is simply gone, a TRANSIENT_LOCAL "
+               "publisher keeps its last ones for late joiners.")
 params = {
     "rate_hz": Param(2.0, "publisher rate", minimum=0.01, maximum=100_000),
     "durability": Param("volatile", "publisher durability", choices=("volatile", "transient_local")),
@@ -44,3 +45,11 @@ def check(result: ScenarioResult) -> dict[str, bool]:
         "a TRANSIENT_LOCAL publisher keeps its last depth messages for late joiners":
             volatile or kept == min(10, topic.published),
     }
+
+
+def explain(result: ScenarioResult) -> list[str]:
+    if result.params["durability"] == "volatile":
+        return []
+    kept = len(result.built["publisher"]._writer or ())
+    return [f"nobody received anything, yet nothing is lost: the TRANSIENT_LOCAL publisher holds its last {kept} "
+            "messages, and a subscriber that joins later (TRANSIENT_LOCAL too) gets them at once (see late-joiner)"]

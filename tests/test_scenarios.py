@@ -1,5 +1,7 @@
 """Every scenario: a golden trace digest, its lesson (check) and its parameters' variants."""
 
+import re
+
 import pytest
 
 from graphsim.tools.scenario import ScenarioError, load_scenario, run_scenario, scenario_names
@@ -114,3 +116,23 @@ def test_bad_scenario_input():
 def test_late_joiner_holds_for_valid_parameters(params):  # its checks used to fail for early=30, join_at=0
     result = run_scenario("late-joiner", params)
     assert result.ok, result.checks
+
+
+@pytest.mark.parametrize("name", ["fibonacci", "mid-goal-cancel", "cancel-rejected", "goal-preempt"])
+def test_action_runs_open_with_the_goal_not_the_status_topic(name, capsys):
+    from graphsim.tools.cli import main
+
+    assert main(["run", name]) == 0
+    happened = capsys.readouterr().out.split("What happened:\n")[1].split("\n\n")[0].splitlines()
+    assert happened[0].startswith("  - goal "), happened
+    assert not any(re.search(r"lost \d+ of \d+ messages on \S*/_action/status", line) for line in happened)
+
+
+def test_no_subscriber_says_the_same_thing_for_both_durabilities(capsys):
+    from graphsim.tools.cli import main
+
+    assert main(["run", "no-subscriber", "-p", "durability=transient_local"]) == 0
+    out = capsys.readouterr().out
+    assert "simply gone" not in out.split("What happened:")[1] and "nothing is lost" in out
+    assert main(["run", "no-subscriber"]) == 0
+    assert "each VOLATILE sample was gone" in capsys.readouterr().out

@@ -52,6 +52,8 @@ def explain_drops(world: World) -> list[str]:
     for sub in subs:
         node, topic = sub.owner.fqn, sub.topic_name
         for reason, n in sorted(sub.dropped.items()):
+            if reason == "queue_full" and topic.endswith("/_action/status"):
+                continue  # a state topic: see explain_state_topics
             if reason == "queue_full":
                 took = sub.busy_ns / sub.runs if sub.runs else 0
                 every, source = _interval(sub)
@@ -60,8 +62,6 @@ def explain_drops(world: World) -> list[str]:
                 else:
                     why = (f"more than {sub.qos_profile.depth} arrived at once, before its executor got to them "
                            "(a burst, not a slow callback)")
-                if topic.endswith("/_action/status"):
-                    why += "; action status is KEEP_LAST(1) by design, only the newest status array matters"
                 out.append(
                     f"{node} lost {n} of {sub.sent} messages on {topic}: its {_history(sub)} history was full "
                     f"because {why}; the oldest were dropped"
@@ -118,6 +118,18 @@ def explain_drops(world: World) -> list[str]:
                 )
             elif reason == "incompatible_type":
                 out.append(f"{n} message copies from {node} on {topic} never reached subscriptions of another type")
+    return out
+
+
+def explain_state_topics(world: World) -> list[str]:
+    """Superseded samples of state topics (action status): no loss, so said after everything else."""
+    out = []
+    for sub in world.subscriptions():
+        n = sub.dropped.get("queue_full", 0)
+        if n and sub.topic_name.endswith("/_action/status"):
+            out.append(f"{sub.topic_name} is a state topic: each status array replaces the last (KEEP_LAST(1)), "
+                       f"so {sub.owner.fqn} read the newest of each burst; {n} of {sub.sent} were superseded, "
+                       "nothing was lost")
     return out
 
 
@@ -182,4 +194,5 @@ def explain_actions(world: World, trace: Recorder | None = None) -> list[str]:
 
 
 def explain_run(world: World, trace: Recorder | None = None) -> list[str]:
-    return [*explain_drops(world), *explain_services(world), *explain_actions(world, trace)]
+    return [*explain_drops(world), *explain_services(world), *explain_actions(world, trace),
+            *explain_state_topics(world)]
