@@ -120,10 +120,17 @@ class World:
         executor: Executor | None = None,
         on_exception: str = "raise",
         remappings: Iterable[tuple[str, str]] | Sequence[str] = (),
+        ros_endpoints: bool = False,
     ) -> Node:
-        """A node; by default spun by an executor of its own, like one `ros2 run` process."""
+        """A node; by default spun by an executor of its own, like one `ros2 run` process.
+
+        `ros_endpoints=True` gives it what every rclpy node has (G5): use_sim_time, /parameter_events,
+        /rosout and the parameter services.
+        """
         node = Node(self, node_name, namespace, on_exception=on_exception, remappings=remappings)
         self._register_node(node)
+        if ros_endpoints:
+            node._setup_ros_endpoints()
         if executor is None:
             executor = SingleThreadedExecutor(self, name=node.fqn)
             node._private_executor = executor

@@ -14,7 +14,9 @@ def gs(*args):
 def test_list(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
-    assert out.splitlines()[0].startswith("add-two-ints ") and "slow-subscriber" in out and "goal-preempt" in out
+    lines = out.splitlines()
+    assert lines[:2] == ["Nodes:", lines[1]] and lines[1].startswith("  greeting ")  # the chapter's order
+    assert "slow-subscriber" in out and "goal-preempt" in out and "Other:" not in out
 
 
 def test_late_responses_are_explained():

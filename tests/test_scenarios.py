@@ -25,6 +25,14 @@ GOLDEN = {
     "executor-starvation": "062e60f6967b1bbe2a2e93e263a3ee823c008385a262f0a01b1e4d5f106aa3ad",
     "one-to-many": "066b6c56883d8db41b7106e0e8a436faaa403ab7d275dd97ae6e6a92d5e7d06b",
     "many-to-one": "9a2d8e2b855cfbac979e4f2492cb0081fc9d503e92821ca75f91cfe972acb441",
+    "sync-call-deadlock": "185c7a655e899a9c2692ef9660269c6bc8c629797ffc49684337789e154b774a",
+    "parameter-tuning": "bdb2e16077c4b31a48e08804f2609d7a7c29919350f189391b1c524d04d965da",
+    "service-vs-action": "6821ca512970ed6abaf3ca0f23259f4ab1ac0e1cc95b2e43fb36865be75f1bfd",
+    "action-anatomy": "5b43773755b9f76c584ca448f3b9af09c5771c7c5fa81930724cf524cdaa86d3",
+    "sensor-data-loss": "3f8bcdce29ac24b8f86325675443f64e23ea5999a7e56895fe09d63a73555863",
+    "emergency-stop": "f860a47934ed0daeca1910f823a6e6c5586315d30baaf2edb9d3d49316f61545",
+    "humanoid": "4d37affe73be12d91ff3fdf5f64f0e84523ce172e52b9d5df472f5231ffeefa5",
+    "navigate": "23aaf27b83d6faa06caf64d0b71f2ebb18ad5c852638d386ea979fa6c7f64215",
 }
 
 
@@ -52,6 +60,16 @@ VARIANTS = [
     ("node-isolation", {"crash_at_s": 0.0}),
     ("one-to-many", {"subscribers": 7}),
     ("queue-size", {"rate_hz": 5.0}),
+    ("sync-call-deadlock", {"fix": "call_async"}),
+    ("sync-call-deadlock", {"fix": "multi_threaded"}),
+    ("parameter-tuning", {"new_gain": -1.0, "change_at_s": 0.75}),
+    ("service-vs-action", {"cancel_at_s": 0.0}),  # never cancelled: the action runs to the end
+    ("action-anatomy", {"order": 7}),
+    ("sensor-data-loss", {"loss": 0.0}),
+    ("emergency-stop", {"reliability": "best_effort"}),
+    ("emergency-stop", {"loss": 0.0}),
+    ("humanoid", {"detector_cost_s": 0.05}),  # too slow for the camera: frames are dropped
+    ("navigate", {"new_goal_at_s": 4.0, "speed": 2.0}),
     ("qos-mismatch", {"pub_reliability": "reliable", "sub_reliability": "best_effort"}),
     ("late-joiner", {"pub_durability": "volatile"}),
     ("late-joiner", {"depth": 10, "early": 4}),
@@ -95,7 +113,8 @@ def test_stats_trace_level_keeps_counters_only():
 
 
 def test_bad_scenario_input():
-    with pytest.raises(ScenarioError, match="unknown scenario 'nope'; choose one of: add-two-ints, cancel-rejected"):
+    with pytest.raises(ScenarioError, match="unknown scenario 'nope'; choose one of: action-anatomy, add-two-ints, "
+                                            "cancel-rejected"):
         load_scenario("nope")
     with pytest.raises(ScenarioError, match="has no parameter 'dpth'; its parameters: depth"):
         run_scenario("slow-subscriber", {"dpth": 3})
@@ -136,3 +155,12 @@ def test_no_subscriber_says_the_same_thing_for_both_durabilities(capsys):
     assert "simply gone" not in out.split("What happened:")[1] and "nothing is lost" in out
     assert main(["run", "no-subscriber"]) == 0
     assert "each VOLATILE sample was gone" in capsys.readouterr().out
+
+
+def test_every_scenario_teaches_one_of_the_chapters_concepts():
+    from graphsim.tools.scenario import CONCEPT_OF, CONCEPTS
+
+    names = scenario_names()
+    assert len(names) >= 22
+    assert sorted(CONCEPT_OF) == names and len(CONCEPT_OF) == sum(len(v) for v in CONCEPTS.values())
+    assert all(load_scenario(n).concept != "Other" for n in names)

@@ -196,9 +196,15 @@ def _dispatch(args: argparse.Namespace) -> int:
                 rows.append([key, p.type.__name__, str(p.default), allowed, p.help])
             print(_table(rows))
             return 0
-        for name in sc.scenario_names():
-            s = sc.load_scenario(name)
-            print(f"{name:<18} {s.description.strip().splitlines()[0]}")
+        known = sc.scenario_names()
+        grouped = {concept: [n for n in names if n in known] for concept, names in sc.CONCEPTS.items()}
+        grouped["Other"] = [n for n in known if n not in sc.CONCEPT_OF]
+        for concept, names in grouped.items():  # in the chapter's order
+            if not names:
+                continue
+            print(f"{concept}:")
+            for name in names:
+                print(f"  {name:<20} {sc.load_scenario(name).description.strip().splitlines()[0]}")
         return 0
     if args.command == "run":
         return _run(args)

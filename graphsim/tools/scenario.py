@@ -96,6 +96,7 @@ class Scenario:
     check: Callable[[ScenarioResult], dict[str, bool]]
     explain: Callable[[ScenarioResult], list[str]] | None
     module: ModuleType
+    concept: str = "Other"
 
     def resolve_params(self, given: Mapping[str, Any]) -> dict[str, Value]:
         values: dict[str, Value] = {}
@@ -152,6 +153,20 @@ def scenario_names() -> list[str]:
     return sorted(n.replace("_", "-") for n in found)
 
 
+# The chapter's concepts, in the order it teaches them, and the scenarios that show each.
+CONCEPTS: dict[str, tuple[str, ...]] = {
+    "Nodes": ("greeting", "node-isolation", "humanoid"),
+    "Topics": ("no-subscriber", "one-to-many", "many-to-one", "slow-subscriber", "queue-size"),
+    "Quality of service": ("qos-mismatch", "late-joiner", "sensor-data-loss", "emergency-stop"),
+    "Services": ("add-two-ints", "server-gone", "sync-call-deadlock"),
+    "Actions": ("fibonacci", "action-anatomy", "service-vs-action", "mid-goal-cancel", "cancel-rejected",
+                "goal-preempt", "navigate"),
+    "Executors and timers": ("executor-starvation", "timer-overrun"),
+    "Parameters": ("parameter-tuning",),
+}
+CONCEPT_OF = {name: concept for concept, names in CONCEPTS.items() for name in names}
+
+
 def load_scenario(name: str) -> Scenario:
     if not isinstance(name, str) or name not in scenario_names():
         names = ", ".join(scenario_names())
@@ -169,6 +184,7 @@ def load_scenario(name: str) -> Scenario:
         check=module.check,
         explain=getattr(module, "explain", None),
         module=module,
+        concept=CONCEPT_OF.get(name, "Other"),
     )
 
 
