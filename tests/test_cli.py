@@ -44,7 +44,7 @@ def test_run_human_output_explains_drops(capsys):
     assert ("/listener lost 49 of 99 messages on /chatter: its KEEP_LAST(10) history was full because each "
             "callback took 0.25 s while its publisher /talker sent one every 0.1 s; the oldest were dropped") in out
     assert "published  received  taken  dropped" in out
-    assert "[ok] conservation" in out and "trace digest a5c63756" in out
+    assert "[ok] conservation" in out and "trace digest a2abdce4" in out
 
 
 def test_run_json_contract(capsys, tmp_path):

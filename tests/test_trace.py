@@ -160,3 +160,16 @@ def test_canonical_line_is_compact_sorted_json(seq, t, kind, node, entity, field
     expected = {"seq": seq, "t": t, "kind": kind, "node": node, "entity": entity, **fields}
     line = canonical_line(seq, (t, kind, node, entity, flat))
     assert line == json.dumps(expected, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+
+
+def test_each_queue_full_drop_names_the_sample_that_evicted_it():  # the drop ledger
+    from graphsim.tools.scenario import run_scenario
+
+    result = run_scenario("slow-subscriber", {"depth": 2})
+    drops = [e for e in result.trace.events() if e["kind"] == "drop" and e.get("reason") == "queue_full"]
+    delivers = [e for e in result.trace.events() if e["kind"] == "deliver"]
+    assert drops
+    for drop in drops:
+        assert drop["by_n"] > drop["n"] and drop["by_pub"] == drop["pub"]  # a newer sample of the same writer
+        # the evicting sample is delivered at the same instant, right after the drop
+        assert any(d["t"] == drop["t"] and d["n"] == drop["by_n"] for d in delivers)

@@ -984,9 +984,9 @@ class Subscription(NodeEntity):
                 oldest = hist.popleft()
                 dropped = self.dropped
                 dropped["queue_full"] = dropped.get("queue_full", 0) + 1
-                if k.tracing:
-                    k.sink([now, "drop", self.owner.fqn, self.entity_id, 6, "reason", "queue_full",
-                            "pub", oldest[2], "n", oldest[3]])
+                if k.tracing:  # the drop ledger: which sample pushed which out
+                    k.sink([now, "drop", self.owner.fqn, self.entity_id, 10, "reason", "queue_full",
+                            "pub", oldest[2], "n", oldest[3], "by_pub", entry[2], "by_n", entry[3]])
             elif self._reliable:
                 self._hold_back(conn, entry)
                 return
