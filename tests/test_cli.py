@@ -158,6 +158,29 @@ def test_launch_help_documents_every_option_with_its_default():
 
     sub = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
     options = [a for a in sub.choices["launch"]._actions if a.option_strings and a.dest != "help"]
-    assert {a.dest for a in options} == {"until", "seed", "trace", "stdin", "wall_timeout"}
+    assert {a.dest for a in options} == {"until", "seed", "trace", "stdin", "quiet", "wall_timeout"}
     for action in options:
         assert action.help and "default" in action.help, action.dest
+
+
+def test_a_launch_ends_with_a_summary_in_launch_log_lines(tmp_path, monkeypatch, capsys):
+    import shutil
+    from pathlib import Path
+
+    from graphsim.tools.cli import main
+
+    seed = Path(__file__).parent / "programs" / "seed"
+    for name in ("greeting_publisher.py", "greeting_subscriber.py"):
+        shutil.copy(seed / name, tmp_path / name)
+    monkeypatch.chdir(tmp_path)
+    assert main(["launch", "--until", "2.5", "greeting_publisher.py", "greeting_subscriber.py"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    summary = [line for line in out if line.startswith("[INFO] [2.500000000] [launch]: ")]
+    assert summary[0].endswith("summary (seed 0): greeting_publisher.py exited (0), greeting_subscriber.py exited (0)")
+    assert any("topic /greetings (std_msgs/msg/String): 1 publisher(s), 1 subscription(s); published 2" in line
+               for line in summary)
+    assert not any("/rosout" in line or "/parameter_events" in line for line in summary)  # ROS's own topics
+    assert out[-1].startswith("[INFO] [2.500000000] [launch]: trace digest ")
+    assert all(line.startswith("[") for line in out)  # every line reads as a log line, as a log reader expects
+    assert main(["launch", "--until", "2.5", "--quiet", "greeting_publisher.py", "greeting_subscriber.py"]) == 0
+    assert "[launch]" not in capsys.readouterr().out

@@ -90,6 +90,8 @@ class LaunchResult:
     stuck: str | None = None  # the watchdog's one line, when a program kept simulated time from moving
     commands: list[str] = field(default_factory=list)  # as given: "prog.py args"
     sources: list[tuple[str, str]] = field(default_factory=list)  # (path, sha256 of its content) per program
+    statistics: Any = None  # the World's statistics at the end (WorldStatistics)
+    story: list[str] = field(default_factory=list)  # what happened, in words (graphsim.tools.explain)
 
     def header(self) -> dict[str, Any]:
         """The trace header: each program's command line, the absolute path and hash of the file it ran, so
@@ -356,6 +358,7 @@ def launch(
                 return LaunchResult(programs, list(world.logs), recorder, float(until), seed, world.now,
                                     [p.name for p in programs if p.status == "failed"], stuck=stuck,
                                     commands=list(commands), sources=hashes)
+            statistics, story = _account(world, recorder)  # the graph as it ran, before the programs end
             _end_programs(world, programs, stderr or sys.stderr)
             ended_at = world.now
             world.close()
@@ -372,4 +375,13 @@ def launch(
         sys.argv = saved_argv
         sys.path[:] = saved_path
     return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,
-                        [p.name for p in programs if p.status == "failed"], commands=list(commands), sources=hashes)
+                        [p.name for p in programs if p.status == "failed"], commands=list(commands), sources=hashes,
+                        statistics=statistics, story=story)
+
+
+def _account(world: World, recorder: Any) -> tuple[Any, list[str]]:
+    """The world's statistics and what happened in words, taken before the world closes."""
+    from graphsim.tools.explain import INFRASTRUCTURE_TOPICS, explain_run
+
+    kept = recorder if recorder is not None and recorder.keeps_events else None
+    return world.statistics(), explain_run(world, kept, skip_topics=INFRASTRUCTURE_TOPICS)

@@ -92,6 +92,7 @@ class Recorder:
     def __init__(self, *, keep: bool = True, stream: IO[str] | None = None,
                  header: dict[str, Any] | None = None) -> None:
         self._keep = keep
+        self.keeps_events = keep  # events() works (a streaming-only recorder keeps none)
         self._flat: list[Any] = []
         self._stream = stream
         self._hash = hashlib.sha256() if stream is not None else None

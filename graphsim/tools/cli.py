@@ -100,6 +100,9 @@ def _parser() -> _Parser:
                         help="write the trace as JSON Lines (default: none)")
     launch.add_argument("--stdin", default=None, metavar="FILE",
                         help="what the programs read from standard input (default: nothing, end of file at once)")
+    launch.add_argument("--quiet", action="store_true",
+                        help="print only the programs' own output, not the summary at the end (default: the "
+                             "summary: topics, subscribers, clients and what happened)")
     launch.add_argument("--wall-timeout", type=_seconds_or_off, default=60.0, metavar="SECONDS",
                         help="stop the launch (exit 124) when a program stuck in pure Python keeps simulated time "
                              "from moving for this many wall seconds; 0 never does (default 60)")
@@ -297,11 +300,51 @@ def _ms(ns: int | None) -> str:
 
 
 def _print_human(result: Any, story: list[str]) -> None:
-    stats = result.statistics
     params = ", ".join(f"{k}={v}" for k, v in result.params.items())
     print(f"{result.scenario.name} (seed {result.seed}, until {result.until:g} s; {params})")
     print(result.scenario.description.strip().splitlines()[0])
     print()
+    _print_account(result.statistics, story)
+    print("\nChecks:")
+    for name, ok in result.checks.items():
+        print(f"  [{'ok' if ok else 'FAILED'}] {name}")
+    print(f"\ntrace digest {result.digest()}")
+
+
+def launch_summary(result: Any) -> list[str]:
+    """What a launch did, as lines of its `launch` logger (as ros2 launch reports), so that a reader of log
+    lines reads it as more of them: the programs' ends, each topic, subscriber and client, what happened."""
+    from graphsim.tools.explain import INFRASTRUCTURE_TOPICS
+
+    stats = result.statistics
+    sec, nsec = divmod(round(result.ended_at * 1e9), 1_000_000_000)
+    head = f"[INFO] [{sec}.{nsec:09d}] [launch]: "
+    lines = [f"summary (seed {result.seed}): " + ", ".join(f"{p.name} {p.status} ({p.exit_code})"
+                                                           for p in result.programs)]
+    for name, t in stats.topics.items():
+        if name in INFRASTRUCTURE_TOPICS:
+            continue
+        reasons = ", ".join(f"{k} {v}" for k, v in t.dropped_by_reason.items())
+        lines.append(f"topic {name} ({t.type}): {t.publishers} publisher(s), {t.subscriptions} subscription(s); "
+                     f"published {t.published}, received {t.received}, taken {t.taken}, dropped {t.dropped}"
+                     + (f" ({reasons})" if reasons else ""))
+    for s in stats.subscriptions:
+        if s.topic in INFRASTRUCTURE_TOPICS:
+            continue
+        lines.append(f"subscription {s.node} on {s.topic}: sent {s.sent}, taken {s.taken}, dropped {s.dropped}, "
+                     f"queued {s.queued}, max queue {s.high_water}, latency p50/p99 "
+                     f"{_ms(s.latency_p50_ns)}/{_ms(s.latency_p99_ns)} ms")
+    for c in stats.clients:
+        lines.append(f"client {c.node} of {c.service}: sent {c.sent}, answered {c.answered}, pending {c.pending}, "
+                     f"timed out {c.timed_out}, round trip p50/p99 {_ms(c.round_trip_p50_ns)}/"
+                     f"{_ms(c.round_trip_p99_ns)} ms")
+    lines += [f"what happened: {line}" for line in result.story]
+    lines.append(f"trace digest {result.trace.digest()}")
+    return [head + line for line in lines]
+
+
+def _print_account(stats: Any, story: list[str]) -> None:
+    """The topic, subscriber and client tables, then what happened."""
     rows = [["topic", "type", "pubs", "subs", "published", "received", "taken", "dropped", "reasons"]]
     for name, t in stats.topics.items():
         reasons = " ".join(f"{k}={v}" for k, v in t.dropped_by_reason.items()) or "-"
@@ -327,10 +370,6 @@ def _print_human(result: Any, story: list[str]) -> None:
         print("\nWhat happened:")
         for line in story:
             print(f"  - {line}")
-    print("\nChecks:")
-    for name, ok in result.checks.items():
-        print(f"  [{'ok' if ok else 'FAILED'}] {name}")
-    print(f"\ntrace digest {result.digest()}")
 
 
 def _launch(args: argparse.Namespace) -> int:
@@ -346,6 +385,9 @@ def _launch(args: argparse.Namespace) -> int:
                     hard_exit=True, stdin=stdin)
     if result.stuck is not None:
         print(f"graphsim: launch stopped: {result.stuck}", file=sys.stderr)
+    elif not args.quiet and result.statistics is not None:
+        for line in launch_summary(result):
+            print(line)
     if args.trace:
         result.write_trace(args.trace)
     return result.exit_code

@@ -43,12 +43,18 @@ def _backpressure(pub: Publisher) -> str | None:
     return text
 
 
-def explain_drops(world: World) -> list[str]:
-    """One sentence per (endpoint, reason) with drops, in graph order."""
+# What every rclpy node publishes for ROS's own tools: not the user's graph, left out of a launch's account.
+INFRASTRUCTURE_TOPICS = ("/rosout", "/parameter_events")
+
+
+def explain_drops(world: World, skip_topics: tuple[str, ...] = ()) -> list[str]:
+    """One sentence per (endpoint, reason) with drops, in graph order (topics in skip_topics left out)."""
     out: list[str] = []
     retired = world.topics.retired
-    subs = [*world.subscriptions(), *(e for e in retired if isinstance(e, Subscription))]
-    pubs = [*world.publishers(), *(e for e in retired if isinstance(e, Publisher))]
+    subs = [e for e in (*world.subscriptions(), *(e for e in retired if isinstance(e, Subscription)))
+            if e.topic_name not in skip_topics]
+    pubs = [e for e in (*world.publishers(), *(e for e in retired if isinstance(e, Publisher)))
+            if e.topic_name not in skip_topics]
     for sub in subs:
         node, topic = sub.owner.fqn, sub.topic_name
         for reason, n in sorted(sub.dropped.items()):
@@ -193,6 +199,6 @@ def explain_actions(world: World, trace: Recorder | None = None) -> list[str]:
     return out
 
 
-def explain_run(world: World, trace: Recorder | None = None) -> list[str]:
-    return [*explain_drops(world), *explain_services(world), *explain_actions(world, trace),
+def explain_run(world: World, trace: Recorder | None = None, skip_topics: tuple[str, ...] = ()) -> list[str]:
+    return [*explain_drops(world, skip_topics), *explain_services(world), *explain_actions(world, trace),
             *explain_state_topics(world)]
