@@ -69,7 +69,7 @@ def test_run_json_contract(capsys, tmp_path):
     (["run", "greeting", "--seed", "-1"], "integer >= 0"),
     (["frobnicate"], "invalid choice"),
     (["replay", "/nonexistent.jsonl"], "cannot read trace"),
-    (["graph", "greeting", "--format", "png"], "invalid choice"),
+    (["graph", "greeting", "--format", "png"], "needs a file: pass --output graph.png"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, fragment):
     p = gs(*args)
@@ -184,3 +184,40 @@ def test_a_launch_ends_with_a_summary_in_launch_log_lines(tmp_path, monkeypatch,
     assert all(line.startswith("[") for line in out)  # every line reads as a log line, as a log reader expects
     assert main(["launch", "--until", "2.5", "--quiet", "greeting_publisher.py", "greeting_subscriber.py"]) == 0
     assert "[launch]" not in capsys.readouterr().out
+
+
+def test_graph_shows_services_and_actions_folded_or_expanded(capsys):
+    assert main(["graph", "fibonacci"]) == 0
+    folded = capsys.readouterr().out
+    assert folded.splitlines() == ["action /fibonacci [action_tutorials_interfaces/action/Fibonacci]",
+                                   "  client      /fibonacci_client", "  server      /fibonacci_action_server"]
+    assert main(["graph", "fibonacci", "--expand"]) == 0
+    expanded = capsys.readouterr().out
+    assert "service /fibonacci/_action/send_goal" in expanded and "/fibonacci/_action/feedback [" in expanded
+    assert main(["graph", "add-two-ints", "--format", "mermaid"]) == 0
+    assert 'n2{"/add_two_ints"}' in capsys.readouterr().out  # a service is a diamond
+
+
+def test_graph_of_a_launch_trace_at_an_instant_and_drawn(tmp_path, monkeypatch, capsys):
+    import shutil
+    from pathlib import Path
+
+    seed = Path(__file__).parent / "programs" / "seed"
+    for name in ("addition_server.py", "addition_client.py", "greeting_subscriber.py"):
+        shutil.copy(seed / name, tmp_path / name)
+    monkeypatch.chdir(tmp_path)
+    assert main(["launch", "--quiet", "--until", "3", "--trace", "t.jsonl", "addition_server.py",
+                 "addition_client.py 2 3", "greeting_subscriber.py"]) == 0
+    capsys.readouterr()
+    assert main(["graph", "t.jsonl"]) == 0
+    out = capsys.readouterr().out
+    assert "service /add_two_ints [example_interfaces/srv/AddTwoInts]" in out and "/greetings [" in out
+    assert "/rosout" not in out and "describe_parameters" not in out  # ROS's own plumbing, as rqt_graph hides it
+    assert main(["graph", "t.jsonl", "--expand"]) == 0
+    assert "/rosout" in capsys.readouterr().out
+    assert main(["graph", "t.jsonl", "--format", "png", "--output", "g.png"]) == 0
+    assert (tmp_path / "g.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert main(["graph", "t.jsonl", "--format", "svg", "--output", "g.svg"]) == 0
+    assert b"<svg" in (tmp_path / "g.svg").read_bytes()
+    assert main(["graph", "t.jsonl", "-p", "x=1"]) == 2
+    assert main(["graph", "greeting", "--at", "1"]) == 2

@@ -37,6 +37,17 @@ def _seconds(text: str) -> float:
     return value
 
 
+def _instant(text: str) -> float:
+    """A simulated time: seconds >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a time in seconds, e.g. 0 or 2.5, got {text!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"must be seconds >= 0, got {text!r}")
+    return value
+
+
 def _seconds_or_off(text: str) -> float | None:
     """Seconds > 0, or 0 for 'never'."""
     try:
@@ -80,11 +91,20 @@ def _parser() -> _Parser:
                      help="simulated seconds to run (default: the scenario's own)")
     run.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
     run.add_argument("--json", action="store_true", help="print one JSON object")
-    graph = sub.add_parser("graph", help="show a scenario's computational graph")
-    graph.add_argument("name")
-    graph.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE")
-    graph.add_argument("--format", choices=("text", "dot", "mermaid", "json"), default="text")
-    graph.add_argument("--until", type=_seconds, default=None, metavar="SECONDS")
+    graph = sub.add_parser("graph", help="show the computational graph of a scenario or of a trace (a launch's too)")
+    graph.add_argument("name", metavar="SOURCE", help="a scenario name, or a trace file written by run or launch")
+    graph.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE",
+                       help="a scenario parameter (default: the scenario's own)")
+    graph.add_argument("--format", choices=("text", "dot", "mermaid", "json", "png", "svg"), default="text",
+                       help="text, dot, mermaid, node-link json, or a drawing (png, svg; needs --output) "
+                            "(default text)")
+    graph.add_argument("--expand", action="store_true",
+                       help="show each action's hidden services and topics (default: one action vertex)")
+    graph.add_argument("--output", default=None, metavar="FILE", help="where a png or svg drawing goes")
+    graph.add_argument("--at", type=_instant, default=None, metavar="SECONDS",
+                       help="for a trace: the graph at that simulated time (default: everything the run made)")
+    graph.add_argument("--until", type=_seconds, default=None, metavar="SECONDS",
+                       help="how long to run a scenario first (default: the scenario's own)")
     launch = sub.add_parser("launch", help="run unmodified rclpy programs together in simulated time",
                             description="Run each quoted command as its own simulated process, all from t=0; at "
                                         "--until the launch ends them as Ctrl-C would. Exit 0 when every program "
@@ -212,11 +232,7 @@ def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "run":
         return _run(args)
     if args.command == "graph":
-        from graphsim.observe.graph import render
-
-        result = sc.run_scenario(args.name, dict(args.param), until=args.until, trace="stats")
-        print(render(result.world, args.format))
-        return 0
+        return _graph(args)
     if args.command == "replay":
         from graphsim.tools.replay import replay
 
@@ -370,6 +386,27 @@ def _print_account(stats: Any, story: list[str]) -> None:
         print("\nWhat happened:")
         for line in story:
             print(f"  - {line}")
+
+
+def _graph(args: argparse.Namespace) -> int:
+    from graphsim.observe.graph import from_trace_events, render, to_networkx
+    from graphsim.tools import scenario as sc
+
+    if os.path.isfile(args.name) and args.name not in sc.scenario_names():
+        from graphsim.observe.trace import TraceReader
+
+        if args.param:
+            raise GraphsimError(f"-p sets a scenario's parameters; {args.name} is a trace, which has its own")
+        at_ns = None if args.at is None else round(args.at * 1e9)
+        with TraceReader(args.name, strict_end=False) as reader:
+            graph = from_trace_events((event for _, _, event in reader), expand=args.expand, at_ns=at_ns)
+    else:
+        if args.at is not None:
+            raise GraphsimError("--at picks an instant of a trace; for a scenario use --until")
+        result = sc.run_scenario(args.name, dict(args.param), until=args.until, trace="stats")
+        graph = to_networkx(result.world, expand=args.expand)
+    print(render(graph, args.format, output=args.output))
+    return 0
 
 
 def _launch(args: argparse.Namespace) -> int:
