@@ -383,5 +383,10 @@ def _account(world: World, recorder: Any) -> tuple[Any, list[str]]:
     """The world's statistics and what happened in words, taken before the world closes."""
     from graphsim.tools.explain import INFRASTRUCTURE_TOPICS, explain_run
 
+    from graphsim.tools.lint import lint_world, queueing
+
     kept = recorder if recorder is not None and recorder.keeps_events else None
-    return world.statistics(), explain_run(world, kept, skip_topics=INFRASTRUCTURE_TOPICS)
+    story = [f"lint {item.line()}" for item in lint_world(world)]
+    story += explain_run(world, kept, skip_topics=INFRASTRUCTURE_TOPICS)
+    story += [model.line() for model in queueing(world, world.now)]
+    return world.statistics(), story

@@ -92,8 +92,13 @@ def compile_cost(cost: CostSpec, *, what: str, rng: Callable[[], random.Random])
         return 0
     if isinstance(cost, Distribution):
         draw = cost.sampler(rng())
-        # Exponential and Normal draws are unbounded: clamp to simulated time's range.
-        return lambda _msg: round(min(draw(), MAX_SECONDS) * NS_PER_S)
+
+        def sample(_msg: Any) -> int:
+            # Exponential and Normal draws are unbounded: clamp to simulated time's range.
+            return round(min(draw(), MAX_SECONDS) * NS_PER_S)
+
+        sample.distribution = cost  # type: ignore[attr-defined]  # what the lints' queueing model reads
+        return sample
     if isinstance(cost, (int, float)) and not isinstance(cost, bool):
         return seconds_to_ns(cost, what=f"cost of {what}")
     if callable(cost):

@@ -65,11 +65,11 @@ def to_networkx(world: World, *, expand: bool = False) -> nx.MultiDiGraph:
     for name, topic in world.topics.topics.items():
         for pub in topic.publishers:
             b.endpoint("publisher", pub.owner.fqn, name, topic.type_name, qos=pub.qos_profile.short(),
-                       matched=pub.get_subscription_count())
+                       matched=pub.get_subscription_count(), type=pub.type_name)
         for sub in topic.subscriptions:
             unmatched = sum(1 for p in topic.publishers for s, _ in p._incompatible if s is sub)
             b.endpoint("subscription", sub.owner.fqn, name, topic.type_name, qos=sub.qos_profile.short(),
-                       matched=sub.get_publisher_count(), unmatched=unmatched)
+                       matched=sub.get_publisher_count(), unmatched=unmatched, type=sub.type_name)
     for name, channel in world.services.requests.topics.items():
         for client in channel.publishers:
             b.endpoint("client", client.owner.fqn, name, channel.type_name)
@@ -104,7 +104,8 @@ def from_trace_events(events: Iterable[dict[str, Any]], *, expand: bool = False,
         what = e.get("what")
         name = entity.split(":", 1)[1] if ":" in entity else entity
         if what in ("publisher", "subscription"):
-            b.endpoint(what, node, name, e.get("type", "?"), qos=e.get("qos", "?"), matched=None)
+            b.endpoint(what, node, name, e.get("type", "?"), qos=e.get("qos", "?"), matched=None,
+                       type=e.get("type", "?"))
         elif what in ("service", "client"):
             b.endpoint("server" if what == "service" else "client", node, name, e.get("type", "?"))
         elif what in ("action_server", "action_client"):

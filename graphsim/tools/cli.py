@@ -126,6 +126,10 @@ def _parser() -> _Parser:
     launch.add_argument("--wall-timeout", type=_seconds_or_off, default=60.0, metavar="SECONDS",
                         help="stop the launch (exit 124) when a program stuck in pure Python keeps simulated time "
                              "from moving for this many wall seconds; 0 never does (default 60)")
+    lint = sub.add_parser("lint", help="what is probably wrong with a scenario's graph or a trace's (exit 1 if any)")
+    lint.add_argument("name", metavar="SOURCE", help="a scenario name, or a trace file written by run or launch")
+    lint.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE",
+                      help="a scenario parameter (default: the scenario's own)")
     replay = sub.add_parser("replay", help="re-run a trace's scenario or programs and compare (exit 0 identical, "
                                            "1 diverged)")
     replay.add_argument("file")
@@ -233,6 +237,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _run(args)
     if args.command == "graph":
         return _graph(args)
+    if args.command == "lint":
+        return _lint(args)
     if args.command == "replay":
         from graphsim.tools.replay import replay
 
@@ -254,12 +260,16 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.trace is not None and not args.trace:
         raise GraphsimError("--trace needs a file name, got ''; e.g. --trace run.jsonl")
+    from graphsim.tools.lint import lint_world, queueing
+
     result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until)
     if args.trace:
         result.write_trace(args.trace)
     story = explain_run(result.world, result.trace)
     if result.scenario.explain is not None:
         story += result.scenario.explain(result)
+    result.lints = [item.line() for item in lint_world(result.world)]
+    story += [model.line() for model in queueing(result.world, result.until)]
     if args.json:
         print(json.dumps(_run_json(result, story), sort_keys=True))
     else:
@@ -303,6 +313,7 @@ def _run_json(result: Any, story: list[str]) -> dict[str, Any]:
             for c in stats.clients
         ],
         "explanations": story,
+        "lints": result.lints,
     }
 
 
@@ -320,6 +331,11 @@ def _print_human(result: Any, story: list[str]) -> None:
     print(f"{result.scenario.name} (seed {result.seed}, until {result.until:g} s; {params})")
     print(result.scenario.description.strip().splitlines()[0])
     print()
+    if result.lints:
+        print("Lints:")
+        for line in result.lints:
+            print(f"  - {line}")
+        print()
     _print_account(result.statistics, story)
     print("\nChecks:")
     for name, ok in result.checks.items():
@@ -386,6 +402,31 @@ def _print_account(stats: Any, story: list[str]) -> None:
         print("\nWhat happened:")
         for line in story:
             print(f"  - {line}")
+
+
+def _lint(args: argparse.Namespace) -> int:
+    from graphsim.observe.graph import from_trace_events
+    from graphsim.tools import scenario as sc
+    from graphsim.tools.lint import lint_graph, lint_world
+
+    if os.path.isfile(args.name) and args.name not in sc.scenario_names():
+        from graphsim.observe.trace import TraceReader
+
+        if args.param:
+            raise GraphsimError(f"-p sets a scenario's parameters; {args.name} is a trace, which has its own")
+        with TraceReader(args.name, strict_end=False) as reader:
+            events = [event for _, _, event in reader if event.get("kind") == "create"]
+        creates = [e["node"] for e in events if e.get("what") == "node"]
+        lints = lint_graph(from_trace_events(events), creates)
+    else:
+        world = sc.build_scenario(args.name, dict(args.param))  # as it stands before it runs
+        lints = lint_world(world)
+        world.close()
+    for item in lints:
+        print(item.line())
+    if not lints:
+        print(f"{args.name}: nothing to say")
+    return 1 if lints else 0
 
 
 def _graph(args: argparse.Namespace) -> int:

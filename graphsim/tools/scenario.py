@@ -125,6 +125,7 @@ class ScenarioResult:
     built: Any
     statistics: WorldStatistics
     checks: dict[str, bool] = field(default_factory=dict)
+    lints: list[str] = field(default_factory=list)  # graphsim.tools.lint's, when the command line asks
 
     @property
     def ok(self) -> bool:
@@ -186,6 +187,14 @@ def load_scenario(name: str) -> Scenario:
         module=module,
         concept=CONCEPT_OF.get(name, "Other"),
     )
+
+
+def build_scenario(scenario: str | Scenario, params: Mapping[str, Any] | None = None, *, seed: int = 0) -> World:
+    """A scenario's World as built, before it runs (what the lints look at)."""
+    sc = load_scenario(scenario) if isinstance(scenario, str) else scenario
+    world = World(seed=seed)
+    sc.build(world, **sc.resolve_params(params or {}))
+    return world
 
 
 def run_scenario(
