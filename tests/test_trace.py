@@ -173,3 +173,18 @@ def test_each_queue_full_drop_names_the_sample_that_evicted_it():  # the drop le
         assert drop["by_n"] > drop["n"] and drop["by_pub"] == drop["pub"]  # a newer sample of the same writer
         # the evicting sample is delivered at the same instant, right after the drop
         assert any(d["t"] == drop["t"] and d["n"] == drop["by_n"] for d in delivers)
+
+
+def test_a_timeline_draws_publishes_takes_drops_and_busy_callbacks():
+    from graphsim.observe.timeline import timeline
+    from graphsim.tools.scenario import run_scenario
+
+    result = run_scenario("slow-subscriber")
+    lines = timeline(result.trace.events(), round(result.until * 1e9), width=100)
+    pub, sub, busy = (line.split("  ")[-1] for line in lines[1:4])
+    assert lines[1].startswith("/talker pub /chatter") and lines[2].startswith("/listener sub /chatter")
+    assert set(pub) == {"P"} and len(pub) == len(sub) == len(busy) <= 100
+    first_drop = sub.index("x")
+    assert "x" not in sub[:first_drop] and first_drop > 3  # the queue of 10 fills first (about 1.7 s)
+    assert set(busy) == {"#"}  # a 0.25 s callback per 0.1 s message: always busy
+    assert "x dropped" in lines[-1] and lines[-2].strip().startswith("one column = ")

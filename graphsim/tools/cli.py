@@ -91,6 +91,8 @@ def _parser() -> _Parser:
                      help="simulated seconds to run (default: the scenario's own)")
     run.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
     run.add_argument("--json", action="store_true", help="print one JSON object")
+    run.add_argument("--timeline", action="store_true",
+                     help="draw each publisher's and subscription's events across simulated time (terminal width)")
     graph = sub.add_parser("graph", help="show the computational graph of a scenario or of a trace (a launch's too)")
     graph.add_argument("name", metavar="SOURCE", help="a scenario name, or a trace file written by run or launch")
     graph.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE",
@@ -274,6 +276,16 @@ def _run(args: argparse.Namespace) -> int:
         print(json.dumps(_run_json(result, story), sort_keys=True))
     else:
         _print_human(result, story)
+        if args.timeline:
+            import shutil
+
+            from graphsim.observe.timeline import timeline
+
+            assert result.trace is not None
+            print()
+            for line in timeline(result.trace.events(), round(result.until * 1e9),
+                                 width=shutil.get_terminal_size((100, 24)).columns):
+                print(line)
     return 0 if result.ok else 1  # a failed check fails the command
 
 
