@@ -221,3 +221,24 @@ def test_graph_of_a_launch_trace_at_an_instant_and_drawn(tmp_path, monkeypatch, 
     assert b"<svg" in (tmp_path / "g.svg").read_bytes()
     assert main(["graph", "t.jsonl", "-p", "x=1"]) == 2
     assert main(["graph", "greeting", "--at", "1"]) == 2
+
+
+def test_explain_tells_a_traces_story_with_runs_numbers(tmp_path, monkeypatch, capsys):
+    from graphsim.tools.scenario import run_scenario
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "slow-subscriber", "--trace", "s.jsonl"]) == 0
+    capsys.readouterr()
+    stats = run_scenario("slow-subscriber").statistics.subscription("/listener", "/chatter")
+    assert main(["explain", "s.jsonl", "--timeline"]) == 0
+    out = capsys.readouterr().out
+    row = next(line for line in out.splitlines() if line.startswith("/listener"))
+    assert row.split()[:6] == ["/listener", "/chatter", str(stats.received), str(stats.taken), str(stats.dropped),
+                               str(stats.high_water)]
+    assert row.split()[6] == f"{stats.latency_p50_ns / 1e6:.1f}/{stats.latency_p99_ns / 1e6:.1f}"
+    assert "/listener lost 49 of 99 messages on /chatter: its KEEP_LAST(10) history was full" in out
+    assert "/listener sub /chatter" in out  # the timeline
+    assert main(["run", "server-gone", "--trace", "g.jsonl"]) == 0
+    capsys.readouterr()
+    assert main(["explain", "g.jsonl"]) == 0
+    assert "/flaky_server crashed at t=0.5 s" in capsys.readouterr().out

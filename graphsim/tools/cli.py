@@ -128,6 +128,9 @@ def _parser() -> _Parser:
     launch.add_argument("--wall-timeout", type=_seconds_or_off, default=60.0, metavar="SECONDS",
                         help="stop the launch (exit 124) when a program stuck in pure Python keeps simulated time "
                              "from moving for this many wall seconds; 0 never does (default 60)")
+    explain = sub.add_parser("explain", help="what a trace (of a launch or a run) says happened")
+    explain.add_argument("file", metavar="TRACE")
+    explain.add_argument("--timeline", action="store_true", help="also draw its timeline (see run --timeline)")
     lint = sub.add_parser("lint", help="what is probably wrong with a scenario's graph or a trace's (exit 1 if any)")
     lint.add_argument("name", metavar="SOURCE", help="a scenario name, or a trace file written by run or launch")
     lint.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE",
@@ -241,6 +244,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _graph(args)
     if args.command == "lint":
         return _lint(args)
+    if args.command == "explain":
+        return _explain(args)
     if args.command == "replay":
         from graphsim.tools.replay import replay
 
@@ -414,6 +419,46 @@ def _print_account(stats: Any, story: list[str]) -> None:
         print("\nWhat happened:")
         for line in story:
             print(f"  - {line}")
+
+
+def _explain(args: argparse.Namespace) -> int:
+    import shutil
+
+    from graphsim.observe.timeline import timeline
+    from graphsim.observe.trace import TraceReader
+    from graphsim.tools.explain_trace import account
+
+    with TraceReader(args.file, strict_end=False) as reader:
+        header = reader.header
+        result = account(event for _, _, event in reader)
+    what = header.get("scenario") or ", ".join(
+        p["command"] if isinstance(p, dict) else str(p) for p in header.get("programs") or []) or "a run"
+    print(f"{args.file}: {what} (seed {header.get('seed')}, until {header.get('until')} s)\n")
+    rows = [["topic", "type", "pubs", "subs", "published", "dropped", "reasons"]]
+    for name, t in result.topics.items():
+        reasons = " ".join(f"{k}={v}" for k, v in t.dropped.items()) or "-"
+        rows.append([name, t.type, str(t.publishers), str(t.subscriptions), str(t.published),
+                     str(sum(t.dropped.values())), reasons])
+    print(_table(rows) if len(rows) > 1 else "(no topics)")
+    if result.subscriptions:
+        print()
+        rows = [["subscriber", "topic", "received", "taken", "dropped", "max queue", "latency p50/p99 ms"]]
+        for s in result.subscriptions:
+            rows.append([s.node, s.topic, str(s.received), str(s.taken), str(sum(s.dropped.values())),
+                         str(s.high_water), f"{_ms(s.latencies.quantile(50))}/{_ms(s.latencies.quantile(99))}"])
+        print(_table(rows))
+    if result.story:
+        print("\nWhat happened:")
+        for line in result.story:
+            print(f"  - {line}")
+    if args.timeline:
+        print()
+        with TraceReader(args.file, strict_end=False) as reader:
+            until_ns = round(float(header.get("until") or result.until_ns / 1e9) * 1e9)
+            for line in timeline((event for _, _, event in reader), until_ns,
+                                 width=shutil.get_terminal_size((100, 24)).columns):
+                print(line)
+    return 0
 
 
 def _lint(args: argparse.Namespace) -> int:
