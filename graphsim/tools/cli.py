@@ -128,6 +128,22 @@ def _parser() -> _Parser:
     launch.add_argument("--wall-timeout", type=_seconds_or_off, default=60.0, metavar="SECONDS",
                         help="stop the launch (exit 124) when a program stuck in pure Python keeps simulated time "
                              "from moving for this many wall seconds; 0 never does (default 60)")
+    ros2 = sub.add_parser("ros2", help="ros2cli's introspection verbs over a scenario or a trace",
+                          description="node list|info NODE, topic list|info TOPIC, service list|type SERVICE, "
+                                      "action list|info ACTION, interface show TYPE; in ros2cli's formats")
+    ros2.add_argument("name", metavar="SOURCE", help="a scenario name, or a trace file written by run or launch")
+    ros2.add_argument("verb", choices=("node", "topic", "service", "action", "interface"))
+    ros2.add_argument("sub", metavar="COMMAND", help="list, info, type or show")
+    ros2.add_argument("target", nargs="?", metavar="NAME", help="the node, topic, service, action or type")
+    ros2.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE",
+                      help="a scenario parameter (default: the scenario's own)")
+    ros2.add_argument("--at", type=_instant, default=None, metavar="SECONDS",
+                      help="the graph at that simulated time (default: a scenario at its end, a trace all of it)")
+    ros2.add_argument("-t", "--show-types", action="store_true", help="list: add each one's type")
+    ros2.add_argument("-v", "--verbose", action="store_true", help="topic info: every endpoint and its QoS")
+    ros2.add_argument("-a", "--all", "--include-hidden-topics", "--include-hidden-services", "--include-hidden",
+                      dest="include_hidden", action="store_true",
+                      help="include hidden names (a token starting with '_'), as ros2cli's --include-hidden-*")
     explain = sub.add_parser("explain", help="what a trace (of a launch or a run) says happened")
     explain.add_argument("file", metavar="TRACE")
     explain.add_argument("--timeline", action="store_true", help="also draw its timeline (see run --timeline)")
@@ -246,6 +262,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _lint(args)
     if args.command == "explain":
         return _explain(args)
+    if args.command == "ros2":
+        return _ros2(args)
     if args.command == "replay":
         from graphsim.tools.replay import replay
 
@@ -419,6 +437,59 @@ def _print_account(stats: Any, story: list[str]) -> None:
         print("\nWhat happened:")
         for line in story:
             print(f"  - {line}")
+
+
+def _ros2(args: argparse.Namespace) -> int:
+    from graphsim.tools import ros2
+
+    verb, command, target = args.verb, args.sub, args.target
+    if verb == "interface":
+        if command != "show" or not target:
+            raise GraphsimError("use: graphsim ros2 SOURCE interface show pkg/msg/Name")
+        _graph_of(args, expand=True)  # loads the source's types
+        lines = ros2.interface_show(target)
+    else:
+        g = _graph_of(args, expand=True)
+        table: dict[tuple[str, str], Any] = {
+            ("node", "list"): lambda: ros2.node_list(g, args.include_hidden),
+            ("node", "info"): lambda: ros2.node_info(g, _need(target, "node"), args.include_hidden),
+            ("topic", "list"): lambda: ros2.topic_list(g, args.show_types, args.include_hidden),
+            ("topic", "info"): lambda: ros2.topic_info(g, _need(target, "topic"), args.verbose),
+            ("service", "list"): lambda: ros2.service_list(g, args.show_types, args.include_hidden),
+            ("service", "type"): lambda: ros2.service_type(g, _need(target, "service")),
+            ("action", "list"): lambda: ros2.action_list(g, args.show_types),
+            ("action", "info"): lambda: ros2.action_info(g, _need(target, "action"), args.show_types),
+        }
+        if (verb, command) not in table:
+            known = ", ".join(f"{v} {c}" for v, c in table if v == verb)
+            raise GraphsimError(f"graphsim ros2 has no '{verb} {command}'; use {known}")
+        lines = table[(verb, command)]()
+    for line in lines:
+        print(line)
+    return 0
+
+
+def _need(target: str | None, what: str) -> str:
+    if not target:
+        raise GraphsimError(f"name the {what}: e.g. graphsim ros2 SOURCE {what} info /name")
+    return target
+
+
+def _graph_of(args: argparse.Namespace, *, expand: bool) -> Any:
+    """The graph of a scenario (run to --at, else its end) or a trace (at --at, else all of it)."""
+    from graphsim.observe.graph import from_trace_events, to_networkx
+    from graphsim.tools import scenario as sc
+
+    if os.path.isfile(args.name) and args.name not in sc.scenario_names():
+        from graphsim.observe.trace import TraceReader
+
+        if args.param:
+            raise GraphsimError(f"-p sets a scenario's parameters; {args.name} is a trace, which has its own")
+        at_ns = None if args.at is None else round(args.at * 1e9)
+        with TraceReader(args.name, strict_end=False) as reader:
+            return from_trace_events((event for _, _, event in reader), expand=expand, at_ns=at_ns)
+    result = sc.run_scenario(args.name, dict(args.param), until=args.at or None, trace="stats")
+    return to_networkx(result.world, expand=expand)
 
 
 def _explain(args: argparse.Namespace) -> int:

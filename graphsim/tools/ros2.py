@@ -1,0 +1,142 @@
+"""Layer 7: `graphsim ros2 SOURCE ...`: ros2cli's introspection verbs over a simulated graph, in its formats
+(ROS2-BEHAVIOUR H1-H7): node list/info, topic list/info, service list/type, action list/info, interface show.
+
+SOURCE is a scenario (run to --at, or to its end) or a trace (`--at`: the graph at that instant). Hidden
+names (a token starting with `_`, e.g. an action's `/_action/` topics) are left out unless asked for, as
+ros2cli does.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from graphsim.errors import GraphsimError
+
+
+def _hidden(name: str) -> bool:
+    return any(token.startswith("_") for token in name.split("/") if token)
+
+
+def _vertices(g: Any, kind: str, include_hidden: bool) -> list[str]:
+    return sorted(n for n, d in g.nodes(data=True) if d["kind"] == kind and (include_hidden or not _hidden(n)))
+
+
+def _split(fqn: str) -> tuple[str, str]:
+    ns, _, name = fqn.rpartition("/")
+    return name, ns or "/"
+
+
+def node_list(g: Any, include_hidden: bool = False) -> list[str]:
+    return _vertices(g, "node", include_hidden)
+
+
+def topic_list(g: Any, show_types: bool = False, include_hidden: bool = False) -> list[str]:
+    return [f"{n} [{g.nodes[n]['type']}]" if show_types else n for n in _vertices(g, "topic", include_hidden)]
+
+
+def service_list(g: Any, show_types: bool = False, include_hidden: bool = False) -> list[str]:
+    return [f"{n} [{g.nodes[n]['type']}]" if show_types else n for n in _vertices(g, "service", include_hidden)]
+
+
+def action_list(g: Any, show_types: bool = False) -> list[str]:
+    return [f"{n} [{g.nodes[n]['type']}]" if show_types else n for n in _vertices(g, "action", True)]
+
+
+def _require(g: Any, name: str, kind: str) -> None:
+    if name not in g or g.nodes[name]["kind"] != kind:
+        known = ", ".join(_vertices(g, kind, True)) or "none"
+        raise GraphsimError(f"unknown {kind} {name!r}; the {kind}s are: {known}")
+
+
+def _qos_lines(text: str) -> list[str]:
+    words = text.split()
+    depth = re.match(r"KEEP_LAST\((\d+)\)", words[0]) if words else None
+    history = f"KEEP_LAST ({depth.group(1)})" if depth else (words[0] if words else "UNKNOWN")
+    extra = dict(w.split("=", 1) for w in words[3:] if "=" in w)
+    return ["QoS profile:", f"  Reliability: {words[1] if len(words) > 1 else 'UNKNOWN'}",
+            f"  History (Depth): {history}", f"  Durability: {words[2] if len(words) > 2 else 'UNKNOWN'}",
+            f"  Lifespan: {extra.get('lifespan', 'Infinite')}", f"  Deadline: {extra.get('deadline', 'Infinite')}",
+            "  Liveliness: AUTOMATIC", "  Liveliness lease duration: Infinite"]
+
+
+def topic_info(g: Any, topic: str, verbose: bool = False) -> list[str]:
+    _require(g, topic, "topic")
+    pubs = [(a, e) for a, _, e in g.in_edges(topic, data=True)]
+    subs = [(b, e) for _, b, e in g.out_edges(topic, data=True)]
+    out = [f"Type: {g.nodes[topic]['type']}"]
+    if not verbose:
+        return [*out, f"Publisher count: {len(pubs)}", f"Subscription count: {len(subs)}"]
+    for title, ends, role in (("Publisher", pubs, "PUBLISHER"), ("Subscription", subs, "SUBSCRIPTION")):
+        out += ["", f"{title} count: {len(ends)}"]
+        for node, e in ends:
+            name, ns = _split(node)
+            out += ["", f"Node name: {name}", f"Node namespace: {ns}", f"Topic type: {e.get('type', '?')}",
+                    f"Endpoint type: {role}", *_qos_lines(e.get("qos", ""))]
+    return out
+
+
+def node_info(g: Any, node: str, include_hidden: bool = False) -> list[str]:
+    _require(g, node, "node")
+
+    def ends(kind: str, outgoing: bool) -> list[str]:
+        edges = g.out_edges(node, data=True) if outgoing else g.in_edges(node, data=True)
+        names = sorted({(b if outgoing else a) for a, b, e in edges if e["kind"] == kind})
+        return [f"    {n}: {g.nodes[n]['type']}" for n in names if include_hidden or not _hidden(n)]
+
+    out = [node]
+    for title, kind, outgoing in (("Subscribers", "subscription", False), ("Publishers", "publisher", True),
+                                  ("Service Servers", "server", False), ("Service Clients", "client", True),
+                                  ("Action Servers", "action_server", False),
+                                  ("Action Clients", "action_client", True)):
+        out.append(f"  {title}:")
+        out += ends(kind, outgoing)
+    return out
+
+
+def service_type(g: Any, service: str) -> list[str]:
+    _require(g, service, "service")
+    return [g.nodes[service]["type"]]
+
+
+def action_info(g: Any, action: str, show_types: bool = False) -> list[str]:
+    _require(g, action, "action")
+    clients = sorted(a for a, _, e in g.in_edges(action, data=True))
+    servers = sorted(b for _, b, e in g.out_edges(action, data=True))
+    kind = f" [{g.nodes[action]['type']}]" if show_types else ""
+    return [f"Action: {action}", f"Action clients: {len(clients)}", *(f"    {c}{kind}" for c in clients),
+            f"Action servers: {len(servers)}", *(f"    {s}{kind}" for s in servers)]
+
+
+def interface_show(type_name: str) -> list[str]:
+    """A message, service or action type's fields, as its interface file lists them."""
+    from graphsim.msgs import _REGISTRY, Message
+
+    def fields(cls: type[Message]) -> list[str]:
+        lines = []
+        for name in dir(cls):
+            value = getattr(cls, name)
+            if name.isupper() and isinstance(value, (int, float, str, bool)):
+                lines.append(f"{type(value).__name__} {name}={value!r}")
+        lines += [f"{_ros(t)} {n}" for n, t in cls._fields_and_field_types.items()]
+        return lines
+
+    if type_name in _REGISTRY:
+        return fields(_REGISTRY[type_name])
+    parts = {"srv": ("_Request", "_Response"), "action": ("_Goal", "_Result", "_Feedback")}
+    kind = type_name.split("/")[1] if type_name.count("/") == 2 else ""
+    if kind in parts and all(f"{type_name}{p}" in _REGISTRY for p in parts[kind]):
+        out: list[str] = []
+        for i, part in enumerate(parts[kind]):
+            if i:
+                out.append("---")
+            out += fields(_REGISTRY[f"{type_name}{part}"])
+        return out
+    raise GraphsimError(f"unknown interface {type_name!r}; give it as pkg/msg/Name, pkg/srv/Name or pkg/action/Name")
+
+
+def _ros(spec: str) -> str:
+    seq = re.match(r"^sequence<(.+?)(?:, ?(\d+))?>$", spec)
+    if seq:
+        return f"{seq.group(1)}[<={seq.group(2)}]" if seq.group(2) else f"{seq.group(1)}[]"
+    return spec

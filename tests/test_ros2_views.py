@@ -1,0 +1,69 @@
+"""graphsim ros2 ...: ros2cli's introspection verbs in its formats (ROS2-BEHAVIOUR H1-H7)."""
+
+import pytest
+
+from graphsim.tools.cli import main
+
+
+def lines(capsys, *args):
+    assert main(["ros2", *args]) == 0
+    return capsys.readouterr().out.splitlines()
+
+
+def test_node_topic_service_and_action_lists(capsys):  # ROS2-BEHAVIOUR H1, H2, H5, H6
+    assert lines(capsys, "fibonacci", "node", "list") == ["/fibonacci_action_server", "/fibonacci_client"]
+    assert lines(capsys, "fibonacci", "topic", "list") == []  # an action's topics are hidden
+    assert lines(capsys, "fibonacci", "topic", "list", "-t", "--include-hidden-topics") == [
+        "/fibonacci/_action/feedback [action_tutorials_interfaces/action/Fibonacci_FeedbackMessage]",
+        "/fibonacci/_action/status [action_msgs/msg/GoalStatusArray]"]
+    assert lines(capsys, "fibonacci", "action", "list", "-t") == [
+        "/fibonacci [action_tutorials_interfaces/action/Fibonacci]"]
+    assert lines(capsys, "add-two-ints", "service", "list", "-t") == [
+        "/add_two_ints [example_interfaces/srv/AddTwoInts]"]
+    assert lines(capsys, "add-two-ints", "service", "type", "/add_two_ints") == ["example_interfaces/srv/AddTwoInts"]
+
+
+def test_infos_in_ros2clis_layout(capsys):  # ROS2-BEHAVIOUR H3, H6, H7
+    assert lines(capsys, "greeting", "topic", "info", "/greetings") == [
+        "Type: std_msgs/msg/String", "Publisher count: 1", "Subscription count: 1"]
+    verbose = lines(capsys, "greeting", "topic", "info", "/greetings", "-v")
+    assert verbose[:10] == ["Type: std_msgs/msg/String", "", "Publisher count: 1", "", "Node name: greeting_publisher",
+                            "Node namespace: /", "Topic type: std_msgs/msg/String", "Endpoint type: PUBLISHER",
+                            "QoS profile:", "  Reliability: RELIABLE"]
+    assert "  History (Depth): KEEP_LAST (10)" in verbose and "Subscription count: 1" in verbose
+    assert lines(capsys, "fibonacci", "action", "info", "/fibonacci") == [
+        "Action: /fibonacci", "Action clients: 1", "    /fibonacci_client", "Action servers: 1",
+        "    /fibonacci_action_server"]
+    info = lines(capsys, "greeting", "node", "info", "/greeting_publisher")
+    assert info[0] == "/greeting_publisher" and "    /greetings: std_msgs/msg/String" in info
+    assert [line for line in info if line.startswith("  ") and line.endswith(":")] == [
+        "  Subscribers:", "  Publishers:", "  Service Servers:", "  Service Clients:", "  Action Servers:",
+        "  Action Clients:"]
+    assert lines(capsys, "add-two-ints", "interface", "show", "example_interfaces/srv/AddTwoInts") == [
+        "int64 a", "int64 b", "---", "int64 sum"]
+
+
+def test_ros2_views_of_a_launch_trace_at_an_instant(tmp_path, monkeypatch, capsys):
+    import shutil
+    from pathlib import Path
+
+    seed = Path(__file__).parent / "programs" / "seed"
+    shutil.copy(seed / "greeting_publisher.py", tmp_path)
+    monkeypatch.chdir(tmp_path)
+    assert main(["launch", "--quiet", "--until", "2", "--trace", "t.jsonl", "greeting_publisher.py"]) == 0
+    capsys.readouterr()
+    assert lines(capsys, "t.jsonl", "node", "list") == ["/greeting_publisher"]
+    topics = lines(capsys, "t.jsonl", "topic", "list")
+    assert topics == ["/greetings", "/parameter_events", "/rosout"]  # ros2 topic list shows ROS's own too
+    assert "/greeting_publisher/get_parameters" in lines(capsys, "t.jsonl", "service", "list")
+
+
+@pytest.mark.parametrize("args, words", [
+    (["greeting", "topic", "info", "/nope"], "unknown topic '/nope'; the topics are: /greetings"),
+    (["greeting", "topic", "echo"], "has no 'topic echo'"),
+    (["greeting", "node", "info"], "name the node"),
+    (["greeting", "interface", "show", "no/msg/Such"], "unknown interface 'no/msg/Such'"),
+])
+def test_bad_ros2_requests_say_what_to_do(capsys, args, words):
+    assert main(["ros2", *args]) == 2
+    assert words in capsys.readouterr().err
