@@ -147,6 +147,8 @@ class Node:
         self._order: tuple[tuple[Any, ...], tuple[Any, ...]] | None = None  # see _dispatch_order
         self._ids: dict[str, int] = {}
         self._parameters = ParameterStore(self._fqn, now=lambda: self._clock.now().to_msg())
+        if self._kernel.tracing:
+            self._parameters.trace = self._trace_parameter
         self._rosout: Publisher | None = None
 
     # -- identity --------------------------------------------------------------------
@@ -175,6 +177,16 @@ class Node:
     def resolve_topic_name(self, topic: str, *, only_expand: bool = False, what: str = "topic name") -> str:
         fqn = expand_topic_name(topic, self._node_name, self._node_namespace, what=what)
         return fqn if only_expand or not self._remap else self._remap.apply(fqn, self._node_name, self._node_namespace)
+
+    def _trace_parameter(self, change: str, param: Parameter) -> None:
+        """A parameter's declare, set or delete, as a trace event (what `graphsim ros2 ... param` reads)."""
+        value = param.value
+        if isinstance(value, (bytes, bytearray)):
+            value = list(value)
+        elif isinstance(value, (list, tuple)):
+            value = [v[0] if isinstance(v, bytes) else v for v in value]
+        self._kernel.emit("param", self._fqn, f"param:{param.name}", "change", change,
+                          "type", param.type_.name, "value", value)
 
     def resolve_service_name(self, service: str, *, only_expand: bool = False) -> str:
         return self.resolve_topic_name(service, only_expand=only_expand, what="service name")

@@ -67,3 +67,22 @@ def test_ros2_views_of_a_launch_trace_at_an_instant(tmp_path, monkeypatch, capsy
 def test_bad_ros2_requests_say_what_to_do(capsys, args, words):
     assert main(["ros2", *args]) == 2
     assert words in capsys.readouterr().err
+
+
+def test_param_views_from_the_trace_at_any_instant(capsys):  # ROS2-BEHAVIOUR G4, traced
+    assert lines(capsys, "parameter-tuning", "param", "list", "/controller") == [
+        "  gain", "  start_type_description_service", "  use_sim_time"]
+    assert lines(capsys, "parameter-tuning", "param", "get", "/controller", "gain") == ["Double value is: 2.5"]
+    assert lines(capsys, "parameter-tuning", "param", "get", "/controller", "gain", "--at", "1") == [
+        "Double value is: 1.0"]  # before the operator changed it
+    assert lines(capsys, "parameter-tuning", "param", "get", "/controller", "use_sim_time") == [
+        "Boolean value is: False"]
+    dump = lines(capsys, "parameter-tuning", "param", "dump", "/controller")
+    assert dump[:3] == ["/controller:", "  ros__parameters:", "    gain: 2.5"]
+
+
+def test_topic_hz_over_simulated_time(capsys):  # ROS2-BEHAVIOUR H4
+    assert lines(capsys, "greeting", "topic", "hz", "/greetings") == [
+        "average rate: 1.000", "\tmin: 1.000s max: 1.000s std dev: 0.00000s window: 4"]
+    rate = lines(capsys, "slow-subscriber", "topic", "hz", "/chatter")
+    assert rate[0] == "average rate: 10.000"

@@ -26,7 +26,7 @@ GOLDEN = {
     "one-to-many": "066b6c56883d8db41b7106e0e8a436faaa403ab7d275dd97ae6e6a92d5e7d06b",
     "many-to-one": "9a2d8e2b855cfbac979e4f2492cb0081fc9d503e92821ca75f91cfe972acb441",
     "sync-call-deadlock": "185c7a655e899a9c2692ef9660269c6bc8c629797ffc49684337789e154b774a",
-    "parameter-tuning": "bdb2e16077c4b31a48e08804f2609d7a7c29919350f189391b1c524d04d965da",
+    "parameter-tuning": "41ea9fc9fba84915a857203b8179fc18c8d1595f9d356b8863482a943f57ad89",
     "service-vs-action": "a0fbd9fab53303f5d336b0af3abf6778cb23b26d1745b2e9e811af0f6b8dfb5f",
     "action-anatomy": "8cab9c3210281cf5a7c1148b3740215135ee45dab472381734ad855d8a9599fc",
     "sensor-data-loss": "3f8bcdce29ac24b8f86325675443f64e23ea5999a7e56895fe09d63a73555863",

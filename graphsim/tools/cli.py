@@ -132,9 +132,10 @@ def _parser() -> _Parser:
                           description="node list|info NODE, topic list|info TOPIC, service list|type SERVICE, "
                                       "action list|info ACTION, interface show TYPE; in ros2cli's formats")
     ros2.add_argument("name", metavar="SOURCE", help="a scenario name, or a trace file written by run or launch")
-    ros2.add_argument("verb", choices=("node", "topic", "service", "action", "interface"))
-    ros2.add_argument("sub", metavar="COMMAND", help="list, info, type or show")
+    ros2.add_argument("verb", choices=("node", "topic", "service", "action", "interface", "param"))
+    ros2.add_argument("sub", metavar="COMMAND", help="list, info, type, show, hz, get or dump")
     ros2.add_argument("target", nargs="?", metavar="NAME", help="the node, topic, service, action or type")
+    ros2.add_argument("extra", nargs="?", metavar="PARAMETER", help="param get: the parameter's name")
     ros2.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE",
                       help="a scenario parameter (default: the scenario's own)")
     ros2.add_argument("--at", type=_instant, default=None, metavar="SECONDS",
@@ -443,13 +444,27 @@ def _ros2(args: argparse.Namespace) -> int:
     from graphsim.tools import ros2
 
     verb, command, target = args.verb, args.sub, args.target
+    events = _events_of(args)
     if verb == "interface":
         if command != "show" or not target:
             raise GraphsimError("use: graphsim ros2 SOURCE interface show pkg/msg/Name")
-        _graph_of(args, expand=True)  # loads the source's types
         lines = ros2.interface_show(target)
+    elif verb == "param":
+        params = ros2.parameters_from_events(events)
+        if command == "list":
+            lines = ros2.param_list(params, target)
+        elif command == "get":
+            lines = ros2.param_get(params, _need(target, "node"), _need(args.extra, "parameter"))
+        elif command == "dump":
+            lines = ros2.param_dump(params, _need(target, "node"))
+        else:
+            raise GraphsimError(f"graphsim ros2 has no 'param {command}'; use param list, param get, param dump")
+    elif (verb, command) == ("topic", "hz"):
+        lines = ros2.topic_hz(events, _need(target, "topic"))
     else:
-        g = _graph_of(args, expand=True)
+        from graphsim.observe.graph import from_trace_events
+
+        g = from_trace_events(events, expand=True)
         table: dict[tuple[str, str], Any] = {
             ("node", "list"): lambda: ros2.node_list(g, args.include_hidden),
             ("node", "info"): lambda: ros2.node_info(g, _need(target, "node"), args.include_hidden),
@@ -475,21 +490,21 @@ def _need(target: str | None, what: str) -> str:
     return target
 
 
-def _graph_of(args: argparse.Namespace, *, expand: bool) -> Any:
-    """The graph of a scenario (run to --at, else its end) or a trace (at --at, else all of it)."""
-    from graphsim.observe.graph import from_trace_events, to_networkx
+def _events_of(args: argparse.Namespace) -> list[dict[str, Any]]:
+    """A trace's events up to --at (all without it), or those of a scenario run to --at (else its end)."""
     from graphsim.tools import scenario as sc
 
+    at_ns = None if args.at is None else round(args.at * 1e9)
     if os.path.isfile(args.name) and args.name not in sc.scenario_names():
         from graphsim.observe.trace import TraceReader
 
         if args.param:
             raise GraphsimError(f"-p sets a scenario's parameters; {args.name} is a trace, which has its own")
-        at_ns = None if args.at is None else round(args.at * 1e9)
         with TraceReader(args.name, strict_end=False) as reader:
-            return from_trace_events((event for _, _, event in reader), expand=expand, at_ns=at_ns)
-    result = sc.run_scenario(args.name, dict(args.param), until=args.at or None, trace="stats")
-    return to_networkx(result.world, expand=expand)
+            return [event for _, _, event in reader if at_ns is None or event["t"] <= at_ns]
+    result = sc.run_scenario(args.name, dict(args.param), until=args.at or None)
+    assert result.trace is not None
+    return result.trace.events()
 
 
 def _explain(args: argparse.Namespace) -> int:

@@ -140,3 +140,83 @@ def _ros(spec: str) -> str:
     if seq:
         return f"{seq.group(1)}[<={seq.group(2)}]" if seq.group(2) else f"{seq.group(1)}[]"
     return spec
+
+
+def parameters_from_events(events: Any, at_ns: int | None = None) -> dict[str, dict[str, tuple[str, Any]]]:
+    """Each node's parameters (name -> (type, value)) from a trace's `param` events, at `at_ns` if given."""
+    nodes: dict[str, dict[str, tuple[str, Any]]] = {}
+    for e in events:
+        if at_ns is not None and e.get("t", 0) > at_ns:
+            break
+        if e.get("kind") == "create" and e.get("what") == "node":
+            nodes.setdefault(e["node"], {})
+        elif e.get("kind") == "param":
+            name = e["entity"].split(":", 1)[1]
+            if e.get("change") == "deleted":
+                nodes.get(e["node"], {}).pop(name, None)
+            else:
+                nodes.setdefault(e["node"], {})[name] = (e.get("type", "NOT_SET"), e.get("value"))
+    return nodes
+
+
+def param_list(params: dict[str, dict[str, tuple[str, Any]]], node: str | None = None) -> list[str]:
+    if node is not None:
+        _require_node(params, node)
+        return [f"  {name}" for name in sorted(params[node])]
+    out = []
+    for fqn in sorted(params):
+        out.append(f"{fqn}:")
+        out += [f"  {name}" for name in sorted(params[fqn])]
+    return out
+
+
+_TYPE_WORDS = {"BOOL": "Boolean", "INTEGER": "Integer", "DOUBLE": "Double", "STRING": "String",
+               "BYTE_ARRAY": "Byte values", "BOOL_ARRAY": "Boolean values", "INTEGER_ARRAY": "Integer values",
+               "DOUBLE_ARRAY": "Double values", "STRING_ARRAY": "String values"}
+
+
+def param_get(params: dict[str, dict[str, tuple[str, Any]]], node: str, name: str) -> list[str]:
+    """ros2 param get's words: 'Double value is: 2.5'."""
+    _require_node(params, node)
+    if name not in params[node]:
+        return ["Parameter not set."]
+    kind, value = params[node][name]
+    if kind == "BOOL":
+        value = "True" if value else "False"
+    words = _TYPE_WORDS.get(kind)
+    if words is None:
+        return ["Parameter not set."]
+    return [f"{words} {'value is' if not kind.endswith('ARRAY') else 'are'}: {value}"]
+
+
+def param_dump(params: dict[str, dict[str, tuple[str, Any]]], node: str) -> list[str]:
+    """The node's parameters as a parameter file (rcl's layout), loadable with --params-file."""
+    import yaml
+
+    _require_node(params, node)
+    body = {node: {"ros__parameters": {name: value for name, (_, value) in sorted(params[node].items())}}}
+    text: str = yaml.safe_dump(body, default_flow_style=False, sort_keys=False)
+    return text.rstrip("\n").splitlines()
+
+
+def _require_node(params: dict[str, Any], node: str) -> None:
+    if node not in params:
+        raise GraphsimError(f"unknown node {node!r}; the nodes are: {', '.join(sorted(params)) or 'none'}")
+
+
+def topic_hz(events: Any, topic: str, window: int = 10_000) -> list[str]:
+    """ros2 topic hz's figures over the topic's last `window` publishes, in simulated time."""
+    import statistics
+    from collections import deque
+
+    times: deque[int] = deque(maxlen=window + 1)
+    for e in events:
+        if e.get("kind") == "publish" and e.get("entity") == f"pub:{topic}":
+            times.append(e["t"])
+    if len(times) < 2:
+        return [f"no new messages on {topic}: fewer than two were published"]
+    gaps = [(b - a) / 1e9 for a, b in zip(times, list(times)[1:], strict=False)]
+    mean = statistics.fmean(gaps)
+    std = statistics.pstdev(gaps)
+    return [f"average rate: {1 / mean:.3f}" if mean else "average rate: inf",
+            f"\tmin: {min(gaps):.3f}s max: {max(gaps):.3f}s std dev: {std:.5f}s window: {len(gaps)}"]

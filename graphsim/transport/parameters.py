@@ -277,8 +277,10 @@ class ParameterStore:
             raise ParameterNotDeclaredException(name)
         if self._descriptors[name].read_only:
             raise ParameterImmutableException(f"parameter {name!r} is read-only and cannot be undeclared")
-        del self._values[name]
+        param = self._values.pop(name)
         del self._descriptors[name]
+        if self.trace is not None:
+            self.trace("deleted", param)
 
     # -- reading -------------------------------------------------------------------------
     def has(self, name: str) -> bool:
@@ -435,8 +437,15 @@ class ParameterStore:
                 return _result(False, reason)
         return _result(True)
 
+    # Set by the node when its world traces: (change, parameter) for every declare, set and delete.
+    trace: Callable[[str, Parameter], None] | None = None
+
     def _event(self, *, new: Sequence[Parameter] = (), changed: Sequence[Parameter] = (),
                deleted: Sequence[Parameter] = ()) -> None:
+        if self.trace is not None:
+            for change, params in (("new", new), ("changed", changed), ("deleted", deleted)):
+                for p in params:
+                    self.trace(change, p)
         if self._publish_event is None or not (new or changed or deleted):
             return
         self._publish_event(ParameterEvent(
