@@ -202,7 +202,7 @@ class Kernel:
 
     __slots__ = ("_callbacks", "_drivers", "_event", "_home", "_ids", "_instruments", "_left", "_spare", "_stop",
                  "_streams", "budget", "closed", "eid", "env", "now", "on_stuck", "queue", "seed", "sink", "soon",
-                 "threads", "tracing")
+                 "threads", "trace_messages", "tracing")
 
     def __init__(self, seed: int = 0, *, max_events_per_instant: int = 1_000_000) -> None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
@@ -229,6 +229,7 @@ class Kernel:
         self._ids: dict[str, int] = {}
         # Checked on the hot path before building an event; False = stats only.
         self.tracing = False
+        self.trace_messages = False  # publish events carry the message and its CDR size (World option)
         # Where a trace record [t, kind, node, entity, n, *fields] goes: emit() without the call, for the
         # hottest events (publish, deliver, take, drop, callback start and end). Valid while tracing.
         self.sink: Callable[[list[Any]], None] = self._record_all

@@ -60,8 +60,10 @@ class World:
         max_events_per_instant: int = 1_000_000,
         log_history: int | None = 1000,
         participant_lease: float = 20.0,
+        trace_messages: bool = False,
     ) -> None:
         self.kernel = Kernel(seed, max_events_per_instant=max_events_per_instant)
+        self.kernel.trace_messages = bool(trace_messages)  # publish events carry the message and its size
         self.kernel.on_stuck = self._stuck
         # How long after a node crashes its peers' discovery drops it (Fast DDS's participant lease, 20 s).
         self.participant_lease_ns = seconds_to_ns(participant_lease, what="participant_lease")

@@ -56,7 +56,7 @@ def test_run_json_contract(capsys, tmp_path):
     assert set(doc["topics"]["/scan"]) >= {"published", "sent", "received", "taken", "dropped", "dropped_by_reason"}
     assert doc["topics"]["/scan"]["dropped_by_reason"] == {"incompatible_qos": 9}
     assert all(doc["checks"].values())
-    assert trace.read_text().splitlines()[0].startswith('{"format": 2')
+    assert trace.read_text().splitlines()[0].startswith('{"format": 3')
 
 
 @pytest.mark.parametrize("args, fragment", [
@@ -158,7 +158,7 @@ def test_launch_help_documents_every_option_with_its_default():
 
     sub = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
     options = [a for a in sub.choices["launch"]._actions if a.option_strings and a.dest != "help"]
-    assert {a.dest for a in options} == {"until", "seed", "trace", "stdin", "quiet", "wall_timeout"}
+    assert {a.dest for a in options} == {"until", "seed", "trace", "stdin", "quiet", "trace_messages", "wall_timeout"}
     for action in options:
         assert action.help and "default" in action.help, action.dest
 

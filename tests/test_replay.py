@@ -33,7 +33,7 @@ def test_a_launch_trace_records_each_program_and_its_hash(tmp_path, monkeypatch,
     header = json.loads(trace.read_text().splitlines()[0])
     digest = hashlib.sha256((tmp_path / "talker.py").read_bytes()).hexdigest()
     assert header["programs"] == [{"command": "talker.py", "sha256": digest, "path": str(tmp_path / "talker.py")}]
-    assert header["format"] == 2
+    assert header["format"] == 3
 
 
 def test_replay_never_runs_what_the_trace_names_by_itself(tmp_path, monkeypatch, capsys):

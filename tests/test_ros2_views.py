@@ -60,7 +60,7 @@ def test_ros2_views_of_a_launch_trace_at_an_instant(tmp_path, monkeypatch, capsy
 
 @pytest.mark.parametrize("args, words", [
     (["greeting", "topic", "info", "/nope"], "unknown topic '/nope'; the topics are: /greetings"),
-    (["greeting", "topic", "echo"], "has no 'topic echo'"),
+    (["greeting", "topic", "pub"], "has no 'topic pub'"),
     (["greeting", "node", "info"], "name the node"),
     (["greeting", "interface", "show", "no/msg/Such"], "unknown interface 'no/msg/Such'"),
 ])
@@ -86,3 +86,53 @@ def test_topic_hz_over_simulated_time(capsys):  # ROS2-BEHAVIOUR H4
         "average rate: 1.000", "\tmin: 1.000s max: 1.000s std dev: 0.00000s window: 4"]
     rate = lines(capsys, "slow-subscriber", "topic", "hz", "/chatter")
     assert rate[0] == "average rate: 10.000"
+
+
+def test_echo_bw_and_delay_from_a_trace_with_messages(tmp_path, monkeypatch, capsys):  # ROS2-BEHAVIOUR H4
+    from graphsim import World
+    from graphsim.msgs.sensor_msgs import Imu
+    from graphsim.observe.trace import Recorder, read_jsonl
+
+    recorder = Recorder()
+    world = World(instruments=[recorder], trace_messages=True)
+    imu = world.create_node("imu")
+    pub = imu.create_publisher(Imu, "imu", 10)
+    imu.create_timer(0.5, lambda: pub.publish(Imu(header=_header(world))))
+    world.create_node("ekf").create_subscription(Imu, "imu", lambda m: None, 10)
+    world.set_link(topic="/imu", latency=0.02)
+    world.run(until=2.1)
+    path = tmp_path / "imu.jsonl"
+    recorder.write_jsonl(path, {"format": 3, "graphsim": "test", "scenario": None, "params": {}, "seed": 0,
+                                "until": 2.1})
+    assert read_jsonl(path)[0]["format"] == 3
+    echo = lines(capsys, str(path), "topic", "echo", "/imu", "--once", "--field", "header.stamp")
+    assert echo == ["sec: 0", "nanosec: 500000000", "---"]
+    assert lines(capsys, str(path), "topic", "delay", "/imu") == [
+        "average delay: 0.020", "\tmin: 0.020s max: 0.020s std dev: 0.00000s window: 4"]
+    bw = lines(capsys, str(path), "topic", "bw", "/imu")
+    assert bw[0].endswith("/s from 4 messages") and "Message size mean: " in bw[1]
+
+
+def _header(world):
+    from graphsim.msgs.std_msgs import Header
+
+    now = world.kernel.now
+    return Header(stamp=_stamp(now))
+
+
+def _stamp(ns):
+    from graphsim.msgs.builtin_interfaces import Time
+
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def test_echo_needs_a_trace_with_messages(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "greeting", "--trace", "g.jsonl"]) == 0
+    capsys.readouterr()
+    assert main(["ros2", "g.jsonl", "topic", "echo", "/greetings"]) == 2
+    assert "record it with --trace-messages" in capsys.readouterr().err
+    assert main(["run", "greeting", "--trace", "m.jsonl", "--trace-messages"]) == 0
+    capsys.readouterr()
+    assert lines(capsys, "m.jsonl", "topic", "echo", "/greetings", "--once") == [
+        "data: 'Hello ROS 2! Message #0'", "---"]

@@ -18,7 +18,7 @@ def test_jsonl_header_and_events(tmp_path):
     path = tmp_path / "t.jsonl"
     r.write_trace(path)
     header, events = read_jsonl(path)
-    assert header == {"format": 2, "graphsim": "0.1.0", "scenario": "greeting", "params": {"depth": 3, "rate_hz": 1.0},
+    assert header == {"format": 3, "graphsim": "0.1.0", "scenario": "greeting", "params": {"depth": 3, "rate_hz": 1.0},
                       "seed": 5, "until": 2.5}
     last = json.loads(path.read_text().splitlines()[-1])
     assert last == {"end": {"events": len(events), "digest": r.digest()}}
@@ -56,7 +56,7 @@ EVENT = '{"entity":"node","kind":"create","node":"/a","seq":0,"t":0,"what":"node
 @pytest.mark.parametrize("text, message", [
     ("", "is empty"),
     ("{not json\n", "line 1 is not JSON"),
-    ('{"format": 99}\n', "is trace format 99; this graphsim reads formats 1, 2; upgrade graphsim"),
+    ('{"format": 99}\n', "is trace format 99; this graphsim reads formats 1, 2, 3; upgrade graphsim"),
     ('[1, 2]\n', "line 1 is not a trace header"),
     ('{"format": 2, "scenario": "g", "params": {}, "seed": "0", "until": 1}\n', "header field 'seed' must be int"),
     ('{"format": 2, "scenario": 3, "params": {}, "seed": 0, "until": 1}\n', "'scenario' must be str or null"),

@@ -260,6 +260,7 @@ def launch(
     recorder: Recorder | None = None,
     keep_logs: bool = True,
     stdin: str = "",
+    trace_messages: bool = False,
 ) -> LaunchResult:
     """Run rclpy programs ("prog.py args") together in one simulated world until `until` seconds.
 
@@ -293,7 +294,7 @@ def launch(
     out = stdout or sys.stdout
     # The result has every log line unless told otherwise (a replay keeps none: it only compares).
     world = World(seed=seed, instruments=[recorder], log_stream=out if echo else None,
-                  log_history=None if keep_logs else 0)
+                  log_history=None if keep_logs else 0, trace_messages=trace_messages)
     programs: list[Program] = []
     done = {"n": 0}
 

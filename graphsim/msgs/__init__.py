@@ -14,6 +14,7 @@ bandwidth model uses.
 from __future__ import annotations
 
 import keyword
+import math
 import re
 from array import array
 from collections.abc import Callable
@@ -56,6 +57,26 @@ def rebuild(type_name: str, values: dict[str, Any]) -> Message:
         except ImportError:
             pass  # a user-defined package: it must have been defined in this process
     return lookup_type(type_name)(**values)
+
+
+def to_plain(value: Any) -> Any:
+    """A message as JSON-ready data (what a trace with messages holds): dicts of fields, lists, numbers,
+    strings; bytes and arrays become lists of numbers."""
+    if isinstance(value, Message):
+        return {f: to_plain(getattr(value, f)) for f in value._fields_and_field_types}
+    if isinstance(value, bytes):
+        return list(value) if len(value) != 1 else value[0]
+    if isinstance(value, (list, tuple, array)) or hasattr(value, "tolist"):
+        items = value.tolist() if hasattr(value, "tolist") else list(value)
+        return [to_plain(v) for v in items]
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)  # JSON has no NaN or infinity
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    slots = getattr(type(value), "__slots__", None)
+    if slots:  # graphsim's own carriers (a service's envelope): their fields
+        return {s: to_plain(getattr(value, s)) for s in slots if hasattr(value, s)}
+    return repr(value)
 
 
 def lookup_type(name: str) -> type[Message]:

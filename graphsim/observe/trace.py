@@ -1,6 +1,6 @@
 """Layer 6: the trace: every event of a run, as JSON Lines.
 
-Line 1 of a trace file is a header {"format": 2, "graphsim", "scenario",
+Line 1 of a trace file is a header {"format": 3, "graphsim", "scenario",
 "params", "seed", "until"} (a launch's also lists its "programs", each with
 its command line, the sha256 of its file and its absolute path, which older
 traces lack); then one line per event {"seq", "t" (int ns), "kind", "node",
@@ -31,8 +31,10 @@ from graphsim._version import __version__
 from graphsim.errors import GraphsimError
 from graphsim.kernel import flat_fields
 
-TRACE_FORMAT = 2
-READABLE_FORMATS = (1, 2)
+# 3: parameter events, the drop ledger's by_pub/by_n, and (World(trace_messages=True)) each publish's message
+# and CDR size; traces of format 1 and 2 read the same, without them.
+TRACE_FORMAT = 3
+READABLE_FORMATS = (1, 2, 3)
 MAX_LINE_BYTES = 16 * 2**20  # no event comes near it; a file with a longer line is not a trace
 _RESERVED = ("seq", "t", "kind", "node", "entity")
 

@@ -91,6 +91,8 @@ def _parser() -> _Parser:
                      help="simulated seconds to run (default: the scenario's own)")
     run.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace as JSON Lines")
     run.add_argument("--json", action="store_true", help="print one JSON object")
+    run.add_argument("--trace-messages", action="store_true",
+                     help="the trace keeps each published message and its size (for ros2 topic echo, bw, delay)")
     run.add_argument("--timeline", action="store_true",
                      help="draw each publisher's and subscription's events across simulated time (terminal width)")
     graph = sub.add_parser("graph", help="show the computational graph of a scenario or of a trace (a launch's too)")
@@ -122,6 +124,9 @@ def _parser() -> _Parser:
                         help="write the trace as JSON Lines (default: none)")
     launch.add_argument("--stdin", default=None, metavar="FILE",
                         help="what the programs read from standard input (default: nothing, end of file at once)")
+    launch.add_argument("--trace-messages", action="store_true",
+                        help="the trace keeps each published message and its size (default: not; for ros2 topic "
+                             "echo, bw and delay)")
     launch.add_argument("--quiet", action="store_true",
                         help="print only the programs' own output, not the summary at the end (default: the "
                              "summary: topics, subscribers, clients and what happened)")
@@ -141,6 +146,8 @@ def _parser() -> _Parser:
     ros2.add_argument("--at", type=_instant, default=None, metavar="SECONDS",
                       help="the graph at that simulated time (default: a scenario at its end, a trace all of it)")
     ros2.add_argument("-t", "--show-types", action="store_true", help="list: add each one's type")
+    ros2.add_argument("--once", action="store_true", help="topic echo: only the first message")
+    ros2.add_argument("--field", default=None, metavar="F", help="topic echo: only this field (a.b.c)")
     ros2.add_argument("-v", "--verbose", action="store_true", help="topic info: every endpoint and its QoS")
     ros2.add_argument("-a", "--all", "--include-hidden-topics", "--include-hidden-services", "--include-hidden",
                       dest="include_hidden", action="store_true",
@@ -288,7 +295,8 @@ def _run(args: argparse.Namespace) -> int:
         raise GraphsimError("--trace needs a file name, got ''; e.g. --trace run.jsonl")
     from graphsim.tools.lint import lint_world, queueing
 
-    result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until)
+    result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until,
+                          trace_messages=args.trace_messages)
     if args.trace:
         result.write_trace(args.trace)
     story = explain_run(result.world, result.trace)
@@ -461,6 +469,12 @@ def _ros2(args: argparse.Namespace) -> int:
             raise GraphsimError(f"graphsim ros2 has no 'param {command}'; use param list, param get, param dump")
     elif (verb, command) == ("topic", "hz"):
         lines = ros2.topic_hz(events, _need(target, "topic"))
+    elif (verb, command) == ("topic", "echo"):
+        lines = ros2.topic_echo(events, _need(target, "topic"), once=args.once, field=args.field)
+    elif (verb, command) == ("topic", "bw"):
+        lines = ros2.topic_bw(events, _need(target, "topic"))
+    elif (verb, command) == ("topic", "delay"):
+        lines = ros2.topic_delay(events, _need(target, "topic"))
     else:
         from graphsim.observe.graph import from_trace_events
 
@@ -502,7 +516,7 @@ def _events_of(args: argparse.Namespace) -> list[dict[str, Any]]:
             raise GraphsimError(f"-p sets a scenario's parameters; {args.name} is a trace, which has its own")
         with TraceReader(args.name, strict_end=False) as reader:
             return [event for _, _, event in reader if at_ns is None or event["t"] <= at_ns]
-    result = sc.run_scenario(args.name, dict(args.param), until=args.at or None)
+    result = sc.run_scenario(args.name, dict(args.param), until=args.at or None, trace_messages=True)
     assert result.trace is not None
     return result.trace.events()
 
@@ -603,7 +617,7 @@ def _launch(args: argparse.Namespace) -> int:
         with open(args.stdin, encoding="utf-8") as f:
             stdin = f.read()
     result = launch(args.programs, until=args.until, seed=args.seed, wall_timeout=args.wall_timeout,
-                    hard_exit=True, stdin=stdin)
+                    hard_exit=True, stdin=stdin, trace_messages=args.trace_messages)
     if result.stuck is not None:
         print(f"graphsim: launch stopped: {result.stuck}", file=sys.stderr)
     elif not args.quiet and result.statistics is not None:

@@ -220,3 +220,102 @@ def topic_hz(events: Any, topic: str, window: int = 10_000) -> list[str]:
     std = statistics.pstdev(gaps)
     return [f"average rate: {1 / mean:.3f}" if mean else "average rate: inf",
             f"\tmin: {min(gaps):.3f}s max: {max(gaps):.3f}s std dev: {std:.5f}s window: {len(gaps)}"]
+
+
+def _published(events: Any, topic: str) -> list[dict[str, Any]]:
+    found = [e for e in events if e.get("kind") == "publish" and e.get("entity") == f"pub:{topic}"]
+    if found and "msg" not in found[0]:
+        raise GraphsimError("this trace has no message contents: record it with --trace-messages")
+    return found
+
+
+def topic_echo(events: Any, topic: str, once: bool = False, field: str | None = None) -> list[str]:
+    """ros2 topic echo: each message as YAML, then '---'; `field` picks one (a.b.c)."""
+    import yaml
+
+    from graphsim.kernel import NotFoundError
+    from graphsim.msgs import lookup_type
+
+    found = _published(events, topic)
+    types = {e["entity"]: e.get("type") for e in events if e.get("kind") == "create"}
+    try:
+        msg_type: Any = lookup_type(types.get(f"pub:{topic}") or "")
+    except NotFoundError:
+        msg_type = None
+    out = []
+    for e in found:
+        value = _in_field_order(e["msg"], msg_type)
+        if field:
+            for part in field.split("."):
+                if not isinstance(value, dict) or part not in value:
+                    raise GraphsimError(f"{topic}'s messages have no field {field!r}")
+                value = value[part]
+        text: str = yaml.safe_dump(value, default_flow_style=False, sort_keys=False)
+        out += [*text.rstrip("\n").removesuffix("\n...").splitlines(), "---"]
+        if once:
+            break
+    return out
+
+
+def _in_field_order(value: Any, cls: Any) -> Any:
+    """A traced message (keys sorted, as trace lines are) back in its type's field order."""
+    if not isinstance(value, dict) or cls is None or not hasattr(cls, "_fields_and_field_types"):
+        return value
+    from graphsim.kernel import NotFoundError
+    from graphsim.msgs import lookup_type
+
+    out = {}
+    for name, ros in cls._fields_and_field_types.items():
+        if name not in value:
+            continue
+        inner = None
+        if "/" in ros and "<" not in ros and "[" not in ros:
+            try:
+                inner = lookup_type(ros if ros.count("/") == 2 else ros.replace("/", "/msg/", 1))
+            except NotFoundError:
+                inner = None
+        out[name] = _in_field_order(value[name], inner)
+    return out
+
+
+def _size(n: float) -> str:
+    for unit, scale in (("MB", 1e6), ("KB", 1e3)):
+        if n >= scale:
+            return f"{n / scale:.2f} {unit}"
+    return f"{n:.0f} B"
+
+
+def topic_bw(events: Any, topic: str) -> list[str]:
+    """ros2 topic bw: bytes per second over the run, and the message sizes (their CDR encoding)."""
+    found = _published(events, topic)
+    if len(found) < 2:
+        return [f"no new messages on {topic}: fewer than two were published"]
+    sizes = [e["size"] for e in found]
+    span = (found[-1]["t"] - found[0]["t"]) / 1e9
+    return [f"{_size(sum(sizes[1:]) / span)}/s from {len(sizes)} messages",
+            f"\tMessage size mean: {_size(sum(sizes) / len(sizes))} min: {_size(min(sizes))} "
+            f"max: {_size(max(sizes))}"]
+
+
+def topic_delay(events: Any, topic: str) -> list[str]:
+    """ros2 topic delay: from each message's header.stamp to its first delivery, in simulated time."""
+    import statistics
+
+    stamps: dict[tuple[int, int], int] = {}
+    delays: list[float] = []
+    for e in events:
+        if e.get("kind") == "publish" and e.get("entity") == f"pub:{topic}":
+            stamp = (e.get("msg") or {}).get("header", {}).get("stamp")
+            if stamp is None:
+                raise GraphsimError(f"{topic}'s messages have no header.stamp (or the trace no messages: "
+                                    "--trace-messages)")
+            stamps[(e["pub"], e["n"])] = stamp["sec"] * 1_000_000_000 + stamp["nanosec"]
+        elif e.get("kind") == "deliver" and e.get("entity") == f"sub:{topic}":
+            sent = stamps.pop((e["pub"], e["n"]), None)
+            if sent is not None:
+                delays.append((e["t"] - sent) / 1e9)
+    if not delays:
+        return [f"no message on {topic} was delivered"]
+    return [f"average delay: {statistics.fmean(delays):.3f}",
+            f"\tmin: {min(delays):.3f}s max: {max(delays):.3f}s std dev: {statistics.pstdev(delays):.5f}s "
+            f"window: {len(delays)}"]

@@ -205,6 +205,7 @@ def run_scenario(
     until: float | None = None,
     trace: str = "full",
     recorder: Recorder | None = None,
+    trace_messages: bool = False,
 ) -> ScenarioResult:
     """Build and run a scenario; trace='full' keeps every event, 'stats' only counters; a `recorder` of
     your own (e.g. a streaming one) replaces the default."""
@@ -219,7 +220,7 @@ def run_scenario(
         raise ScenarioError(f"until must be seconds > 0, got {horizon!r}")
     if recorder is None and trace == "full":
         recorder = Recorder()
-    world = World(seed=seed, instruments=[recorder] if recorder is not None else [])
+    world = World(seed=seed, instruments=[recorder] if recorder is not None else [], trace_messages=trace_messages)
     built = sc.build(world, **values)
     world.run(until=float(horizon))
     result = ScenarioResult(sc, values, seed, float(horizon), world, recorder, built, world.statistics())

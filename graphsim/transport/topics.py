@@ -24,7 +24,7 @@ import simpy
 
 from graphsim.errors import DestroyedEntityError, GraphsimError, PublishError
 from graphsim.kernel import InvalidArgumentTypeError, Kernel, current_thread, flat_fields
-from graphsim.msgs import type_name_of
+from graphsim.msgs import to_plain, type_name_of
 from graphsim.qos import (
     DurabilityPolicy,
     HistoryPolicy,
@@ -674,7 +674,11 @@ class Publisher(NodeEntity):
         else:  # graphsim's own message, never changed after: shared by readers, copied for any user's
             entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg, True)
         if k.tracing:
-            k.sink([now, "publish", self.owner.fqn, self.entity_id, 4, "pub", self.gid, "n", n])  # emit(), inlined
+            if k.trace_messages:
+                k.sink([now, "publish", self.owner.fqn, self.entity_id, 8, "pub", self.gid, "n", n,
+                        "size", msg.serialized_size(), "msg", to_plain(msg)])
+            else:
+                k.sink([now, "publish", self.owner.fqn, self.entity_id, 4, "pub", self.gid, "n", n])  # emit()
         if self._deadline is not None:
             self._deadline.last = now
         if self._liveliness is not None:
