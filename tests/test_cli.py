@@ -242,3 +242,10 @@ def test_explain_tells_a_traces_story_with_runs_numbers(tmp_path, monkeypatch, c
     capsys.readouterr()
     assert main(["explain", "g.jsonl"]) == 0
     assert "/flaky_server crashed at t=0.5 s" in capsys.readouterr().out
+
+
+def test_run_says_what_its_numbers_mean(capsys):
+    assert main(["run", "greeting"]) == 0
+    reading = capsys.readouterr().out.rstrip().splitlines()[-1]
+    assert reading.startswith("Reading this: latency p50/p99 is how old a message is when its callback takes it")
+    assert "a deeper queue under load means older data" in reading and "the same digest is the same run" in reading

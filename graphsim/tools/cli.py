@@ -370,6 +370,15 @@ def _ms(ns: int | None) -> str:
     return "-" if ns is None else f"{ns / 1e6:.1f}"
 
 
+# What the numbers mean, for a reader who has not met them (printed under every `run`).
+_READING = (
+    "latency p50/p99 is how old a message is when its callback takes it (publish to take): half are younger than",
+    "p50, one in a hundred older than p99; a deeper queue under load means older data, not fresher.",
+    "The checks are the scenario's lesson, each tested on this very run. The trace digest is a sha256 over every",
+    "event: the same digest is the same run (graphsim replay re-runs a trace and compares).",
+)
+
+
 def _print_human(result: Any, story: list[str]) -> None:
     params = ", ".join(f"{k}={v}" for k, v in result.params.items())
     print(f"{result.scenario.name} (seed {result.seed}, until {result.until:g} s; {params})")
@@ -385,6 +394,7 @@ def _print_human(result: Any, story: list[str]) -> None:
     for name, ok in result.checks.items():
         print(f"  [{'ok' if ok else 'FAILED'}] {name}")
     print(f"\ntrace digest {result.digest()}")
+    print("\nReading this: " + " ".join(_READING))
 
 
 def launch_summary(result: Any) -> list[str]:
