@@ -136,3 +136,16 @@ def test_echo_needs_a_trace_with_messages(tmp_path, monkeypatch, capsys):
     capsys.readouterr()
     assert lines(capsys, "m.jsonl", "topic", "echo", "/greetings", "--once") == [
         "data: 'Hello ROS 2! Message #0'", "---"]
+
+
+def test_hz_window_and_explains_client_table(tmp_path, monkeypatch, capsys):
+    assert lines(capsys, "greeting", "topic", "hz", "/greetings", "--window", "2") == [
+        "average rate: 1.000", "\tmin: 1.000s max: 1.000s std dev: 0.00000s window: 2"]
+    assert main(["ros2", "greeting", "topic", "hz", "/greetings", "--window", "0"]) == 2
+    capsys.readouterr()
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "server-gone", "--trace", "g.jsonl"]) == 0
+    capsys.readouterr()
+    assert main(["explain", "g.jsonl"]) == 0
+    out = capsys.readouterr().out
+    assert "/careful_client  /add_two_ints  1     0         0        1" in out  # sent, answered, pending, timed out

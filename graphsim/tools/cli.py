@@ -147,6 +147,8 @@ def _parser() -> _Parser:
                       help="the graph at that simulated time (default: a scenario at its end, a trace all of it)")
     ros2.add_argument("-t", "--show-types", action="store_true", help="list: add each one's type")
     ros2.add_argument("--once", action="store_true", help="topic echo: only the first message")
+    ros2.add_argument("-w", "--window", type=int, default=10_000, metavar="N",
+                      help="topic hz: over the last N intervals (default 10000, as ros2 topic hz)")
     ros2.add_argument("--field", default=None, metavar="F", help="topic echo: only this field (a.b.c)")
     ros2.add_argument("-v", "--verbose", action="store_true", help="topic info: every endpoint and its QoS")
     ros2.add_argument("-a", "--all", "--include-hidden-topics", "--include-hidden-services", "--include-hidden",
@@ -478,7 +480,9 @@ def _ros2(args: argparse.Namespace) -> int:
         else:
             raise GraphsimError(f"graphsim ros2 has no 'param {command}'; use param list, param get, param dump")
     elif (verb, command) == ("topic", "hz"):
-        lines = ros2.topic_hz(events, _need(target, "topic"))
+        if args.window < 1:
+            raise GraphsimError(f"--window must be at least 1 interval, got {args.window}")
+        lines = ros2.topic_hz(events, _need(target, "topic"), window=args.window)
     elif (verb, command) == ("topic", "echo"):
         lines = ros2.topic_echo(events, _need(target, "topic"), once=args.once, field=args.field)
     elif (verb, command) == ("topic", "bw"):
@@ -556,6 +560,14 @@ def _explain(args: argparse.Namespace) -> int:
         for s in result.subscriptions:
             rows.append([s.node, s.topic, str(s.received), str(s.taken), str(sum(s.dropped.values())),
                          str(s.high_water), f"{_ms(s.latencies.quantile(50))}/{_ms(s.latencies.quantile(99))}"])
+        print(_table(rows))
+    if result.clients:
+        print()
+        rows = [["client", "service", "sent", "answered", "pending", "timed out", "round trip p50/p99 ms"]]
+        for c in result.clients:
+            pending = c.sent - c.answered - c.timed_out
+            rows.append([c.node, c.service, str(c.sent), str(c.answered), str(pending), str(c.timed_out),
+                         f"{_ms(c.round_trips.quantile(50))}/{_ms(c.round_trips.quantile(99))}"])
         print(_table(rows))
     if result.story:
         print("\nWhat happened:")

@@ -9,7 +9,7 @@ It streams the file: memory stays bounded (publish times are kept for the most r
 from __future__ import annotations
 
 import re
-from collections import OrderedDict
+from collections import OrderedDict, deque
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
@@ -42,17 +42,30 @@ class _Topic:
 
 
 @dataclass
+class _Client:
+    node: str
+    service: str
+    sent: int = 0
+    answered: int = 0
+    timed_out: int = 0
+    waiting: deque[int] = field(default_factory=deque)  # request times not yet answered, oldest first
+    round_trips: LatencySketch = field(default_factory=LatencySketch)
+
+
+@dataclass
 class TraceAccount:
     topics: dict[str, _Topic]
     subscriptions: list[_Sub]
     story: list[str]
     until_ns: int
+    clients: list[_Client] = field(default_factory=list)
 
 
 def account(events: Iterable[dict[str, Any]], skip_topics: tuple[str, ...] = ("/rosout", "/parameter_events")
             ) -> TraceAccount:
     topics: dict[str, _Topic] = {}
     subs: dict[tuple[str, str], _Sub] = {}
+    clients: dict[tuple[str, str], _Client] = {}
     published_at: OrderedDict[tuple[int, int], int] = OrderedDict()
     crashes: list[str] = []
     timeouts: dict[tuple[str, str], int] = {}
@@ -65,7 +78,22 @@ def account(events: Iterable[dict[str, Any]], skip_topics: tuple[str, ...] = ("/
         kind, node, entity, t = e.get("kind"), e.get("node", ""), e.get("entity", ""), e.get("t", 0)
         last_t = max(last_t, t)
         name = entity.split(":", 1)[1] if ":" in entity else entity
-        if kind == "create" and e.get("what") in ("publisher", "subscription"):
+        if kind == "create" and e.get("what") == "client":
+            clients[(node, entity)] = _Client(node, name)
+        elif (node, entity) in clients and kind in ("publish", "take"):
+            c = clients[(node, entity)]
+            if kind == "publish":  # a request
+                c.sent += 1
+                c.waiting.append(t)
+                if len(c.waiting) > _PUBLISH_TIMES_KEPT:
+                    c.waiting.popleft()
+            else:  # a response taken: round trips matched in order (the trace does not name the request)
+                c.answered += 1
+                if c.waiting:
+                    c.round_trips.add(t - c.waiting.popleft())
+                    if c.round_trips.full():
+                        c.round_trips.fold()
+        elif kind == "create" and e.get("what") in ("publisher", "subscription"):
             if name in skip_topics:
                 continue
             topic = topics.setdefault(name, _Topic(e.get("type", "?")))
@@ -111,6 +139,10 @@ def account(events: Iterable[dict[str, Any]], skip_topics: tuple[str, ...] = ("/
             crashes.append(f"{node} crashed at t={t / 1e9:g} s: {e.get('error', 'killed')}")
         elif kind == "request_timeout":
             timeouts[(node, name)] = timeouts.get((node, name), 0) + 1
+            if (node, entity) in clients:
+                clients[(node, entity)].timed_out += 1
+                if clients[(node, entity)].waiting:
+                    clients[(node, entity)].waiting.popleft()
         elif kind == "goal":
             goals.setdefault(e["goal"], []).append((t, e.get("to", "?")))
             goal_where[e["goal"]] = name
@@ -132,7 +164,7 @@ def account(events: Iterable[dict[str, Any]], skip_topics: tuple[str, ...] = ("/
     for goal, steps in goals.items():
         story.append(f"goal {goal[:8]} on {goal_where[goal]}: "
                      + " -> ".join(f"{state} {t / 1e9:.3f} s" for t, state in steps))
-    return TraceAccount(topics, list(subs.values()), story, last_t)
+    return TraceAccount(topics, list(subs.values()), story, last_t, list(clients.values()))
 
 
 def _sub_drop(s: _Sub, reason: str, n: int) -> str:
