@@ -16,11 +16,15 @@ description = ("Humanoid: IMU (200 Hz), joints (100 Hz) and camera (30 Hz) feed 
 params = {
     "detector_cost_s": Param(0.025, "seconds the detector takes per camera frame", minimum=0.0),
     "balance_cost_s": Param(0.0005, "seconds the balance controller takes per IMU sample", minimum=0.0),
+    "image_width": Param(64, "camera image width in pixels (rgb8)", minimum=1, maximum=8192),
+    "image_height": Param(48, "camera image height in pixels", minimum=1, maximum=8192),
+    "visualizer": Param("no", "a node that subscribes to every topic, as rviz would", choices=("no", "yes")),
 }
 until = 3.0
 
 
-def build(world: World, *, detector_cost_s: float, balance_cost_s: float) -> dict[str, Any]:
+def build(world: World, *, detector_cost_s: float, balance_cost_s: float, image_width: int = 64,
+          image_height: int = 48, visualizer: str = "no") -> dict[str, Any]:
     def sensor(name: str, msg_type: type, topic: str, rate_hz: float, msg: Any) -> None:
         node = world.create_node(name)
         pub = node.create_publisher(msg_type, topic, qos_profile_sensor_data)
@@ -30,8 +34,9 @@ def build(world: World, *, detector_cost_s: float, balance_cost_s: float) -> dic
     sensor("imu", Imu, "/imu", 200.0, Imu())
     sensor("joint_state_publisher", JointState, "/joint_states", 100.0,
            JointState(name=joints, position=[0.0] * 20, velocity=[0.0] * 20, effort=[0.0] * 20))
-    sensor("camera", Image, "/camera/image_raw", 30.0, Image(height=48, width=64, encoding="rgb8", step=192,
-                                                               data=bytes(64 * 48 * 3)))
+    sensor("camera", Image, "/camera/image_raw", 30.0, Image(height=image_height, width=image_width, encoding="rgb8",
+                                                               step=3 * image_width,
+                                                               data=bytes(image_width * image_height * 3)))
     detector = world.create_node("detector")
     detections = detector.create_publisher(PoseArray, "/detections", 10)
     detector.create_subscription(Image, "/camera/image_raw", lambda m: detections.publish(PoseArray()),
@@ -45,6 +50,11 @@ def build(world: World, *, detector_cost_s: float, balance_cost_s: float) -> dic
     balance.create_subscription(Imu, "/imu", lambda m: cmd.publish(Twist()), qos_profile_sensor_data,
                                 cost=balance_cost_s)
     balance.create_subscription(JointState, "/joint_states", lambda m: None, qos_profile_sensor_data, cost=0.0002)
+    if visualizer == "yes":
+        viz = world.create_node("visualizer")
+        for msg_type, topic in ((Imu, "/imu"), (JointState, "/joint_states"), (Image, "/camera/image_raw"),
+                                (PoseArray, "/detections"), (Path, "/plan"), (Twist, "/cmd_vel")):
+            viz.create_subscription(msg_type, topic, lambda m: None, qos_profile_sensor_data, cost=0.001)
     return {"detector_cost": detector_cost_s}
 
 

@@ -69,6 +69,7 @@ VARIANTS = [
     ("emergency-stop", {"reliability": "best_effort"}),
     ("emergency-stop", {"loss": 0.0}),
     ("humanoid", {"detector_cost_s": 0.05}),  # too slow for the camera: frames are dropped
+    ("humanoid", {"visualizer": "yes", "image_width": 640, "image_height": 480}),  # the bench's size
     ("navigate", {"new_goal_at_s": 4.0, "speed": 2.0}),
     ("qos-mismatch", {"pub_reliability": "reliable", "sub_reliability": "best_effort"}),
     ("late-joiner", {"pub_durability": "volatile"}),

@@ -467,44 +467,14 @@ def bench_memory_growth(start_s: float = 100.0, end_s: float = 1000.0) -> dict[s
 
 
 def humanoid_world() -> Any:
-    """A 7-node humanoid-like graph: sensors at their usual rates, perception, planning, control."""
-    from graphsim.msgs.geometry_msgs import PoseArray, Twist
-    from graphsim.msgs.nav_msgs import Path
-    from graphsim.msgs.sensor_msgs import Image, Imu, JointState
+    """The humanoid scenario at full size: a VGA camera, and a visualizer subscribing to everything."""
     from graphsim.observe.trace import Recorder
-    from graphsim.qos import qos_profile_sensor_data
+    from graphsim.tools.scenario import load_scenario
     from graphsim.world import World
 
+    scenario = load_scenario("humanoid")
     world = World(instruments=[Recorder()])
-
-    def sensor(name: str, msg_type: type, topic: str, rate_hz: float, msg: Any) -> None:
-        node = world.create_node(name)
-        pub = node.create_publisher(msg_type, topic, qos_profile_sensor_data)
-        node.create_timer(1.0 / rate_hz, lambda: pub.publish(msg))
-
-    joints = [f"joint{i}" for i in range(20)]
-    sensor("imu", Imu, "/imu", 200.0, Imu())
-    sensor("joint_state_publisher", JointState, "/joint_states", 100.0,
-           JointState(name=joints, position=[0.0] * 20, velocity=[0.0] * 20, effort=[0.0] * 20))
-    sensor("camera", Image, "/camera/image_raw", 30.0,
-           Image(height=480, width=640, encoding="rgb8", step=1920, data=bytes(640 * 480 * 3)))
-
-    detector = world.create_node("detector")
-    detections = detector.create_publisher(PoseArray, "/detections", 10)
-    detector.create_subscription(Image, "/camera/image_raw", lambda m: detections.publish(PoseArray()),
-                                 qos_profile_sensor_data, cost=0.025)
-    planner = world.create_node("planner")
-    plan = planner.create_publisher(Path, "/plan", 10)
-    planner.create_subscription(PoseArray, "/detections", lambda m: None, 1)
-    planner.create_timer(0.1, lambda: plan.publish(Path()), cost=0.02)
-    balance = world.create_node("balance_controller")
-    cmd = balance.create_publisher(Twist, "/cmd_vel", 10)
-    balance.create_subscription(Imu, "/imu", lambda m: cmd.publish(Twist()), qos_profile_sensor_data, cost=0.0005)
-    balance.create_subscription(JointState, "/joint_states", lambda m: None, qos_profile_sensor_data, cost=0.0002)
-    viz = world.create_node("visualizer")
-    for msg_type, topic in ((Imu, "/imu"), (JointState, "/joint_states"), (Image, "/camera/image_raw"),
-                            (PoseArray, "/detections"), (Path, "/plan"), (Twist, "/cmd_vel")):
-        viz.create_subscription(msg_type, topic, lambda m: None, qos_profile_sensor_data, cost=0.001)
+    scenario.build(world, **scenario.resolve_params({"image_width": 640, "image_height": 480, "visualizer": "yes"}))
     return world
 
 
