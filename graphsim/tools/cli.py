@@ -27,36 +27,29 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
 
 
-def _seconds(text: str) -> float:
+def _float_seconds(text: str, example: str, *, zero_ok: bool) -> float:
+    """A finite number of seconds, > 0 (or >= 0 when zero_ok), or argparse's one-line error."""
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be seconds, e.g. 10 or 2.5, got {text!r}") from None
-    if not math.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"must be seconds > 0, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be seconds, e.g. {example}, got {text!r}") from None
+    if not math.isfinite(value) or value < 0 or (value == 0 and not zero_ok):
+        raise argparse.ArgumentTypeError(f"must be seconds {'>=' if zero_ok else '>'} 0, got {text!r}")
     return value
+
+
+def _seconds(text: str) -> float:
+    return _float_seconds(text, "10 or 2.5", zero_ok=False)
 
 
 def _instant(text: str) -> float:
     """A simulated time: seconds >= 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a time in seconds, e.g. 0 or 2.5, got {text!r}") from None
-    if not math.isfinite(value) or value < 0:
-        raise argparse.ArgumentTypeError(f"must be seconds >= 0, got {text!r}")
-    return value
+    return _float_seconds(text, "0 or 2.5", zero_ok=True)
 
 
 def _seconds_or_off(text: str) -> float | None:
     """Seconds > 0, or 0 for 'never'."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be seconds, e.g. 60, or 0 for never, got {text!r}") from None
-    if not math.isfinite(value) or value < 0:
-        raise argparse.ArgumentTypeError(f"must be seconds >= 0, got {text!r}")
-    return value or None
+    return _float_seconds(text, "60, or 0 for never", zero_ok=True) or None
 
 
 def _seed(text: str) -> int:
