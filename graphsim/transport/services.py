@@ -127,8 +127,9 @@ class _ServiceEndpoint:
 
 
 class Service(_ServiceEndpoint, NodeEntity):
-    _destroy_with = "destroy_service"
     """A service server: callback(request, response) -> response, one request per wait cycle."""
+
+    _destroy_with = "destroy_service"
 
     def __init__(
         self,
@@ -219,8 +220,9 @@ class Service(_ServiceEndpoint, NodeEntity):
 
 
 class Client(_ServiceEndpoint, NodeEntity):
-    _destroy_with = "destroy_client"
     """A service client: call_async() -> Future, matched to its response by sequence number."""
+
+    _destroy_with = "destroy_client"
 
     def __init__(
         self,

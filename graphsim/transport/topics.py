@@ -38,6 +38,7 @@ from graphsim.qos import (
 from graphsim.stats import LatencySketch, PublisherStatistics, SubscriptionStatistics, TopicStatistics, merge_counts
 from graphsim.transport.entity import NodeEntity
 from graphsim.transport.events import (
+    EVENT_KINDS,
     EventQueue,
     PublisherEventCallbacks,
     QoSLivelinessChangedInfo,
@@ -93,16 +94,11 @@ def _matched(endpoint: Publisher | Subscription, change: int, current: int) -> N
     raise_qos_event(endpoint, "matched", "matched", kind(events.matched_total, total_change, current, change))
 
 
-_EVENT_KINDS = ("deadline", "liveliness", "incompatible_qos", "message_lost", "incompatible_type", "matched")
-
-
 def event_handler_kinds(callbacks: Any) -> list[str]:
-    """The QoS events an endpoint handles, as rclpy makes its event handlers: one per callback given, and
-    (unless use_default_callbacks is False) its default incompatible-QoS and incompatible-type ones."""
-    kinds = [k for k in _EVENT_KINDS if getattr(callbacks, k, None) is not None] if callbacks is not None else []
-    if callbacks is None or getattr(callbacks, "use_default_callbacks", True):
-        kinds += [k for k in ("incompatible_qos", "incompatible_type") if k not in kinds]
-    return kinds
+    """The QoS events an endpoint handles, in the order rclpy makes its event handlers: one per callback
+    given, and (unless use_default_callbacks is False) its default incompatible-QoS and incompatible-type ones."""
+    defaults = ("incompatible_qos", "incompatible_type") if getattr(callbacks, "use_default_callbacks", True) else ()
+    return [k for k in EVENT_KINDS if getattr(callbacks, k, None) is not None or k in defaults]
 
 
 def _incompatible_event(endpoint: Publisher | Subscription, info: Any, warning: str) -> None:
