@@ -39,9 +39,10 @@ class LatencySketch:
     """Streaming quantiles of nanosecond latencies in O(1) memory.
 
     Exact (nearest rank) for the first `BUFFER` values; beyond, a DDSketch with 1%
-    relative accuracy. The hot path only appends to a small buffer (`add` is the
-    buffer's append); each full buffer is folded into the sketch, equal values at
-    once, since simulated latencies repeat a lot. ddsketch is imported at the first fold.
+    relative accuracy. `add` appends to a small buffer and folds it into the sketch
+    when full, equal values at once, since simulated latencies repeat a lot (the
+    subscription's hot path appends to `_buffer` itself and folds at the same size).
+    ddsketch is imported at the first fold.
 
         >>> s = LatencySketch()
         >>> for v in range(1, 1001):
@@ -50,20 +51,22 @@ class LatencySketch:
         (500000, 1000)
     """
 
-    __slots__ = ("_buffer", "_sketch", "add", "count")
+    __slots__ = ("_buffer", "_sketch", "count")
     BUFFER = 4096
 
     def __init__(self) -> None:
         self._buffer = array("q")
-        self.add = self._buffer.append
         self._sketch: Any = None
         self.count = 0  # values folded in (see fold)
 
     def __len__(self) -> int:
         return self.count + len(self._buffer)
 
-    def full(self) -> bool:
-        return len(self._buffer) >= self.BUFFER
+    def add(self, value: int) -> None:
+        buffer = self._buffer
+        buffer.append(value)
+        if len(buffer) >= self.BUFFER:
+            self.fold()
 
     def fold(self) -> None:
         """Move the buffered values into the sketch."""

@@ -14,9 +14,7 @@ def test_latency_quantiles_are_exact_while_few_and_bounded_beyond():
     assert exact.quantile(50) == percentile(sorted(values), 50) and exact.quantile(99) == percentile(sorted(values), 99)
     many = LatencySketch()
     for i in range(100_000):
-        many.add(1_000_000 + (i % 5000) * 1000)
-        if many.full():
-            many.fold()
+        many.add(1_000_000 + (i % 5000) * 1000)  # folds its buffer by itself
     assert len(many._buffer) < LatencySketch.BUFFER and len(many) == 100_000
     true_p50 = 1_000_000 + 2500 * 1000
     assert abs(many.quantile(50) - true_p50) <= 0.01 * true_p50  # 1% relative accuracy

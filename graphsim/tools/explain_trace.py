@@ -91,8 +91,6 @@ def account(events: Iterable[dict[str, Any]], skip_topics: tuple[str, ...] = ("/
                 c.answered += 1
                 if c.waiting:
                     c.round_trips.add(t - c.waiting.popleft())
-                    if c.round_trips.full():
-                        c.round_trips.fold()
         elif kind == "create" and e.get("what") in ("publisher", "subscription"):
             if name in skip_topics:
                 continue
@@ -119,8 +117,6 @@ def account(events: Iterable[dict[str, Any]], skip_topics: tuple[str, ...] = ("/
             sent_at = published_at.get((int(e.get("pub", -1)), int(e.get("n", -1))))
             if sent_at is not None:
                 s.latencies.add(t - sent_at)
-                if s.latencies.full():
-                    s.latencies.fold()
         elif kind == "drop":
             reason = e.get("reason", "?")
             if (node, entity) in subs:

@@ -361,10 +361,7 @@ class Client(_ServiceEndpoint, NodeEntity):
         future, sent_at = pending
         if self._introspection is not None:
             self._introspect(3, self._replies.gid, env.seq, response=env.body)  # RESPONSE_RECEIVED
-        lat = self.latencies
-        lat.add(kernel.now - sent_at)
-        if lat.full():
-            lat.fold()
+        self.latencies.add(kernel.now - sent_at)
         future.set_result(env.body)
 
     def _destroy(self) -> None:

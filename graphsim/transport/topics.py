@@ -1026,7 +1026,7 @@ class Subscription(NodeEntity):
             self.last_source_ns = entry[0]
             lat = self._lat_buffer
             lat.append(now - entry[0])
-            if len(lat) >= 4096:  # LatencySketch.BUFFER
+            if len(lat) >= 4096:  # LatencySketch.BUFFER (add(), inlined)
                 self.latencies.fold()
             if k.tracing:
                 k.sink([now, "take", self.owner.fqn, self.entity_id, 4, "pub", entry[2], "n", entry[3]])
