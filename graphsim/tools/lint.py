@@ -18,10 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from graphsim.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, check_compatibility
-
-# rclpy's words for an incompatible pair, as each side logs them.
-_SUB_WORDS = ("New subscription discovered on topic '{topic}', requesting incompatible QoS. No messages will be "
-              "sent to it. Last incompatible policy: {policy}")
+from graphsim.transport.topics import OFFERED_INCOMPATIBLE_WARNING
 
 
 @dataclass(frozen=True)
@@ -59,7 +56,7 @@ def lint_graph(g: Any, node_creates: Iterable[str] = ()) -> list[Lint]:
                     policy = _incompatible(pe.get("qos", ""), se.get("qos", ""))
                     if policy:
                         out.append(Lint("incompatible-qos", name, f"{pub} -> {sub} on {name}: "
-                                        + _SUB_WORDS.format(topic=name, policy=policy)))
+                                        + OFFERED_INCOMPATIBLE_WARNING.format(topic=name, policy=policy)))
         elif kind == "service":
             clients = [a for a, e in ins if e["kind"] == "client"]
             servers = [b for b, e in outs if e["kind"] == "server"]

@@ -101,6 +101,13 @@ def event_handler_kinds(callbacks: Any) -> list[str]:
     return [k for k in EVENT_KINDS if getattr(callbacks, k, None) is not None or k in defaults]
 
 
+# rclpy's default incompatible-QoS handlers log these (the writer's side, the reader's side).
+OFFERED_INCOMPATIBLE_WARNING = ("New subscription discovered on topic '{topic}', requesting incompatible QoS. "
+                                "No messages will be sent to it. Last incompatible policy: {policy}")
+REQUESTED_INCOMPATIBLE_WARNING = ("New publisher discovered on topic '{topic}', offering incompatible QoS. "
+                                  "No messages will be received from it. Last incompatible policy: {policy}")
+
+
 def _incompatible_event(endpoint: Publisher | Subscription, info: Any, warning: str) -> None:
     """The incompatible-QoS event (A7). Without a callback of the user's, rclpy's default handler logs
     `warning`; either way it runs when the endpoint's executor takes it, like any event handler. The
@@ -116,7 +123,7 @@ def _incompatible_event(endpoint: Publisher | Subscription, info: Any, warning: 
             endpoint.owner._add_events(events)
         owner = endpoint.owner
         events.handle("incompatible_qos", lambda status: owner._endpoint_warning(warning.format(
-            status.last_policy_kind)))
+            topic=endpoint.given_name, policy=status.last_policy_kind)))
     events.push("incompatible_qos", info)
 
 
@@ -808,9 +815,8 @@ class Publisher(NodeEntity):
 
     def _on_incompatible(self, policy: str) -> None:
         self._incompatible_count += 1
-        text = (f"New subscription discovered on topic '{self.given_name}', requesting incompatible QoS. "
-                "No messages will be sent to it. Last incompatible policy: {}")
-        _incompatible_event(self, QoSOfferedIncompatibleQoSInfo(self._incompatible_count, 1, policy), text)
+        _incompatible_event(self, QoSOfferedIncompatibleQoSInfo(self._incompatible_count, 1, policy),
+                            OFFERED_INCOMPATIBLE_WARNING)
 
     def _on_deadline_missed(self, total: int) -> None:
         raise_qos_event(self, "offered_deadline_missed", "deadline", QoSOfferedDeadlineMissedInfo(total, 1))
@@ -1076,9 +1082,8 @@ class Subscription(NodeEntity):
     # -- events and lifecycle ------------------------------------------------------
     def _on_incompatible(self, policy: str) -> None:
         self._incompatible_count += 1
-        text = (f"New publisher discovered on topic '{self.given_name}', offering incompatible QoS. "
-                "No messages will be received from it. Last incompatible policy: {}")
-        _incompatible_event(self, QoSRequestedIncompatibleQoSInfo(self._incompatible_count, 1, policy), text)
+        _incompatible_event(self, QoSRequestedIncompatibleQoSInfo(self._incompatible_count, 1, policy),
+                            REQUESTED_INCOMPATIBLE_WARNING)
 
     def _on_deadline_missed(self, total: int) -> None:
         raise_qos_event(self, "requested_deadline_missed", "deadline", QoSRequestedDeadlineMissedInfo(total, 1))
