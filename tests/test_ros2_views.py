@@ -149,3 +149,10 @@ def test_hz_window_and_explains_client_table(tmp_path, monkeypatch, capsys):
     assert main(["explain", "g.jsonl"]) == 0
     out = capsys.readouterr().out
     assert "/careful_client  /add_two_ints  1     0         0        1" in out  # sent, answered, pending, timed out
+
+
+def test_a_scenario_at_an_instant_is_cut_there(capsys):  # ROS2-BEHAVIOUR H4: nothing after --at counts
+    assert lines(capsys, "slow-subscriber", "topic", "hz", "/chatter", "--at", "0") == [
+        "no new messages on /chatter: fewer than two were published"]
+    assert lines(capsys, "slow-subscriber", "topic", "hz", "/chatter", "--at", "1")[1].endswith("window: 8")
+    assert lines(capsys, "slow-subscriber", "node", "list", "--at", "0") == ["/listener", "/talker"]

@@ -511,21 +511,32 @@ def _need(target: str | None, what: str) -> str:
     return target
 
 
+def _trace_file(args: argparse.Namespace) -> str | None:
+    """SOURCE as a trace file, or None when it names a scenario (-p is for scenarios only)."""
+    from graphsim.tools import scenario as sc
+
+    if not os.path.isfile(args.name) or args.name in sc.scenario_names():
+        return None
+    if args.param:
+        raise GraphsimError(f"-p sets a scenario's parameters; {args.name} is a trace, which has its own")
+    return str(args.name)
+
+
 def _events_of(args: argparse.Namespace) -> list[dict[str, Any]]:
     """A trace's events up to --at (all without it), or those of a scenario run to --at (else its end)."""
     from graphsim.tools import scenario as sc
 
     at_ns = None if args.at is None else round(args.at * 1e9)
-    if os.path.isfile(args.name) and args.name not in sc.scenario_names():
+    path = _trace_file(args)
+    if path is not None:
         from graphsim.observe.trace import TraceReader
 
-        if args.param:
-            raise GraphsimError(f"-p sets a scenario's parameters; {args.name} is a trace, which has its own")
-        with TraceReader(args.name, strict_end=False) as reader:
+        with TraceReader(path, strict_end=False) as reader:
             return [event for _, _, event in reader if at_ns is None or event["t"] <= at_ns]
-    result = sc.run_scenario(args.name, dict(args.param), until=args.at or None, trace_messages=True)
+    until = None if args.at is None else max(args.at, 1e-9)  # --at 0: the graph as built, its first instant
+    result = sc.run_scenario(args.name, dict(args.param), until=until, trace_messages=True)
     assert result.trace is not None
-    return result.trace.events()
+    return [event for event in result.trace.events() if at_ns is None or event["t"] <= at_ns]
 
 
 def _explain(args: argparse.Namespace) -> int:
@@ -581,12 +592,11 @@ def _lint(args: argparse.Namespace) -> int:
     from graphsim.tools import scenario as sc
     from graphsim.tools.lint import lint_graph, lint_world
 
-    if os.path.isfile(args.name) and args.name not in sc.scenario_names():
+    path = _trace_file(args)
+    if path is not None:
         from graphsim.observe.trace import TraceReader
 
-        if args.param:
-            raise GraphsimError(f"-p sets a scenario's parameters; {args.name} is a trace, which has its own")
-        with TraceReader(args.name, strict_end=False) as reader:
+        with TraceReader(path, strict_end=False) as reader:
             events = [event for _, _, event in reader if event.get("kind") == "create"]
         creates = [e["node"] for e in events if e.get("what") == "node"]
         lints = lint_graph(from_trace_events(events), creates)
@@ -605,13 +615,12 @@ def _graph(args: argparse.Namespace) -> int:
     from graphsim.observe.graph import from_trace_events, render, to_networkx
     from graphsim.tools import scenario as sc
 
-    if os.path.isfile(args.name) and args.name not in sc.scenario_names():
+    path = _trace_file(args)
+    if path is not None:
         from graphsim.observe.trace import TraceReader
 
-        if args.param:
-            raise GraphsimError(f"-p sets a scenario's parameters; {args.name} is a trace, which has its own")
         at_ns = None if args.at is None else round(args.at * 1e9)
-        with TraceReader(args.name, strict_end=False) as reader:
+        with TraceReader(path, strict_end=False) as reader:
             graph = from_trace_events((event for _, _, event in reader), expand=args.expand, at_ns=at_ns)
     else:
         if args.at is not None:
