@@ -440,17 +440,23 @@ def _print_account(stats: Any, story: list[str]) -> None:
             rows.append([s.node, s.topic, str(s.sent), str(s.received), str(s.taken), str(s.dropped), str(s.queued),
                          str(s.in_flight), str(s.high_water), f"{_ms(s.latency_p50_ns)}/{_ms(s.latency_p99_ns)}"])
         print(_table(rows))
-    if stats.clients:
-        print()
-        rows = [["client", "service", "sent", "answered", "pending", "timed out", "round trip p50/p99 ms"]]
-        for c in stats.clients:
-            rows.append([c.node, c.service, str(c.sent), str(c.answered), str(c.pending), str(c.timed_out),
-                         f"{_ms(c.round_trip_p50_ns)}/{_ms(c.round_trip_p99_ns)}"])
-        print(_table(rows))
+    _print_clients([(c.node, c.service, c.sent, c.answered, c.pending, c.timed_out, c.round_trip_p50_ns,
+                     c.round_trip_p99_ns) for c in stats.clients])
     if story:
         print("\nWhat happened:")
         for line in story:
             print(f"  - {line}")
+
+
+def _print_clients(clients: list[tuple[str, str, int, int, int, int, int | None, int | None]]) -> None:
+    """The service clients' table: (node, service, sent, answered, pending, timed out, p50 ns, p99 ns) each."""
+    if not clients:
+        return
+    rows = [["client", "service", "sent", "answered", "pending", "timed out", "round trip p50/p99 ms"]]
+    for node, service, *counts, p50, p99 in clients:
+        rows.append([node, service, *map(str, counts), f"{_ms(p50)}/{_ms(p99)}"])
+    print()
+    print(_table(rows))
 
 
 def _ros2(args: argparse.Namespace) -> int:
@@ -565,14 +571,8 @@ def _explain(args: argparse.Namespace) -> int:
             rows.append([s.node, s.topic, str(s.received), str(s.taken), str(sum(s.dropped.values())),
                          str(s.high_water), f"{_ms(s.latencies.quantile(50))}/{_ms(s.latencies.quantile(99))}"])
         print(_table(rows))
-    if result.clients:
-        print()
-        rows = [["client", "service", "sent", "answered", "pending", "timed out", "round trip p50/p99 ms"]]
-        for c in result.clients:
-            pending = c.sent - c.answered - c.timed_out
-            rows.append([c.node, c.service, str(c.sent), str(c.answered), str(pending), str(c.timed_out),
-                         f"{_ms(c.round_trips.quantile(50))}/{_ms(c.round_trips.quantile(99))}"])
-        print(_table(rows))
+    _print_clients([(c.node, c.service, c.sent, c.answered, c.sent - c.answered - c.timed_out, c.timed_out,
+                     c.round_trips.quantile(50), c.round_trips.quantile(99)) for c in result.clients])
     if result.story:
         print("\nWhat happened:")
         for line in result.story:
