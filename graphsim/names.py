@@ -27,6 +27,9 @@ NODE_NAME_MAX_LENGTH = 255
 TOPIC_NAME_MAX_LENGTH = 255 - 8
 NAMESPACE_MAX_LENGTH = TOPIC_NAME_MAX_LENGTH - 2
 
+# What every rclpy node publishes for ROS's own tools, not the user's graph: views of a graph leave them out.
+INFRASTRUCTURE_TOPICS = ("/rosout", "/parameter_events")
+
 
 def _too_long(what: str, name: str, limit: int) -> None:
     if len(name) > limit:

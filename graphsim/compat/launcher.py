@@ -382,7 +382,8 @@ def launch(
 
 def _account(world: World, recorder: Any) -> tuple[Any, list[str]]:
     """The world's statistics and what happened in words, taken before the world closes."""
-    from graphsim.tools.explain import INFRASTRUCTURE_TOPICS, explain_run
+    from graphsim.names import INFRASTRUCTURE_TOPICS
+    from graphsim.tools.explain import explain_run
     from graphsim.tools.lint import lint_world, queueing
 
     kept = recorder if recorder is not None and recorder.keeps_events else None

@@ -17,6 +17,7 @@ from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
 from graphsim.kernel import GraphsimError, InvalidArgumentError
+from graphsim.names import INFRASTRUCTURE_TOPICS
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -26,7 +27,6 @@ if TYPE_CHECKING:
 FORMATS = ("text", "dot", "mermaid", "json", "png", "svg")
 _HIDDEN = "/_action/"
 # What every rclpy node has for ROS's own tools: left out, as rqt_graph leaves it out, unless expand=True.
-_INFRASTRUCTURE_TOPICS = ("/rosout", "/parameter_events")
 _PARAMETER_SERVICES = ("/describe_parameters", "/get_parameters", "/get_parameter_types", "/list_parameters",
                        "/set_parameters", "/set_parameters_atomically")
 # endpoint kind -> (which end is the ROS node, the vertex kind on the other end)
@@ -45,7 +45,7 @@ class _Builder:
         self.g.add_node(fqn, kind="node", **data)
 
     def endpoint(self, kind: str, node: str, name: str, type_name: str, **data: Any) -> None:
-        if not self.expand and (_HIDDEN in name or name in _INFRASTRUCTURE_TOPICS
+        if not self.expand and (_HIDDEN in name or name in INFRASTRUCTURE_TOPICS
                                 or name.endswith(_PARAMETER_SERVICES)):
             return  # folded into its action, or ROS's own plumbing
         side, vertex = _EDGES[kind]

@@ -11,13 +11,15 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
+from graphsim.names import INFRASTRUCTURE_TOPICS
+
 # A slice shows its strongest mark: a drop beats a take, which beats a receipt.
 _RANK = {".": 0, "r": 2, "t": 3, "P": 3, "x": 4}
 LEGEND = "P publish   r received   t taken by the callback   x dropped   . nothing   # callback busy"
 
 
 def timeline(events: Iterable[dict[str, Any]], until_ns: int, width: int = 100,
-             skip_topics: tuple[str, ...] = ("/rosout", "/parameter_events")) -> list[str]:
+             skip_topics: tuple[str, ...] = INFRASTRUCTURE_TOPICS) -> list[str]:
     """The lines of the timeline: a time axis, one lane per endpoint (in order of creation), the legend."""
     lanes: dict[tuple[str, str], list[str]] = {}
     busy: dict[tuple[str, str], list[str]] = {}  # a subscription's callback, running

@@ -395,7 +395,7 @@ def _print_human(result: Any, story: list[str]) -> None:
 def launch_summary(result: Any) -> list[str]:
     """What a launch did, as lines of its `launch` logger (as ros2 launch reports), so that a reader of log
     lines reads it as more of them: the programs' ends, each topic, subscriber and client, what happened."""
-    from graphsim.tools.explain import INFRASTRUCTURE_TOPICS
+    from graphsim.names import INFRASTRUCTURE_TOPICS
 
     stats = result.statistics
     sec, nsec = divmod(round(result.ended_at * 1e9), 1_000_000_000)

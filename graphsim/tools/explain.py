@@ -43,10 +43,6 @@ def _backpressure(pub: Publisher) -> str | None:
     return text
 
 
-# What every rclpy node publishes for ROS's own tools: not the user's graph, left out of a launch's account.
-INFRASTRUCTURE_TOPICS = ("/rosout", "/parameter_events")
-
-
 def explain_drops(world: World, skip_topics: tuple[str, ...] = ()) -> list[str]:
     """One sentence per (endpoint, reason) with drops, in graph order (topics in skip_topics left out)."""
     out: list[str] = []

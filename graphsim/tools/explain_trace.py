@@ -14,6 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
+from graphsim.names import INFRASTRUCTURE_TOPICS
 from graphsim.stats import LatencySketch
 
 _PUBLISH_TIMES_KEPT = 200_000  # samples whose publish time is remembered for latencies
@@ -61,7 +62,7 @@ class TraceAccount:
     clients: list[_Client] = field(default_factory=list)
 
 
-def account(events: Iterable[dict[str, Any]], skip_topics: tuple[str, ...] = ("/rosout", "/parameter_events")
+def account(events: Iterable[dict[str, Any]], skip_topics: tuple[str, ...] = INFRASTRUCTURE_TOPICS
             ) -> TraceAccount:
     topics: dict[str, _Topic] = {}
     subs: dict[tuple[str, str], _Sub] = {}
