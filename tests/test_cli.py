@@ -141,6 +141,8 @@ def test_version_and_a_closed_pipe():
 
 @pytest.mark.parametrize("args, fragment", [
     (["run", "greeting", "--until", "1e308"], "until must be at most"),
+    (["ros2", "greeting", "topic", "hz", "/greetings", "--at", "1e308"], "--at must be at most 9223372036 s"),
+    (["graph", "greeting", "--until", "nan"], "must be seconds > 0"),
     (["run", "slow-subscriber", "-p", "cost_s=1e300"], "must be at most"),
     (["run", "slow-subscriber", "-p", f"depth={2**63}"], "QoS depth must be in [0, 2147483647]"),
     (["run", "greeting", "--trace", ""], "--trace needs a file name"),

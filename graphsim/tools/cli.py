@@ -16,6 +16,7 @@ from typing import Any, NoReturn
 
 from graphsim._version import __version__
 from graphsim.errors import GraphsimError
+from graphsim.kernel import seconds_to_ns
 
 
 class UsageError(Exception):
@@ -532,7 +533,7 @@ def _events_of(args: argparse.Namespace) -> list[dict[str, Any]]:
     """A trace's events up to --at (all without it), or those of a scenario run to --at (else its end)."""
     from graphsim.tools import scenario as sc
 
-    at_ns = None if args.at is None else round(args.at * 1e9)
+    at_ns = None if args.at is None else seconds_to_ns(args.at, what="--at")
     path = _trace_file(args)
     if path is not None:
         from graphsim.observe.trace import TraceReader
@@ -619,7 +620,7 @@ def _graph(args: argparse.Namespace) -> int:
     if path is not None:
         from graphsim.observe.trace import TraceReader
 
-        at_ns = None if args.at is None else round(args.at * 1e9)
+        at_ns = None if args.at is None else seconds_to_ns(args.at, what="--at")
         with TraceReader(path, strict_end=False) as reader:
             graph = from_trace_events((event for _, _, event in reader), expand=args.expand, at_ns=at_ns)
     else:
