@@ -38,7 +38,29 @@ def _ns(seconds: float, nanoseconds: float, what: str) -> int:
     return ns
 
 
-class Duration:
+class _OrderedByNanoseconds:
+    """<, <=, >, >= on `nanoseconds`, against what `_ns_of` accepts (it raises TypeError for the rest)."""
+
+    __slots__ = ()
+    nanoseconds: int
+
+    def _ns_of(self, other: object) -> int:
+        raise NotImplementedError
+
+    def __lt__(self, other: object) -> bool:
+        return self.nanoseconds < self._ns_of(other)
+
+    def __le__(self, other: object) -> bool:
+        return self.nanoseconds <= self._ns_of(other)
+
+    def __gt__(self, other: object) -> bool:
+        return self.nanoseconds > self._ns_of(other)
+
+    def __ge__(self, other: object) -> bool:
+        return self.nanoseconds >= self._ns_of(other)
+
+
+class Duration(_OrderedByNanoseconds):
     """A span of time; rclpy's Duration(seconds=..., nanoseconds=...). Negative spans are allowed."""
 
     __slots__ = ("nanoseconds",)
@@ -61,18 +83,6 @@ class Duration:
         if not isinstance(other, Duration):
             raise TypeError(f"cannot order a Duration and a {type(other).__name__}")
         return other.nanoseconds
-
-    def __lt__(self, other: Duration) -> bool:
-        return self.nanoseconds < self._ns_of(other)
-
-    def __le__(self, other: Duration) -> bool:
-        return self.nanoseconds <= self._ns_of(other)
-
-    def __gt__(self, other: Duration) -> bool:
-        return self.nanoseconds > self._ns_of(other)
-
-    def __ge__(self, other: Duration) -> bool:
-        return self.nanoseconds >= self._ns_of(other)
 
     def __hash__(self) -> int:
         return hash(self.nanoseconds)
@@ -120,7 +130,7 @@ def as_duration(value: Duration | float | int, *, what: str) -> Duration:
     return d
 
 
-class Time:
+class Time(_OrderedByNanoseconds):
     """A point on a clock: rclpy's Time(seconds=, nanoseconds=, clock_type=), never negative.
 
     Times of different clock types do not compare or subtract (TypeError), as in rclpy.
@@ -183,18 +193,6 @@ class Time:
         if not isinstance(other, Time):
             raise TypeError(f"cannot order a Time and a {type(other).__name__}")
         return self._same_clock(other, "compare")
-
-    def __lt__(self, other: Time) -> bool:
-        return self.nanoseconds < self._ns_of(other)
-
-    def __le__(self, other: Time) -> bool:
-        return self.nanoseconds <= self._ns_of(other)
-
-    def __gt__(self, other: Time) -> bool:
-        return self.nanoseconds > self._ns_of(other)
-
-    def __ge__(self, other: Time) -> bool:
-        return self.nanoseconds >= self._ns_of(other)
 
     def __hash__(self) -> int:
         return hash((self.nanoseconds, self.clock_type))
