@@ -201,10 +201,11 @@ class Kernel:
     """Simulated time, named randomness, threads and the instrument bus."""
 
     __slots__ = ("_callbacks", "_drivers", "_event", "_home", "_ids", "_instruments", "_left", "_spare", "_stop",
-                 "_streams", "budget", "closed", "eid", "env", "now", "on_stuck", "queue", "seed", "sink", "soon",
-                 "threads", "trace_messages", "tracing")
+                 "_streams", "budget", "closed", "eid", "env", "now", "on_stuck", "queue", "seed", "shuffle", "sink",
+                 "soon", "threads", "trace_messages", "tracing")
 
-    def __init__(self, seed: int = 0, *, max_events_per_instant: int = 1_000_000) -> None:
+    def __init__(self, seed: int = 0, *, max_events_per_instant: int = 1_000_000,
+                 schedule_seed: int | None = None) -> None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise InvalidArgumentError(f"seed must be an int >= 0, got {seed!r}")
         budget = max_events_per_instant
@@ -224,6 +225,16 @@ class Kernel:
         self.eid = self.env._eid
         self.now = 0  # simulated ns; kept equal to env.now by run()
         self.seed = seed
+        # Schedule exploration (None: simpy's order): the events due at each new instant run in an order
+        # drawn from this stream instead of their scheduling order, as trio shuffles its ready tasks.
+        # Only those; what they cause at that instant follows them as before, and executors draw their
+        # nodes' order per wait cycle from it (see Executor._pick).
+        self.shuffle: random.Random | None = None
+        if schedule_seed is not None:
+            if isinstance(schedule_seed, bool) or not isinstance(schedule_seed, int) or schedule_seed < 0:
+                raise InvalidArgumentError(f"schedule_seed must be an int >= 0 or None, got {schedule_seed!r}")
+            digest = hashlib.sha256(f"schedule\x00{schedule_seed}".encode()).digest()
+            self.shuffle = random.Random(int.from_bytes(digest[:8], "big"))
         self._streams: dict[str, random.Random] = {}
         self._instruments: list[Instrument] = []
         self._ids: dict[str, int] = {}
@@ -352,9 +363,11 @@ class Kernel:
                             if self._left < 0:
                                 self.on_stuck(self.now)
                         else:
-                            t, _, _, event = heappop(queue)
+                            t, priority, eid, event = heappop(queue)
                             if t != self.now:
                                 self._left = self.budget  # time moves on: a new instant's budget
+                                if self.shuffle is not None and priority == NORMAL:
+                                    event = self._shuffled(t, eid, event)
                             else:
                                 self._left -= 1
                                 if self._left < 0:
@@ -380,6 +393,22 @@ class Kernel:
                 event.callbacks = list(it)
                 heappush(queue, (self.now, URGENT - 1, next(self.eid), event))
                 self._park(me)
+
+    def _shuffled(self, t: int, eid: int, event: Any) -> Any:
+        """Schedule exploration: the events due at the new instant t, in a drawn order; the first of them."""
+        queue = self.queue
+        ids = [eid]
+        batch = [event]
+        while queue and queue[0][0] == t and queue[0][1] == NORMAL:
+            _, _, other_id, other = heappop(queue)
+            ids.append(other_id)
+            batch.append(other)
+        if len(batch) > 1:
+            assert self.shuffle is not None
+            self.shuffle.shuffle(batch)
+            for other_id, other in zip(ids[1:], batch[1:], strict=True):
+                heappush(queue, (t, NORMAL, other_id, other))
+        return batch[0]
 
     def _stuck(self, t: int) -> None:
         raise InstantLoopError(

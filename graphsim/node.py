@@ -104,7 +104,8 @@ class Node:
     __slots__ = ("__weakref__", "_action_waitables", "_clients", "_clock", "_destroyed", "_event_queues", "_executor",
                  "_fqn", "_guards", "_ids", "_kernel", "_logger", "_node_name", "_node_namespace", "_on_exception",
                  "_order", "_parameters", "_private_executor", "_publishers", "_remap", "_rosout", "_services",
-                 "_subscriptions", "_timers", "_wake", "_world", "crashed", "default_callback_group", "fqn", "gone")
+                 "_subscriptions", "_timers", "_wake", "_world", "crashed", "default_callback_group", "fqn", "gone",
+                 "paused")
 
     def __init__(
         self,
@@ -126,6 +127,7 @@ class Node:
         self._remap = Remapping(remappings)
         self._on_exception = on_exception
         self.crashed = False
+        self.paused = False  # stopped by a fault (SIGSTOP): no callback of it starts until resume()
         self.gone = False  # crashed, and its participant lease ran out: its endpoints have left the graph
         self._destroyed = False
         logger_name = ".".join([*self._node_namespace.strip("/").split("/"), self._node_name]).lstrip(".")
@@ -590,6 +592,14 @@ class Node:
     def timers(self) -> list[Timer]:
         return list(self._timers)
 
+    @property
+    def services(self) -> list[Service]:
+        return list(self._services)
+
+    @property
+    def clients(self) -> list[Client]:
+        return list(self._clients)
+
     def count_publishers(self, topic_name: str) -> int:
         topic = self._world.topics.topics.get(self.resolve_topic_name(topic_name))
         return len(topic.publishers) if topic else 0
@@ -696,6 +706,8 @@ class Node:
         asks for it on every cycle and it changes only when entities are created or destroyed."""
         order = self._order
         if order is None:
+            if self.paused:
+                return (), ()
             order = self._order = (
                 (*self._action_waitables, *self._event_queues),
                 (*self._timers, *self._subscriptions, *self._guards, *self._clients, *self._services),
@@ -748,6 +760,7 @@ class Node:
         if self.crashed:
             return
         self.crashed = True
+        self._world._node_died(self)  # its name is free for a restarted process
         if self._kernel.tracing:
             self._kernel.emit("node_crashed", self._fqn, entity, "error", error or reason)
         self._logger.error(f"node crashed: {reason}")
@@ -770,6 +783,33 @@ class Node:
         # Peers' discovery notices a dead participant only when its lease runs out: until then its endpoints
         # still match and count (nothing reaches them, nothing leaves them); then they leave the graph.
         self._kernel.call_at(self._kernel.now + self._world.participant_lease_ns, self._participant_lost)
+
+    def pause(self) -> None:
+        """Fault injection: the node's process is stopped (as by SIGSTOP) until resume().
+
+        No callback of it starts meanwhile: its timers come due (and coalesce,
+        D1), its reader histories fill and drop as they would behind a slow
+        callback, its peers notice nothing. A callback already running
+        finishes; code on threads of its own (a program's loop) is not stopped.
+        """
+        if self.paused or self.crashed or self._destroyed:
+            return
+        self.paused = True
+        if self._kernel.tracing:
+            self._kernel.emit("node_paused", self._fqn, "node")
+        self._entities_changed()
+        if self._executor is not None:
+            self._executor._forget_cycle_of(self)
+
+    def resume(self) -> None:
+        """Undo pause(): what came due meanwhile is ready at once."""
+        if not self.paused:
+            return
+        self.paused = False
+        if self._kernel.tracing:
+            self._kernel.emit("node_resumed", self._fqn, "node")
+        self._entities_changed()
+        self._wake()
 
     def _participant_lost(self, _: object = None) -> None:
         if self._destroyed or self.gone:

@@ -24,6 +24,7 @@ DROP_REASONS = (
     "resource_limit",  # a BEST_EFFORT KEEP_ALL reader hit max_samples: the new sample was refused
     "lifespan_expired",  # older than the QoS lifespan when received or taken
     "link_loss",  # lost on a lossy link (BEST_EFFORT; RELIABLE retransmits instead)
+    "partitioned",  # sent across a network partition (BEST_EFFORT; RELIABLE resends once it heals)
     "incompatible_type",  # a subscription on the topic with another message type
     "incompatible_qos",  # a subscription on the topic whose QoS does not match the publisher's
     "no_subscribers",  # a VOLATILE publish with nobody to receive it

@@ -61,8 +61,10 @@ class World:
         log_history: int | None = 1000,
         participant_lease: float = 20.0,
         trace_messages: bool = False,
+        schedule_seed: int | None = None,
     ) -> None:
-        self.kernel = Kernel(seed, max_events_per_instant=max_events_per_instant)
+        # schedule_seed: explore another of the orders ROS leaves open (see Kernel.shuffle); None: the usual.
+        self.kernel = Kernel(seed, max_events_per_instant=max_events_per_instant, schedule_seed=schedule_seed)
         self.kernel.trace_messages = bool(trace_messages)  # publish events carry the message and its size
         self.kernel.on_stuck = self._stuck
         # How long after a node crashes its peers' discovery drops it (Fast DDS's participant lease, 20 s).
@@ -158,6 +160,10 @@ class World:
 
     def _forget_node(self, node: Node) -> None:
         self._nodes.remove(node)
+        if not node.crashed:  # a crashed node gave its name up when it died
+            self._node_names[node.fqn] -= 1
+
+    def _node_died(self, node: Node) -> None:
         self._node_names[node.fqn] -= 1
 
     @property
@@ -165,9 +171,11 @@ class World:
         return list(self._nodes)
 
     def node(self, fqn: str) -> Node:
-        for n in self._nodes:
-            if n.fqn == fqn:
-                return n
+        """The node named fqn: the live one when a crashed one (since restarted) had the name too."""
+        found = [n for n in self._nodes if n.fqn == fqn]
+        if found:
+            live = [n for n in found if not n.crashed]
+            return (live or found)[-1]
         names = ", ".join(n.fqn for n in self._nodes) or "none"
         raise NotFoundError(f"no node {fqn!r}; nodes: {names}")
 
@@ -191,10 +199,21 @@ class World:
         """
         if link is None:
             link = Link(latency=latency, jitter=jitter, loss=loss, bandwidth=bandwidth, retransmit=retransmit)
-        self.topics.add_link_rule(LinkRule(link, topic=topic, publisher=publisher, subscriber=subscriber))
+        self.add_link_rule(LinkRule(link, topic=topic, publisher=publisher, subscriber=subscriber))
+        return link
+
+    def add_link_rule(self, rule: LinkRule) -> LinkRule:
+        """set_link with a rule made beforehand; keep it to remove it later (remove_link_rule)."""
+        self.topics.add_link_rule(rule)
         self.services.requests.refresh_links()  # services share the rules (topic = service name)
         self.services.replies.refresh_links()
-        return link
+        return rule
+
+    def remove_link_rule(self, rule: LinkRule) -> None:
+        """Undo add_link_rule: the connections it matched follow the next matching rule at once."""
+        self.topics.remove_link_rule(rule)
+        self.services.requests.refresh_links()
+        self.services.replies.refresh_links()
 
     # -- running ---------------------------------------------------------------------
     def call_at(self, t: float, fn: Callable[[], object]) -> None:

@@ -10,7 +10,7 @@ LAYERS = [
     ("transport",),
     ("executor",),
     ("node", "world"),
-    ("observe",),
+    ("observe", "faults", "liveness"),
     ("tools", "compat"),
 ]
 

@@ -13,7 +13,7 @@ GOLDEN = {
     "fibonacci": "2d74e48592b265008649d2becfbd6388f3010ee0899feba3018145fd498f3a40",
     "goal-preempt": "ce953c4ce709cb37a1cbce01d8d9830ec8d8f49f9de22c7ff83d5b46becd9774",
     "mid-goal-cancel": "30292ef992602fad8dcc96ea71b14ce061de6abf74ec2fd49fc584c04f763de2",
-    "server-gone": "3de61463b2c98f43ed4fc824759f7c1109299919e2133f8fbec151e060ed4f0a",
+    "server-gone": "5051c199e794c74ba00dcd53b7269237b6bf0c6cfd52bd3745bb22d9d9cff458",
     "greeting": "d13ad6c36ec1568937fff04e35267a45233ebc7ce32dd841ba3b31168f3aed50",
     "slow-subscriber": "a2abdce48dbd9a997a596ef3ccd71e1fb6137d2e06970bbf135d184ac04b1436",
     "no-subscriber": "16dc9e7b40084da436d361a7a2ceb72bd236edcc79f0ba540fe2e8cf4dbd2bf4",
@@ -33,7 +33,28 @@ GOLDEN = {
     "emergency-stop": "f860a47934ed0daeca1910f823a6e6c5586315d30baaf2edb9d3d49316f61545",
     "humanoid": "4d37affe73be12d91ff3fdf5f64f0e84523ce172e52b9d5df472f5231ffeefa5",
     "navigate": "dafc4a2444fa5ce4301824a194deccb0377ad9251f74229e7f80866254d2723b",
+    "node-crash": "89dc2c9e44b127ac1703608b89beff905448934c505b6c1610079d5e0ba7fcc2",
+    "server-restart": "ef0f5c5e3020336677d1d02227328bdf101e21369d9a3e6aa0450e2f424602ee",
+    "partition-heal": "78759362c8cb825722b468d162df6e91cae1c04d2742c754033985ee5940ccf2",
+    "lossy-reliable": "3ef9b4908d64bbe35bda1c72b7311c42e255603b12ab5790ca28fed91e37bb54",
+    "lossy-best-effort": "2445ddeba9c5df847eb33b4b1d8cc2aa755b9779b5f46dcbe24c973514994764",
+    "network-degradation": "869d52bc66c7ee3e5344012909a09326ac1b833d4ac3ff6cf695ef0915e4e75e",
+    "shared-state-race": "074b10d2fc28991a0a401093cac6d5a9ce20a667f398a60e1844a5e82d06d15b",
 }
+
+
+def test_every_scenario_is_deterministic_across_fresh_processes():
+    """DESIGN's contract: the same digest whatever PYTHONHASHSEED, in a fresh interpreter each time."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    code = ("import json; from graphsim.tools.scenario import run_scenario, scenario_names; "
+            "print(json.dumps({n: run_scenario(n).digest() for n in scenario_names()}))")
+    runs = [json.loads(subprocess.run([sys.executable, "-c", code], env=dict(os.environ, PYTHONHASHSEED=h),
+                                      capture_output=True, text=True, check=True).stdout) for h in ("1", "4242")]
+    assert runs[0] == runs[1] == GOLDEN
 
 
 def test_every_scenario_has_a_golden_digest():

@@ -413,6 +413,10 @@ class Executor:
         self._order = None
         self._only = None
 
+    def _forget_cycle_of(self, node: ExecutableNode) -> None:
+        """A paused node's entities leave the wait cycle under way too."""
+        self._cycle = deque(e for e in self._cycle if e.owner is not node)
+
     def get_nodes(self) -> list[ExecutableNode]:
         return list(self._nodes)
 
@@ -603,6 +607,11 @@ class Executor:
         if self._order is None:  # an entity or node came or went: scan in the new order
             self._order = self._policy.order(self._nodes)
             self._only = self._order[0] if len(self._order) == 1 else None
+        shuffle = self._kernel.shuffle
+        if shuffle is not None and len(self._nodes) > 1:
+            # Schedule exploration: rclpy keeps an executor's nodes in a set, so their order in a wait
+            # cycle is open; each cycle takes another (each node's own order, C1, is kept).
+            self._order = self._policy.order(shuffle.sample(self._nodes, len(self._nodes)))
         # rclpy's loop: the ready tasks (the newest first), then a wait for entities whose readiness is read
         # after those tasks ran (a task's publish is seen by that wait), then tasks again.
         tasks_turn = not self._tasks_ran

@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from graphsim._version import __version__
-from graphsim.errors import GraphsimError
+from graphsim.errors import GraphsimError, GraphsimInternalError
 from graphsim.kernel import flat_fields
 
 # 3: parameter events, the drop ledger's by_pub/by_n, and (World(trace_messages=True)) each publish's message
@@ -51,6 +51,9 @@ _PLANS: dict[tuple[Any, ...], tuple[tuple[int, str], ...] | None] = {}
 
 
 def _plan(names: tuple[Any, ...]) -> tuple[tuple[int, str], ...] | None:
+    clash = [k for k in names if k in _RESERVED]
+    if clash:  # it would overwrite the event's own seq, t, kind, node or entity
+        raise GraphsimInternalError(f"trace field {clash[0]!r} is reserved for every event; name it otherwise")
     keys = [*_RESERVED, *names]
     plan = None
     if all(isinstance(k, str) for k in names) and len(set(keys)) == len(keys):

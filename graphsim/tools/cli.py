@@ -70,6 +70,34 @@ def _param(text: str) -> tuple[str, str]:
     return key.strip(), value.strip()
 
 
+def _count(text: str) -> int:
+    value = _seed(text)
+    if not 1 <= value <= 1_000_000:
+        raise argparse.ArgumentTypeError(f"must be a count from 1 to 1000000, got {text!r}")
+    return value
+
+
+FAULT_HELP = ("a fault: KIND key=value ..., e.g. \"crash node=/server at=2 restart=0.5\", \"partition a=/x b=/y at=1 "
+              "for=2\", \"loss topic=/t at=1 for=3 p=0.1 r=0.3\", \"delay topic=/t at=1 for=1 latency=0.2\", "
+              "\"pause node=/n at=1 for=0.5\", \"slow service=/s at=1 for=2 extra=0.5\", \"random count=3 from=1 "
+              "to=5\" (repeatable; see graphsim.faults)")
+
+
+def _fault_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--fault", action="append", default=[], metavar="\"KIND key=value ...\"", help=FAULT_HELP)
+    parser.add_argument("--fault-file", default=None, metavar="FILE.toml",
+                        help="faults from a TOML file: [[fault]] tables of kind, at, for and options")
+
+
+def _faults(args: argparse.Namespace) -> list[Any]:
+    from graphsim.faults import load_fault_file, parse_faults
+
+    found = parse_faults(args.fault)
+    if args.fault_file:
+        found += load_fault_file(args.fault_file)
+    return found
+
+
 def _parser() -> _Parser:
     p = _Parser(prog="graphsim", description="Simulate ROS 2 graphs in simulated time.")
     p.add_argument("--version", action="version", version=f"graphsim {__version__}")
@@ -87,6 +115,11 @@ def _parser() -> _Parser:
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.add_argument("--trace-messages", action="store_true",
                      help="the trace keeps each published message and its size (for ros2 topic echo, bw, delay)")
+    _fault_options(run)
+    run.add_argument("--schedule-seed", type=_seed, default=None, metavar="N",
+                     help="explore another order of same-instant events (see graphsim explore)")
+    run.add_argument("--check-determinism", action="store_true",
+                     help="run twice more in fresh processes (other hash seeds) and compare the traces")
     run.add_argument("--timeline", action="store_true",
                      help="draw each publisher's and subscription's events across simulated time (terminal width)")
     graph = sub.add_parser("graph", help="show the computational graph of a scenario or of a trace (a launch's too)")
@@ -162,6 +195,19 @@ def _parser() -> _Parser:
                         help="for a launch's trace: the programs to run (a trace never runs code by itself)")
     replay.add_argument("--programs-from-trace", action="store_true",
                         help="run the command lines the trace lists, once each file's sha256 matches the recorded one")
+    explore = sub.add_parser("explore", help="run a scenario under N shuffled same-instant schedules; report the "
+                             "seeds whose checks fail")
+    explore.add_argument("name", help="a scenario (see graphsim list)")
+    explore.add_argument("--seeds", type=_count, default=20, metavar="N", help="schedules to try: 0..N-1 (20)")
+    explore.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE",
+                         help="a scenario parameter (repeatable)")
+    explore.add_argument("--seed", type=_seed, default=0, help="the random streams' seed, the same for every run")
+    explore.add_argument("--until", type=_seconds, default=None, metavar="SECONDS", help="simulated seconds")
+    _fault_options(explore)
+    diff = sub.add_parser("diff", help="where two traces part, in ROS words, and the counts that differ "
+                          "(exit 0 identical, 1 different)")
+    diff.add_argument("a", metavar="A.jsonl")
+    diff.add_argument("b", metavar="B.jsonl")
     bench = sub.add_parser("bench", help="measure graphsim's speed against a hand-written SimPy model")
     bench.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     bench.add_argument("--quick", action="store_true",
@@ -178,6 +224,7 @@ EXIT_BUG = 70
 def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = _parser().parse_args(argv)
+        args.argv = list(sys.argv[1:] if argv is None else argv)
         if argv is None:
             _fix_hash_seed(args)
         return _dispatch(args)
@@ -224,7 +271,7 @@ def _fix_hash_seed(args: argparse.Namespace) -> None:
     else:
         return
     want = str(seed % 2**32)
-    if os.environ.get("PYTHONHASHSEED") == want:
+    if os.environ.get("PYTHONHASHSEED") == want or os.environ.get("GRAPHSIM_KEEP_HASH_SEED"):
         return
     sys.stdout.flush()
     sys.stderr.flush()
@@ -274,6 +321,12 @@ def _dispatch(args: argparse.Namespace) -> int:
         return replay(args.file, args.programs, programs_from_header=args.programs_from_trace)
     if args.command == "launch":
         return _launch(args)
+    if args.command == "explore":
+        return _explore(args)
+    if args.command == "diff":
+        from graphsim.tools.diff import diff
+
+        return diff(args.a, args.b)
     if args.command == "bench":
         from graphsim.tools.bench import format_report, run_bench
 
@@ -291,8 +344,10 @@ def _run(args: argparse.Namespace) -> int:
         raise GraphsimError("--trace needs a file name, got ''; e.g. --trace run.jsonl")
     from graphsim.tools.lint import lint_world, queueing
 
+    if args.check_determinism:
+        return _check_determinism(args)
     result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until,
-                          trace_messages=args.trace_messages)
+                          trace_messages=args.trace_messages, faults=_faults(args), schedule_seed=args.schedule_seed)
     if args.trace:
         result.write_trace(args.trace)
     story = explain_run(result.world, result.trace)
@@ -315,6 +370,74 @@ def _run(args: argparse.Namespace) -> int:
                                  width=shutil.get_terminal_size((100, 24)).columns):
                 print(line)
     return 0 if result.ok else 1  # a failed check fails the command
+
+
+def _explore(args: argparse.Namespace) -> int:
+    from graphsim.tools.scenario import run_scenario
+
+    faults = _faults(args)
+    failing = []
+    for k in range(args.seeds):
+        result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until, trace="stats",
+                              faults=faults, schedule_seed=k)
+        bad = [name for name, ok in result.checks.items() if not ok]
+        if bad:
+            failing.append(k)
+            print(f"schedule {k}: FAILED {'; '.join(bad)}")
+            print(f"  replay: {result.replay_command()}")
+    print(f"{args.name}: {len(failing)} of {args.seeds} schedules fail its checks"
+          + (f" (schedule seeds {', '.join(map(str, failing))})" if failing else
+             "; none of these orders of same-instant events breaks it"))
+    return 1 if failing else 0
+
+
+def _check_determinism(args: argparse.Namespace) -> int:
+    """The command again, twice, in fresh interpreters with different hash seeds: the same trace?"""
+    import subprocess
+    import tempfile
+
+    from graphsim.observe.trace import TraceReader
+    from graphsim.tools.diff import diff_traces
+
+    argv = [a for a in args.argv if a != "--check-determinism"]
+    with tempfile.TemporaryDirectory(prefix="graphsim-determinism-") as tmp:
+        digests = []
+        paths = []
+        for i, hash_seed in enumerate(("1", "2")):
+            path = os.path.join(tmp, f"run{i}.jsonl")
+            env = dict(os.environ, PYTHONHASHSEED=hash_seed, GRAPHSIM_KEEP_HASH_SEED="1")
+            done = subprocess.run([sys.executable, "-m", "graphsim", *_without_trace(argv), "--trace", path],
+                                  env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            if not os.path.exists(path):
+                raise GraphsimError(f"the run with PYTHONHASHSEED={hash_seed} wrote no trace (exit "
+                                    f"{done.returncode}): {done.stderr.strip().splitlines()[-1:] or ''}")
+            with TraceReader(path) as reader:
+                for _ in reader:
+                    pass
+                digests.append((reader.end or {}).get("digest"))
+            paths.append(path)
+        if digests[0] == digests[1]:
+            print(f"deterministic: two fresh runs (PYTHONHASHSEED 1 and 2) gave digest {digests[0]}")
+            return 0
+        print("NOT deterministic: two fresh runs (PYTHONHASHSEED 1 and 2) gave different traces")
+        for line in diff_traces(paths[0], paths[1]).lines():
+            print(f"  {line}")
+        return 1
+
+
+def _without_trace(argv: list[str]) -> list[str]:
+    out, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+            continue
+        if a == "--trace":
+            skip = True
+            continue
+        if a.startswith("--trace="):
+            continue
+        out.append(a)
+    return out
 
 
 def _run_json(result: Any, story: list[str]) -> dict[str, Any]:
@@ -354,7 +477,17 @@ def _run_json(result: Any, story: list[str]) -> dict[str, Any]:
         ],
         "explanations": story,
         "lints": result.lints,
+        "faults": [{"t": t, "what": what, "detail": detail} for t, what, detail in _faults_applied(result)],
+        "schedule_seed": result.schedule_seed,
+        "replay": result.replay_command(),
     }
+
+
+def _faults_applied(result: Any) -> list[tuple[float, str, str]]:
+    from graphsim.faults import existing_faults
+
+    schedule = existing_faults(result.world)
+    return list(schedule.applied) if schedule is not None else []
 
 
 def _table(rows: list[list[str]]) -> str:
@@ -377,7 +510,8 @@ _READING = (
 
 def _print_human(result: Any, story: list[str]) -> None:
     params = ", ".join(f"{k}={v}" for k, v in result.params.items())
-    print(f"{result.scenario.name} (seed {result.seed}, until {result.until:g} s; {params})")
+    schedule = f", schedule seed {result.schedule_seed}" if result.schedule_seed is not None else ""
+    print(f"{result.scenario.name} (seed {result.seed}{schedule}, until {result.until:g} s; {params})")
     print(result.scenario.description.strip().splitlines()[0])
     print()
     if result.lints:
@@ -386,9 +520,16 @@ def _print_human(result: Any, story: list[str]) -> None:
             print(f"  - {line}")
         print()
     _print_account(result.statistics, story)
+    applied = _faults_applied(result)
+    if applied:
+        print("\nFaults:")
+        for t, what, detail in applied:
+            print(f"  t={t:.6f} s  {what:<10} {detail}")
     print("\nChecks:")
     for name, ok in result.checks.items():
         print(f"  [{'ok' if ok else 'FAILED'}] {name}")
+    if not result.ok:
+        print(f"  replay this run: {result.replay_command()}")
     print(f"\ntrace digest {result.digest()}")
     print("\nReading this: " + " ".join(_READING))
 

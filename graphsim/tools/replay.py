@@ -126,8 +126,14 @@ def replay(path: str, programs: Sequence[str] = (), *, programs_from_header: boo
             from graphsim.tools.scenario import run_scenario
 
             params = header.get("params") or {}
+            faults = header.get("faults") or []
+            schedule_seed = header.get("schedule_seed")
+            if not isinstance(faults, list) or not all(isinstance(f, dict) for f in faults):
+                raise ReplayError(f"trace {path!r}: header field 'faults' must list fault tables")
+            if schedule_seed is not None and (not isinstance(schedule_seed, int) or isinstance(schedule_seed, bool)):
+                raise ReplayError(f"trace {path!r}: header field 'schedule_seed' must be an int or null")
             run_scenario(str(header["scenario"]), params, seed=seed, until=until,  # type: ignore[arg-type]
-                         recorder=fresh)
+                         recorder=fresh, faults=faults, schedule_seed=schedule_seed)
         else:
             raise ReplayError(f"trace {path!r} names neither a scenario nor programs, so there is nothing to re-run")
         comparison.finish()

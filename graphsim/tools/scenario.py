@@ -11,13 +11,14 @@ from __future__ import annotations
 import importlib
 import math
 import pkgutil
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
 from graphsim.errors import GraphsimError
+from graphsim.faults import Fault, Faults, RandomFaults, parse_faults
 from graphsim.observe.trace import Recorder, make_header
 from graphsim.stats import WorldStatistics
 from graphsim.world import World
@@ -126,6 +127,8 @@ class ScenarioResult:
     statistics: WorldStatistics
     checks: dict[str, bool] = field(default_factory=dict)
     lints: list[str] = field(default_factory=list)  # graphsim.tools.lint's, when the command line asks
+    faults: list[Fault] = field(default_factory=list)  # the faults given to run_scenario (random ones as drawn)
+    schedule_seed: int | None = None
 
     @property
     def ok(self) -> bool:
@@ -135,12 +138,48 @@ class ScenarioResult:
         return self.trace.digest() if self.trace is not None else None
 
     def header(self) -> dict[str, Any]:
-        return make_header(scenario=self.scenario.name, params=self.params, seed=self.seed, until=self.until)
+        extra: dict[str, Any] = {}
+        if self.faults:
+            extra["faults"] = [f.to_mapping() for f in self.faults]
+        if self.schedule_seed is not None:
+            extra["schedule_seed"] = self.schedule_seed
+        return make_header(scenario=self.scenario.name, params=self.params, seed=self.seed, until=self.until,
+                           **extra)
+
+    def replay_command(self) -> str:
+        """The one command line that runs this very run again."""
+        import shlex
+
+        words = ["graphsim", "run", self.scenario.name]
+        for key, value in self.params.items():
+            if value != self.scenario.params[key].default:
+                words += ["-p", f"{key}={value}"]
+        if self.seed:
+            words += ["--seed", str(self.seed)]
+        if self.until != self.scenario.until:
+            words += ["--until", f"{self.until:g}"]
+        for fault in self.faults:
+            words += ["--fault", fault.words()]
+        if self.schedule_seed is not None:
+            words += ["--schedule-seed", str(self.schedule_seed)]
+        return shlex.join(words)
 
     def write_trace(self, path: str | Path) -> None:
         if self.trace is None:
             raise GraphsimError("this run kept no trace; run with trace='full' to write one")
         self.trace.write_jsonl(path, self.header())
+
+
+def _as_fault(item: Fault | RandomFaults | Mapping[str, Any] | str) -> Fault | RandomFaults:
+    if isinstance(item, (Fault, RandomFaults)):
+        return item
+    if isinstance(item, str):
+        return parse_faults([item])[0]
+    if isinstance(item, Mapping):
+        if item.get("kind") == "random":
+            return RandomFaults.from_mapping(item, where="random faults")
+        return Fault.from_mapping(item)
+    raise ScenarioError(f"a fault must be words, a mapping or a Fault, got {type(item).__name__} {item!r}")
 
 
 def _module_name(name: str) -> str:
@@ -164,6 +203,8 @@ CONCEPTS: dict[str, tuple[str, ...]] = {
                 "goal-preempt", "navigate"),
     "Executors and timers": ("executor-starvation", "timer-overrun"),
     "Parameters": ("parameter-tuning",),
+    "Faults and testing": ("node-crash", "server-restart", "partition-heal", "lossy-reliable", "lossy-best-effort",
+                           "network-degradation", "shared-state-race"),
 }
 CONCEPT_OF = {name: concept for concept, names in CONCEPTS.items() for name in names}
 
@@ -206,9 +247,12 @@ def run_scenario(
     trace: str = "full",
     recorder: Recorder | None = None,
     trace_messages: bool = False,
+    faults: Sequence[Fault | RandomFaults | Mapping[str, Any] | str] = (),
+    schedule_seed: int | None = None,
 ) -> ScenarioResult:
     """Build and run a scenario; trace='full' keeps every event, 'stats' only counters; a `recorder` of
-    your own (e.g. a streaming one) replaces the default."""
+    your own (e.g. a streaming one) replaces the default. `faults` are added once it is built (random
+    draws made then); `schedule_seed` explores another same-instant order (World's option)."""
     sc = load_scenario(scenario) if isinstance(scenario, str) else scenario
     values = sc.resolve_params(params or {})
     if trace not in ("full", "stats"):
@@ -220,9 +264,20 @@ def run_scenario(
         raise ScenarioError(f"until must be seconds > 0, got {horizon!r}")
     if recorder is None and trace == "full":
         recorder = Recorder()
-    world = World(seed=seed, instruments=[recorder] if recorder is not None else [], trace_messages=trace_messages)
+    world = World(seed=seed, instruments=[recorder] if recorder is not None else [], trace_messages=trace_messages,
+                  schedule_seed=schedule_seed)
     built = sc.build(world, **values)
+    given = [_as_fault(f) for f in faults]
+    schedule = Faults.of(world) if given else None
+    concrete: list[Fault] = []
+    for item in given:
+        drawn = item.draw(world) if isinstance(item, RandomFaults) else [item]
+        for fault in drawn:
+            assert schedule is not None
+            schedule.add(fault)
+            concrete.append(fault)
     world.run(until=float(horizon))
-    result = ScenarioResult(sc, values, seed, float(horizon), world, recorder, built, world.statistics())
+    result = ScenarioResult(sc, values, seed, float(horizon), world, recorder, built, world.statistics(),
+                            faults=concrete, schedule_seed=schedule_seed)
     result.checks = dict(sc.check(result))
     return result

@@ -19,6 +19,12 @@ graphsim's model (the middleware leaves it open):
   The reader hands samples on in order, holding later ones while it waits.
 - Changing a rule mid-run updates each connection's link in place: samples
   in flight keep their arrival times, later ones never arrive before them.
+- `down` (a network partition, see graphsim.faults): every transmission is
+  lost, traced as `partitioned`; RELIABLE keeps resending, so what the writer
+  history still holds arrives once the link is up again.
+- `burst` (Gilbert-Elliott): each connection is in a good or a bad state,
+  switching before each transmission with probabilities p (good -> bad) and
+  r (bad -> good); a transmission is lost with the state's loss probability.
 """
 
 from __future__ import annotations
@@ -36,6 +42,38 @@ class LinkError(GraphsimError, ValueError):
     pass
 
 
+def _probability(what: str, value: object, *, below_one: bool) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+            0 <= value < 1 if below_one else 0 <= value <= 1):
+        bound = "[0, 1)" if below_one else "[0, 1]"
+        raise LinkError(f"{what} must be a probability in {bound}, got {value!r}; use e.g. 0.1")
+
+
+@dataclass(frozen=True)
+class GilbertElliott:
+    """Bursty loss: a two-state Markov chain per connection (starting good), stepped per transmission."""
+
+    p: float  # good -> bad, per transmission
+    r: float  # bad -> good, per transmission
+    loss_bad: float = 1.0
+    loss_good: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("p", "r", "loss_bad", "loss_good"):
+            _probability(f"Gilbert-Elliott {name}", getattr(self, name), below_one=False)
+        if self.r == 0 and self.p > 0 and self.loss_bad == 1:
+            raise LinkError("Gilbert-Elliott r=0 with loss_bad=1 loses everything after the first burst for ever; "
+                            "give r > 0 (e.g. 0.3) or use a partition")
+
+    @property
+    def mean_loss(self) -> float:
+        """The long-run loss rate: the chain's stationary share of time in each state, times its loss."""
+        if self.p + self.r == 0:
+            return self.loss_good
+        bad = self.p / (self.p + self.r)
+        return bad * self.loss_bad + (1 - bad) * self.loss_good
+
+
 @dataclass(frozen=True)
 class Link:
     latency: float = 0.0
@@ -43,12 +81,17 @@ class Link:
     loss: float = 0.0
     bandwidth: float | None = None
     retransmit: float | None = None
+    down: bool = False
+    burst: GilbertElliott | None = None
 
     def __post_init__(self) -> None:
         for name in ("latency", "jitter"):
             seconds_to_ns(getattr(self, name), what=f"link {name}")
-        if isinstance(self.loss, bool) or not isinstance(self.loss, (int, float)) or not 0 <= self.loss < 1:
-            raise LinkError(f"link loss must be a probability in [0, 1), got {self.loss!r}; use e.g. 0.1")
+        _probability("link loss", self.loss, below_one=True)
+        if not isinstance(self.down, bool):
+            raise LinkError(f"link down must be True or False, got {self.down!r}")
+        if self.burst is not None and not isinstance(self.burst, GilbertElliott):
+            raise LinkError(f"link burst must be a GilbertElliott(p, r, ...) or None, got {self.burst!r}")
         if self.bandwidth is not None and (
             not isinstance(self.bandwidth, (int, float)) or not math.isfinite(self.bandwidth) or self.bandwidth <= 0
         ):
@@ -58,7 +101,7 @@ class Link:
 
     @property
     def ideal(self) -> bool:
-        return not (self.latency or self.jitter or self.loss or self.bandwidth)
+        return not (self.latency or self.jitter or self.loss or self.bandwidth or self.down or self.burst)
 
 
 IDEAL = Link()
@@ -98,11 +141,13 @@ class LinkState:
     """One connection's link: the rule's model (updated in place when rules change), its random
     stream, its share of the writer's pipe, and when its last sample arrives (for order)."""
 
-    __slots__ = ("bandwidth", "ideal", "jitter", "last_arrival", "latency", "loss", "pipe", "rng", "rto")
+    __slots__ = ("bad", "bandwidth", "burst", "down", "ideal", "jitter", "last_arrival", "latency", "loss", "pipe",
+                 "rng", "rto")
 
     def __init__(self, link: Link, rng: random.Random, pipe: Pipe) -> None:
         self.rng = rng
         self.last_arrival = 0
+        self.bad = False  # the Gilbert-Elliott state
         self.update(link, pipe)
 
     def update(self, link: Link, pipe: Pipe) -> None:
@@ -113,6 +158,10 @@ class LinkState:
         rto = link.retransmit if link.retransmit is not None else max(2 * link.latency, 0.001)
         self.rto = seconds_to_ns(rto, what="link retransmit")
         self.ideal = link.ideal
+        self.down = link.down
+        self.burst = link.burst
+        if link.burst is None:
+            self.bad = False
         self.pipe = pipe
 
     def transmit(self, now: int, size: int) -> int:
@@ -132,7 +181,21 @@ class LinkState:
 
     def lost(self) -> bool:
         """Is this transmission lost?"""
+        if self.down:
+            return True
+        burst = self.burst
+        if burst is not None:
+            rng = self.rng
+            self.bad = rng.random() >= burst.r if self.bad else rng.random() < burst.p
+            p = burst.loss_bad if self.bad else burst.loss_good
+            if p and rng.random() < p:
+                return True
         return bool(self.loss) and self.rng.random() < self.loss
+
+    @property
+    def loss_reason(self) -> str:
+        """How a lost transmission is traced."""
+        return "partitioned" if self.down else "link_loss"
 
     def arrival(self, t: int) -> int:
         """The arrival time of a copy that would land at t: never before the pair's previous one (B3)."""

@@ -156,9 +156,22 @@ class Service(_ServiceEndpoint, NodeEntity):
                                         qos_profile, entity_id, callback_group=callback_group, cost=cost,
                                         type_name=type_name)
         self._requests.service = self
+        self._base_cost: Any = cost
         self.received = 0
         self.answered = 0
         self._destroyed = False
+
+    def set_extra_cost(self, seconds: float) -> None:
+        """Each request from now on costs `seconds` more than the server's own cost (a slow server, see
+        graphsim.faults); 0 restores it."""
+        extra = seconds_to_ns(seconds, what="a service's extra cost")
+        base = self._base_cost
+        if not extra:
+            self._requests._cost = base
+        elif base.__class__ is int:
+            self._requests._cost = base + extra
+        else:
+            self._requests._cost = lambda env: base(env) + extra
 
     def _attach(self) -> None:
         self._channels.replies.add_publisher(self._replies)
@@ -302,7 +315,7 @@ class Client(_ServiceEndpoint, NodeEntity):
                     del self._pending[seq]
                     self.timed_out += 1
                     if kernel.tracing:
-                        kernel.emit("request_timeout", self.owner.fqn, self.entity_id, "seq", seq)
+                        kernel.emit("request_timeout", self.owner.fqn, self.entity_id, "request", seq)
                     future.set_exception(ServiceTimeoutError(
                         f"no response from {self.srv_name} within {timeout_sec:g} s (request #{seq}); ROS never "
                         "tells a client that its server died, so graphsim's deadline gave up"))
@@ -356,7 +369,7 @@ class Client(_ServiceEndpoint, NodeEntity):
         if pending is None:
             self._replies.dropped["unmatched_response"] = self._replies.dropped.get("unmatched_response", 0) + 1
             if kernel.tracing:
-                kernel.emit("drop", self.owner.fqn, self.entity_id, "reason", "unmatched_response", "seq", env.seq)
+                kernel.emit("drop", self.owner.fqn, self.entity_id, "reason", "unmatched_response", "request", env.seq)
             return
         future, sent_at = pending
         if self._introspection is not None:

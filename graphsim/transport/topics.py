@@ -316,6 +316,14 @@ class TopicGraph:
         self.link_rules.append(rule)
         self.refresh_links()
 
+    def remove_link_rule(self, rule: LinkRule) -> None:
+        """Take a rule away (a healed fault): connections fall back to the next matching rule, in place."""
+        for index in range(len(self.link_rules) - 1, -1, -1):
+            if self.link_rules[index] is rule:
+                del self.link_rules[index]
+                break
+        self.refresh_links()
+
     def refresh_links(self) -> None:
         """Follow changed (possibly shared) rules: every connection's link is updated in place (see link)."""
         for topic in self.topics.values():
@@ -491,7 +499,7 @@ class Connection:
             end = link.transmit(now, size)
             delay = link.delay()
             if link.lost():
-                sub._drop("link_loss", entry)
+                sub._drop(link.loss_reason, entry)
                 sub._message_lost()
                 return
             item = _InFlight(self, entry, size)
