@@ -12,6 +12,7 @@ simulated time and the traceback; its nodes crash and the others run on.
 from __future__ import annotations
 
 import builtins
+import dataclasses
 import hashlib
 import io
 import os
@@ -156,6 +157,8 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
             print(prog.error, file=err, end="")
         except ProgramExit as exc:  # os._exit(n): this program ends now, the others run on
             prog.status, prog.exit_code = "exited", exc.code
+        except ProgramKilled:  # a fault's crash: its nodes have crashed already (SIGKILL, exit -9)
+            prog.status, prog.exit_code = "killed", -9
         except (greenlet.GreenletExit, LaunchStuck):
             raise
         except BaseException as exc:
@@ -176,7 +179,7 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
                 if other.program is prog and other is not prog.thread:
                     other.killed = True
             for node in list(prog.nodes):  # the process is gone, and its nodes with it
-                if not node._destroyed:
+                if not node._destroyed and not node.crashed:  # a crashed one is dropped after its lease
                     node.destroy_node()
             prog.end_contexts()
             if on_done is not None:
@@ -246,6 +249,34 @@ def parse_command(command: str, cwd: str) -> tuple[str, list[str]]:
     return path, words
 
 
+@dataclass
+class ProcessSpec:
+    """One process of a launch: what it runs, when, and what follows it (launch files' actions)."""
+
+    command: str  # as given or as made from a launch file: shown, recorded in the trace header
+    path: str  # the Python file run (hashed into the header)
+    argv: list[str]
+    code: Any  # compiled code, or the SyntaxError it fails with
+    name: str  # the program's label
+    delay: float = 0.0  # seconds after whatever starts it (the launch, a TimerAction, an event)
+    respawn: bool = False  # launch_ros: start it again whenever it exits, respawn_delay later
+    respawn_delay: float = 0.0
+    on_start: list[Any] = field(default_factory=list)  # ProcessSpecs (or callables of the World) it triggers
+    on_exit: list[Any] = field(default_factory=list)
+    folder: str = ""  # put on sys.path for its imports
+
+
+def compile_program(path: str) -> tuple[Any, str]:
+    """A program file's code (or its SyntaxError, the program's failure when it starts) and sha256."""
+    with open(path, "rb") as f:
+        data = f.read()
+    digest = hashlib.sha256(data).hexdigest()
+    try:
+        return compile(data, path, "exec"), digest
+    except SyntaxError as exc:
+        return exc, digest
+
+
 def launch(
     commands: Sequence[str],
     *,
@@ -261,6 +292,7 @@ def launch(
     keep_logs: bool = True,
     stdin: str = "",
     trace_messages: bool = False,
+    faults: Sequence[Any] = (),
 ) -> LaunchResult:
     """Run rclpy programs ("prog.py args") together in one simulated world until `until` seconds.
 
@@ -269,45 +301,154 @@ def launch(
     if the program swallows being stopped (the CLI's choice; see graphsim.compat.watchdog). `stdin`: what
     the programs read from standard input (end of file after it; never the terminal, which would block
     the simulation). `random` and `uuid.uuid4` draw from streams of the World's seed, so a launch repeats.
+    `faults`: graphsim.faults faults (words, mappings or Faults); a crash of a program's node kills the
+    program, and a restart runs it again.
     """
+    if not commands:
+        raise LaunchError("no programs to launch; pass at least one \"prog.py args\"")
+    cwd = os.getcwd()
+    specs = []
+    for command in commands:
+        path, words = parse_command(command, cwd)
+        code, _ = compile_program(path)
+        specs.append(ProcessSpec(command, path, [path, *words[1:]], code, os.path.basename(path),
+                                 folder=os.path.dirname(path)))
+    return launch_processes(specs, until=until, seed=seed, stdout=stdout, stderr=stderr, echo=echo,
+                            wall_timeout=wall_timeout, hard_exit=hard_exit, recorder=recorder, keep_logs=keep_logs,
+                            stdin=stdin, trace_messages=trace_messages, faults=faults)
+
+
+class ProgramKilled(BaseException):
+    """A fault's crash (SIGKILL) of a launched program: it unwinds at once, its nodes crashed."""
+
+
+class _ProgramProcess:
+    """A launched program as graphsim.faults sees a process: kill it, start it again."""
+
+    def __init__(self, name: str, current: Callable[[], Program | None], restart: Callable[[], None]) -> None:
+        self.name = name
+        self._current = current
+        self._restart = restart
+        self.restartable = True
+
+    def owns(self, node: Any) -> bool:
+        prog = self._current()
+        return prog is not None and node in prog.nodes
+
+    def kill(self, reason: str) -> None:
+        prog = self._current()
+        if prog is None or prog.status != "running":
+            return
+        for node in list(prog.nodes):
+            node.crash(reason)
+        prog.killed_by_fault = True
+        thread = prog.thread
+        if thread is not None and not thread.dead:
+            if thread is getcurrent_thread():
+                raise ProgramKilled()
+            thread.throw(ProgramKilled())
+
+    def restart(self) -> None:
+        self._restart()
+
+
+def getcurrent_thread() -> Any:
+    return greenlet.getcurrent()
+
+
+def launch_processes(
+    specs: Sequence[ProcessSpec],
+    *,
+    until: float = 10.0,
+    seed: int = 0,
+    stdout: IO[str] | None = None,
+    stderr: IO[str] | None = None,
+    echo: bool = True,
+    wall_timeout: float | None = DEFAULT_WALL_TIMEOUT,
+    hard_exit: bool = False,
+    recorder: Recorder | None = None,
+    keep_logs: bool = True,
+    stdin: str = "",
+    trace_messages: bool = False,
+    faults: Sequence[Any] = (),
+    on_world: Callable[[World], None] | None = None,
+) -> LaunchResult:
+    """launch(), for processes planned beforehand (a launch file's): each starts after its delay, respawns
+    if asked, and starts what its start and exit events name; the launch ends at `until`, or once no
+    program runs and none is due to start."""
     if isinstance(until, bool) or not isinstance(until, (int, float)) or not until > 0:
         raise LaunchError(f"until must be seconds > 0, got {until!r}")
     if wall_timeout is not None and (isinstance(wall_timeout, bool) or not isinstance(wall_timeout, (int, float))
                                      or not wall_timeout > 0):
         raise LaunchError(f"wall_timeout must be seconds > 0 or None, got {wall_timeout!r}")
-    if not commands:
+    if not specs:
         raise LaunchError("no programs to launch; pass at least one \"prog.py args\"")
-    cwd = os.getcwd()
-    parsed = [parse_command(c, cwd) for c in commands]
-    sources: list[Any] = []  # compiled code, or the SyntaxError that program fails with
-    hashes = []
-    for path, _ in parsed:
-        with open(path, "rb") as f:
-            data = f.read()
-        hashes.append((path, hashlib.sha256(data).hexdigest()))
-        try:
-            sources.append(compile(data, path, "exec"))
-        except SyntaxError as exc:  # that program's failure when it starts; the others run on
-            sources.append(exc)
+    every = _every_spec(specs)
+    hashes: list[tuple[str, str]] = []
+    seen_paths: dict[str, None] = {}
+    for spec in every:
+        if spec.path not in seen_paths:
+            seen_paths[spec.path] = None
+            hashes.append((spec.path, compile_program(spec.path)[1]))
     if recorder is None:
         recorder = Recorder()
     out = stdout or sys.stdout
+    err = stderr or sys.stderr
     # The result has every log line unless told otherwise (a replay keeps none: it only compares).
     world = World(seed=seed, instruments=[recorder], log_stream=out if echo else None,
                   log_history=None if keep_logs else 0, trace_messages=trace_messages)
     programs: list[Program] = []
-    done = {"n": 0}
+    state = {"running": 0, "pending": 0, "ending": False}
 
-    def finished(_: Program) -> None:
-        done["n"] += 1
-        if done["n"] == len(parsed):
+    def maybe_done() -> None:
+        if state["running"] == 0 and state["pending"] == 0:
             world.kernel.stop_soon()
 
+    def schedule(item: Any, delay: float) -> None:
+        if isinstance(item, ProcessSpec):
+            state["pending"] += 1
+            world.kernel.call_at(world.now_ns + round((delay + item.delay) * 1e9), lambda _: start(item))
+        else:
+            world.kernel.call_at(world.now_ns + round(delay * 1e9), lambda _: item(world))
+
+    def start(spec: ProcessSpec) -> None:
+        state["pending"] -= 1
+        if state["ending"]:
+            return
+        def run_module(code: Any = spec.code, path: str = spec.path) -> None:
+            if isinstance(code, SyntaxError):
+                raise code
+            g: dict[str, Any] = {"__name__": "__main__", "__file__": path, "__builtins__": builtins,
+                                 "__package__": None, "__spec__": None}
+            exec(code, g)
+
+        def finished(prog: Program, spec: ProcessSpec = spec) -> None:
+            state["running"] -= 1
+            if not state["ending"]:
+                for item in spec.on_exit:
+                    schedule(item, 0.0)
+                if spec.respawn and not getattr(prog, "killed_by_fault", False):
+                    schedule(dataclasses.replace(spec, delay=spec.respawn_delay, on_start=[]), 0.0)
+            maybe_done()
+
+        state["running"] += 1
+        prog = start_program(world, spec.name, list(spec.argv), run_module, on_done=finished, stderr=stderr)
+        programs.append(prog)
+        if faults_schedule is not None:
+            def restart(spec: ProcessSpec = spec) -> None:
+                schedule(dataclasses.replace(spec, delay=0.0, on_start=[]), 0.0)
+
+            def this(prog: Program = prog) -> Program | None:
+                return prog
+
+            faults_schedule.register(_ProgramProcess(spec.name, this, restart))
+        for item in spec.on_start:
+            schedule(item, 0.0)
+
     saved_argv, saved_path = sys.argv, list(sys.path)
-    for path, _ in parsed:
-        folder = os.path.dirname(path)
-        if folder not in sys.path:
-            sys.path.insert(0, folder)
+    for spec in every:
+        if spec.folder and spec.folder not in sys.path:
+            sys.path.insert(0, spec.folder)
 
     own_modules = ProgramModules()
 
@@ -317,6 +458,11 @@ def launch(
             sys.argv = prog.argv if prog is not None else saved_argv
             own_modules.switch(prog)
 
+    faults_schedule = None
+    if faults:
+        from graphsim.faults import Faults
+
+        faults_schedule = Faults.of(world)
     previous_trace = greenlet.settrace(swap_argv)
     saved_streams = sys.stdout, sys.stderr
     sys.stdout = out  # programs' print() goes where the log lines go
@@ -328,26 +474,24 @@ def launch(
     uuids = world.rng("launch: uuid4")
     uuid.uuid4 = lambda: uuid.UUID(bytes=uuids.randbytes(16), version=4)
     os._exit = sim_os_exit  # ends only the program that calls it
-    sys.stderr = stderr or sys.stderr
+    sys.stderr = err
+    commands = [spec.command for spec in specs]
     try:
         with mirror():
             sys.meta_path.insert(1, own_modules)  # after the mirror's finder: rclpy and interfaces are shared
-            for (path, words), code in zip(parsed, sources, strict=True):
-                module_globals: dict[str, Any] = {"__name__": "__main__", "__file__": path, "__builtins__": builtins,
-                                                  "__package__": None, "__spec__": None}
-                def run_module(code: Any = code, g: dict[str, Any] = module_globals) -> None:
-                    if isinstance(code, SyntaxError):
-                        raise code
-                    exec(code, g)
-
-                programs.append(start_program(world, os.path.basename(path), [path, *words[1:]], run_module,
-                                              on_done=finished, stderr=stderr))
+            if on_world is not None:
+                on_world(world)
+            for spec in specs:
+                schedule(spec, 0.0)
+            if faults_schedule is not None:
+                for fault in faults:
+                    faults_schedule.add(fault)
             stuck = None
             try:
                 if wall_timeout is None:
                     world.run(until=until)
                 else:
-                    names = [(os.path.basename(path), path) for path, _ in parsed]
+                    names = [(spec.name, spec.path) for spec in every]
                     with Watchdog(world.kernel, wall_timeout, names, hard_exit=hard_exit) as dog:
                         world.run(until=until)
             except LaunchStuck:
@@ -358,9 +502,10 @@ def launch(
                 world.close()
                 return LaunchResult(programs, list(world.logs), recorder, float(until), seed, world.now,
                                     [p.name for p in programs if p.status == "failed"], stuck=stuck,
-                                    commands=list(commands), sources=hashes)
+                                    commands=commands, sources=hashes)
+            state["ending"] = True
             statistics, story = _account(world, recorder)  # the graph as it ran, before the programs end
-            _end_programs(world, programs, stderr or sys.stderr)
+            _end_programs(world, programs, err)
             ended_at = world.now
             world.close()
     finally:
@@ -376,8 +521,21 @@ def launch(
         sys.argv = saved_argv
         sys.path[:] = saved_path
     return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,
-                        [p.name for p in programs if p.status == "failed"], commands=list(commands), sources=hashes,
+                        [p.name for p in programs if p.status == "failed"], commands=commands, sources=hashes,
                         statistics=statistics, story=story)
+
+
+def _every_spec(specs: Sequence[ProcessSpec]) -> list[ProcessSpec]:
+    """The specs and every spec their events may start, in order, each once."""
+    out: list[ProcessSpec] = []
+    todo = list(specs)
+    while todo:
+        spec = todo.pop(0)
+        if any(spec is s for s in out):
+            continue
+        out.append(spec)
+        todo += [x for x in (*spec.on_start, *spec.on_exit) if isinstance(x, ProcessSpec)]
+    return out
 
 
 def _account(world: World, recorder: Any) -> tuple[Any, list[str]]:

@@ -131,6 +131,7 @@ class Program:
         self.error: str | None = None
         self.ended_at: float | None = None
         self.thread: Any = None
+        self.killed_by_fault = False  # ended by a fault's crash (graphsim.faults): not respawned for it
 
     @property
     def nodes(self) -> list[Any]:

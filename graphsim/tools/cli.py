@@ -80,13 +80,13 @@ def _count(text: str) -> int:
 FAULT_HELP = ("a fault: KIND key=value ..., e.g. \"crash node=/server at=2 restart=0.5\", \"partition a=/x b=/y at=1 "
               "for=2\", \"loss topic=/t at=1 for=3 p=0.1 r=0.3\", \"delay topic=/t at=1 for=1 latency=0.2\", "
               "\"pause node=/n at=1 for=0.5\", \"slow service=/s at=1 for=2 extra=0.5\", \"random count=3 from=1 "
-              "to=5\" (repeatable; see graphsim.faults)")
+              "to=5\" (repeatable; see graphsim.faults; default: none)")
 
 
 def _fault_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fault", action="append", default=[], metavar="\"KIND key=value ...\"", help=FAULT_HELP)
     parser.add_argument("--fault-file", default=None, metavar="FILE.toml",
-                        help="faults from a TOML file: [[fault]] tables of kind, at, for and options")
+                        help="faults from a TOML file: [[fault]] tables of kind, at, for and options (default: none)")
 
 
 def _faults(args: argparse.Namespace) -> list[Any]:
@@ -140,8 +140,16 @@ def _parser() -> _Parser:
                             description="Run each quoted command as its own simulated process, all from t=0; at "
                                         "--until the launch ends them as Ctrl-C would. Exit 0 when every program "
                                         "ended cleanly, 1 when one failed, 124 when the watchdog stopped it.")
-    launch.add_argument("programs", nargs="+", metavar='"prog.py args"',
-                        help="a Python file and its arguments (--ros-args ... included), quoted as one word")
+    launch.add_argument("programs", nargs="+", metavar='"prog.py args" | x_launch.py [name:=value]',
+                        help="a Python file and its arguments (--ros-args ... included), quoted as one word; or a "
+                             "ROS 2 Python launch file and its launch arguments")
+    launch.add_argument("--package", action="append", type=_param, default=[], metavar="NAME=DIR",
+                        help="a launch file's package folder (default: a folder of that name beside the launch "
+                             "file or above it)")
+    _fault_options(launch)
+    launch.add_argument("--check-determinism", action="store_true",
+                        help="launch twice more in fresh processes (hash seeds 1 and 2, not pinned from --seed) "
+                             "and compare the traces (default: not)")
     launch.add_argument("--until", type=_seconds, default=10.0, metavar="SECONDS",
                         help="simulated seconds to run before the launch's end (default 10)")
     launch.add_argument("--seed", type=_seed, default=0,
@@ -775,15 +783,24 @@ def _graph(args: argparse.Namespace) -> int:
 
 def _launch(args: argparse.Namespace) -> int:
     from graphsim.compat.launcher import launch
+    from graphsim.compat.launchfile import is_launch_file, launch_file
 
     if args.trace is not None and not args.trace:
         raise GraphsimError("--trace needs a file name, got ''; e.g. --trace run.jsonl")
+    if args.check_determinism:
+        return _check_determinism(args)
     stdin = ""
     if args.stdin is not None:
         with open(args.stdin, encoding="utf-8") as f:
             stdin = f.read()
-    result = launch(args.programs, until=args.until, seed=args.seed, wall_timeout=args.wall_timeout,
-                    hard_exit=True, stdin=stdin, trace_messages=args.trace_messages)
+    options: dict[str, Any] = dict(until=args.until, seed=args.seed, wall_timeout=args.wall_timeout, hard_exit=True,
+                                   stdin=stdin, trace_messages=args.trace_messages, faults=_faults(args))
+    if is_launch_file(args.programs[0]):
+        result = launch_file(args.programs[0], args.programs[1:], packages=dict(args.package), **options)
+    else:
+        if args.package:
+            raise GraphsimError("--package is for launch files; these are programs")
+        result = launch(args.programs, **options)
     if result.stuck is not None:
         print(f"graphsim: launch stopped: {result.stuck}", file=sys.stderr)
     elif not args.quiet and result.statistics is not None:

@@ -1,0 +1,490 @@
+"""Layer 7: ROS 2 Python launch files, run in simulated time.
+
+`graphsim launch robot_launch.py [name:=value ...]` evaluates the file's
+generate_launch_description() against a mirror of the common part of
+`launch` and `launch_ros` (the modules exist only while the file is read),
+turns the description into processes (graphsim.compat.launcher.ProcessSpec:
+each Node becomes its program with the ROS arguments launch_ros would give
+it), and launches them. Mirrored:
+
+- launch: LaunchDescription; actions DeclareLaunchArgument, IncludeLaunchDescription, TimerAction,
+  GroupAction, LogInfo, RegisterEventHandler; substitutions LaunchConfiguration, TextSubstitution,
+  PathJoinSubstitution, ThisLaunchFileDir; PythonLaunchDescriptionSource; event handlers OnProcessStart,
+  OnProcessExit;
+- launch_ros: actions Node (package, executable, name, namespace, parameters as dicts and YAML files,
+  remappings, arguments, ros_arguments, respawn, respawn_delay), PushRosNamespace, SetParameter;
+  substitutions FindPackageShare; ament_index_python's get_package_share_directory.
+
+Anything else fails with one line naming it. A Node's program is found in its package's folder:
+`--package NAME=DIR`, or a folder NAME beside the launch file (or above it); in it a setup.py's
+console_scripts (read as text, never run), or NAME/EXECUTABLE.py, EXECUTABLE.py, scripts/EXECUTABLE.py.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+import types
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from graphsim.compat.launcher import LaunchError, LaunchResult, ProcessSpec, compile_program, launch_processes
+
+LAUNCH_SUFFIXES = (".launch.py", "_launch.py")
+
+
+class LaunchFileError(LaunchError):
+    """A launch file graphsim cannot run: its line says what and where."""
+
+
+def is_launch_file(command: str) -> bool:
+    """A Python launch file (by its name, or a .py file defining generate_launch_description)."""
+    path = command.split()[0] if command.strip() else command
+    if path.endswith(LAUNCH_SUFFIXES):
+        return True
+    if path.endswith(".py") and os.path.isfile(path):
+        try:
+            with open(path, encoding="utf-8", errors="replace") as f:
+                return "def generate_launch_description" in f.read(200_000)
+        except OSError:
+            return False
+    return False
+
+
+# -- the mirrored API ------------------------------------------------------------------------------
+class LaunchDescription:
+    def __init__(self, initial_entities: Iterable[Any] | None = None) -> None:
+        self.entities: list[Any] = list(initial_entities or [])
+
+    def add_action(self, action: Any) -> None:
+        self.entities.append(action)
+
+    def add_entity(self, entity: Any) -> None:
+        self.entities.append(entity)
+
+
+class Action:
+    """What every mirrored action is."""
+
+
+class LaunchConfiguration:
+    def __init__(self, variable_name: Any, *, default: Any = None) -> None:
+        self.variable_name = variable_name
+        self.default = default
+
+
+class TextSubstitution:
+    def __init__(self, *, text: str) -> None:
+        self.text = text
+
+
+class PathJoinSubstitution:
+    def __init__(self, substitutions: Sequence[Any]) -> None:
+        self.substitutions = list(substitutions)
+
+
+class ThisLaunchFileDir:
+    pass
+
+
+class FindPackageShare:
+    def __init__(self, package: Any) -> None:
+        self.package = package
+
+
+class PythonLaunchDescriptionSource:
+    def __init__(self, launch_file_path: Any) -> None:
+        self.launch_file_path = launch_file_path
+
+
+class DeclareLaunchArgument(Action):
+    def __init__(self, name: str, *, default_value: Any = None, description: str = "",
+                 choices: Sequence[str] | None = None, **_: Any) -> None:
+        self.name, self.default_value, self.description, self.choices = name, default_value, description, choices
+
+
+class IncludeLaunchDescription(Action):
+    def __init__(self, launch_description_source: Any, *, launch_arguments: Iterable[tuple[Any, Any]] | None = None,
+                 **_: Any) -> None:
+        self.source = launch_description_source
+        self.launch_arguments = list(launch_arguments or [])
+
+
+class TimerAction(Action):
+    def __init__(self, *, period: Any, actions: Iterable[Any], **_: Any) -> None:
+        self.period, self.actions = period, list(actions)
+
+
+class GroupAction(Action):
+    def __init__(self, actions: Iterable[Any], *, scoped: bool = True, forwarding: bool = True,
+                 launch_configurations: Mapping[Any, Any] | None = None, **_: Any) -> None:
+        self.actions, self.scoped = list(actions), scoped
+        self.launch_configurations = dict(launch_configurations or {})
+
+
+class LogInfo(Action):
+    def __init__(self, *, msg: Any, **_: Any) -> None:
+        self.msg = msg
+
+
+class OnProcessStart:
+    def __init__(self, *, target_action: Any, on_start: Any, **_: Any) -> None:
+        self.target, self.then, self.event = target_action, on_start, "start"
+
+
+class OnProcessExit:
+    def __init__(self, *, target_action: Any, on_exit: Any, **_: Any) -> None:
+        self.target, self.then, self.event = target_action, on_exit, "exit"
+
+
+class RegisterEventHandler(Action):
+    def __init__(self, event_handler: Any, **_: Any) -> None:
+        self.handler = event_handler
+
+
+class Node(Action):
+    def __init__(self, *, executable: Any, package: Any = None, name: Any = None, namespace: Any = None,
+                 parameters: Sequence[Any] | None = None, remappings: Sequence[tuple[Any, Any]] | None = None,
+                 arguments: Sequence[Any] | None = None, ros_arguments: Sequence[Any] | None = None,
+                 respawn: Any = False, respawn_delay: float | None = None, output: Any = None,
+                 exec_name: Any = None, emulate_tty: Any = None, **unknown: Any) -> None:
+        if unknown:
+            raise LaunchFileError(f"launch_ros.actions.Node: graphsim does not mirror the argument(s) "
+                                  f"{', '.join(sorted(unknown))}")
+        self.executable, self.package, self.name, self.namespace = executable, package, name, namespace
+        self.parameters = list(parameters or [])
+        self.remappings = list(remappings or [])
+        self.arguments = list(arguments or [])
+        self.ros_arguments = list(ros_arguments or [])
+        self.respawn, self.respawn_delay = respawn, respawn_delay or 0.0
+
+
+class PushRosNamespace(Action):
+    def __init__(self, namespace: Any) -> None:
+        self.namespace = namespace
+
+
+class SetParameter(Action):
+    def __init__(self, name: Any, value: Any) -> None:
+        self.name, self.value = name, value
+
+
+_MODULES: dict[str, dict[str, Any]] = {
+    "launch": {"LaunchDescription": LaunchDescription},
+    "launch.actions": {c.__name__: c for c in (DeclareLaunchArgument, IncludeLaunchDescription, TimerAction,
+                                               GroupAction, LogInfo, RegisterEventHandler)},
+    "launch.substitutions": {c.__name__: c for c in (LaunchConfiguration, TextSubstitution, PathJoinSubstitution,
+                                                     ThisLaunchFileDir)},
+    "launch.launch_description_sources": {"PythonLaunchDescriptionSource": PythonLaunchDescriptionSource},
+    "launch.event_handlers": {"OnProcessStart": OnProcessStart, "OnProcessExit": OnProcessExit},
+    "launch_ros": {},
+    "launch_ros.actions": {"Node": Node, "PushRosNamespace": PushRosNamespace, "SetParameter": SetParameter},
+    "launch_ros.substitutions": {"FindPackageShare": FindPackageShare},
+    "ament_index_python": {},
+    "ament_index_python.packages": {},
+}
+
+
+def _module(name: str, names: dict[str, Any]) -> types.ModuleType:
+    module = types.ModuleType(name, f"graphsim's mirror of {name} (launch files only)")
+    module.__dict__.update(names)
+    module.__path__ = []  # a package: its submodules import
+
+    def missing(attr: str) -> Any:
+        if attr.startswith("__"):
+            raise AttributeError(attr)
+        have = ", ".join(sorted(names)) or "nothing of its own"
+        raise LaunchFileError(f"{name}.{attr} is not mirrored by graphsim's launch support (it has {have}); "
+                              "see graphsim.compat.launchfile")
+
+    module.__getattr__ = missing  # type: ignore[method-assign]
+    return module
+
+
+# -- evaluation ------------------------------------------------------------------------------------
+@dataclass
+class _Scope:
+    file: str
+    configs: dict[str, str]
+    namespace: str = ""
+    params: list[tuple[str, Any]] = field(default_factory=list)
+
+    def child(self, file: str | None = None) -> _Scope:
+        return _Scope(file or self.file, dict(self.configs), self.namespace, list(self.params))
+
+
+class _Planner:
+    def __init__(self, packages: Mapping[str, str]) -> None:
+        self.packages = dict(packages)
+        self.top: list[Any] = []  # what the launch starts: ProcessSpecs and callables, with their delays
+        self.by_action: dict[int, ProcessSpec] = {}
+        self.depth = 0
+
+    def text(self, value: Any, scope: _Scope) -> str:
+        if value is None:
+            return ""
+        if isinstance(value, str):
+            return value
+        if isinstance(value, (int, float, bool)):
+            return str(value)
+        if isinstance(value, TextSubstitution):
+            return value.text
+        if isinstance(value, LaunchConfiguration):
+            key = self.text(value.variable_name, scope)
+            if key in scope.configs:
+                return scope.configs[key]
+            if value.default is not None:
+                return self.text(value.default, scope)
+            raise LaunchFileError(f"{scope.file}: launch configuration {key!r} is not set; declare it "
+                                  f"(DeclareLaunchArgument) or pass {key}:=VALUE")
+        if isinstance(value, PathJoinSubstitution):
+            return os.path.join(*(self.text(v, scope) for v in value.substitutions))
+        if isinstance(value, ThisLaunchFileDir):
+            return os.path.dirname(scope.file)
+        if isinstance(value, FindPackageShare):
+            return self.package_dir(self.text(value.package, scope), scope)
+        if isinstance(value, (list, tuple)):
+            return "".join(self.text(v, scope) for v in value)
+        raise LaunchFileError(f"{scope.file}: {type(value).__name__} is not a substitution graphsim mirrors")
+
+    def package_dir(self, package: str, scope: _Scope) -> str:
+        if package in self.packages:
+            return self.packages[package]
+        here = os.path.dirname(scope.file)
+        for folder in (here, os.path.dirname(here), os.path.dirname(os.path.dirname(here))):
+            if os.path.basename(folder) == package:
+                return folder
+            if os.path.isdir(os.path.join(folder, package)):
+                return os.path.join(folder, package)
+        raise LaunchFileError(f"{scope.file}: package {package!r} not found beside the launch file; pass "
+                              f"--package {package}=DIR")
+
+    def program(self, package: str, executable: str, scope: _Scope) -> tuple[str, Any, str]:
+        """(the file it runs, its code, the folder for its imports)."""
+        folder = self.package_dir(package, scope)
+        setup = os.path.join(folder, "setup.py")
+        if os.path.isfile(setup):
+            with open(setup, encoding="utf-8", errors="replace") as f:
+                text = f.read()
+            for name, module, func in re.findall(r"['\"]\s*([\w.-]+)\s*=\s*([\w.]+)\s*:\s*(\w+)\s*['\"]", text):
+                if name == executable:
+                    path = os.path.join(folder, *module.split(".")) + ".py"
+                    if not os.path.isfile(path):
+                        raise LaunchFileError(f"{setup}: console script {name} names {module}, but {path} "
+                                              "does not exist")
+                    stub = (f"import sys\nsys.path.insert(0, {folder!r})\nfrom {module} import {func} as _main\n"
+                            "sys.exit(_main())\n")
+                    return path, compile(stub, path, "exec"), folder
+        for candidate in (os.path.join(folder, package, executable + ".py"), os.path.join(folder, executable),
+                          os.path.join(folder, executable + ".py"), os.path.join(folder, "scripts", executable),
+                          os.path.join(folder, "scripts", executable + ".py")):
+            if os.path.isfile(candidate):
+                return candidate, compile_program(candidate)[0], os.path.dirname(candidate)
+        raise LaunchFileError(f"{scope.file}: no program {executable!r} in package {package!r} (looked in {folder}: "
+                              "setup.py console_scripts, {package}/{executable}.py, {executable}.py, scripts/)"
+                              .replace("{package}", package).replace("{executable}", executable))
+
+    def evaluate(self, path: str, configs: dict[str, str], scope: _Scope | None = None) -> list[Any]:
+        self.depth += 1
+        if self.depth > 20:
+            raise LaunchFileError(f"{path}: launch files include each other more than 20 deep (a cycle?)")
+        path = os.path.abspath(path)
+        if not os.path.isfile(path):
+            raise LaunchFileError(f"launch file {path} not found")
+        with open(path, "rb") as f:
+            code = compile(f.read(), path, "exec")
+        saved = {name: sys.modules.get(name) for name in _MODULES}
+        sys.modules.update({name: _module(name, names) for name, names in _MODULES.items()})
+        sys.modules["ament_index_python.packages"].get_package_share_directory = (  # type: ignore[attr-defined]
+            lambda package: self.package_dir(package, _Scope(path, {})))
+        g: dict[str, Any] = {"__name__": "__launch__", "__file__": path}
+        try:
+            exec(code, g)
+            make = g.get("generate_launch_description")
+            if not callable(make):
+                raise LaunchFileError(f"{path} defines no generate_launch_description()")
+            description = make()
+        finally:
+            for name, module in saved.items():
+                if module is None:
+                    sys.modules.pop(name, None)
+                else:
+                    sys.modules[name] = module
+        if not isinstance(description, LaunchDescription):
+            raise LaunchFileError(f"{path}: generate_launch_description() returned {type(description).__name__}, "
+                                  "not a LaunchDescription")
+        inner = scope.child(path) if scope is not None else _Scope(path, dict(configs))
+        inner.configs.update(configs)
+        out = self.visit(description.entities, inner, 0.0)
+        self.depth -= 1
+        return out
+
+    def visit(self, actions: Iterable[Any], scope: _Scope, delay: float) -> list[Any]:
+        """The actions' processes and log lines (ProcessSpecs and callables), each with its delay."""
+        out: list[Any] = []
+        for action in actions:
+            if isinstance(action, DeclareLaunchArgument):
+                if action.name not in scope.configs:
+                    if action.default_value is None:
+                        raise LaunchFileError(f"{scope.file}: launch argument {action.name!r} is required; pass "
+                                              f"{action.name}:=VALUE")
+                    scope.configs[action.name] = self.text(action.default_value, scope)
+                if action.choices and scope.configs[action.name] not in action.choices:
+                    raise LaunchFileError(f"{scope.file}: launch argument {action.name}:={scope.configs[action.name]} "
+                                          f"is not one of {', '.join(action.choices)}")
+            elif isinstance(action, Node):
+                out.append(self.node(action, scope, delay))
+            elif isinstance(action, TimerAction):
+                out += self.visit(action.actions, scope, delay + float(self.text(action.period, scope)))
+            elif isinstance(action, GroupAction):
+                inner = scope.child() if action.scoped else scope
+                for key, value in action.launch_configurations.items():
+                    inner.configs[self.text(key, scope)] = self.text(value, scope)
+                out += self.visit(action.actions, inner, delay)
+            elif isinstance(action, PushRosNamespace):
+                ns = self.text(action.namespace, scope).strip("/")
+                scope.namespace = ("/" + ns) if not scope.namespace else f"{scope.namespace}/{ns}"
+            elif isinstance(action, SetParameter):
+                scope.params.append((self.text(action.name, scope), action.value))
+            elif isinstance(action, IncludeLaunchDescription):
+                source = action.source
+                if not isinstance(source, PythonLaunchDescriptionSource):
+                    raise LaunchFileError(f"{scope.file}: IncludeLaunchDescription of {type(source).__name__}; "
+                                          "graphsim includes Python launch files (PythonLaunchDescriptionSource)")
+                target = self.text(source.launch_file_path, scope)
+                if not os.path.isabs(target):
+                    target = os.path.join(os.path.dirname(scope.file), target)
+                args = {self.text(k, scope): self.text(v, scope) for k, v in action.launch_arguments}
+                for item in self.evaluate(target, args, scope):
+                    out.append(_delayed(item, delay))
+            elif isinstance(action, LogInfo):
+                text = self.text(action.msg, scope)
+                out.append(_LogStep(text, delay))
+            elif isinstance(action, RegisterEventHandler):
+                handler = action.handler
+                if not isinstance(handler, (OnProcessStart, OnProcessExit)):
+                    raise LaunchFileError(f"{scope.file}: event handler {type(handler).__name__} is not mirrored "
+                                          "(graphsim has OnProcessStart and OnProcessExit)")
+                spec = self.by_action.get(id(handler.target))
+                if spec is None:
+                    raise LaunchFileError(f"{scope.file}: {type(handler).__name__}'s target_action is not a Node "
+                                          "launched before it in this file")
+                then = handler.then if isinstance(handler.then, (list, tuple)) else [handler.then]
+                steps = self.visit(then, scope.child(), 0.0)
+                (spec.on_start if handler.event == "start" else spec.on_exit).extend(steps)
+            else:
+                raise LaunchFileError(f"{scope.file}: unknown launch action {type(action).__module__}."
+                                      f"{type(action).__name__}; graphsim mirrors LaunchDescription's common actions "
+                                      "(see graphsim.compat.launchfile)")
+        return out
+
+    def node(self, action: Node, scope: _Scope, delay: float) -> ProcessSpec:
+        package = self.text(action.package, scope)
+        executable = self.text(action.executable, scope)
+        path, code, folder = self.program(package, executable, scope)
+        argv = [path, *(self.text(a, scope) for a in action.arguments), "--ros-args"]
+        name = self.text(action.name, scope) if action.name is not None else ""
+        if name:
+            argv += ["-r", f"__node:={name}"]
+        ns = self.text(action.namespace, scope) if action.namespace is not None else ""
+        full_ns = ns if ns.startswith("/") else "/".join(x for x in (scope.namespace, ns.strip("/")) if x)
+        if full_ns:
+            argv += ["-r", f"__ns:={'/' + full_ns.lstrip('/')}"]
+        for key, value in scope.params:
+            argv += ["-p", f"{key}:={_yaml(value)}"]
+        for entry in action.parameters:
+            if isinstance(entry, Mapping):
+                for key, value in _flatten(entry, scope, self):
+                    argv += ["-p", f"{key}:={_yaml(value)}"]
+            else:
+                file = self.text(entry, scope)
+                if not os.path.isabs(file):
+                    file = os.path.join(os.path.dirname(scope.file), file)
+                if not os.path.isfile(file):
+                    raise LaunchFileError(f"{scope.file}: parameter file {file} not found")
+                argv += ["--params-file", file]
+        for src, dst in action.remappings:
+            argv += ["-r", f"{self.text(src, scope)}:={self.text(dst, scope)}"]
+        argv += [self.text(a, scope) for a in action.ros_arguments]
+        respawn = self.text(action.respawn, scope).lower() in ("true", "1", "yes")
+        label = name or executable
+        spec = ProcessSpec(f"{package}/{executable}", path, argv, code, label, delay=delay, respawn=respawn,
+                           respawn_delay=float(action.respawn_delay), folder=folder)
+        self.by_action[id(action)] = spec
+        return spec
+
+
+def _flatten(values: Mapping[Any, Any], scope: _Scope, planner: _Planner, prefix: str = "") -> list[tuple[str, Any]]:
+    out: list[tuple[str, Any]] = []
+    for key, value in values.items():
+        name = prefix + planner.text(key, scope)
+        if isinstance(value, Mapping):
+            out += _flatten(value, scope, planner, name + ".")
+        elif isinstance(value, (LaunchConfiguration, TextSubstitution, PathJoinSubstitution, list)):
+            # launch_ros reads a substituted value as YAML text, as rcl reads -p name:=value
+            out.append((name, _Raw(planner.text(value, scope))))
+        else:
+            out.append((name, value))
+    return out
+
+
+class _Raw(str):
+    """A substituted parameter value: passed on as written (rcl reads it as YAML)."""
+
+
+def _yaml(value: Any) -> str:
+    if isinstance(value, _Raw):
+        return str(value)
+    import yaml
+
+    text: str = yaml.safe_dump(value, default_flow_style=True, width=10_000).strip()
+    return text[:-4].strip() if text.endswith("\n...") or text.endswith(" ...") else text.removesuffix("...").strip()
+
+
+@dataclass
+class _LogStep:
+    text: str
+    delay: float
+
+    def __call__(self, world: Any) -> None:
+        from graphsim.logs import LoggingSeverity
+
+        world.log(LoggingSeverity.INFO, "launch", self.text)
+
+
+def _delayed(item: Any, delay: float) -> Any:
+    if isinstance(item, ProcessSpec):
+        item.delay += delay
+    else:
+        item.delay += delay
+    return item
+
+
+def plan_launch_file(path: str, arguments: Sequence[str] = (), *,
+                     packages: Mapping[str, str] | None = None) -> list[Any]:
+    """The processes (and log steps) a launch file describes, given `name:=value` arguments."""
+    configs: dict[str, str] = {}
+    for arg in arguments:
+        name, sep, value = arg.partition(":=")
+        if not sep or not name:
+            raise LaunchFileError(f"launch argument {arg!r} must be name:=value")
+        configs[name] = value
+    return _Planner(packages or {}).evaluate(path, configs)
+
+
+def launch_file(path: str, arguments: Sequence[str] = (), *, packages: Mapping[str, str] | None = None,
+                **options: Any) -> LaunchResult:
+    """Run a Python launch file in simulated time (options as graphsim.compat.launcher.launch's)."""
+    steps = plan_launch_file(path, arguments, packages=packages)
+    specs = [s for s in steps if isinstance(s, ProcessSpec)]
+    logs = [s for s in steps if not isinstance(s, ProcessSpec)]
+    if not specs:
+        raise LaunchFileError(f"{path} launches no Node; graphsim runs launch files that start rclpy programs")
+
+    def at_start(world: Any) -> None:
+        for step in logs:
+            world.kernel.call_at(round(step.delay * 1e9), lambda _, step=step: step(world))
+
+    return launch_processes(specs, on_world=at_start, **options)
