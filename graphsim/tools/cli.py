@@ -381,10 +381,12 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _explore(args: argparse.Namespace) -> int:
+    from graphsim import testing
     from graphsim.tools.scenario import run_scenario
 
     faults = _faults(args)
     failing = []
+    testing.reset()  # the always/sometimes counts of these runs only
     for k in range(args.seeds):
         result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until, trace="stats",
                               faults=faults, schedule_seed=k)
@@ -396,7 +398,9 @@ def _explore(args: argparse.Namespace) -> int:
     print(f"{args.name}: {len(failing)} of {args.seeds} schedules fail its checks"
           + (f" (schedule seeds {', '.join(map(str, failing))})" if failing else
              "; none of these orders of same-instant events breaks it"))
-    return 1 if failing else 0
+    for line in testing.report():  # the always/sometimes of the scenario's code, over every schedule
+        print(f"  {line}")
+    return 1 if failing or testing.failures() else 0
 
 
 def _check_determinism(args: argparse.Namespace) -> int:
