@@ -227,8 +227,8 @@ class Kernel:
         self.seed = seed
         # Schedule exploration (None: simpy's order): the events due at each new instant run in an order
         # drawn from this stream instead of their scheduling order, as trio shuffles its ready tasks.
-        # Only those; what they cause at that instant follows them as before, and executors draw their
-        # nodes' order per wait cycle from it (see Executor._pick).
+        # Only those; what they cause at that instant follows them as before. Executors draw their nodes'
+        # order per wait cycle from it (see Executor._pick), and a publish the order of its readers.
         self.shuffle: random.Random | None = None
         if schedule_seed is not None:
             if isinstance(schedule_seed, bool) or not isinstance(schedule_seed, int) or schedule_seed < 0:

@@ -11,6 +11,7 @@ from graphsim.liveness import expect, progress
 from graphsim.msgs.std_msgs import Int64
 from graphsim.tools.scenario import Param, ScenarioResult
 from graphsim.transport.link import GilbertElliott
+from scenarios._counting import counting_talker
 
 description = ("Loss bursts (a Gilbert-Elliott channel) on a BEST_EFFORT sensor topic: lost samples are gone "
                "(link_loss), they come in runs rather than one by one, and the rate matches the channel's "
@@ -26,15 +27,7 @@ until = 22.0
 
 
 def build(world: World, *, p: float, r: float, rate_hz: float, burst_from: float, burst_s: float) -> dict[str, Any]:
-    imu = world.create_node("imu")
-    pub = imu.create_publisher(Int64, "imu", qos_profile_sensor_data)
-    count = [0]
-
-    def tick() -> None:
-        count[0] += 1
-        pub.publish(Int64(data=count[0]))
-
-    imu.create_timer(1.0 / rate_hz, tick)
+    counting_talker(world, "imu", "imu", qos_profile_sensor_data, rate_hz)
     heard: list[int] = []
     sub = world.create_node("estimator").create_subscription(Int64, "imu", lambda m: heard.append(m.data),
                                                              qos_profile_sensor_data)

@@ -9,6 +9,7 @@ from graphsim.faults import Faults
 from graphsim.liveness import expect, progress
 from graphsim.msgs.std_msgs import Int64
 from graphsim.tools.scenario import Param, ScenarioResult
+from scenarios._counting import counting_talker
 
 description = ("Loss bursts (a Gilbert-Elliott channel) on a RELIABLE topic: every sample still arrives, in "
                "order, as long as the writer history holds it until it is resent; the cost is latency.")
@@ -25,15 +26,7 @@ until = 4.0
 
 def build(world: World, *, p: float, r: float, depth: int, rate_hz: float, burst_from: float,
           burst_s: float) -> dict[str, Any]:
-    talker = world.create_node("talker")
-    pub = talker.create_publisher(Int64, "telemetry", QoSProfile(depth=depth))
-    count = [0]
-
-    def tick() -> None:
-        count[0] += 1
-        pub.publish(Int64(data=count[0]))
-
-    talker.create_timer(1.0 / rate_hz, tick)
+    count = counting_talker(world, "talker", "telemetry", QoSProfile(depth=depth), rate_hz)
     heard: list[int] = []
     sub = world.create_node("ground").create_subscription(Int64, "telemetry", lambda m: heard.append(m.data),
                                                           QoSProfile(depth=1000))

@@ -9,6 +9,7 @@ from graphsim.faults import Faults
 from graphsim.liveness import expect, progress
 from graphsim.msgs.std_msgs import Int64
 from graphsim.tools.scenario import Param, ScenarioResult
+from scenarios._counting import counting_talker
 
 description = ("A partition separates a RELIABLE talker from its listener for a while: nothing passes; when it "
                "heals, the writer resends what its KEEP_LAST history still holds, in order; older samples are "
@@ -24,15 +25,7 @@ until = 4.0
 
 
 def build(world: World, *, depth: int, rate_hz: float, cut_at: float, cut_s: float, latency_s: float) -> dict[str, Any]:
-    talker = world.create_node("talker")
-    pub = talker.create_publisher(Int64, "chatter", QoSProfile(depth=depth))
-    count = [0]
-
-    def tick() -> None:
-        count[0] += 1
-        pub.publish(Int64(data=count[0]))
-
-    talker.create_timer(1.0 / rate_hz, tick)
+    count = counting_talker(world, "talker", "chatter", QoSProfile(depth=depth), rate_hz)
     heard: list[tuple[float, int]] = []
     listener = world.create_node("listener")
     sub = listener.create_subscription(Int64, "chatter", lambda m: heard.append((world.now, m.data)), 1000)

@@ -40,6 +40,7 @@ GOLDEN = {
     "lossy-best-effort": "2445ddeba9c5df847eb33b4b1d8cc2aa755b9779b5f46dcbe24c973514994764",
     "network-degradation": "869d52bc66c7ee3e5344012909a09326ac1b833d4ac3ff6cf695ef0915e4e75e",
     "shared-state-race": "074b10d2fc28991a0a401093cac6d5a9ce20a667f398a60e1844a5e82d06d15b",
+    "action-server-restart": "01dba46f24b433f0107772ec544330c454569025e846456049c252e2f61f30ad",
 }
 
 
@@ -135,8 +136,8 @@ def test_stats_trace_level_keeps_counters_only():
 
 
 def test_bad_scenario_input():
-    with pytest.raises(ScenarioError, match="unknown scenario 'nope'; choose one of: action-anatomy, add-two-ints, "
-                                            "cancel-rejected"):
+    with pytest.raises(ScenarioError, match="unknown scenario 'nope'; choose one of: action-anatomy, "
+                                            "action-server-restart, add-two-ints, cancel-rejected"):
         load_scenario("nope")
     with pytest.raises(ScenarioError, match="has no parameter 'dpth'; its parameters: depth"):
         run_scenario("slow-subscriber", {"dpth": 3})

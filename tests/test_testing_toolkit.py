@@ -306,3 +306,30 @@ def test_every_scenario_keeps_the_trace_invariants():
 def test_fault_is_data():
     assert Fault.parse("crash node=/a at=1").to_mapping() == {"kind": "crash", "at": 1.0, "node": "/a"}
     assert String  # the mirror's message types are graphsim's
+
+
+def test_launch_file_in_the_tutorials_module_style():
+    """`import launch, launch_ros.actions` and attribute access, as the ROS 2 launch tutorials write it."""
+    result = launch_file(str(LAUNCH / "mimic_launch.py"), ["greeting:=yo"], until=1.1, echo=False)
+    assert "[INFO] [0.500000000] [turtlesim1.ear]: I heard: yo 1" in result.lines()
+
+
+def test_launch_check_determinism(capsys):
+    assert main(["launch", str(LAUNCH / "talk_listen_launch.py"), "--until", "1.5", "--check-determinism"]) == 0
+    assert "deterministic: two fresh runs" in capsys.readouterr().out
+
+
+def test_exploration_shuffles_which_reader_of_a_publish_runs_first():
+    """DDS orders no two readers of one sample: under schedule seeds each subscriber is sometimes first."""
+    firsts = set()
+    for k in range(8):
+        world = World(schedule_seed=k)
+        pub = world.create_node("p").create_publisher(String, "t", 10)
+        order: list[str] = []
+        for name in ("a", "b", "c"):
+            world.create_node(name).create_subscription(String, "t", lambda m, name=name: order.append(name), 10)
+        world.call_at(0.5, lambda: pub.publish(String(data="x")))
+        world.run(until=1.0)
+        assert sorted(order) == ["a", "b", "c"]
+        firsts.add(order[0])
+    assert firsts == {"a", "b", "c"}

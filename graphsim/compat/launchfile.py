@@ -296,7 +296,12 @@ class _Planner:
         with open(path, "rb") as f:
             code = compile(f.read(), path, "exec")
         saved = {name: sys.modules.get(name) for name in _MODULES}
-        sys.modules.update({name: _module(name, names) for name, names in _MODULES.items()})
+        made = {name: _module(name, names) for name, names in _MODULES.items()}
+        for name, module in made.items():  # `import launch_ros.actions` then launch_ros.actions.Node
+            parent, _, child = name.rpartition(".")
+            if parent:
+                setattr(made[parent], child, module)
+        sys.modules.update(made)
         sys.modules["ament_index_python.packages"].get_package_share_directory = (  # type: ignore[attr-defined]
             lambda package: self.package_dir(package, _Scope(path, {})))
         g: dict[str, Any] = {"__name__": "__launch__", "__file__": path}
@@ -307,11 +312,11 @@ class _Planner:
                 raise LaunchFileError(f"{path} defines no generate_launch_description()")
             description = make()
         finally:
-            for name, module in saved.items():
-                if module is None:
+            for name, previous in saved.items():
+                if previous is None:
                     sys.modules.pop(name, None)
                 else:
-                    sys.modules[name] = module
+                    sys.modules[name] = previous
         if not isinstance(description, LaunchDescription):
             raise LaunchFileError(f"{path}: generate_launch_description() returned {type(description).__name__}, "
                                   "not a LaunchDescription")

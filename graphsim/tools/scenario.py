@@ -204,7 +204,7 @@ CONCEPTS: dict[str, tuple[str, ...]] = {
     "Executors and timers": ("executor-starvation", "timer-overrun"),
     "Parameters": ("parameter-tuning",),
     "Faults and testing": ("node-crash", "server-restart", "partition-heal", "lossy-reliable", "lossy-best-effort",
-                           "network-degradation", "shared-state-race"),
+                           "network-degradation", "action-server-restart", "shared-state-race"),
 }
 CONCEPT_OF = {name: concept for concept, names in CONCEPTS.items() for name in names}
 

@@ -398,7 +398,7 @@ class ActionServer:
         self._status_pub.publish(GoalStatusArray._trusted(status_list=entries))
 
     def _trace_goal(self, goal_id: Message, event: str, before: str, after: str) -> None:
-        if self._kernel.tracing:
+        if self._kernel.tracing and not self._node.crashed:  # a dead process's goals are not seen to move
             self._kernel.emit("goal", self._node.fqn, self.entity_id,
                               "goal", _uuid_hex(goal_id), "event", event, "from", before, "to", after)
 

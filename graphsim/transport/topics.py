@@ -699,6 +699,8 @@ class Publisher(NodeEntity):
         if conns:
             size = msg.serialized_size() if self._needs_size else 0
             self.sent_count += len(conns)
+            if k.shuffle is not None and len(conns) > 1:
+                conns = k.shuffle.sample(conns, len(conns))  # exploration: DDS orders no two readers
             for conn in conns:
                 if conn.link is None:  # Connection.send, inlined for the ideal link
                     conn.sent += 1
