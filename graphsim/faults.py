@@ -342,6 +342,7 @@ class Faults:
         self.processes: list[Any] = []  # Process objects, the latest registered first to be asked
         self.applied: list[tuple[float, str, str]] = []  # (seconds, what, detail), as traced
         self.scheduled: list[Fault] = []
+        self._down: dict[str, None] = {}  # nodes a crash fault took down (an ordered set)
 
     @classmethod
     def of(cls, world: World) -> Faults:
@@ -414,17 +415,26 @@ class Faults:
     def _start(self, fault: Fault) -> None:
         o = fault.options
         kind = fault.kind
+        if kind in ("crash", "pause") and self._gone(o["node"]):
+            # It ran once and is down now (another fault's crash): nothing to do, and said so.
+            self._note(f"{kind}_skipped", f"{o['node']} is not running", o["node"])
+            return
         if kind == "crash":
             process = self._process_of(o["node"])
             if "restart" in o and not process.restartable:
                 raise FaultError(f"fault {fault.words()!r}: node {o['node']} cannot be restarted; register it with "
                                  "faults.restartable(node, factory)")
             self._note("crash", process.name, o["node"])
+            self._down[o["node"]] = None
             process.kill(f"fault injected: crash at t={fault.at:g} s")
             if "restart" in o:
                 def restart() -> None:
-                    self._note("restart", process.name, o["node"])
-                    process.restart()
+                    if not self._live(o["node"]):
+                        self._down.pop(o["node"], None)
+                        self._note("restart", process.name, o["node"])
+                        process.restart()
+                    else:  # restarted meanwhile (another fault's restart, a respawn)
+                        self._note("restart_skipped", f"{o['node']} is running already", o["node"])
 
                 self._later(o["restart"], restart)
         elif kind == "pause":
@@ -486,6 +496,13 @@ class Faults:
                     server.set_extra_cost(0.0)
 
             self._later(_duration(fault), fast)
+
+    def _live(self, fqn: str) -> bool:
+        return any(n.fqn == fqn and not n.crashed for n in self.world.nodes)
+
+    def _gone(self, fqn: str) -> bool:
+        """A fault crashed it (or a node of that name crashed) and none of that name runs now."""
+        return not self._live(fqn) and (fqn in self._down or any(n.fqn == fqn for n in self.world.nodes))
 
     def _running(self, fqn: str) -> Node:
         for node in reversed(self.world.nodes):

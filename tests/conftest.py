@@ -5,7 +5,7 @@ import os
 from hypothesis import HealthCheck, settings
 
 # A failing property prints its falsifying spec and a one-line replay command
-# (graphsim.tools.testing.replay_command); print_blob adds hypothesis' own.
+# (graphsim.testing.specs.replay_command); print_blob adds hypothesis' own.
 settings.register_profile(
     "default", max_examples=60, deadline=None, print_blob=True, database=None,
     suppress_health_check=[HealthCheck.too_slow],

@@ -363,3 +363,36 @@ def test_diff_of_a_corrupt_trace_names_the_line(tmp_path, capsys):
 def test_check_determinism(capsys):
     assert main(["run", "node-crash", "--check-determinism"]) == 0
     assert "deterministic: two fresh runs" in capsys.readouterr().out
+
+
+def test_overlapping_crashes_of_one_node_restart_it_once():
+    world = World()
+
+    def make(world):
+        world.create_node("talker").create_timer(0.1, lambda: None)
+
+    make(world)
+    faults = Faults.of(world)
+    faults.restartable("/talker", make)
+    faults.add("crash node=/talker at=0.5 restart=1.0")
+    faults.add("crash node=/talker at=0.8 restart=0.5")  # it is down already: skipped
+    faults.add("pause node=/talker at=0.9 for=0.1")  # likewise
+    world.run(until=3.0)
+    assert [what for _, what, _ in faults.applied] == ["crash", "crash_skipped", "pause_skipped", "restart"]
+    assert sum(1 for n in world.nodes if n.fqn == "/talker" and not n.crashed) == 1
+
+
+def test_gids_are_unique_across_topics_and_services():
+    """One count for every endpoint of a World (topics, requests, replies), as DDS GUIDs: a trace's pub is one
+    writer."""
+    rec = Recorder()
+    world = World(instruments=[rec])
+    node = world.create_node("n")
+    node.create_publisher(Int64, "t", 10)
+    node.create_service(AddTwoInts, "s", lambda q, r: r)
+    node.create_client(AddTwoInts, "s")
+    world.run(until=0.1)
+    gids = [e["gid"] for e in rec.events() if e["kind"] == "create" and "gid" in e]
+    pubs = [e["pub"] for e in rec.events() if e["kind"] == "match"]
+    assert len(set(gids)) == len(gids)
+    assert len(set(pubs)) == len(pubs)

@@ -256,12 +256,12 @@ def test_a_failing_fault_schedule_shrinks_to_the_minimal_one():
 @settings(max_examples=15, deadline=None)
 @given(strategies.graphs(max_nodes=3), strategies.workloads(max_rate_hz=50.0))
 def test_graphs_and_workloads_keep_the_trace_invariants(spec, workload):
-    from graphsim.tools.testing import build
+    from graphsim.testing.specs import build
 
     world, rec, _ = build(spec)
     assert 1.0 <= workload["rate_hz"] <= 50.0
     world.run(until=spec["until"])
-    assert check_trace(rec) == [], f"replay: python -m graphsim.tools.testing '{spec}'"
+    assert check_trace(rec) == [], f"replay: python -m graphsim.testing.specs '{spec}'"
 
 
 # -- trace invariants: they can fail -----------------------------------------------------------------
@@ -327,9 +327,28 @@ def test_exploration_shuffles_which_reader_of_a_publish_runs_first():
         pub = world.create_node("p").create_publisher(String, "t", 10)
         order: list[str] = []
         for name in ("a", "b", "c"):
-            world.create_node(name).create_subscription(String, "t", lambda m, name=name: order.append(name), 10)
-        world.call_at(0.5, lambda: pub.publish(String(data="x")))
+            world.create_node(name).create_subscription(String, "t", lambda m, name=name, order=order: order.append(
+                name), 10)
+        world.call_at(0.5, lambda pub=pub: pub.publish(String(data="x")))
         world.run(until=1.0)
         assert sorted(order) == ["a", "b", "c"]
         firsts.add(order[0])
     assert firsts == {"a", "b", "c"}
+
+
+def test_a_launch_files_run_replays(tmp_path, capsys):
+    trace = tmp_path / "lf.jsonl"
+    launch_path = str(LAUNCH / "robot.launch.py")
+    assert main(["launch", launch_path, "--until", "1.5", "--quiet", "--trace", str(trace)]) == 1  # one_shot: 3
+    assert main(["replay", str(trace)]) == 2
+    assert "name the launch file" in capsys.readouterr().err
+    assert main(["replay", str(trace), "--programs-from-trace"]) == 0
+    assert main(["replay", str(trace), launch_path]) == 0
+    assert "identical: " in capsys.readouterr().out
+
+
+def test_one_program_launched_twice_records_both(tmp_path):
+    program = str(Path(__file__).parent / "programs" / "seed" / "greeting_publisher.py")
+    trace = tmp_path / "two.jsonl"
+    assert main(["launch", program, program, "--until", "1", "--quiet", "--trace", str(trace)]) == 0
+    assert main(["replay", str(trace), "--programs-from-trace"]) == 0

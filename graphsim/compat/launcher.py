@@ -93,13 +93,16 @@ class LaunchResult:
     sources: list[tuple[str, str]] = field(default_factory=list)  # (path, sha256 of its content) per program
     statistics: Any = None  # the World's statistics at the end (WorldStatistics)
     story: list[str] = field(default_factory=list)  # what happened, in words (graphsim.tools.explain)
+    launch_file: dict[str, Any] | None = None  # a launch file's run: its path, sha256, arguments and packages
 
     def header(self) -> dict[str, Any]:
         """The trace header: each program's command line, the absolute path and hash of the file it ran, so
         that a replay (from any folder) can check it runs the same code (it never runs code the user did not
         name)."""
+        extra = {"launch_file": self.launch_file} if self.launch_file is not None else {}
         return make_header(scenario=None, params={}, seed=self.seed, until=self.until, programs=[
-            {"command": c, "sha256": h, "path": p} for c, (p, h) in zip(self.commands, self.sources, strict=True)])
+            {"command": c, "sha256": h, "path": p} for c, (p, h) in zip(self.commands, self.sources, strict=True)],
+            **extra)
 
     def write_trace(self, path: str) -> None:
         """The trace, atomically; never over one of the programs' own files."""
@@ -384,12 +387,11 @@ def launch_processes(
     if not specs:
         raise LaunchError("no programs to launch; pass at least one \"prog.py args\"")
     every = _every_spec(specs)
-    hashes: list[tuple[str, str]] = []
-    seen_paths: dict[str, None] = {}
+    digests: dict[str, str] = {}
     for spec in every:
-        if spec.path not in seen_paths:
-            seen_paths[spec.path] = None
-            hashes.append((spec.path, compile_program(spec.path)[1]))
+        if spec.path not in digests:
+            digests[spec.path] = compile_program(spec.path)[1]
+    hashes = [(spec.path, digests[spec.path]) for spec in every]  # one per process, as `commands`
     if recorder is None:
         recorder = Recorder()
     out = stdout or sys.stdout
@@ -475,7 +477,7 @@ def launch_processes(
     uuid.uuid4 = lambda: uuid.UUID(bytes=uuids.randbytes(16), version=4)
     os._exit = sim_os_exit  # ends only the program that calls it
     sys.stderr = err
-    commands = [spec.command for spec in specs]
+    commands = [spec.command for spec in every]
     try:
         with mirror():
             sys.meta_path.insert(1, own_modules)  # after the mirror's finder: rclpy and interfaces are shared

@@ -492,4 +492,7 @@ def launch_file(path: str, arguments: Sequence[str] = (), *, packages: Mapping[s
         for step in logs:
             world.kernel.call_at(round(step.delay * 1e9), lambda _, step=step: step(world))
 
-    return launch_processes(specs, on_world=at_start, **options)
+    result = launch_processes(specs, on_world=at_start, **options)
+    result.launch_file = {"path": os.path.abspath(path), "sha256": compile_program(path)[1],
+                          "arguments": list(arguments), "packages": dict(packages or {})}
+    return result

@@ -25,7 +25,7 @@ from graphsim.faults import Fault
 from graphsim.kernel import MAX_SECONDS, InvalidArgumentError
 from graphsim.msgs import Message, lookup_type
 from graphsim.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from graphsim.tools.testing import graph_specs
+from graphsim.testing.specs import graph_specs
 
 __all__ = ["costs", "fault_schedules", "graphs", "messages", "qos_profiles", "workloads"]
 
@@ -108,7 +108,7 @@ def costs(*, max_seconds: float = 0.1, distributions: bool = True) -> st.SearchS
 
 def graphs(*, max_nodes: int = 4, max_topics: int = 3) -> st.SearchStrategy[dict[str, Any]]:
     """Graph specs (nodes, executors, publishers and subscriptions with types and QoS, links): JSON data, so a
-    failing one prints as a replay command (graphsim.tools.testing.replay_command, run it with .run)."""
+    failing one prints as a replay command (graphsim.testing.specs.replay_command, run it with .run)."""
     _positive("max_nodes", max_nodes, integer=True)
     _positive("max_topics", max_topics, integer=True)
     strategy: st.SearchStrategy[dict[str, Any]] = graph_specs(max_nodes=max_nodes, max_topics=max_topics)

@@ -96,6 +96,42 @@ def programs_from_trace(header: dict[str, object], *, say: Callable[[str], None]
     return commands
 
 
+def _replay_launch_file(path: str, header: dict[str, object], programs: list[str], from_header: bool,
+                        fresh: Recorder, seed: int, until: float, say: Callable[[str], None]) -> None:
+    """A launch file's run: the launch file named again (with its arguments), or the recorded one once its
+    sha256 matches (the programs it starts are checked by their own hashes as they are planned)."""
+    entry = header["launch_file"]
+    assert isinstance(entry, dict)
+    if programs:
+        launch_path, arguments = programs[0], programs[1:]
+    elif from_header:
+        launch_path, arguments = str(entry.get("path", "")), [str(a) for a in entry.get("arguments") or []]
+        try:
+            with open(launch_path, "rb") as f:
+                actual = hashlib.sha256(f.read()).hexdigest()
+        except OSError as exc:
+            raise ReplayError(f"launch file {launch_path!r} named by the trace cannot be read ({exc.strerror}); "
+                              "name it yourself: graphsim replay TRACE x_launch.py [name:=value]") from None
+        if actual != entry.get("sha256"):
+            raise ReplayError(f"launch file {launch_path!r} is not the file the trace recorded; refusing to run it; "
+                              "name it yourself to replay it anyway")
+        say(f"running {shlex.join([launch_path, *arguments])}")
+    else:
+        listed = shlex.join([str(entry.get("path", "x_launch.py")), *map(str, entry.get("arguments") or [])])
+        raise ReplayError("this is a launch file's trace, and a trace never runs code by itself: name the launch "
+                          f"file (graphsim replay {path} {listed}) or pass --programs-from-trace")
+    packages = entry.get("packages") or {}
+    from graphsim.compat.launchfile import launch_file
+
+    with open(os.devnull, "w") as sink:
+        result = launch_file(launch_path, arguments, packages=dict(packages), until=until, seed=seed, stdout=sink,
+                             stderr=sink, echo=False, recorder=fresh, keep_logs=False)
+    recorded = {p["path"]: p["sha256"] for p in header.get("programs") or [] if isinstance(p, dict)}  # type: ignore[attr-defined]
+    for program_path, digest in result.sources:
+        if recorded.get(program_path, digest) != digest:
+            say(f"note: program {program_path} changed since the trace was recorded")
+
+
 def replay(path: str, programs: Sequence[str] = (), *, programs_from_header: bool = False,
            say: Callable[[str], None] = print) -> int:
     """Re-run the trace at `path` and compare: 0 identical, 1 diverged (said in words through `say`)."""
@@ -104,7 +140,9 @@ def replay(path: str, programs: Sequence[str] = (), *, programs_from_header: boo
         comparison = _Comparison(iter(reader))
         fresh = Recorder(keep=False, stream=comparison)  # type: ignore[arg-type]
         seed, until = int(header["seed"]), float(header["until"])
-        if header.get("programs"):
+        if isinstance(header.get("launch_file"), dict):
+            _replay_launch_file(path, header, list(programs), programs_from_header, fresh, seed, until, say)
+        elif header.get("programs"):
             if programs:
                 commands = list(programs)
             elif programs_from_header:

@@ -293,7 +293,6 @@ class TopicGraph:
         self.max_blocking_ns = max_blocking_ns  # how long a RELIABLE writer's publish() waits for room
         self.topics: dict[str, Topic] = {}
         self.link_rules: list[LinkRule] = [] if link_rules is None else link_rules
-        self._next_gid = 1
 
     @property
     def retired(self) -> list[Publisher | Subscription]:
@@ -301,9 +300,9 @@ class TopicGraph:
         return [e for topic in self.topics.values() for e in topic.retired]
 
     def new_gid(self) -> int:
-        gid = self._next_gid
-        self._next_gid += 1
-        return gid
+        """An endpoint's gid: unique in the World (topics, requests and replies draw from one count, as
+        DDS GUIDs are), so a trace's `pub` names one writer whatever graph it is in."""
+        return self.kernel.next_id("gid")
 
     def _topic(self, name: str, type_name: str) -> Topic:
         topic = self.topics.get(name)

@@ -2,7 +2,7 @@ import json
 import subprocess
 import sys
 
-from graphsim.tools.testing import main, replay_command
+from graphsim.testing.specs import main, replay_command
 
 
 def test_replay_command_rebuilds_the_spec(capsys):
@@ -15,7 +15,7 @@ def test_replay_command_rebuilds_the_spec(capsys):
     assert main([json.dumps(spec)]) == 0
     assert "0 violations" in capsys.readouterr().out
     cmd = replay_command(spec)
-    assert cmd.startswith("python -m graphsim.tools.testing '")
-    p = subprocess.run([sys.executable, "-m", "graphsim.tools.testing", json.dumps(spec)],
+    assert cmd.startswith("python -m graphsim.testing.specs '")
+    p = subprocess.run([sys.executable, "-m", "graphsim.testing.specs", json.dumps(spec)],
                        capture_output=True, text=True)
     assert p.returncode == 0 and "0 violations" in p.stdout

@@ -1,12 +1,12 @@
 """Invariants over random graphs, QoS, links and costs.
 
-A failure prints the falsifying spec and `python -m graphsim.tools.testing '<spec>'`,
+A failure prints the falsifying spec and `python -m graphsim.testing.specs '<spec>'`,
 which rebuilds and re-checks exactly that graph.
 """
 
 from hypothesis import given
 
-from graphsim.tools.testing import build, graph_specs, replay_command, run
+from graphsim.testing.specs import build, graph_specs, replay_command, run
 
 
 @given(graph_specs())

@@ -1,9 +1,9 @@
-"""Layer 7: testing helpers: random graph specs, invariants, and replay.
+"""Layer 7: random graph specs (JSON data), the World each builds, their invariants, and replay.
 
 A spec is plain JSON, so a failing property prints a one-line command that
 rebuilds exactly that graph:
 
-    python -m graphsim.tools.testing '<spec json>'
+    python -m graphsim.testing.specs '<spec json>'
 
 hypothesis is imported only by graph_specs(), so this module works without it.
 """
@@ -183,13 +183,13 @@ def run(spec: Spec) -> tuple[World, Recorder, list[str]]:
 
 
 def replay_command(spec: Spec) -> str:
-    return f"python -m graphsim.tools.testing '{json.dumps(spec, sort_keys=True)}'"
+    return f"python -m graphsim.testing.specs '{json.dumps(spec, sort_keys=True)}'"
 
 
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if len(args) != 1:
-        print("usage: python -m graphsim.tools.testing '<spec json>'", file=sys.stderr)
+        print("usage: python -m graphsim.testing.specs '<spec json>'", file=sys.stderr)
         return 2
     _, rec, bad = run(json.loads(args[0]))
     for line in bad:
