@@ -96,3 +96,27 @@ def test_endpoints_destroyed_all_along_stay_bounded_and_counted():  # the issue'
     assert len(world.topics.topics["/t"].retired) == RETIRED_PER_TOPIC
     topic = world.statistics().topics["/t"]
     assert topic.taken > 500 and topic.received >= topic.taken  # counts of folded endpoints are kept
+
+
+def test_diff_and_replay_stream_a_long_trace_in_bounded_memory(tmp_path):
+    """A 100k-event trace: diff's and replay's peak memory is that of an empty run (nothing is held per line)."""
+    import subprocess
+    import sys
+
+    from graphsim.tools.cli import main
+
+    trace = tmp_path / "long.jsonl"
+    assert main(["run", "greeting", "-p", "rate_hz=2000", "--until", "6", "--trace", str(trace), "--json"]) == 0
+    peak = ("import sys\nfrom graphsim.tools.{mod} import {fn}\n{call}\n"
+            "print(next(int(l.split()[1]) for l in open('/proc/self/status') if l.startswith('VmHWM')))")
+    def run(mod, fn, call):
+        out = subprocess.run([sys.executable, "-c", peak.format(mod=mod, fn=fn, call=call)], capture_output=True,
+                             text=True, check=True).stdout.split()
+        return int(out[-1]) / 1024  # MB
+
+    idle = run("diff", "describe", "pass")
+    streamed = run("diff", "diff", f"diff({str(trace)!r}, {str(trace)!r}, say=lambda _: None)")
+    replayed = run("replay", "replay", f"replay({str(trace)!r}, say=lambda _: None)")
+    assert sum(1 for _ in open(trace)) > 100_000
+    assert streamed - idle < 15, (idle, streamed)
+    assert replayed - idle < 40, (idle, replayed)  # a replay also runs the scenario (its statistics, not events)
