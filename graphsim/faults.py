@@ -243,15 +243,24 @@ class RandomFaults:
                              f"{','.join(kinds) or 'none'}")
         return cls(int(count), start, end, kinds, str(items.get("stream", "faults")))
 
+    def to_mapping(self) -> dict[str, Any]:
+        return {"kind": "random", "count": self.count, "from": self.start, "to": self.end, "kinds": list(self.kinds),
+                "stream": self.stream}
+
+    def words(self) -> str:
+        return (f"random count={self.count} from={self.start:g} to={self.end:g} kinds={','.join(self.kinds)} "
+                f"stream={self.stream}")
+
     def draw(self, world: World) -> list[Fault]:
-        """The faults, from the nodes and topics of the World as it is now (deterministic for its seed)."""
+        """The faults, from the nodes and topics of the World as it is now (deterministic for its seed); each
+        starts no earlier than now."""
         rng = world.rng(self.stream)
         nodes = sorted(n.fqn for n in world.nodes if not n.crashed)
         topics = sorted(t for t in world.topics.topics if not t.startswith(("/rosout", "/parameter_events")))
         out = []
         for _ in range(self.count):
             kind = rng.choice(self.kinds)
-            at = round(rng.uniform(self.start, self.end), 3)
+            at = max(round(rng.uniform(self.start, self.end), 3), world.now)
             span = round(rng.uniform(0.1, max(0.1, (self.end - self.start) / 2)), 3)
             if kind in ("crash", "pause", "partition") and len(nodes) < (2 if kind == "partition" else 1):
                 kind = "delay"
@@ -372,16 +381,26 @@ class Faults:
 
     # -- scheduling ---------------------------------------------------------------------
     def add(self, fault: Fault | RandomFaults | Mapping[str, Any] | str) -> None:
-        """Schedule a fault (or a random draw of faults, made at its start time... see RandomFaults)."""
+        """Schedule a fault, or a random draw of faults (made at its `from` time, over the graph as it is then)."""
         if isinstance(fault, str):
             for item in parse_faults([fault]):
                 self.add(item)
             return
         if isinstance(fault, Mapping):
-            fault = Fault.from_mapping(fault)
+            fault = RandomFaults.from_mapping(fault, where="random faults") if fault.get("kind") == "random" \
+                else Fault.from_mapping(fault)
         if isinstance(fault, RandomFaults):
-            for drawn in fault.draw(self.world):
-                self.add(drawn)
+            draw = fault
+
+            def drawn(_: object = None) -> None:  # from the graph as it is then (a launch's programs are up)
+                for item in draw.draw(self.world):
+                    self.add(item)
+
+            start = seconds_to_ns(fault.start, what="random from")
+            if start > self.world.now_ns:
+                self.world.kernel.call_at(start, drawn)
+            else:
+                drawn()
             return
         if not isinstance(fault, Fault):
             raise FaultError(f"a fault must be a Fault, a mapping or words; got {type(fault).__name__} {fault!r}")

@@ -352,3 +352,17 @@ def test_one_program_launched_twice_records_both(tmp_path):
     trace = tmp_path / "two.jsonl"
     assert main(["launch", program, program, "--until", "1", "--quiet", "--trace", str(trace)]) == 0
     assert main(["replay", str(trace), "--programs-from-trace"]) == 0
+
+
+def test_random_faults_in_a_launch_are_drawn_once_programs_run_and_replay(tmp_path, capsys):
+    trace = tmp_path / "rf.jsonl"
+    assert main(["launch", str(LAUNCH / "talk_listen_launch.py"), "--until", "4", "--quiet", "--fault",
+                 "random count=3 from=1 to=3", "--trace", str(trace)]) in (0, 1)
+    import json
+
+    header = json.loads(trace.read_text().splitlines()[0])
+    assert header["faults"] == [{"kind": "random", "count": 3, "from": 1.0, "to": 3.0,
+                                 "kinds": ["crash", "pause", "partition", "loss", "delay"], "stream": "faults"}]
+    assert '"kind":"fault"' in trace.read_text()
+    assert main(["replay", str(trace), "--programs-from-trace"]) == 0
+    assert "identical" in capsys.readouterr().out

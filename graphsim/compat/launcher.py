@@ -94,12 +94,15 @@ class LaunchResult:
     statistics: Any = None  # the World's statistics at the end (WorldStatistics)
     story: list[str] = field(default_factory=list)  # what happened, in words (graphsim.tools.explain)
     launch_file: dict[str, Any] | None = None  # a launch file's run: its path, sha256, arguments and packages
+    faults: list[dict[str, Any]] = field(default_factory=list)  # the faults given (as mappings), for replay
 
     def header(self) -> dict[str, Any]:
         """The trace header: each program's command line, the absolute path and hash of the file it ran, so
         that a replay (from any folder) can check it runs the same code (it never runs code the user did not
         name)."""
-        extra = {"launch_file": self.launch_file} if self.launch_file is not None else {}
+        extra: dict[str, Any] = {"launch_file": self.launch_file} if self.launch_file is not None else {}
+        if self.faults:
+            extra["faults"] = self.faults
         return make_header(scenario=None, params={}, seed=self.seed, until=self.until, programs=[
             {"command": c, "sha256": h, "path": p} for c, (p, h) in zip(self.commands, self.sources, strict=True)],
             **extra)
@@ -460,6 +463,11 @@ def launch_processes(
             sys.argv = prog.argv if prog is not None else saved_argv
             own_modules.switch(prog)
 
+    from graphsim.faults import Fault, RandomFaults, parse_faults
+
+    given_faults = [(f if isinstance(f, (Fault, RandomFaults)) else parse_faults([f])[0] if isinstance(f, str)
+                     else (RandomFaults.from_mapping(f, where="random faults") if f.get("kind") == "random"
+                           else Fault.from_mapping(f))).to_mapping() for f in faults]
     faults_schedule = None
     if faults:
         from graphsim.faults import Faults
@@ -524,7 +532,7 @@ def launch_processes(
         sys.path[:] = saved_path
     return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,
                         [p.name for p in programs if p.status == "failed"], commands=commands, sources=hashes,
-                        statistics=statistics, story=story)
+                        statistics=statistics, story=story, faults=given_faults)
 
 
 def _every_spec(specs: Sequence[ProcessSpec]) -> list[ProcessSpec]:

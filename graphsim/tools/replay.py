@@ -96,6 +96,13 @@ def programs_from_trace(header: dict[str, object], *, say: Callable[[str], None]
     return commands
 
 
+def _header_faults(path: str, header: dict[str, object]) -> list[dict[str, object]]:
+    faults = header.get("faults") or []
+    if not isinstance(faults, list) or not all(isinstance(f, dict) for f in faults):
+        raise ReplayError(f"trace {path!r}: header field 'faults' must list fault tables")
+    return faults
+
+
 def _replay_launch_file(path: str, header: dict[str, object], programs: list[str], from_header: bool,
                         fresh: Recorder, seed: int, until: float, say: Callable[[str], None]) -> None:
     """A launch file's run: the launch file named again (with its arguments), or the recorded one once its
@@ -125,7 +132,8 @@ def _replay_launch_file(path: str, header: dict[str, object], programs: list[str
 
     with open(os.devnull, "w") as sink:
         result = launch_file(launch_path, arguments, packages=dict(packages), until=until, seed=seed, stdout=sink,
-                             stderr=sink, echo=False, recorder=fresh, keep_logs=False)
+                             stderr=sink, echo=False, recorder=fresh, keep_logs=False,
+                             faults=_header_faults(path, header))
     recorded = {p["path"]: p["sha256"] for p in header.get("programs") or [] if isinstance(p, dict)}  # type: ignore[attr-defined]
     for program_path, digest in result.sources:
         if recorded.get(program_path, digest) != digest:
@@ -157,17 +165,15 @@ def replay(path: str, programs: Sequence[str] = (), *, programs_from_header: boo
 
             with open(os.devnull, "w") as sink:
                 launch(commands, until=until, seed=seed, stdout=sink, stderr=sink, echo=False, recorder=fresh,
-                       keep_logs=False)
+                       keep_logs=False, faults=_header_faults(path, header))
         elif header.get("scenario"):
             if programs:
                 raise ReplayError("this is a scenario's trace: it re-runs graphsim's own scenario, with no programs")
             from graphsim.tools.scenario import run_scenario
 
             params = header.get("params") or {}
-            faults = header.get("faults") or []
+            faults = _header_faults(path, header)
             schedule_seed = header.get("schedule_seed")
-            if not isinstance(faults, list) or not all(isinstance(f, dict) for f in faults):
-                raise ReplayError(f"trace {path!r}: header field 'faults' must list fault tables")
             if schedule_seed is not None and (not isinstance(schedule_seed, int) or isinstance(schedule_seed, bool)):
                 raise ReplayError(f"trace {path!r}: header field 'schedule_seed' must be an int or null")
             run_scenario(str(header["scenario"]), params, seed=seed, until=until,  # type: ignore[arg-type]
