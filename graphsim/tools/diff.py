@@ -19,36 +19,33 @@ from graphsim.observe.trace import TraceReader
 _EVENT = tuple[int, str, dict[str, Any]]
 
 
+# Each kind's words: a template over the event's node, entity, sample and the fields it names (which are
+# then not repeated after it).
+_WORDS: dict[str, tuple[str, tuple[str, ...]]] = {
+    "publish": ("{node} published message #{n} on {entity}", ()),
+    "deliver": ("{node} received {sample} on {entity}", ()),
+    "take": ("{node} took {sample} on {entity}", ()),
+    "drop": ("{node} dropped {sample} on {entity} ({reason})", ("reason",)),
+    "callback_start": ("{node} started the callback of {entity}", ()),
+    "callback_end": ("{node} finished the callback of {entity}", ()),
+    "log": ("{node} logged [{level}] {text!r}", ("level", "text")),
+    "fault": ("fault {what}: {detail}", ("what", "detail")),
+    "node_crashed": ("{node} crashed ({error})", ("error",)),
+    "create": ("{node} created {entity}", ()),
+    "destroy": ("{node} destroyed {entity}", ()),
+}
+
+
 def describe(event: dict[str, Any]) -> str:
     """One event in ROS words: "/listener took message #3 of publisher 1 on sub:/chatter"."""
-    kind, node, entity = event.get("kind"), event.get("node") or "graphsim", event.get("entity", "")
+    kind = str(event.get("kind"))
     rest = {k: v for k, v in event.items() if k not in ("seq", "t", "kind", "node", "entity")}
-    pub, n = rest.pop("pub", None), rest.pop("n", None)
-    sample = f"message #{n} of publisher {pub}" if n is not None else "a message"
-    if kind == "publish":
-        text = f"{node} published message #{n} on {entity}"
-    elif kind == "deliver":
-        text = f"{node} received {sample} on {entity}"
-    elif kind == "take":
-        text = f"{node} took {sample} on {entity}"
-    elif kind == "drop":
-        text = f"{node} dropped {sample} on {entity} ({rest.pop('reason', '?')})"
-    elif kind == "callback_start":
-        text = f"{node} started the callback of {entity}"
-    elif kind == "callback_end":
-        text = f"{node} finished the callback of {entity}"
-    elif kind == "log":
-        text = f"{node} logged [{rest.pop('level', '?')}] {rest.pop('text', '')!r}"
-    elif kind == "fault":
-        text = f"fault {rest.pop('what', '?')}: {rest.pop('detail', '')}"
-    elif kind == "node_crashed":
-        text = f"{node} crashed ({rest.pop('error', '')})"
-    elif kind == "create":
-        text = f"{node} created {entity}"
-    elif kind == "destroy":
-        text = f"{node} destroyed {entity}"
-    else:
-        text = f"{node} {kind} {entity}".rstrip()
+    pub, n = (rest.pop("pub", None), rest.pop("n", None)) if kind in _WORDS else (None, None)
+    template, named = _WORDS.get(kind, ("{node} " + kind + " {entity}", ()))
+    values = {key: rest.pop(key, "?") for key in named}
+    text = template.format(node=event.get("node") or "graphsim", entity=event.get("entity", ""), n=n,
+                           sample=f"message #{n} of publisher {pub}" if n is not None else "a message",
+                           **values).rstrip()
     if rest:
         text += " (" + ", ".join(f"{k}={json.dumps(v)}" for k, v in sorted(rest.items())) + ")"
     return text
