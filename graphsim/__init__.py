@@ -44,6 +44,10 @@ def __getattr__(name: str) -> object:
         from graphsim.compat.launcher import launch
 
         return launch
+    if name == "sweep":  # pandas comes with it
+        from graphsim.tools.sweep import sweep
+
+        return sweep
     raise AttributeError(f"module 'graphsim' has no attribute {name!r}")
 
 

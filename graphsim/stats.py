@@ -10,13 +10,14 @@ by its writer behind a full KEEP_ALL reader).
 
 from __future__ import annotations
 
+import dataclasses
 from array import array
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from graphsim.kernel import NotFoundError
+from graphsim.kernel import GraphsimError, NotFoundError
 
 # Why a sample was discarded. Every drop is counted and traced with one of these.
 DROP_REASONS = (
@@ -225,6 +226,35 @@ class WorldStatistics:
     executors: tuple[ExecutorStatistics, ...]
     services: tuple[ServiceStatistics, ...] = ()
     clients: tuple[ClientStatistics, ...] = ()
+
+    def to_dataframe(self) -> Any:
+        """One row per topic, publisher, subscription, node, executor, service and client (column `what`), drops
+        by reason spread into `dropped_<reason>` columns; pandas is imported now (the `data` extra)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise GraphsimError("DataFrames need pandas: pip install 'graphsim[data]'") from None
+        rows: list[dict[str, Any]] = []
+        groups: tuple[tuple[str, Iterable[Any]], ...] = (
+            ("topic", self.topics.values()), ("publisher", self.publishers), ("subscription", self.subscriptions),
+            ("node", self.nodes), ("executor", self.executors), ("service", self.services), ("client", self.clients))
+        for what, items in groups:
+            for item in items:
+                row: dict[str, Any] = {"what": what}
+                for f in dataclasses.fields(item):
+                    value = getattr(item, f.name)
+                    if isinstance(value, dict):
+                        for key, count in value.items():
+                            row[f"{f.name.removesuffix('_by_reason')}_{key}"] = count
+                    elif isinstance(value, (int, float, str, bool)) or value is None:
+                        row[f.name] = value
+                for prop in ("dropped", "conserved"):
+                    if hasattr(item, prop):
+                        row[prop] = getattr(item, prop)
+                rows.append(row)
+        df = pd.DataFrame.from_records(rows)
+        df["what"] = df["what"].astype("category")
+        return df
 
     def subscription(self, node: str, topic: str) -> SubscriptionStatistics:
         for s in self.subscriptions:

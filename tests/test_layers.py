@@ -6,7 +6,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1] / "graphsim"
 LAYERS = [
     ("kernel",),
-    ("errors", "qos", "names", "msgs", "logs", "stats", "timebase", "_version"),
+    ("errors", "qos", "names", "msgs", "logs", "stats", "timebase", "theory", "_version"),
     ("transport",),
     ("executor",),
     ("node", "world"),

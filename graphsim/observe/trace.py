@@ -142,6 +142,12 @@ class Recorder:
         """Every event as a dict (the parsed form of its line)."""
         return [json.loads(line) for line in self.lines()]
 
+    def to_dataframe(self) -> Any:
+        """Its events as a pandas DataFrame (graphsim.observe.frames.events_frame)."""
+        from graphsim.observe.frames import events_frame
+
+        return events_frame(self)
+
     def digest(self) -> str:
         if self._hash is not None:
             return self._hash.hexdigest()

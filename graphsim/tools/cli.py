@@ -212,6 +212,19 @@ def _parser() -> _Parser:
     explore.add_argument("--seed", type=_seed, default=0, help="the random streams' seed, the same for every run")
     explore.add_argument("--until", type=_seconds, default=None, metavar="SECONDS", help="simulated seconds")
     _fault_options(explore)
+    sweep = sub.add_parser("sweep", help="run a scenario over a grid of parameters and seeds: one row per run")
+    sweep.add_argument("name", help="a scenario (see graphsim list)")
+    sweep.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=V1,V2|LO:HI:N",
+                       help="values of a parameter: a list, or n evenly spaced from lo to hi (repeatable)")
+    sweep.add_argument("--seeds", default="0", metavar="0..19", help="seeds: a range, one, or a list (default 0)")
+    sweep.add_argument("--until", type=_seconds, default=None, metavar="SECONDS", help="simulated seconds per run")
+    sweep.add_argument("--workers", type=_count, default=1, metavar="N", help="processes (default 1: this one)")
+    sweep.add_argument("--backend", choices=("local", "dask"), default="local",
+                       help="local processes, or dask.distributed (a LocalCluster unless --scheduler)")
+    sweep.add_argument("--scheduler", default=None, metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://host:8786")
+    sweep.add_argument("-o", "--output", default=None, metavar="FILE.parquet|csv",
+                       help="write every row (default: print a summary per parameter combination)")
+    sweep.add_argument("--timings", action="store_true", help="add each run's wall seconds (wall_s)")
     diff = sub.add_parser("diff", help="where two traces part, in ROS words, and the counts that differ "
                           "(exit 0 identical, 1 different)")
     diff.add_argument("a", metavar="A.jsonl")
@@ -331,6 +344,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _launch(args)
     if args.command == "explore":
         return _explore(args)
+    if args.command == "sweep":
+        return _sweep(args)
     if args.command == "diff":
         from graphsim.tools.diff import diff
 
@@ -378,6 +393,30 @@ def _run(args: argparse.Namespace) -> int:
                                  width=shutil.get_terminal_size((100, 24)).columns):
                 print(line)
     return 0 if result.ok else 1  # a failed check fails the command
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from graphsim.tools.sweep import parse_seeds, summary, sweep
+
+    params: dict[str, str] = {}
+    for key, value in args.param:
+        if key in params:
+            raise GraphsimError(f"-p {key} given twice; list its values once: -p {key}=a,b,c")
+        params[key] = value
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        raise GraphsimError("graphsim sweep needs pandas: pip install 'graphsim[data]'") from None
+    df = sweep(args.name, params, seeds=parse_seeds(args.seeds), until=args.until, workers=args.workers,
+               backend=args.backend, scheduler=args.scheduler, timings=args.timings)
+    if args.output:
+        from graphsim.observe.frames import write_frame
+
+        write_frame(df, args.output)
+        print(f"{len(df)} runs of {args.name} written to {args.output}")
+    for line in summary(df, list(params)):
+        print(line)
+    return 0
 
 
 def _explore(args: argparse.Namespace) -> int:

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from graphsim.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, check_compatibility
+from graphsim.theory import mm1k
 from graphsim.transport.topics import OFFERED_INCOMPATIBLE_WARNING
 
 
@@ -141,14 +142,11 @@ def queueing(world: Any, until_s: float) -> list[QueueModel]:
             continue
         lam, mu = sub.sent / until_s, 1.0 / mean_s
         k = sub.qos_profile.depth + 1  # the queue, and the one being worked on
-        rho = lam / mu
         if model == "D/D/1/K":  # over the run: what arrives, less what the callback gets through and K holds
             arrivals = lam * until_s
             predicted = max(0.0, arrivals - mu * until_s - k) / arrivals
-        elif abs(rho - 1.0) < 1e-12:
-            predicted = 1.0 / (k + 1)
         else:
-            predicted = (1 - rho) * rho**k / (1 - rho ** (k + 1))
+            predicted = mm1k(arrival_hz=lam, service_hz=mu, capacity=k).drop
         measured = sub.dropped.get("queue_full", 0) / sub.sent
         out.append(QueueModel(f"{sub.owner.fqn} on {sub.topic_name}", model, lam, mu, k, predicted, measured))
     return out
