@@ -6,6 +6,7 @@ from typing import Any
 
 from graphsim import HistoryPolicy, QoSProfile, World
 from graphsim.msgs.std_msgs import String
+from graphsim.theory import dd1k
 from graphsim.tools.scenario import Param, ScenarioResult
 
 description = "A subscriber slower than its publisher: KEEP_LAST drops the oldest, KEEP_ALL backs up instead."
@@ -67,4 +68,10 @@ def explain(result: ScenarioResult) -> list[str]:
     if result.params["history"] == "keep_all":
         return [f"with KEEP_ALL the subscriber fell behind: p99 latency {(sub.latency_p99_ns or 0) / 1e9:.2f} s "
                 f"and {sub.queued + sub.in_flight} messages still waiting at the end"]
-    return []
+    depth = int(result.params["depth"])
+    theory = dd1k(arrival_hz=1.0 / period, service_hz=1.0 / cost, capacity=depth + 1)
+    measured = sub.dropped / sub.sent if sub.sent else 0.0
+    return [f"theory beside measurement (D/D/1/K, K = depth + 1 = {depth + 1}): in the long run a fraction "
+            f"1 - mu/lambda = {theory.drop:.0%} is dropped (measured {measured:.0%} over {result.until:g} s, the "
+            f"start's empty queue included) and a taken message waited depth/lambda = {theory.latency_s:.2f} s "
+            f"(measured p50 {(sub.latency_p50_ns or 0) / 1e9:.2f} s)"]

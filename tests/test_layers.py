@@ -11,7 +11,7 @@ LAYERS = [
     ("executor",),
     ("node", "world"),
     ("observe", "faults", "liveness"),
-    ("tools", "compat", "testing"),
+    ("tools", "compat", "testing", "plots"),
 ]
 
 

@@ -115,6 +115,10 @@ def _parser() -> _Parser:
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.add_argument("--trace-messages", action="store_true",
                      help="the trace keeps each published message and its size (for ros2 topic echo, bw, delay)")
+    run.add_argument("--plot", default=None, metavar="FILE.png|svg",
+                     help="draw the run's overview (timeline, queues, callbacks, latency CDF); see graphsim plot")
+    run.add_argument("--mcap", default=None, metavar="FILE.mcap",
+                     help="write the run as MCAP for Foxglove: every topic's messages in CDR, graphsim's channels")
     _fault_options(run)
     run.add_argument("--schedule-seed", type=_seed, default=None, metavar="N",
                      help="explore another order of same-instant events (see graphsim explore)")
@@ -203,6 +207,12 @@ def _parser() -> _Parser:
                         help="for a launch's trace: the programs to run (a trace never runs code by itself)")
     replay.add_argument("--programs-from-trace", action="store_true",
                         help="run the command lines the trace lists, once each file's sha256 matches the recorded one")
+    plot = sub.add_parser("plot", help="draw a figure of a trace (matplotlib): timeline, queue, gantt, latency, goals")
+    plot.add_argument("file", metavar="TRACE")
+    plot.add_argument("--kind", default="overview",
+                      choices=("overview", "timeline", "queue", "gantt", "latency", "goals"),
+                      help="the figure (default overview: timeline, queues, callbacks and latency CDF)")
+    plot.add_argument("-o", "--output", required=True, metavar="FILE.png|svg", help="where the figure goes")
     explore = sub.add_parser("explore", help="run a scenario under N shuffled same-instant schedules; report the "
                              "seeds whose checks fail")
     explore.add_argument("name", help="a scenario (see graphsim list)")
@@ -344,6 +354,14 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _launch(args)
     if args.command == "explore":
         return _explore(args)
+    if args.command == "plot":
+        from graphsim import plots
+
+        if not args.output.endswith((".png", ".svg")):
+            raise GraphsimError(f"-o {args.output}: name a .png or .svg file")
+        plots.save(plots.plot(args.file, args.kind), args.output)
+        print(f"{args.kind} of {args.file} drawn to {args.output}")
+        return 0
     if args.command == "sweep":
         return _sweep(args)
     if args.command == "diff":
@@ -371,8 +389,15 @@ def _run(args: argparse.Namespace) -> int:
         return _check_determinism(args)
     result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until,
                           trace_messages=args.trace_messages, faults=_faults(args), schedule_seed=args.schedule_seed)
+    if args.plot is not None and not args.plot.endswith((".png", ".svg")):
+        raise GraphsimError(f"--plot {args.plot}: name a .png or .svg file")
     if args.trace:
         result.write_trace(args.trace)
+    if args.plot:
+        from graphsim import plots
+
+        assert result.trace is not None
+        plots.save(plots.overview(result.trace), args.plot)
     story = explain_run(result.world, result.trace)
     if result.scenario.explain is not None:
         story += result.scenario.explain(result)
