@@ -111,7 +111,7 @@ def _gantt_on(ax: Any, events: list[dict[str, Any]]) -> None:
     busy_until: dict[str, list[int]] = {}  # per node: when each of its rows (threads) is free again
     colours: dict[str, Any] = {}
     palette = [f"C{i}" for i in range(10)]
-    labels = []
+    labels: list[str] = []
     horizon = max((end for *_, end in spans), default=0) - min((start for *_, start, _ in spans), default=0)
     visible = max(horizon // 400, 1)  # an instant's callback still shows as a sliver
     for node, entity, start, end in sorted(spans, key=lambda s: (s[2], s[0], s[1])):

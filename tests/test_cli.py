@@ -161,7 +161,7 @@ def test_launch_help_documents_every_option_with_its_default():
     sub = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
     options = [a for a in sub.choices["launch"]._actions if a.option_strings and a.dest != "help"]
     assert {a.dest for a in options} == {"until", "seed", "trace", "stdin", "quiet", "trace_messages", "wall_timeout",
-                                          "package", "fault", "fault_file", "check_determinism"}
+                                          "package", "fault", "fault_file", "check_determinism", "mcap"}
     for action in options:
         assert action.help and "default" in action.help, action.dest
 

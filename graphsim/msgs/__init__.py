@@ -49,13 +49,6 @@ _REGISTRY: dict[str, type[Message]] = {}
 
 def rebuild(type_name: str, values: dict[str, Any]) -> Message:
     """Unpickle a message: graphsim's own packages are imported on demand."""
-    if type_name not in _REGISTRY:
-        import importlib
-
-        try:
-            importlib.import_module(f"graphsim.msgs.{type_name.split('/')[0]}")
-        except ImportError:
-            pass  # a user-defined package: it must have been defined in this process
     return lookup_type(type_name)(**values)
 
 
@@ -80,11 +73,22 @@ def to_plain(value: Any) -> Any:
 
 
 def lookup_type(name: str) -> type[Message]:
-    """A registered message type by its full name, e.g. 'std_msgs/msg/String'."""
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise NotFoundError(f"unknown message type {name!r}; define it with define_message() first") from None
+    """A registered message type by its full name, e.g. 'std_msgs/msg/String' (graphsim's own interface
+    packages are imported on demand)."""
+    found = _REGISTRY.get(name)
+    if found is None and isinstance(name, str) and name.count("/") == 2:
+        import importlib
+
+        package = name.split("/")[0]
+        if package.isidentifier():
+            try:
+                importlib.import_module(f"graphsim.msgs.{package}")
+            except ImportError:
+                pass  # not one of graphsim's: it must have been defined in this process
+        found = _REGISTRY.get(name)
+    if found is None:
+        raise NotFoundError(f"unknown message type {name!r}; define it with define_message() first")
+    return found
 
 
 class Message:

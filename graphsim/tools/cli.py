@@ -150,6 +150,8 @@ def _parser() -> _Parser:
     launch.add_argument("--package", action="append", type=_param, default=[], metavar="NAME=DIR",
                         help="a launch file's package folder (default: a folder of that name beside the launch "
                              "file or above it)")
+    launch.add_argument("--mcap", default=None, metavar="FILE.mcap",
+                        help="write the launch as MCAP for Foxglove (every topic in CDR; default: none)")
     _fault_options(launch)
     launch.add_argument("--check-determinism", action="store_true",
                         help="launch twice more in fresh processes (hash seeds 1 and 2, not pinned from --seed) "
@@ -207,6 +209,16 @@ def _parser() -> _Parser:
                         help="for a launch's trace: the programs to run (a trace never runs code by itself)")
     replay.add_argument("--programs-from-trace", action="store_true",
                         help="run the command lines the trace lists, once each file's sha256 matches the recorded one")
+    bag = sub.add_parser("bag-play", help="play a recorded bag (MCAP or rosbag2) into your programs in simulated time")
+    bag.add_argument("bag", metavar="BAG", help="an .mcap file, or a rosbag2 folder or .db3")
+    bag.add_argument("programs", nargs="+", metavar='"prog.py args"', help="the programs to play it into")
+    bag.add_argument("--until", type=_seconds, default=10.0, metavar="SECONDS", help="simulated seconds (10)")
+    bag.add_argument("--seed", type=_seed, default=0, help="the seed of every random stream (default 0)")
+    bag.add_argument("--rate", type=_seconds, default=1.0, metavar="R", help="play R times as fast (default 1)")
+    bag.add_argument("--start", type=_instant, default=0.0, metavar="SECONDS",
+                     help="when the bag's first message is published (default 0)")
+    bag.add_argument("--trace", default=None, metavar="FILE.jsonl", help="write the trace (default: none)")
+    bag.add_argument("--quiet", action="store_true", help="print only the programs' output (default: and a summary)")
     plot = sub.add_parser("plot", help="draw a figure of a trace (matplotlib): timeline, queue, gantt, latency, goals")
     plot.add_argument("file", metavar="TRACE")
     plot.add_argument("--kind", default="overview",
@@ -354,6 +366,18 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _launch(args)
     if args.command == "explore":
         return _explore(args)
+    if args.command == "bag-play":
+        from graphsim.tools.bag_play import bag_play
+
+        result = bag_play(args.bag, args.programs, rate=args.rate, start=args.start, until=args.until, seed=args.seed,
+                          hard_exit=True)
+        if not args.quiet and result.statistics is not None:
+            for line in launch_summary(result):
+                print(line)
+            print("played: " + (", ".join(f"{t} {n}" for t, n in sorted(result.played.items())) or "nothing"))
+        if args.trace:
+            result.write_trace(args.trace)
+        return int(result.exit_code)
     if args.command == "plot":
         from graphsim import plots
 
@@ -387,12 +411,19 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.check_determinism:
         return _check_determinism(args)
+    if args.mcap is not None and not args.mcap.endswith(".mcap"):
+        raise GraphsimError(f"--mcap {args.mcap}: name a .mcap file")
     result = run_scenario(args.name, dict(args.param), seed=args.seed, until=args.until,
-                          trace_messages=args.trace_messages, faults=_faults(args), schedule_seed=args.schedule_seed)
+                          trace_messages=args.trace_messages or bool(args.mcap), faults=_faults(args),
+                          schedule_seed=args.schedule_seed)
     if args.plot is not None and not args.plot.endswith((".png", ".svg")):
         raise GraphsimError(f"--plot {args.plot}: name a .png or .svg file")
     if args.trace:
         result.write_trace(args.trace)
+    if args.mcap:
+        from graphsim.tools.mcap_export import write_mcap
+
+        write_mcap(args.mcap, result.trace, {**result.header(), "digest": result.digest()})
     if args.plot:
         from graphsim import plots
 
@@ -861,8 +892,11 @@ def _launch(args: argparse.Namespace) -> int:
     if args.stdin is not None:
         with open(args.stdin, encoding="utf-8") as f:
             stdin = f.read()
+    if args.mcap is not None and not args.mcap.endswith(".mcap"):
+        raise GraphsimError(f"--mcap {args.mcap}: name a .mcap file")
     options: dict[str, Any] = dict(until=args.until, seed=args.seed, wall_timeout=args.wall_timeout, hard_exit=True,
-                                   stdin=stdin, trace_messages=args.trace_messages, faults=_faults(args))
+                                   stdin=stdin, trace_messages=args.trace_messages or bool(args.mcap),
+                                   faults=_faults(args))
     if is_launch_file(args.programs[0]):
         result = launch_file(args.programs[0], args.programs[1:], packages=dict(args.package), **options)
     else:
@@ -876,4 +910,8 @@ def _launch(args: argparse.Namespace) -> int:
             print(line)
     if args.trace:
         result.write_trace(args.trace)
+    if args.mcap:
+        from graphsim.tools.mcap_export import write_mcap
+
+        write_mcap(args.mcap, result.trace, {**result.header(), "digest": result.trace.digest()})
     return result.exit_code
