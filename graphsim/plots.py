@@ -195,7 +195,8 @@ def drop_rate_vs_depth(df: Any, *, depth: str = "depth") -> Any:
         stats = part.groupby(depth)["drop_rate"].agg(["mean", "min", "max"])
         label = ", ".join(f"{c}={v:g}" if isinstance(v, float) else f"{c}={v}"
                           for c, v in zip(varying, key if isinstance(key, tuple) else (key,), strict=True))
-        ax.errorbar(stats.index, stats["mean"], yerr=[stats["mean"] - stats["min"], stats["max"] - stats["mean"]],
+        spread = [(stats["mean"] - stats["min"]).clip(lower=0), (stats["max"] - stats["mean"]).clip(lower=0)]
+        ax.errorbar(stats.index, stats["mean"], yerr=spread,
                     marker="o", capsize=3, label=label or "all runs")
     ax.set_xlabel(depth)
     ax.set_ylabel("fraction dropped")

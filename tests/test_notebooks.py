@@ -1,0 +1,28 @@
+"""Every notebook runs top to bottom (nbclient), in under a minute, and is stored without outputs."""
+
+import time
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbclient import NotebookClient
+
+NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
+
+
+def test_the_six_notebooks_are_there():
+    assert [p.stem for p in NOTEBOOKS] == ["01-queue-drops", "02-services-and-actions", "03-qos",
+                                           "04-property-testing", "05-sweeps", "06-faults"]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_runs_and_is_stored_clean(path):
+    nb = nbformat.read(path, as_version=4)
+    assert all(not c.get("outputs") and c.get("execution_count") is None for c in nb.cells if c.cell_type == "code")
+    started = time.monotonic()
+    NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}).execute()
+    assert time.monotonic() - started < 60
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
+    assert [o for o in outputs if o.output_type == "error"] == []
+    if "plots." in "".join(c.source for c in nb.cells):  # its figures are drawn, not just named
+        assert any("image/png" in o.get("data", {}) for o in outputs)
