@@ -42,7 +42,7 @@ def test_statistics_as_a_dataframe_and_parquet(tmp_path):
     assert sub["dropped_queue_full"] == stats.subscriptions[0].dropped and bool(sub["conserved"])
     write_frame(df, tmp_path / "s.parquet")
     assert len(pd.read_parquet(tmp_path / "s.parquet")) == len(df)
-    with pytest.raises(FrameError, match="name a .parquet or .csv file"):
+    with pytest.raises(FrameError, match=r"name a \.parquet or \.csv file"):
         write_frame(df, tmp_path / "s.xlsx")
 
 
@@ -61,7 +61,7 @@ def test_sweep_values_and_seeds_parse_and_validate():
         parse_values("slow-subscriber", "dpth", "1")
     with pytest.raises(ValueError, match="must be >= 1"):
         parse_values("slow-subscriber", "depth", "0,1")
-    with pytest.raises(SweepError, match="write a range 0..19"):
+    with pytest.raises(SweepError, match=r"write a range 0\.\.19"):
         parse_seeds("a..b")
     with pytest.raises(SweepError, match="backend must be local or dask"):
         graphsim.sweep("slow-subscriber", backend="spark")
@@ -112,6 +112,7 @@ def test_each_plot_is_titled_labelled_in_seconds_and_has_the_data(tmp_path):
     assert len(fig.axes[0].get_yticklabels()) == 2
     fig = plots.latency(trace)
     hist, cdf = fig.axes
+    assert hist.get_title() == "latency histogram" and sum(p.get_height() for p in hist.patches) > 0
     assert cdf.lines[0].get_ydata()[-1] == pytest.approx(1.0)
     gantt = plots.executor_gantt(trace)
     assert len(gantt.axes[0].patches) == sum(1 for e in trace.events() if e["kind"] == "callback_end")
