@@ -23,6 +23,7 @@ from typing import Any
 
 from graphsim.errors import GraphsimError
 from graphsim.observe import series
+from graphsim.observe.trace import events_of
 
 KINDS = ("overview", "timeline", "queue", "gantt", "latency", "goals")
 
@@ -42,7 +43,7 @@ def _figure(rows: int = 1, cols: int = 1, *, height: float = 3.0, width: float =
 
 
 def _events(source: Any) -> list[dict[str, Any]]:
-    return list(series.events_of(source))
+    return list(events_of(source))
 
 
 def _short(key: tuple[str, str]) -> str:

@@ -9,11 +9,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 from graphsim.errors import GraphsimError
+from graphsim.observe.trace import events_of
 
 _CATEGORIES = ("kind", "node", "entity", "reason", "level", "what")
 
@@ -30,24 +30,12 @@ def _pandas() -> Any:
     return pandas
 
 
-def _events(source: Any) -> Iterator[dict[str, Any]]:
-    if isinstance(source, (str, Path)):
-        from graphsim.observe.trace import TraceReader
-
-        with TraceReader(source) as reader:
-            for _, _, event in reader:
-                yield event
-        return
-    events = getattr(source, "events", None)
-    yield from (events() if callable(events) else source)
-
-
 def events_frame(source: Any) -> Any:
     """A trace's events as a DataFrame (see the module's docstring)."""
     pd = _pandas()
     columns: dict[str, list[Any]] = {key: [] for key in ("seq", "t", "kind", "node", "entity")}
     count = 0
-    for i, event in enumerate(_events(source)):
+    for i, event in enumerate(events_of(source)):
         event.setdefault("seq", i)
         for key, value in event.items():
             column = columns.get(key)

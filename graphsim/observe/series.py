@@ -12,23 +12,11 @@ All stream the events (a Recorder, a trace file or event dicts); latencies() kee
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from pathlib import Path
 from typing import Any
 
+from graphsim.observe.trace import events_of
+
 Key = tuple[str, str]
-
-
-def events_of(source: Any) -> Iterator[dict[str, Any]]:
-    if isinstance(source, (str, Path)):
-        from graphsim.observe.trace import TraceReader
-
-        with TraceReader(source) as reader:
-            for _, _, event in reader:
-                yield event
-        return
-    events = getattr(source, "events", None)
-    yield from (events() if callable(events) else source)
 
 
 def occupancy(source: Any) -> dict[Key, list[tuple[int, int]]]:

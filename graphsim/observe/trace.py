@@ -354,6 +354,17 @@ class TraceReader:
         self.end = end
 
 
+def events_of(source: Any) -> Iterator[dict[str, Any]]:
+    """The events of a Recorder, a trace file (streamed), or an iterable of event dicts, in order."""
+    if isinstance(source, (str, Path)):
+        with TraceReader(source) as reader:
+            for _, _, event in reader:
+                yield event
+        return
+    events = getattr(source, "events", None)
+    yield from (events() if callable(events) else source)
+
+
 def read_jsonl(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
     """(header, events) of a trace file, validated (all in memory: for small traces and tests)."""
     with TraceReader(path) as reader:

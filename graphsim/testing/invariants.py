@@ -19,10 +19,9 @@ last sample number, per goal its state (goals are forgotten once terminal).
 from __future__ import annotations
 
 import re
-from collections.abc import Iterator
-from pathlib import Path
 from typing import Any
 
+from graphsim.observe.trace import events_of
 from graphsim.stats import DROP_REASONS
 
 GOAL_MOVES = {  # (from, to) -> legal (F2); ACCEPTED/REJECTED come from "" when the goal is answered
@@ -33,18 +32,6 @@ GOAL_MOVES = {  # (from, to) -> legal (F2); ACCEPTED/REJECTED come from "" when 
 }
 TERMINAL = ("SUCCEEDED", "ABORTED", "CANCELED", "REJECTED")
 _DEPTH = re.compile(r"KEEP_LAST\((\d+)\)")
-
-
-def _events(source: Any) -> Iterator[dict[str, Any]]:
-    if isinstance(source, (str, Path)):
-        from graphsim.observe.trace import TraceReader
-
-        with TraceReader(source) as reader:
-            for _, _, event in reader:
-                yield event
-        return
-    events = getattr(source, "events", None)
-    yield from (events() if callable(events) else source)
 
 
 class TraceChecker:
@@ -155,7 +142,7 @@ class TraceChecker:
 def check_trace(source: Any, *, limit: int = 50) -> list[str]:
     """The invariants' violations over a trace (a Recorder, a trace file path, or event dicts)."""
     checker = TraceChecker(limit=limit)
-    for event in _events(source):
+    for event in events_of(source):
         checker.feed(event)
     return checker.violations
 

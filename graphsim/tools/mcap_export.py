@@ -20,7 +20,7 @@ from typing import Any
 
 from graphsim.errors import GraphsimError
 from graphsim.msgs import _ARRAY, _SEQ, Message, lookup_type
-from graphsim.observe.series import events_of
+from graphsim.observe.trace import events_of
 
 GRAPHSIM_CHANNELS = ("/graphsim/drops", "/graphsim/queue_depths", "/graphsim/callbacks", "/graphsim/goals")
 
