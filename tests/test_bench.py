@@ -47,14 +47,16 @@ def test_graphsim_matches_the_hand_written_simpy_model(rate_hz, subscribers, dep
 
 
 def test_bench_pipeline_reports_medians_and_ratios():
-    report = bench.bench_pipeline(1, PipelineSpec(until_s=0.5))
+    report = bench.bench_pipeline(3, PipelineSpec(until_s=0.5))
     assert set(report["wall_s"]) == {"baseline", "stats", "full_trace"}
-    assert report["ratio_stats"] > 0 and report["ratio_full_trace"] > 0
+    for name in ("ratio_stats", "ratio_full_trace"):
+        r = report[name]
+        assert 0 < r["min"] <= r["median"] <= r["max"] and r["spread"] == pytest.approx(r["max"] / r["min"] - 1)
     assert report["trace_events"] > 0 and report["counts"]["published"] == 499
 
 
 def test_bench_pipeline_refuses_disagreeing_models(monkeypatch):
-    monkeypatch.setattr(bench, "baseline_pipeline", lambda spec: Counts(1, 2, 3))
+    monkeypatch.setattr(bench, "timed_baseline", lambda spec: (1.0, Counts(1, 2, 3)))
     with pytest.raises(bench.BenchError, match="disagree"):
         bench.bench_pipeline(1, PipelineSpec(until_s=0.2))
 
@@ -74,7 +76,10 @@ def test_scale_graphs_give_every_node_the_same_work():
 def test_scale_section_reports_flatness_per_kind():
     report = bench.bench_scale((10, 30), deliveries=3000, segments=1)
     assert set(report["s_per_taken"]) == set(report["simpy_s_per_taken"]) == {"chain", "fanout"}
-    assert report["scale_flatness"] == max(report["flatness"].values()) >= 1.0
+    assert report["scale_growth_vs_baseline"] == max(report["growth_vs_baseline"].values()) > 0
+    for kind in ("chain", "fanout"):
+        relative = report["growth"][kind] / report["simpy_growth"][kind]
+        assert report["growth_vs_baseline"][kind] == pytest.approx(relative)
     assert min(report["simpy_flatness"].values()) >= 1.0
 
 
@@ -125,7 +130,8 @@ def test_cli_bench_quick_json(capsys):
     assert main(["bench", "--quick", "--json"]) == 0
     out, err = capsys.readouterr()
     report = json.loads(out)
-    for key in ("ratio_stats", "ratio_full_trace", "scale_flatness", "rtf", "peak_rss_mb", "import_s"):
+    for key in ("ratio_stats", "ratio_full_trace", "ratio_stats_spread", "scale_growth_vs_baseline", "rtf",
+                "rtf_humanoid", "trace_stream_us_per_event", "peak_rss_mb", "import_s", "memory_growth_mb"):
         assert key in report, key
     assert set(report["rtf"]) == {"greeting", "fibonacci", "humanoid"} and report["quick"] is True
     assert set(report["meets_targets"]) == set(bench.TARGETS)
@@ -139,3 +145,18 @@ def test_cli_bench_bad_flag_is_one_line(capsys):
     assert main(["bench", "--fast"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--fast" in err
+
+
+def test_a_target_is_met_only_when_the_whole_spread_is_under_it():
+    assert bench.target_met("ratio_stats", {"min": 1.2, "median": 1.4, "max": 1.49})
+    assert not bench.target_met("ratio_stats", {"min": 1.2, "median": 1.4, "max": 1.6})  # the median alone is not
+    assert bench.target_met("rtf_humanoid", 1200.0) and not bench.target_met("rtf_humanoid", 900.0)
+    assert bench.spread([2.0, 1.0, 4.0]) == {"min": 1.0, "median": 2.0, "max": 4.0, "spread": 3.0}
+
+
+def test_timed_runs_with_the_collector_off_and_restores_it():
+    import gc
+
+    seen = []
+    wall = bench.timed(lambda: seen.append(gc.isenabled()))
+    assert seen == [False] and gc.isenabled() and wall >= 0

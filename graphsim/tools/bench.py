@@ -6,10 +6,14 @@ with like on whatever machine runs it (absolute seconds do not travel):
 1. pipeline: one publisher at 1 kHz, three subscribers with KEEP_LAST(10) and
    1.5 ms callbacks, 60 simulated seconds; graphsim (stats only, then with the
    full in-memory trace) against `baseline_pipeline`, the same behaviour written
-   directly on SimPy. Runs interleave A B C A B C, medians are compared, and the
-   three must agree on published, taken and dropped counts.
+   directly on SimPy. Repetitions interleave A B C A B C, each side timed alike
+   (timed(): a full collection before, the collector off during); each ratio is
+   taken within its repetition and reported as min, median and max, and the
+   three must agree on published, taken and dropped counts. A target is met
+   only when the whole spread is on its right side.
 2. scale: the same per-node workload on chains and fan-outs of 10 to 10^4
-   nodes; wall seconds per taken message, and how flat that stays.
+   nodes; wall seconds per taken message, how much it grows from the smallest
+   to the largest graph, and that growth divided by the hand-written model's.
 3. services and actions: round trips and goals per wall second.
 4. memory: peak RSS of a child process that streams a 10-million-event trace.
 5. real-time factor of the seed's graphs and of a humanoid-like graph.
@@ -37,15 +41,48 @@ import simpy
 from graphsim._version import __version__
 from graphsim.errors import GraphsimError
 
-# What issue #5 asks of this 2-core machine; the bench reports, it does not fail on a miss.
-TARGETS = {
-    "ratio_stats": 2.5,
-    "ratio_full_trace": 4.0,
-    "scale_flatness": 1.3,
-    "peak_rss_mb": 300.0,
-    "import_s": 0.3,
-    "memory_growth_mb": 2.0,
+# What issue #14 asks of this 2-core machine: (direction, bound). The bench reports; it does not fail on a
+# miss. A target counts as met only when the whole spread of the measurement is on the right side of it
+# (its worst repetition), since these shared machines move +-30% from run to run.
+TARGETS: dict[str, tuple[str, float]] = {
+    "ratio_stats": ("<=", 1.5),
+    "ratio_full_trace": ("<=", 2.5),
+    "trace_stream_us_per_event": ("<=", 1.0),
+    "scale_growth_vs_baseline": ("<=", 1.1),
+    "rtf_humanoid": (">=", 1000.0),
+    "import_s": ("<=", 0.1),
+    "memory_growth_mb": ("<=", 2.0),
+    "peak_rss_mb": ("<=", 300.0),
 }
+
+
+def timed(run: Callable[..., object], *args: Any, **kwargs: Any) -> float:
+    """Wall seconds of run(*args, **kwargs), the garbage collector treated alike for every side: a full
+    collection first, then none during the measurement (what it allocated is collected after, untimed)."""
+    gc.collect()
+    gc.disable()
+    try:
+        t0 = time.perf_counter()
+        run(*args, **kwargs)
+        return time.perf_counter() - t0
+    finally:
+        gc.enable()
+
+
+def spread(values: list[float]) -> dict[str, float]:
+    """min, median, max of repeated measurements, and the spread (max / min - 1)."""
+    low, high = min(values), max(values)
+    return {"min": low, "median": statistics.median(values), "max": high,
+            "spread": high / low - 1 if low > 0 else float("inf")}
+
+
+def target_met(name: str, measured: dict[str, float] | float) -> bool:
+    """Met only when the worst of the repetitions is on the right side of the bound."""
+    direction, bound = TARGETS[name]
+    if isinstance(measured, dict):
+        return measured["max"] <= bound if direction == "<=" else measured["min"] >= bound
+    return measured <= bound if direction == "<=" else measured >= bound
+
 
 NS = 1_000_000_000
 
@@ -132,15 +169,28 @@ class HandWritten:
 
 
 # -- 1. the pipeline ---------------------------------------------------------------------
-def baseline_pipeline(spec: PipelineSpec = PipelineSpec()) -> Counts:
-    """The pipeline hand-written on SimPy (see HandWritten)."""
+def baseline_model(spec: PipelineSpec) -> HandWritten:
+    """The pipeline hand-written on SimPy (see HandWritten), built, not yet run."""
     model = HandWritten(spec.depth, round(spec.cost_s * NS))
     for r in range(spec.subscribers):
         model.reader(r)
     period = round(NS / spec.rate_hz)
     model.publisher(period, period, list(range(spec.subscribers)))
+    return model
+
+
+def baseline_pipeline(spec: PipelineSpec = PipelineSpec()) -> Counts:
+    """The hand-written pipeline, run: its counts."""
+    model = baseline_model(spec)
     model.env.run(until=round(spec.until_s * NS))
     return model.counts()
+
+
+def timed_baseline(spec: PipelineSpec) -> tuple[float, Counts]:
+    """(wall seconds of env.run alone, as graphsim's world.run alone is timed, counts)."""
+    model = baseline_model(spec)
+    wall = timed(model.env.run, until=round(spec.until_s * NS))
+    return wall, model.counts()
 
 
 def pipeline_world(spec: PipelineSpec, instruments: list[Any]) -> Any:
@@ -165,40 +215,38 @@ def graphsim_pipeline(spec: PipelineSpec = PipelineSpec(), *, trace: bool = Fals
 
     recorder = Recorder() if trace else None
     world = pipeline_world(spec, [recorder] if recorder is not None else [])
-    gc.collect()
-    t0 = time.perf_counter()
-    world.run(until=spec.until_s)
-    wall = time.perf_counter() - t0
+    wall = timed(world.run, until=spec.until_s)
     topic = world.statistics().topics["/chatter"]
     world.close()
     return wall, Counts(topic.published, topic.taken, topic.dropped), len(recorder) if recorder else 0
 
 
-def bench_pipeline(repetitions: int = 5, spec: PipelineSpec = PipelineSpec()) -> dict[str, Any]:
-    """Interleaved runs of the baseline, graphsim (stats) and graphsim (full trace); medians and ratios."""
+def bench_pipeline(repetitions: int = 7, spec: PipelineSpec = PipelineSpec()) -> dict[str, Any]:
+    """Interleaved repetitions of the baseline, graphsim (stats) and graphsim (full trace), each side timed
+    alike (timed()); each ratio is taken within its repetition, then summarised (min, median, max)."""
     walls: dict[str, list[float]] = {"baseline": [], "stats": [], "full_trace": []}
+    ratios: dict[str, list[float]] = {"stats": [], "full_trace": []}
     events = 0
     for _ in range(repetitions):
-        gc.collect()
-        t0 = time.perf_counter()
-        expected = baseline_pipeline(spec)
-        walls["baseline"].append(time.perf_counter() - t0)
-        wall, stats_counts, _ = graphsim_pipeline(spec)
-        walls["stats"].append(wall)
-        wall, full_counts, events = graphsim_pipeline(spec, trace=True)
-        walls["full_trace"].append(wall)
+        base, expected = timed_baseline(spec)
+        stats_wall, stats_counts, _ = graphsim_pipeline(spec)
+        full_wall, full_counts, events = graphsim_pipeline(spec, trace=True)
         if not stats_counts == full_counts == expected:
             raise BenchError(f"graphsim and the SimPy baseline disagree: baseline {expected}, graphsim stats "
                              f"{stats_counts}, graphsim full trace {full_counts}")
-    medians = {name: statistics.median(w) for name, w in walls.items()}
+        walls["baseline"].append(base)
+        walls["stats"].append(stats_wall)
+        walls["full_trace"].append(full_wall)
+        ratios["stats"].append(stats_wall / base)
+        ratios["full_trace"].append(full_wall / base)
     return {
         "spec": vars(spec),
         "repetitions": repetitions,
         "counts": vars(expected),
         "trace_events": events,
-        "wall_s": medians,
-        "ratio_stats": medians["stats"] / medians["baseline"],
-        "ratio_full_trace": medians["full_trace"] / medians["baseline"],
+        "wall_s": {name: spread(w) for name, w in walls.items()},
+        "ratio_stats": spread(ratios["stats"]),
+        "ratio_full_trace": spread(ratios["full_trace"]),
     }
 
 
@@ -241,9 +289,8 @@ def baseline_scale(kind: str, nodes: int, segment_s: float, segments: int) -> tu
     for _ in range(segments):
         before = model.taken
         until += round(segment_s * NS)
-        t0 = time.perf_counter()
-        model.env.run(until=until)
-        samples.append((time.perf_counter() - t0) / max(1, model.taken - before))
+        wall = timed(model.env.run, until=until)
+        samples.append(wall / max(1, model.taken - before))
     return samples, model.taken - start
 
 
@@ -301,11 +348,8 @@ def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: in
             world.run(until=2.0 / SCALE_RATE_HZ)  # every timer started
             samples = []
             for _ in range(segments):
-                gc.collect()
                 before = _taken(world)
-                t0 = time.perf_counter()
-                world.run(until=world.now + segment_s)
-                wall = time.perf_counter() - t0
+                wall = timed(world.run, until=world.now + segment_s)
                 samples.append(wall / max(1, _taken(world) - before))
             per_message[kind][str(n)] = statistics.median(samples)
             world.close()
@@ -315,10 +359,16 @@ def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: in
     def flatness(table: dict[str, dict[str, float]]) -> dict[str, float]:
         return {kind: max(v.values()) / min(v.values()) for kind, v in table.items()}
 
-    own = flatness(per_message)
-    return {"sizes": list(sizes), "s_per_taken": per_message, "flatness": own,
-            "scale_flatness": max(own.values()), "simpy_s_per_taken": simpy_per_message,
-            "simpy_flatness": flatness(simpy_per_message)}
+    def growth(table: dict[str, dict[str, float]]) -> dict[str, float]:
+        first, last = str(sizes[0]), str(sizes[-1])
+        return {kind: v[last] / v[first] for kind, v in table.items()}
+
+    own, theirs = growth(per_message), growth(simpy_per_message)
+    relative = {kind: own[kind] / theirs[kind] for kind in own}
+    return {"sizes": list(sizes), "s_per_taken": per_message, "flatness": flatness(per_message),
+            "growth": own, "simpy_s_per_taken": simpy_per_message, "simpy_flatness": flatness(simpy_per_message),
+            "simpy_growth": theirs, "growth_vs_baseline": relative,
+            "scale_growth_vs_baseline": max(relative.values())}
 
 
 # -- 3. services and actions ------------------------------------------------------------------
@@ -496,10 +546,7 @@ def real_time_factor(build: Callable[[], Any], sim_s: float, repetitions: int = 
     walls = []
     for _ in range(repetitions):
         world = build()
-        gc.collect()
-        t0 = time.perf_counter()
-        world.run(until=sim_s)
-        walls.append(time.perf_counter() - t0)
+        walls.append(timed(world.run, until=sim_s))
         world.close()
     return sim_s / statistics.median(walls)
 
@@ -547,7 +594,7 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
         "machine": f"{platform.machine()}, {os.cpu_count()} cores", "quick": quick, "targets": TARGETS,
     }
     say("pipeline: graphsim against the SimPy baseline")
-    pipeline = bench_pipeline(3 if quick else 5, PipelineSpec(until_s=10.0) if quick else PipelineSpec())
+    pipeline = bench_pipeline(3 if quick else 7, PipelineSpec(until_s=10.0) if quick else PipelineSpec())
     say("scale: chains and fan-outs")
     scale = bench_scale((10, 100, 1000) if quick else (10, 100, 1000, 10_000),
                         deliveries=20_000 if quick else 200_000)
@@ -562,14 +609,18 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
     say("start-up")
     startup = bench_startup(repetitions=3 if quick else 5)
     report.update(
-        ratio_stats=pipeline["ratio_stats"], ratio_full_trace=pipeline["ratio_full_trace"],
-        scale_flatness=scale["scale_flatness"], rtf=rtf["rtf"], peak_rss_mb=memory["peak_rss_mb"],
+        ratio_stats=pipeline["ratio_stats"]["median"], ratio_full_trace=pipeline["ratio_full_trace"]["median"],
+        ratio_stats_spread=pipeline["ratio_stats"], ratio_full_trace_spread=pipeline["ratio_full_trace"],
+        scale_flatness=max(scale["flatness"].values()), scale_growth_vs_baseline=scale["scale_growth_vs_baseline"],
+        trace_stream_us_per_event=memory["wall_s"] / memory["events"] * 1e6,
+        rtf=rtf["rtf"], rtf_humanoid=rtf["rtf"]["humanoid"], peak_rss_mb=memory["peak_rss_mb"],
         import_s=startup["import_s"], memory_growth_mb=growth["memory_growth_mb"],
         round_trips_per_s=services["round_trips_per_s"],
         goals_per_s=services["goals_per_s"],
         pipeline=pipeline, scale=scale, services=services, memory=memory, startup=startup, growth=growth,
     )
-    report["meets_targets"] = {name: report[name] <= bound for name, bound in TARGETS.items()}
+    measured = {name: report.get(f"{name}_spread", report[name]) for name in TARGETS}
+    report["meets_targets"] = {name: target_met(name, value) for name, value in measured.items()}
     return report
 
 
@@ -579,7 +630,11 @@ def format_report(r: dict[str, Any]) -> str:
     ok = r["meets_targets"]
 
     def mark(name: str) -> str:
-        return f"target <= {TARGETS[name]:g}: {'met' if ok[name] else 'MISSED'}"
+        direction, bound = TARGETS[name]
+        return f"target {direction} {bound:g}: {'met' if ok[name] else 'MISSED'}"
+
+    def three(d: dict[str, float], fmt: str = "5.2f") -> str:
+        return f"min {d['min']:{fmt}} median {d['median']:{fmt}} max {d['max']:{fmt}} (spread {d['spread']:.0%})"
 
     lines = [
         f"graphsim {r['graphsim']} bench{' (quick)' if r['quick'] else ''}: Python {r['python']}, "
@@ -587,14 +642,14 @@ def format_report(r: dict[str, Any]) -> str:
         "",
         f"pipeline ({p['spec']['rate_hz']:g} Hz -> {p['spec']['subscribers']} subscribers, depth "
         f"{p['spec']['depth']}, {p['spec']['cost_s'] * 1000:g} ms callbacks, {p['spec']['until_s']:g} s; "
-        f"median of {p['repetitions']}, interleaved)",
+        f"{p['repetitions']} interleaved repetitions; each side timed with a full GC before and none during)",
         f"  counts (all three agree)   published {p['counts']['published']}, taken "
         f"{p['counts']['taken']}, dropped {p['counts']['dropped']}",
-        f"  SimPy baseline             {p['wall_s']['baseline']:8.3f} s",
-        f"  graphsim, stats only       {p['wall_s']['stats']:8.3f} s   ratio_stats      "
-        f"{r['ratio_stats']:5.2f}   {mark('ratio_stats')}",
-        f"  graphsim, full trace       {p['wall_s']['full_trace']:8.3f} s   ratio_full_trace "
-        f"{r['ratio_full_trace']:5.2f}   {mark('ratio_full_trace')}   ({p['trace_events']} events)",
+        f"  SimPy baseline (s)         {three(p['wall_s']['baseline'], '6.3f')}",
+        f"  graphsim, stats only (s)   {three(p['wall_s']['stats'], '6.3f')}",
+        f"  graphsim, full trace (s)   {three(p['wall_s']['full_trace'], '6.3f')}   ({p['trace_events']} events)",
+        f"  ratio_stats                {three(p['ratio_stats'])}   {mark('ratio_stats')}",
+        f"  ratio_full_trace           {three(p['ratio_full_trace'])}   {mark('ratio_full_trace')}",
         "",
         "scale (same work per node; microseconds of wall time per taken message)",
         "  nodes        " + "".join(f"{n:>9}" for n in sc["sizes"]) + "   flatness",
@@ -605,8 +660,11 @@ def format_report(r: dict[str, Any]) -> str:
     for kind, per in sc["simpy_s_per_taken"].items():
         lines.append(f"  {kind + ' SimPy':<12} " + "".join(f"{per[str(n)] * 1e6:9.2f}" for n in sc["sizes"])
                      + f"   {sc['simpy_flatness'][kind]:5.2f}   (hand-written, for reference)")
+    growth = sc["growth_vs_baseline"]
     lines += [
-        f"  scale_flatness {r['scale_flatness']:.2f}   {mark('scale_flatness')}",
+        f"  growth {sc['sizes'][0]} -> {sc['sizes'][-1]} nodes, graphsim / SimPy: "
+        + ", ".join(f"{kind} {v:.2f}" for kind, v in growth.items())
+        + f";  scale_growth_vs_baseline {r['scale_growth_vs_baseline']:.2f}   {mark('scale_growth_vs_baseline')}",
         "",
         f"services and actions ({sv['sim_s']:g} simulated s each)",
         f"  service round trips        {sv['round_trips_per_s']:10.0f} per wall second",
@@ -615,12 +673,14 @@ def format_report(r: dict[str, Any]) -> str:
         f"memory: {m['events']} events streamed to a file ({m['file_mb']:.0f} MB, {m['sim_s']:g} simulated s, "
         f"{m['wall_s']:.1f} s wall)",
         f"  peak RSS {m['peak_rss_mb']:.0f} MB (after import {m['start_rss_mb']:.0f} MB)   {mark('peak_rss_mb')}",
+        f"  trace_stream_us_per_event {r['trace_stream_us_per_event']:.2f}   {mark('trace_stream_us_per_event')}",
         f"memory growth: the pipeline, stats only, from {g['start_s']:g} to {g['end_s']:g} simulated s (tracemalloc)",
         f"  {g['traced_mb_at_start']:.2f} MB -> {g['traced_mb_at_end']:.2f} MB: memory_growth_mb "
         f"{r['memory_growth_mb']:.3f}   {mark('memory_growth_mb')}",
         "",
         "real-time factor (simulated s per wall s, full trace)",
         *(f"  {name:<26} {factor:12.0f}" for name, factor in r["rtf"].items()),
+        f"  rtf_humanoid {r['rtf_humanoid']:.0f}   {mark('rtf_humanoid')}",
         "",
         f"start-up: import graphsim {st['import_s']:.3f} s   {mark('import_s')};   graphsim list "
         f"{st['list_s']:.3f} s (whole process)",
@@ -628,7 +688,30 @@ def format_report(r: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-__all__ = ["TARGETS", "BenchError", "Counts", "HandWritten", "PipelineSpec", "baseline_pipeline", "baseline_scale",
-           "bench_memory", "bench_memory_growth", "bench_pipeline", "bench_rtf", "bench_scale", "bench_services",
-           "bench_startup", "format_report", "graphsim_pipeline", "humanoid_world", "peak_rss_mb", "run_bench",
-           "stream_events"]
+__all__ = [
+    "TARGETS",
+    "BenchError",
+    "Counts",
+    "HandWritten",
+    "PipelineSpec",
+    "baseline_model",
+    "baseline_pipeline",
+    "baseline_scale",
+    "bench_memory",
+    "bench_memory_growth",
+    "bench_pipeline",
+    "bench_rtf",
+    "bench_scale",
+    "bench_services",
+    "bench_startup",
+    "format_report",
+    "graphsim_pipeline",
+    "humanoid_world",
+    "peak_rss_mb",
+    "run_bench",
+    "spread",
+    "stream_events",
+    "target_met",
+    "timed",
+    "timed_baseline",
+]
