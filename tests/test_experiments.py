@@ -63,6 +63,10 @@ def test_sweep_values_and_seeds_parse_and_validate():
         parse_values("slow-subscriber", "depth", "0,1")
     with pytest.raises(SweepError, match=r"write a range 0\.\.19"):
         parse_seeds("a..b")
+    with pytest.raises(SweepError, match="1 <= n <= 1000000"):
+        parse_values("slow-subscriber", "depth", "1:1e9:1000000000")  # refused before a billion values exist
+    with pytest.raises(SweepError, match="more than 1000000 seeds"):
+        parse_seeds("0..99999999999")
     with pytest.raises(SweepError, match="backend must be local or dask"):
         graphsim.sweep("slow-subscriber", backend="spark")
 

@@ -46,14 +46,17 @@ def parse_values(scenario: str, name: str, text: str) -> list[Value]:
             lo, hi, n = float(lo_text), float(hi_text), int(n_text)
         except ValueError:
             raise SweepError(f"-p {name}={text}: a range is lo:hi:n, e.g. {name}=0.05:0.3:6") from None
-        if n < 1 or not (math.isfinite(lo) and math.isfinite(hi)):
-            raise SweepError(f"-p {name}={text}: a range needs finite ends and n >= 1, e.g. {name}=0.05:0.3:6")
+        if not 1 <= n <= MAX_RUNS or not (math.isfinite(lo) and math.isfinite(hi)):
+            raise SweepError(f"-p {name}={text}: a range needs finite ends and 1 <= n <= {MAX_RUNS}, e.g. "
+                             f"{name}=0.05:0.3:6")
         raw = [lo + (hi - lo) * i / (n - 1) for i in range(n)] if n > 1 else [lo]
         if param.type is int:
             values = sorted({round(v) for v in raw})
             return [param.validate(scenario, name, v) for v in values]
         return [param.validate(scenario, name, round(v, 12)) for v in raw]
     items = [t.strip() for t in text.split(",")]
+    if len(items) > MAX_RUNS:
+        raise SweepError(f"-p {name}: more than {MAX_RUNS} values")
     if not all(items):
         raise SweepError(f"-p {name}={text}: an empty value; list values as {name}=a,b,c")
     return [param.parse(scenario, name, item) for item in items]
@@ -64,11 +67,15 @@ def parse_seeds(text: str) -> list[int]:
     try:
         if ".." in text:
             lo, hi = (int(x) for x in text.split("..", 1))
-            seeds = list(range(lo, hi + 1))
+            bounds = range(lo, hi + 1)
         else:
-            seeds = [int(x) for x in text.split(",")]
+            bounds = range(0)
+            listed = [int(x) for x in text.split(",")]
     except ValueError:
         raise SweepError(f"--seeds {text}: write a range 0..19, a seed 3, or a list 1,4,9") from None
+    if len(bounds) > MAX_RUNS:
+        raise SweepError(f"--seeds {text}: more than {MAX_RUNS} seeds; narrow the range")
+    seeds = list(bounds) if ".." in text else listed
     if not seeds or any(s < 0 for s in seeds):
         raise SweepError(f"--seeds {text}: seeds are ints >= 0 and the range may not be empty")
     return seeds
