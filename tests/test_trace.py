@@ -153,13 +153,26 @@ _values = st.recursive(
 )
 
 
+_RESERVED_KEYS = ("seq", "t", "kind", "node", "entity")
+_names = st.text(max_size=8).filter(lambda k: k not in _RESERVED_KEYS)
+_identifiers = st.from_regex(r"[a-z_][a-z0-9_]{0,7}", fullmatch=True).filter(lambda k: k not in _RESERVED_KEYS)
+
+
 @given(seq=st.integers(0, 10**9), t=st.integers(0, 10**15), kind=st.text(), node=st.text(), entity=st.text(),
-       fields=st.dictionaries(st.text(max_size=8), _values, max_size=5))
+       fields=st.dictionaries(_names, _values, max_size=5) | st.dictionaries(_identifiers, _values, max_size=5))
 def test_canonical_line_is_compact_sorted_json(seq, t, kind, node, entity, fields):
+    # Identifier names take the compiled writers, others the dict: both must be json.dumps exactly.
     flat = tuple(x for item in fields.items() for x in item)
     expected = {"seq": seq, "t": t, "kind": kind, "node": node, "entity": entity, **fields}
     line = canonical_line(seq, (t, kind, node, entity, flat))
     assert line == json.dumps(expected, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+
+
+def test_a_reserved_field_name_is_refused():
+    from graphsim.errors import GraphsimInternalError
+
+    with pytest.raises(GraphsimInternalError, match="trace field 'seq' is reserved"):
+        canonical_line(0, (0, "k", "n", "e", ("seq", 3)))
 
 
 def test_each_queue_full_drop_names_the_sample_that_evicted_it():  # the drop ledger

@@ -64,24 +64,52 @@ def _plan(names: tuple[Any, ...]) -> tuple[tuple[int, str], ...] | None:
 
 
 def canonical_line(seq: int, event: Event) -> str:
-    """The event's line: compact JSON with sorted keys. Streaming writes millions of these, so the key
-    order is worked out once per set of field names and ints and strs are encoded directly; the
-    result is exactly what json.dumps(sort_keys=True, separators=(",", ":")) would give."""
+    """The event's line: compact JSON with sorted keys, exactly what json.dumps(sort_keys=True,
+    separators=(",", ":")) would give (see _line_writer for how it is made fast)."""
     t, kind, node, entity, fields = event
-    names = fields[0::2]
+    return _line_of(seq, [t, kind, node, entity, len(fields), *fields])
+
+
+def _line_of(seq: int, record: Record) -> str:
+    """canonical_line for a record as the kernel hands it over ([t, kind, node, entity, n, *fields])."""
+    names = tuple(record[5:5 + record[4]:2])
+    writer = _WRITERS.get(names)
+    if writer is None:
+        writer = _WRITERS[names] = _line_writer(names)
+    return writer(seq, record)
+
+
+# Per set of field names: a function (seq, record) -> line, compiled once from the sorted keys (the names are
+# trace field names that graphsim's code chose, and only identifiers reach the generated source).
+_WRITERS: dict[tuple[Any, ...], Callable[[int, Record], str]] = {}
+_VALUE = "({0} if (x := r[{1}]).__class__ is str else str(x) if x.__class__ is int else J(x))"
+
+
+def _line_writer(names: tuple[Any, ...]) -> Callable[[int, Record], str]:
     plan = _PLANS[names] if names in _PLANS else _plan(names)
-    if plan is None:
-        obj: dict[str, Any] = {"seq": seq, "t": t, "kind": kind, "node": node, "entity": entity}
-        for i in range(0, len(fields), 2):
-            obj[fields[i]] = fields[i + 1]
-        return _ENCODER.encode(obj)
-    values = (seq, t, kind, node, entity, *fields[1::2])
+    if plan is None or not all(isinstance(k, str) and k.isidentifier() for k in names):
+        def slow(seq: int, r: Record) -> str:  # names that clash or are not plain: the dict does it
+            obj: dict[str, Any] = {"seq": seq, "t": r[0], "kind": r[1], "node": r[2], "entity": r[3]}
+            for i in range(5, 5 + r[4], 2):
+                obj[r[i]] = r[i + 1]
+            return _ENCODER.encode(obj)
+
+        return slow
+    # plan indexes (seq, t, kind, node, entity, *values); in the record, value j sits at 6 + 2j.
     parts = []
     for i, key in plan:
-        v = values[i]
-        kind_of = type(v)
-        parts.append(key + (str(v) if kind_of is int else _encode_str(v) if kind_of is str else _ENCODER.encode(v)))
-    return "{" + ",".join(parts) + "}"
+        if i == 0:
+            expr = "str(seq)"
+        elif i <= 4:
+            expr = _VALUE.format("E(x)", i - 1)  # t, kind, node, entity (an int and strs, as the kernel hands them)
+        else:
+            expr = _VALUE.format("E(x)", 6 + 2 * (i - 5))
+        parts.append(key.replace("{", "{{").replace("}", "}}") + "{" + expr + "}")
+    source = "def line(seq, r):\n    return f'{{" + ",".join(parts).replace("'", "\\'") + "}}'\n"
+    namespace: dict[str, Any] = {"E": _encode_str, "J": _ENCODER.encode}
+    exec(compile(source, "<graphsim trace line writer>", "exec"), namespace)
+    line: Callable[[int, Record], str] = namespace["line"]
+    return line
 
 
 class Recorder:
@@ -116,7 +144,7 @@ class Recorder:
         if self._keep:
             self._flat.extend(record)
         if self._stream is not None:
-            line = canonical_line(self._count, _event(record, 0)) + "\n"
+            line = _line_of(self._count, record) + "\n"
             self._stream.write(line)
             self._hash.update(line.encode())  # type: ignore[union-attr]
         self._count += 1
