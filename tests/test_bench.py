@@ -77,6 +77,8 @@ def test_scale_section_reports_flatness_per_kind():
     report = bench.bench_scale((10, 30), deliveries=3000, segments=1)
     assert set(report["s_per_taken"]) == set(report["simpy_s_per_taken"]) == {"chain", "fanout"}
     assert report["scale_growth_vs_baseline"] == max(report["growth_vs_baseline"].values()) > 0
+    per_segment = report["scale_growth_vs_baseline_spread"]
+    assert 0 < per_segment["min"] <= per_segment["median"] <= per_segment["max"]
     for kind in ("chain", "fanout"):
         relative = report["growth"][kind] / report["simpy_growth"][kind]
         assert report["growth_vs_baseline"][kind] == pytest.approx(relative)

@@ -338,6 +338,9 @@ def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: in
     graphsim and for the same workload hand-written on SimPy."""
     per_message: dict[str, dict[str, float]] = {}
     simpy_per_message: dict[str, dict[str, float]] = {}
+    # Per kind and size, each segment's seconds per message: segment i of the largest graph against segment i
+    # of the smallest gives one growth per segment, so the growth has a spread like every other ratio.
+    segment_samples: dict[tuple[str, str, int], list[float]] = {}
     for kind in ("chain", "fanout"):
         per_message[kind] = {}
         simpy_per_message[kind] = {}
@@ -354,7 +357,10 @@ def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: in
             per_message[kind][str(n)] = statistics.median(samples)
             world.close()
             gc.collect()
-            simpy_per_message[kind][str(n)] = statistics.median(baseline_scale(kind, n, segment_s, segments)[0])
+            theirs_samples = baseline_scale(kind, n, segment_s, segments)[0]
+            simpy_per_message[kind][str(n)] = statistics.median(theirs_samples)
+            segment_samples[(kind, "graphsim", n)] = samples
+            segment_samples[(kind, "simpy", n)] = theirs_samples
 
     def flatness(table: dict[str, dict[str, float]]) -> dict[str, float]:
         return {kind: max(v.values()) / min(v.values()) for kind, v in table.items()}
@@ -365,10 +371,19 @@ def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: in
 
     own, theirs = growth(per_message), growth(simpy_per_message)
     relative = {kind: own[kind] / theirs[kind] for kind in own}
+    small, large = sizes[0], sizes[-1]
+
+    def segment_growth(kind: str, i: int) -> float:
+        mine = segment_samples[(kind, "graphsim", large)][i] / segment_samples[(kind, "graphsim", small)][i]
+        base = segment_samples[(kind, "simpy", large)][i] / segment_samples[(kind, "simpy", small)][i]
+        return mine / base
+
+    worst = [max(segment_growth(kind, i) for kind in ("chain", "fanout")) for i in range(segments)]
     return {"sizes": list(sizes), "s_per_taken": per_message, "flatness": flatness(per_message),
             "growth": own, "simpy_s_per_taken": simpy_per_message, "simpy_flatness": flatness(simpy_per_message),
             "simpy_growth": theirs, "growth_vs_baseline": relative,
-            "scale_growth_vs_baseline": max(relative.values())}
+            "scale_growth_vs_baseline": max(relative.values()),
+            "scale_growth_vs_baseline_spread": spread(worst)}
 
 
 # -- 3. services and actions ------------------------------------------------------------------
@@ -612,6 +627,7 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
         ratio_stats=pipeline["ratio_stats"]["median"], ratio_full_trace=pipeline["ratio_full_trace"]["median"],
         ratio_stats_spread=pipeline["ratio_stats"], ratio_full_trace_spread=pipeline["ratio_full_trace"],
         scale_flatness=max(scale["flatness"].values()), scale_growth_vs_baseline=scale["scale_growth_vs_baseline"],
+        scale_growth_vs_baseline_spread=scale["scale_growth_vs_baseline_spread"],
         trace_stream_us_per_event=memory["wall_s"] / memory["events"] * 1e6,
         rtf=rtf["rtf"], rtf_humanoid=rtf["rtf"]["humanoid"], peak_rss_mb=memory["peak_rss_mb"],
         import_s=startup["import_s"], memory_growth_mb=growth["memory_growth_mb"],
@@ -664,7 +680,9 @@ def format_report(r: dict[str, Any]) -> str:
     lines += [
         f"  growth {sc['sizes'][0]} -> {sc['sizes'][-1]} nodes, graphsim / SimPy: "
         + ", ".join(f"{kind} {v:.2f}" for kind, v in growth.items())
-        + f";  scale_growth_vs_baseline {r['scale_growth_vs_baseline']:.2f}   {mark('scale_growth_vs_baseline')}",
+        + f";  scale_growth_vs_baseline {r['scale_growth_vs_baseline']:.2f}",
+        f"  per run segment, the worse kind: {three(r['scale_growth_vs_baseline_spread'])}   "
+        f"{mark('scale_growth_vs_baseline')}",
         "",
         f"services and actions ({sv['sim_s']:g} simulated s each)",
         f"  service round trips        {sv['round_trips_per_s']:10.0f} per wall second",
