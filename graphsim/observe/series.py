@@ -19,23 +19,35 @@ from graphsim.observe.trace import events_of
 Key = tuple[str, str]
 
 
-def occupancy(source: Any) -> dict[Key, list[tuple[int, int]]]:
-    held: dict[Key, set[tuple[Any, Any]]] = {}
-    steps: dict[Key, list[tuple[int, int]]] = {}
-    for e in events_of(source):
+class Holdings:
+    """What each reader history holds, event by event: feed() returns (key, samples held) when it changed."""
+
+    def __init__(self) -> None:
+        self._held: dict[Key, set[tuple[Any, Any]]] = {}
+
+    def feed(self, e: dict[str, Any]) -> tuple[Key, int] | None:
         kind = e.get("kind")
         if kind not in ("deliver", "take", "drop"):
-            continue
+            return None
         key = (e["node"], e["entity"])
         sample = (e.get("pub"), e.get("n"))
-        queue = held.setdefault(key, set())
+        queue = self._held.setdefault(key, set())
         if kind == "deliver":
             queue.add(sample)
         elif sample in queue:
             queue.discard(sample)
         else:
-            continue
-        steps.setdefault(key, []).append((e["t"], len(queue)))
+            return None  # a drop of a sample it never held (lost on the way, refused)
+        return key, len(queue)
+
+
+def occupancy(source: Any) -> dict[Key, list[tuple[int, int]]]:
+    holdings = Holdings()
+    steps: dict[Key, list[tuple[int, int]]] = {}
+    for e in events_of(source):
+        changed = holdings.feed(e)
+        if changed is not None:
+            steps.setdefault(changed[0], []).append((e["t"], changed[1]))
     return steps
 
 

@@ -20,6 +20,7 @@ from typing import Any
 
 from graphsim.errors import GraphsimError
 from graphsim.msgs import _ARRAY, _SEQ, Message, lookup_type
+from graphsim.observe.series import Holdings
 from graphsim.observe.trace import events_of
 
 GRAPHSIM_CHANNELS = ("/graphsim/drops", "/graphsim/queue_depths", "/graphsim/callbacks", "/graphsim/goals")
@@ -110,7 +111,7 @@ def write_mcap(path: str | Path, source: Any, header: dict[str, Any]) -> dict[st
         types: dict[str, str] = {}  # topic -> type, from the publishers' create events
         channels: dict[str, int] = {}
         seq = 0
-        held: dict[tuple[str, str], set[tuple[Any, Any]]] = {}
+        holdings = Holdings()
         started: dict[tuple[str, str], list[int]] = {}
 
         def emit(channel: int, name: str, t: int, data: bytes) -> None:
@@ -152,17 +153,9 @@ def write_mcap(path: str | Path, source: Any, header: dict[str, Any]) -> dict[st
             elif kind == "goal":
                 own_event("/graphsim/goals", t, {"node": e["node"], "action": entity, "goal": e.get("goal"),
                                                  "from": e.get("from"), "to": e.get("to"), "event": e.get("event")})
-            if kind in ("deliver", "take", "drop"):
-                key = (e["node"], entity)
-                queue = held.setdefault(key, set())
-                sample = (e.get("pub"), e.get("n"))
-                if kind == "deliver":
-                    queue.add(sample)
-                elif sample in queue:
-                    queue.discard(sample)
-                else:
-                    continue
-                own_event("/graphsim/queue_depths", t, {"node": e["node"], "entity": entity, "held": len(queue)})
+            changed = holdings.feed(e)
+            if changed is not None:
+                own_event("/graphsim/queue_depths", t, {"node": e["node"], "entity": entity, "held": changed[1]})
         writer.add_metadata("graphsim", {k: json.dumps(v, sort_keys=True) if not isinstance(v, str) else v
                                          for k, v in header.items()})
         writer.finish()

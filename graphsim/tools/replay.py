@@ -64,6 +64,18 @@ class _Comparison:
         return rest
 
 
+def _check_recorded(what: str, path: str, expected: str, fix: str) -> None:
+    """The file the trace names must still be the file it ran (its sha256), or replay refuses to run it."""
+    try:
+        with open(path, "rb") as f:
+            actual = hashlib.sha256(f.read()).hexdigest()
+    except OSError as exc:
+        raise ReplayError(f"{what} named by the trace cannot be read ({exc.strerror}); {fix}") from None
+    if actual != expected:
+        raise ReplayError(f"{what} is not the file the trace recorded (sha256 {actual[:12]}..., recorded "
+                          f"{expected[:12]}...); refusing to run it; {fix}, to replay it anyway")
+
+
 def programs_from_trace(header: dict[str, object], *, say: Callable[[str], None]) -> list[str]:
     """The header's command lines, once every program file's content matches its recorded sha256."""
     programs = header.get("programs")
@@ -79,17 +91,8 @@ def programs_from_trace(header: dict[str, object], *, say: Callable[[str], None]
         if isinstance(recorded, str) and os.path.isabs(recorded) and os.path.isfile(recorded):
             words[0] = recorded  # where the launch found it: replay works from any folder
             command = shlex.join(words)
-        path = words[0]
-        try:
-            with open(path, "rb") as f:
-                actual = hashlib.sha256(f.read()).hexdigest()
-        except OSError as exc:
-            raise ReplayError(f"program {path!r} named by the trace cannot be read ({exc.strerror}); run replay from "
-                              "the folder the launch ran in, or name the programs yourself") from None
-        if actual != expected:
-            raise ReplayError(f"program {path!r} is not the file the trace recorded (sha256 {actual[:12]}..., "
-                              f"recorded {expected[:12]}...); refusing to run it; name the programs yourself to "
-                              "replay them anyway")
+        _check_recorded(f"program {words[0]!r}", words[0], expected,
+                        "run replay from the folder the launch ran in, or name the programs yourself")
         commands.append(command)
     for command in commands:
         say(f"running {command}")
@@ -113,15 +116,8 @@ def _replay_launch_file(path: str, header: dict[str, object], programs: list[str
         launch_path, arguments = programs[0], programs[1:]
     elif from_header:
         launch_path, arguments = str(entry.get("path", "")), [str(a) for a in entry.get("arguments") or []]
-        try:
-            with open(launch_path, "rb") as f:
-                actual = hashlib.sha256(f.read()).hexdigest()
-        except OSError as exc:
-            raise ReplayError(f"launch file {launch_path!r} named by the trace cannot be read ({exc.strerror}); "
-                              "name it yourself: graphsim replay TRACE x_launch.py [name:=value]") from None
-        if actual != entry.get("sha256"):
-            raise ReplayError(f"launch file {launch_path!r} is not the file the trace recorded; refusing to run it; "
-                              "name it yourself to replay it anyway")
+        _check_recorded(f"launch file {launch_path!r}", launch_path, str(entry.get("sha256")),
+                        "name it yourself: graphsim replay TRACE x_launch.py [name:=value]")
         say(f"running {shlex.join([launch_path, *arguments])}")
     else:
         listed = shlex.join([str(entry.get("path", "x_launch.py")), *map(str, entry.get("arguments") or [])])
