@@ -1,31 +1,42 @@
 """Layer 1: the simulation kernel.
 
-The Kernel owns the simpy.Environment (composition, never a subclass), keeps
+The Kernel keeps
 time as integer nanoseconds, hands out named random streams, runs simulated
 threads of control (greenlets the event loop resumes) and forwards trace
 events to the attached instruments. Everything else is built on top of it.
 
-It steps the environment's queue itself (simpy's order: time, priority,
-insertion id), on a greenlet of its own, a driver: callbacks run on the
+The kernel owns its event loop outright: its own heap of (time, priority,
+insertion id, entry), ordered as simpy orders events, its own id counter and
+clock, stepped on a greenlet of its own, a driver: callbacks run on the
 driver directly, and one that blocks keeps it while a spare driver carries
 the loop on. Wake-ups due at the current instant wait in a queue beside the
-heap. Both only make events cheaper; their order is simpy's.
+heap. Threads wait on Signals, the kernel's own one-shot events.
+
+SimPy's Environment is kept for simpy code of the user's (world.env: its
+processes, timeouts, events). It is made on first use and driven through its
+public API only (peek, step, run): at each instant its events due then run
+before the kernel's, and its clock follows the kernel's.
 """
 
 from __future__ import annotations
 
 import hashlib
+import itertools
 import math
 import random
 from collections import deque
 from collections.abc import Callable
 from heapq import heappop, heappush
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
-import simpy
 from greenlet import GreenletExit, getcurrent, greenlet
-from simpy.core import StopSimulation
-from simpy.events import NORMAL, URGENT
+
+if TYPE_CHECKING:
+    import simpy  # imported when first used (Kernel.env): the core does not need it
+
+# Priorities in the heap, as simpy's: at one time, URGENT entries come before NORMAL ones.
+URGENT = 0
+NORMAL = 1
 
 NS_PER_S = 1_000_000_000
 
@@ -89,6 +100,10 @@ def ns_to_seconds(ns: int) -> float:
     return ns / NS_PER_S
 
 
+class _StopRun(Exception):
+    """Raised by the entry stop_soon() schedules: the run ends there."""
+
+
 class Instrument(Protocol):
     """Receives every trace event. `fields` is None or a dict of JSON scalars.
 
@@ -103,20 +118,45 @@ class Instrument(Protocol):
 
 
 class Wakeup:
-    """The lightest entry simpy's event queue accepts: callbacks to run at a time.
+    """An entry of the kernel's event queue: callbacks to run at a time.
 
     The hot path's waits (a callback's cost, a sleep, a timer coming due) need
-    no value, no failure and no other waiters, so they skip simpy.Timeout's
-    bookkeeping; simpy's own step() would process them like any event.
+    no value and no failure, so an entry is just its callbacks. Processing it
+    sets `callbacks` to None; its owner may schedule it again (Kernel.schedule).
     """
 
     __slots__ = ("callbacks", "reusable")
-    _ok = True
-    _value = None
 
     def __init__(self, callbacks: list[Callable[[Any], Any]]) -> None:
         self.callbacks: list[Callable[[Any], Any]] | None = callbacks
         self.reusable = callbacks  # what Kernel.schedule() gives it back once processed
+
+
+class Signal:
+    """Something simulated threads wait for that happens once (simpy.Event's succeed, on the kernel's loop).
+
+    succeed() schedules it behind what is already due at this instant, as
+    simpy schedules a succeeded event; the threads blocked on it (Kernel.block)
+    resume when the loop processes it, in the order they began to wait.
+    """
+
+    __slots__ = ("_kernel", "callbacks", "triggered")
+
+    def __init__(self, kernel: Kernel) -> None:
+        self._kernel = kernel
+        self.callbacks: list[Callable[[Any], Any]] | None = []
+        self.triggered = False
+
+    @property
+    def processed(self) -> bool:
+        return self.callbacks is None
+
+    def succeed(self) -> None:
+        if self.triggered:
+            raise KernelError("a Signal happens once and this one already has; make a new one with kernel.signal()")
+        self.triggered = True
+        kernel = self._kernel
+        kernel.soon.append((next(kernel.eid), self))
 
 
 class SimThread(greenlet):  # type: ignore[misc]
@@ -200,8 +240,8 @@ _OUTSIDE = (
 class Kernel:
     """Simulated time, named randomness, threads and the instrument bus."""
 
-    __slots__ = ("_callbacks", "_drivers", "_event", "_home", "_ids", "_instruments", "_left", "_spare", "_stop",
-                 "_streams", "budget", "closed", "eid", "env", "now", "on_stuck", "queue", "seed", "shuffle", "sink",
+    __slots__ = ("_callbacks", "_drivers", "_env", "_event", "_home", "_ids", "_instruments", "_left", "_spare",
+                 "_stop", "_streams", "budget", "closed", "eid", "now", "on_stuck", "queue", "seed", "shuffle", "sink",
                  "soon", "threads", "trace_messages", "tracing")
 
     def __init__(self, seed: int = 0, *, max_events_per_instant: int = 1_000_000,
@@ -217,13 +257,12 @@ class Kernel:
         self.budget = budget
         self._left = budget
         self.on_stuck: Callable[[int], None] = self._stuck
-        # simpy types time as int | float; graphsim only schedules integer ns, so now stays an int.
-        self.env: Any = simpy.Environment()
-        # The environment's heap of (time, priority, id, event) and its id counter, which every entry
-        # takes its id from: the kernel pushes Wakeups onto it directly and steps it itself (see run()).
-        self.queue: list[tuple[int, int, int, Any]] = self.env._queue  # type: ignore[assignment]
-        self.eid = self.env._eid
-        self.now = 0  # simulated ns; kept equal to env.now by run()
+        # The event loop's heap of (time, priority, id, entry) and the id counter every entry takes its id
+        # from (the ids order entries due at one time and priority: first scheduled, first processed).
+        self.queue: list[tuple[int, int, int, Any]] = []
+        self.eid = itertools.count()
+        self.now = 0  # simulated ns
+        self._env: simpy.Environment | None = None  # made when user code first asks for it (see env)
         self.seed = seed
         # Schedule exploration (None: simpy's order): the events due at each new instant run in an order
         # drawn from this stream instead of their scheduling order, as trio shuffles its ready tasks.
@@ -258,7 +297,26 @@ class Kernel:
         # once it is empty, and the heap's entries at this instant keep their place by insertion id.
         self.soon: deque[tuple[int, Any]] = deque()
 
+    @property
+    def env(self) -> simpy.Environment:
+        """A simpy.Environment for the user's own simpy code, on the simulated clock (made on first use).
+
+        Its events due at an instant run before the kernel's due then (see _drive).
+        """
+        env = self._env
+        if env is None:
+            import simpy
+
+            env = self._env = simpy.Environment(initial_time=self.now)
+        elif env.now < self.now and env.peek() > self.now:
+            env.run(until=self.now)
+        return env
+
     # -- time -------------------------------------------------------------
+    def signal(self) -> Signal:
+        """A new Signal for simulated threads to wait on (Kernel.block)."""
+        return Signal(self)
+
     def call_at(self, t_ns: int, fn: Callable[[Any], Any]) -> Wakeup:
         """Run fn(event) in the event loop at absolute time t_ns (>= now)."""
         wakeup = Wakeup([fn])
@@ -288,12 +346,13 @@ class Kernel:
 
     def due_now(self) -> bool:
         """Is anything else due at this instant (so a worker that just finished should let it go first)?"""
-        return bool(self.soon) or self.queue[0][0] <= self.now
+        return bool(self.soon) or self.queue[0][0] <= self.now or (
+            self._env is not None and self._env.peek() <= self.now)
 
     def stop_soon(self) -> None:
         """End the current run() after what is already due now."""
         def stop(_: object) -> None:
-            raise StopSimulation(None)
+            raise _StopRun
 
         self.call_at(self.now, stop)
 
@@ -328,9 +387,9 @@ class Kernel:
         return driver
 
     def _drive(self) -> None:
-        """The event loop: simpy's Environment.step, repeated, on whichever driver holds it.
+        """The event loop: the next entry of the heap (or of `soon`), its callbacks, repeated.
 
-        Where the loop is (the event being processed and how far through its
+        Where the loop is (the entry being processed and how far through its
         callbacks) is the kernel's, not this frame's: a driver that comes back
         from a callback in which another driver carried the loop on picks it up
         where that one left it.
@@ -338,7 +397,6 @@ class Kernel:
         me = getcurrent()
         queue = self.queue
         soon = self.soon
-        env = self.env
         done = _DONE
         while True:
             it = self._callbacks
@@ -350,10 +408,8 @@ class Kernel:
                         break  # the loop went on elsewhere meanwhile: continue from where it is now
                 else:
                     while True:
-                        if not event._ok and not hasattr(event, "_defused"):
-                            exc = type(event._value)(*event._value.args)  # as simpy: a failure nobody handled
-                            exc.__cause__ = event._value
-                            raise exc
+                        if self._env is not None and self._simpy_step():
+                            continue
                         if soon and ((head := queue[0])[0] > self.now or head[1] > NORMAL
                                      or (head[1] == NORMAL and head[2] > soon[0][0])):
                             # The heap's first comes after soon's (all due now, priority NORMAL): soon's.
@@ -372,7 +428,7 @@ class Kernel:
                                 self._left -= 1
                                 if self._left < 0:
                                     self.on_stuck(t)
-                            env._now = self.now = t
+                            self.now = t
                             self._event = event
                             if event is self._stop:
                                 self._park(me)
@@ -388,11 +444,39 @@ class Kernel:
                         callbacks[0](event)
                         if self._event is not event:
                             break  # the loop went on elsewhere meanwhile: continue from where it is now
-            except StopSimulation:
-                # As simpy: stopped from a callback, the event's other callbacks run when the world resumes.
+            except _StopRun:
+                # Stopped from a callback (stop_soon): the entry's other callbacks run when the world resumes.
                 event.callbacks = list(it)
                 heappush(queue, (self.now, URGENT - 1, next(self.eid), event))
                 self._park(me)
+
+    def _simpy_step(self) -> bool:
+        """Process the user's simpy event due next if it comes before the kernel's next entry (True if so).
+
+        At one instant simpy's events come first; at the time a run stops (the
+        kernel's URGENT stop entry) they wait, as simpy's own run(until) has
+        them wait. When the kernel moves on alone, simpy's clock follows it.
+        """
+        env = self._env
+        assert env is not None
+        at = env.peek()
+        if self.soon:
+            t, priority = self.now, NORMAL
+        else:
+            t, priority = self.queue[0][0], self.queue[0][1]
+        if at < t or (at == t and priority >= NORMAL):
+            if at != self.now:
+                self._left = self.budget
+                self.now = int(at)
+            else:
+                self._left -= 1
+                if self._left < 0:
+                    self.on_stuck(self.now)
+            env.step()
+            return True
+        if env.now < t and t > self.now:
+            env.run(until=t)  # nothing of simpy's is due before t: its clock moves to the kernel's next time
+        return False
 
     def _shuffled(self, t: int, eid: int, event: Any) -> Any:
         """Schedule exploration: the events due at the new instant t, in a drawn order; the first of them."""
@@ -465,28 +549,58 @@ class Kernel:
         self.call_at(self.now, thread.resume)
         return thread
 
-    def block(self, event: simpy.Event) -> Any:
-        """Suspend the calling simulated thread until `event` is processed."""
+    def block(self, event: Signal | simpy.Event, timeout_ns: int | None = None) -> None:
+        """Suspend the calling simulated thread until `event` is processed, or for at most timeout_ns.
+
+        With a timeout, whichever comes first schedules one more entry, which
+        resumes the thread: the order of events simpy's any_of([event,
+        timeout]) gives, which graphsim's waits had before the kernel owned its
+        loop (so runs replay as they did).
+        """
         me = current_thread()
         if me is None:
             raise KernelError(_OUTSIDE)
-        if event.processed:
-            return event.value
+        if timeout_ns is None and event.processed:
+            return
         if self.closed:
             raise KernelError("the world is closed; nothing can wait any more")
         if not me._paying:
             me._polls = 0  # it really waits: whatever it polls next starts a new count
-        event.callbacks.append(me.resume)
+        if timeout_ns is None:
+            waiter: Any = event
+        else:
+            waiter = self._first_of(event, timeout_ns)
+        callbacks = waiter.callbacks
+        callbacks.append(me.resume)
         try:
             self._suspend(me)
         except BaseException:
             # Raised into it while it waited (the launch's end): the event must not resume it later.
-            if event.callbacks is not None and me.resume in event.callbacks:
-                event.callbacks.remove(me.resume)
+            if waiter.callbacks is not None and me.resume in waiter.callbacks:
+                waiter.callbacks.remove(me.resume)
             raise
         if me.killed:
             raise GreenletExit  # its program is gone; unwind quietly back to the event loop
-        return event.value
+
+    def _first_of(self, event: Signal | simpy.Event, timeout_ns: int) -> Wakeup:
+        """An entry scheduled (at this instant) when `event` is processed or timeout_ns have passed, first only."""
+        timer = Wakeup([])
+        self._enqueue(self.now + timeout_ns, timer)
+        first = Wakeup([])
+        scheduled = False
+
+        def check(_: object) -> None:
+            nonlocal scheduled
+            if not scheduled:  # the later of the two does nothing
+                scheduled = True
+                self.soon.append((next(self.eid), first))
+
+        if event.processed:
+            check(None)
+        else:
+            event.callbacks.append(check)  # type: ignore[union-attr]
+        timer.callbacks.append(check)  # type: ignore[union-attr]
+        return first
 
     def sleep_ns(self, ns: int) -> None:
         """Suspend the calling simulated thread for ns of simulated time (0: behind what is due now)."""

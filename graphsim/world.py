@@ -18,12 +18,14 @@ import random
 import sys
 from collections import deque
 from collections.abc import Callable, Iterable, Sequence
-from typing import IO
-
-import simpy
+from typing import IO, TYPE_CHECKING
 
 from graphsim.errors import GraphsimError
 from graphsim.executor.executor import Executor, SingleThreadedExecutor
+
+if TYPE_CHECKING:
+    import simpy
+
 from graphsim.kernel import (
     InstantLoopError,
     Instrument,
@@ -96,6 +98,7 @@ class World:
 
     @property
     def env(self) -> simpy.Environment:
+        """A simpy.Environment on the simulated clock, for simpy code of your own (made on first use)."""
         env: simpy.Environment = self.kernel.env
         return env
 

@@ -163,7 +163,7 @@ def test_simpy_environment_is_composed_not_subclassed():
     assert type(World().env) is simpy.Environment
 
 
-def test_same_instant_wakeups_keep_simpys_order_with_simpy_events():
+def test_the_users_simpy_events_due_at_an_instant_run_before_the_kernels():
     kernel = Kernel()
     env = kernel.env
     seen: list[str] = []
@@ -172,18 +172,50 @@ def test_same_instant_wakeups_keep_simpys_order_with_simpy_events():
         kernel.call_at(kernel.now, lambda _: seen.append("A"))  # due now: in the queue beside the heap
         ev = env.event()
         ev.callbacks.append(lambda _: seen.append("simpy event"))
-        ev.succeed()  # simpy's own schedule: the heap, NORMAL, a later insertion id
+        ev.succeed()  # simpy's own schedule, at this instant
         kernel.call_at(kernel.now, lambda _: seen.append("B"))
 
         def proc():
-            seen.append("process starts")  # simpy starts a process with an URGENT event: before all
+            seen.append("process starts")
             yield env.timeout(0)
+            seen.append("process goes on")
 
         env.process(proc())
 
     kernel.call_at(1, at_one)
     kernel.run(2)
-    assert seen == ["process starts", "A", "simpy event", "B"]
+    assert seen == ["process starts", "simpy event", "process goes on", "A", "B"]  # simpy's own order among its own
+
+
+def test_simpys_clock_follows_the_kernels():
+    kernel = Kernel()
+    env = kernel.env
+    seen: list[int] = []
+    # A kernel callback at 5 ns starts a simpy timeout of 3 ns: it ends at 8, on both clocks.
+    kernel.call_at(5, lambda _: env.timeout(3).callbacks.append(lambda _: seen.append(kernel.now)))
+    kernel.run(20)
+    assert seen == [8] and env.now == 20 == kernel.now
+    kernel.run(30)
+    assert kernel.env.now == 30  # asked for again: caught up
+
+
+def test_a_thread_waits_on_a_signal_or_a_timeout():
+    kernel = Kernel()
+    sig = kernel.signal()
+    woke: list[tuple[str, int]] = []
+
+    def waiter(name: str, timeout: int | None) -> None:
+        kernel.block(sig, timeout)
+        woke.append((name, kernel.now))
+
+    kernel.spawn("short", lambda: waiter("short", 5))
+    kernel.spawn("long", lambda: waiter("long", 50))
+    kernel.spawn("forever", lambda: waiter("forever", None))
+    kernel.call_at(10, lambda _: sig.succeed())
+    kernel.run(100)
+    assert woke == [("short", 5), ("forever", 10), ("long", 10)]  # a wait with a timeout resumes one entry later
+    with pytest.raises(KernelError, match="happens once"):
+        sig.succeed()
 
 
 def test_a_period_0_timer_stops_the_run_naming_itself():  # ROS2-BEHAVIOUR D1: period 0 = always ready

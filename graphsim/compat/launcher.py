@@ -72,7 +72,7 @@ def sim_os_exit(status: int) -> NoReturn:
     program = thread.program
     if thread is not program.thread:  # from another of its threads: the main thread ends, this one parks
         program.thread.throw(ProgramExit(int(status)))
-        thread.kernel.block(thread.kernel.env.event())
+        thread.kernel.block(thread.kernel.signal())
     raise ProgramExit(int(status))
 
 

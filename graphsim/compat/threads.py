@@ -54,7 +54,7 @@ def _wait(ev: Any, timeout: float | None) -> bool:
     if timeout is None or timeout < 0:
         kernel.block(ev)
         return True
-    kernel.block(kernel.env.any_of([ev, kernel.env.timeout(seconds_to_ns(timeout, what="timeout"))]))
+    kernel.block(ev, seconds_to_ns(timeout, what="timeout"))
     return bool(ev.triggered)
 
 
@@ -97,7 +97,7 @@ class SimLock:
         thread = current_thread()
         if thread is None:
             raise GraphsimError("this lock is held by a simulated thread; waiting for it outside one would hang")
-        ev = thread.kernel.env.event()
+        ev = thread.kernel.signal()
         self._waiters.append((me, ev))
         got = _wait(ev, None if timeout < 0 else timeout)
         if not got:
@@ -160,7 +160,7 @@ class SimEvent:
         thread = current_thread()
         if thread is None:
             raise GraphsimError("Event.wait() on a simulated event must run in a simulated thread")
-        ev = thread.kernel.env.event()
+        ev = thread.kernel.signal()
         self._waiting.append(ev)
         _wait(ev, timeout)
         return self._flag
@@ -195,7 +195,7 @@ class SimCondition:
         thread = current_thread()
         if thread is None:
             raise GraphsimError("Condition.wait() on a simulated condition must run in a simulated thread")
-        ev = thread.kernel.env.event()
+        ev = thread.kernel.signal()
         self._waiters.append(ev)
         saved: Any = self._lock._release_save() if hasattr(self._lock, "_release_save") else self._lock.release()
         try:
@@ -266,7 +266,7 @@ class Thread(_REAL_THREAD):
         if creator is None:
             super().start()
             return
-        self._sim_done = creator.kernel.env.event()
+        self._sim_done = creator.kernel.signal()
         target: Callable[[], None] = self.run
 
         def body() -> None:

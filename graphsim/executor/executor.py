@@ -18,12 +18,19 @@ from heapq import heappush
 from types import CoroutineType
 from typing import Any, Protocol
 
-import simpy
 from greenlet import GreenletExit, getcurrent
-from simpy.events import NORMAL
 
 from graphsim.errors import CallbackError, GraphsimError
-from graphsim.kernel import InvalidArgumentTypeError, Kernel, SimThread, Wakeup, current_thread, seconds_to_ns
+from graphsim.kernel import (
+    NORMAL,
+    InvalidArgumentTypeError,
+    Kernel,
+    Signal,
+    SimThread,
+    Wakeup,
+    current_thread,
+    seconds_to_ns,
+)
 from graphsim.stats import ExecutorStatistics
 from graphsim.transport.futures import Future
 
@@ -335,7 +342,7 @@ class Executor:
         self._policy = dispatch or RclpyWaitSetOrder()
         self._nodes: list[ExecutableNode] = []
         self._cycle: deque[Dispatchable] = deque()
-        self._wake_event: simpy.Event | None = None  # what idle threads wait on (spinning programs)
+        self._wake_event: Signal | None = None  # what idle threads wait on (spinning programs)
         self._idle_workers: list[Callable[[Any], None]] | None = None  # idle _Workers' resume, World API
         self._autostart = autostart
         self._ok = ok
@@ -452,10 +459,9 @@ class Executor:
 
     def _idle(self, timeout_ns: int | None = None) -> None:
         ev = self._wake_event
-        env = self._kernel.env
         if ev is None:
-            ev = self._wake_event = env.event()
-        self._kernel.block(ev if timeout_ns is None else env.any_of([ev, env.timeout(timeout_ns)]))
+            ev = self._wake_event = self._kernel.signal()
+        self._kernel.block(ev, timeout_ns)
 
     def _running(self) -> bool:
         return not self._is_shutdown and (self._ok is None or self._ok())

@@ -97,12 +97,9 @@ class Future:
         """Block the calling simulated thread until done (True) or the timeout (False)."""
         if self._done:
             return True
-        ev = kernel.env.event()
+        ev = kernel.signal()
         self._waiters.append(ev)
-        if timeout_ns is None:
-            kernel.block(ev)
-        else:
-            kernel.block(kernel.env.any_of([ev, kernel.env.timeout(timeout_ns)]))
+        kernel.block(ev, timeout_ns)
         return self._done
 
     def __await__(self) -> Generator[Future, None, Any]:

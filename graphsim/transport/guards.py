@@ -76,7 +76,7 @@ class Rate:
         if current_thread() is None:
             raise GraphsimError("Rate.sleep() blocks in simulated time, so it must run in a program or callback")
         if not self._fired:
-            ev = self._kernel.env.event()
+            ev = self._kernel.signal()
             self._waiters.append(ev)
             self._kernel.block(ev)
             if self._destroyed:

@@ -20,10 +20,8 @@ from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any, Protocol
 
-import simpy
-
 from graphsim.errors import DestroyedEntityError, GraphsimError, PublishError
-from graphsim.kernel import InvalidArgumentTypeError, Kernel, current_thread, flat_fields
+from graphsim.kernel import InvalidArgumentTypeError, Kernel, Signal, current_thread, flat_fields
 from graphsim.msgs import to_plain, type_name_of
 from graphsim.qos import (
     DurabilityPolicy,
@@ -625,7 +623,7 @@ class Publisher(NodeEntity):
         # Back-pressure (A4): connections whose reader holds back max_samples of this writer's samples,
         # which fill a KEEP_ALL writer's history; publish() then blocks until there is room.
         self._full: list[Connection] = []
-        self._space: simpy.Event | None = None  # what a blocked publish() waits for
+        self._space: Signal | None = None  # what a blocked publish() waits for
         self.blocked = 0  # publishes that had to wait for room
         self.blocked_ns = 0
         self.failed = 0  # publishes that gave up after max_blocking_time (and raised)
@@ -750,8 +748,8 @@ class Publisher(NodeEntity):
             if thread is None or left <= 0:
                 break
             if self._space is None:
-                self._space = k.env.event()
-            k.block(k.env.any_of([self._space, k.env.timeout(left)]))
+                self._space = k.signal()
+            k.block(self._space, left)
         self.blocked_ns += k.now - t0
         if self._full and not self._blocked:
             self.failed += 1

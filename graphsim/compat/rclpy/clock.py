@@ -142,7 +142,7 @@ class Clock(_SimClock):
             now = self.now()
             if now.nanoseconds >= until.nanoseconds:
                 return True
-            ev = kernel.env.event()
+            ev = kernel.signal()
             self._sleepers.append(ev)
 
             def wake(ev: Any = ev) -> None:
@@ -154,7 +154,7 @@ class Clock(_SimClock):
                 if self._ros_time_active():
                     kernel.block(ev)  # ROS time moves only when set: wait for that (or shutdown)
                 else:
-                    kernel.block(kernel.env.any_of([ev, kernel.env.timeout(until.nanoseconds - now.nanoseconds)]))
+                    kernel.block(ev, until.nanoseconds - now.nanoseconds)
             finally:
                 if wake in context._on_shutdown:
                     context._on_shutdown.remove(wake)

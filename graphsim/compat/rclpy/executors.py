@@ -148,7 +148,7 @@ class _Pool:
                 if executor._is_shutdown:
                     return
                 if self._event is None:
-                    self._event = kernel.env.event()
+                    self._event = kernel.signal()
                 self._idle += 1
                 try:
                     kernel.block(self._event)
