@@ -326,7 +326,10 @@ class Kernel:
     def schedule(self, wakeup: Wakeup, ns: int) -> None:
         """Process `wakeup` ns from now again (its owner keeps one and waits for one thing at a time)."""
         wakeup.callbacks = wakeup.reusable
-        self._enqueue(self.now + ns, wakeup)
+        if ns > 0:  # _enqueue(), inlined: the hot path's waits (costs, a worker yielding) come here
+            heappush(self.queue, (self.now + ns, NORMAL, next(self.eid), wakeup))
+        else:
+            self.soon.append((next(self.eid), wakeup))
 
     def schedule_at(self, wakeup: Wakeup, t_ns: int) -> None:
         """schedule(), at absolute time t_ns (>= now)."""

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 from graphsim.errors import DestroyedEntityError, GraphsimError, NodeNotFoundError
 from graphsim.executor.costs import CostSpec, compile_cost
-from graphsim.executor.executor import Dispatchable, Executor
+from graphsim.executor.executor import Dispatchable, Executor, WaitSet
 from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
 from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, seconds_to_ns
 from graphsim.logs import Logger
@@ -101,11 +101,39 @@ class Node:
     """A ROS 2 node in a simulated World. Create it with world.create_node()."""
 
     # Slots: its entities reach it (fqn, _wake) on every message. Subclasses, rclpy-style, get a dict.
-    __slots__ = ("__weakref__", "_action_waitables", "_clients", "_clock", "_destroyed", "_event_queues", "_executor",
-                 "_fqn", "_guards", "_ids", "_kernel", "_logger", "_node_name", "_node_namespace", "_on_exception",
-                 "_order", "_parameters", "_private_executor", "_publishers", "_remap", "_rosout", "_services",
-                 "_subscriptions", "_timers", "_wake", "_world", "crashed", "default_callback_group", "fqn", "gone",
-                 "paused")
+    __slots__ = (
+        "__weakref__",
+        "_action_waitables",
+        "_clients",
+        "_clock",
+        "_destroyed",
+        "_event_queues",
+        "_executor",
+        "_fqn",
+        "_guards",
+        "_ids",
+        "_kernel",
+        "_logger",
+        "_node_name",
+        "_node_namespace",
+        "_on_exception",
+        "_parameters",
+        "_private_executor",
+        "_publishers",
+        "_remap",
+        "_rosout",
+        "_services",
+        "_subscriptions",
+        "_timers",
+        "_wait_set",
+        "_wake",
+        "_world",
+        "crashed",
+        "default_callback_group",
+        "fqn",
+        "gone",
+        "paused",
+    )
 
     def __init__(
         self,
@@ -146,7 +174,7 @@ class Node:
         self._services: list[Service] = []
         self._event_queues: list[EventQueue] = []
         self._action_waitables: list[Any] = []  # action servers and clients
-        self._order: tuple[tuple[Any, ...], tuple[Any, ...]] | None = None  # see _dispatch_order
+        self._wait_set: WaitSet | None = None  # see wait_set()
         self._ids: dict[str, int] = {}
         self._parameters = ParameterStore(self._fqn, now=lambda: self._clock.now().to_msg())
         if self._kernel.tracing:
@@ -697,22 +725,20 @@ class Node:
         self._logger.warn(text)
 
     def _entities_changed(self) -> None:
-        self._order = None
+        self._wait_set = None
         if self._executor is not None:
             self._executor._forget_order()
 
-    def _dispatch_order(self) -> tuple[tuple[Any, ...], tuple[Any, ...]]:
-        """(waitables, the rest) in the order a wait cycle looks at them (C1); cached, as the executor
-        asks for it on every cycle and it changes only when entities are created or destroyed."""
-        order = self._order
-        if order is None:
+    def wait_set(self) -> WaitSet:
+        """Its entities by kind, as its executor's dispatch policy orders them (none while paused)."""
+        ws = self._wait_set
+        if ws is None:
             if self.paused:
-                return (), ()
-            order = self._order = (
-                (*self._action_waitables, *self._event_queues),
-                (*self._timers, *self._subscriptions, *self._guards, *self._clients, *self._services),
-            )
-        return order
+                return WaitSet()
+            ws = self._wait_set = WaitSet(tuple(self._timers), tuple(self._subscriptions), tuple(self._guards),
+                                          tuple(self._clients), tuple(self._services),
+                                          (*self._action_waitables, *self._event_queues))
+        return ws
 
     def _add_waitable(self, waitable: Any) -> None:
         self._check_alive()

@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import itertools
 import random
 import sys
 from collections import deque
@@ -254,8 +255,7 @@ class World:
     def _entity_runs(self) -> dict[tuple[str, str], int]:
         runs: dict[tuple[str, str], int] = {}
         for node in self._nodes:
-            waitables, entities = node._dispatch_order()
-            for e in (*waitables, *entities):
+            for e in itertools.chain.from_iterable(node.wait_set()):
                 runs[(node.fqn, e.entity_id)] = e.runs
         for ex in self._executors:
             for task in ex._tasks:

@@ -316,3 +316,81 @@ def test_a_group_that_overrides_the_hooks_still_has_them_called():  # ROS2-BEHAV
     node.create_timer(0.5, lambda: calls.append("body"), callback_group=group)
     world.run(until=1.2)
     assert calls == ["begin", "body", "end"] * 2 and group.running == 0
+
+
+# -- one engine, two carriers ---------------------------------------------------------------------
+def _busy_graph(world, executor):
+    """Timers, subscriptions with costs, a shared mutually exclusive group, a callback that sleeps."""
+    talker = world.create_node("talker", executor=executor)
+    fast = talker.create_publisher(Int32, "fast", 5)
+    slow = talker.create_publisher(Int32, "slow", 2)
+    talker.create_timer(0.010, lambda: fast.publish(Int32(data=1)))
+    talker.create_timer(0.025, lambda: slow.publish(Int32(data=2)))
+    listener = world.create_node("listener", executor=executor)
+    group = MutuallyExclusiveCallbackGroup()
+    listener.create_subscription(Int32, "fast", lambda m: None, 5, cost=0.004, callback_group=group)
+    listener.create_subscription(Int32, "slow", lambda m: sleep(0.012), 2, callback_group=group)
+    listener.create_subscription(Int32, "fast", lambda m: None, 5, cost=Exponential(0.006))
+    listener.create_timer(0.030, lambda: sleep(0.005))
+
+
+@pytest.mark.parametrize("threads", [1, 3])
+def test_a_world_executor_and_a_spinning_thread_give_identical_traces(threads):
+    """The World API's workers (resumed by events, bodies on the event loop's thread) and a program spinning
+    the executor (bodies on its threads) carry the same steps: the same trace, event for event."""
+    from graphsim.executor.executor import Executor
+
+    def trace(autostart: bool) -> list[str]:
+        recorder = Recorder()
+        world = World(seed=7, instruments=[recorder])
+        executor = Executor(world, num_threads=threads, autostart=autostart)
+        _busy_graph(world, executor)
+        if not autostart:
+            world.kernel.spawn("spinner", executor.spin)
+        world.run(until=2.0)
+        events = list(recorder.lines())  # every field of every event
+        world.close()
+        return events
+
+    on_the_loop, on_a_thread = trace(True), trace(False)
+    assert len(on_the_loop) > 1000
+    assert on_the_loop == on_a_thread
+
+
+class _SubscriptionsFirst:
+    """A dispatch policy of a test's own: subscriptions before timers, the rest as rclpy's."""
+
+    name = "subscriptions-first"
+
+    def scan_order(self, wait_sets):
+        order = []
+        for ws in wait_sets:
+            order += (*ws.subscriptions, *ws.timers, *ws.guard_conditions, *ws.clients, *ws.services, *ws.waitables)
+        return order
+
+    def next_cycle(self, scan, now, cycle):
+        ready = [e for e in scan if e.is_ready(now) and e.callback_group.can_execute(e)]
+        cycle.extend(ready[1:])
+        return ready[0] if ready else None
+
+
+@pytest.mark.parametrize("make", [
+    lambda world, policy: SingleThreadedExecutor(world, dispatch=policy),
+    lambda world, policy: MultiThreadedExecutor(world, 1, dispatch=policy),
+])
+def test_a_dispatch_policy_builds_every_wait_cycle(make):  # ROS2-BEHAVIOUR C1 is the default policy's
+    def order_with(policy):
+        world = World()
+        executor = make(world, policy)
+        assert executor.dispatch.name == (policy.name if policy else "rclpy")
+        node = world.create_node("n", executor=executor)
+        order = []
+        pub = node.create_publisher(Int32, "s", 10)
+        node.create_subscription(Int32, "s", lambda m: order.append("S"), 10)  # one entity alone, too
+        node.create_timer(0.5, lambda: order.append("T"))
+        world.call_at(0.5, lambda: pub.publish(Int32()))  # the message and the timer are ready together
+        world.run(until=0.6)
+        return order
+
+    assert order_with(None) == ["T", "S"]
+    assert order_with(_SubscriptionsFirst()) == ["S", "T"]

@@ -2,35 +2,26 @@
 
 An executor has `num_threads` workers. A worker takes the next ready entity
 of the current wait cycle, runs its callback (the cost elapses first, then the
-body), and comes back; when the cycle is used up it builds the next one with
-the dispatch policy, and when nothing is ready it waits for a wake-up (a
-delivery, a timer coming due, a callback group freed). In the World API a
-worker is a state machine (_Worker) whose callbacks run on the kernel's
-driver; a program spinning an executor runs them on its own thread. Only one
-thing ever runs at a time, so runs are deterministic.
+body), and comes back; when the cycle is used up its DispatchPolicy builds the
+next one, and when nothing is ready it waits for a wake-up (a delivery, a
+timer coming due, a callback group freed). Those steps are one generator,
+Executor._steps, whatever carries them: in the World API a _Worker that
+events resume (its callbacks run on the kernel's driver), in a program the
+thread that spins. Only one thing ever runs at a time, so runs are
+deterministic.
 """
 
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Callable, Coroutine, Sequence
-from heapq import heappush
+from collections.abc import Callable, Coroutine, Generator, Sequence
 from types import CoroutineType
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol, TypeVar
 
 from greenlet import GreenletExit, getcurrent
 
 from graphsim.errors import CallbackError, GraphsimError
-from graphsim.kernel import (
-    NORMAL,
-    InvalidArgumentTypeError,
-    Kernel,
-    Signal,
-    SimThread,
-    Wakeup,
-    current_thread,
-    seconds_to_ns,
-)
+from graphsim.kernel import InvalidArgumentTypeError, Kernel, Signal, SimThread, Wakeup, current_thread, seconds_to_ns
 from graphsim.stats import ExecutorStatistics
 from graphsim.transport.futures import Future
 
@@ -38,6 +29,10 @@ from graphsim.transport.futures import Future
 DEFAULT_NUM_THREADS = 4
 
 Job = tuple[Callable[..., Any], tuple[Any, ...], int]
+
+# What Executor._steps yields besides a wait in ns (0: behind the work due at this instant): nothing is ready.
+IDLE = -1
+T = TypeVar("T")
 
 
 class Dispatchable(Protocol):
@@ -54,6 +49,17 @@ class Dispatchable(Protocol):
     def take(self) -> Job | None: ...
 
 
+class WaitSet(NamedTuple):
+    """A node's entities by kind, each kind in creation order: what a DispatchPolicy orders."""
+
+    timers: tuple[Dispatchable, ...] = ()
+    subscriptions: tuple[Dispatchable, ...] = ()
+    guard_conditions: tuple[Dispatchable, ...] = ()
+    clients: tuple[Dispatchable, ...] = ()
+    services: tuple[Dispatchable, ...] = ()
+    waitables: tuple[Dispatchable, ...] = ()  # action servers and clients, then QoS event queues
+
+
 class ExecutableNode(Protocol):
     """What an executor needs of a node (graphsim.node.Node provides it)."""
 
@@ -62,7 +68,7 @@ class ExecutableNode(Protocol):
 
     crashed: bool
 
-    def _dispatch_order(self) -> tuple[Sequence[Dispatchable], Sequence[Dispatchable]]: ...
+    def wait_set(self) -> WaitSet: ...
 
     def _entities_changed(self) -> None: ...
 
@@ -193,109 +199,98 @@ class CoroutineTask(Task):
             self._executor.notify()
 
 
+class DispatchPolicy(Protocol):
+    """How an executor builds each wait cycle: which ready entities run in it, in what order.
+
+    Tasks (create_task, goals being executed) are not the policy's: as in
+    rclpy they have a wait cycle of their own before the entities' (see
+    Executor._pick). A policy may be shared by executors; it keeps no state.
+    """
+
+    name: str
+
+    def scan_order(self, wait_sets: Sequence[WaitSet]) -> Sequence[Dispatchable]:
+        """Every entity of the executor's nodes (their wait sets in node order), in the order a wait cycle
+        looks at them. The executor keeps it until an entity or a node comes or goes."""
+        ...
+
+    def next_cycle(self, scan: Sequence[Dispatchable], now: int, cycle: deque[Dispatchable]) -> Dispatchable | None:
+        """Build a new wait cycle from `scan` at time `now`: return the entity to run first and append the
+        others, in the order they will run, to `cycle` (each is looked at again when its turn comes); None if
+        none is ready."""
+        ...
+
+
 class RclpyWaitSetOrder:
     """The dispatch order of ROS2-BEHAVIOUR C1 as rclpy (Jazzy) runs it, as a named policy.
 
-    Ready tasks come first, the newest first, in a wait cycle of their own (see
-    Executor._pick). Then per node, in the order nodes were added: timers,
-    subscriptions, guard conditions, clients, services, then waitables (QoS
-    events, action servers and clients), each in creation order. Every ready
-    entity yields ONE callback per cycle, so two busy subscriptions alternate
-    (round robin, not FIFO). rclpy keeps nodes in a set; graphsim fixes their
-    order to executor add order.
+    Per node, in the order nodes were added: timers, subscriptions, guard
+    conditions, clients, services, then waitables (action servers and
+    clients, QoS events), each in creation order. Every entity ready when the
+    cycle is built yields ONE callback in it, so two busy subscriptions
+    alternate (round robin, not FIFO). rclpy keeps nodes in a set; graphsim
+    fixes their order to executor add order.
     """
 
     name = "rclpy"
 
-    def order(self, nodes: Sequence[ExecutableNode]) -> tuple[Dispatchable, ...]:
-        """Every entity of the nodes, in the order a wait cycle looks at them (tasks come before all).
-
-        The executor caches it until an entity or node comes or goes, and builds
-        each cycle from it: the ready entities whose callback group lets them run.
-        """
+    def scan_order(self, wait_sets: Sequence[WaitSet]) -> tuple[Dispatchable, ...]:
         order: list[Dispatchable] = []
-        for node in nodes:
-            waitables, entities = node._dispatch_order()
-            order += entities
-            order += waitables
+        for ws in wait_sets:
+            order += ws.timers
+            order += ws.subscriptions
+            order += ws.guard_conditions
+            order += ws.clients
+            order += ws.services
+            order += ws.waitables
         return tuple(order)
+
+    def next_cycle(self, scan: Sequence[Dispatchable], now: int, cycle: deque[Dispatchable]) -> Dispatchable | None:
+        if len(scan) == 1:  # the usual node, one entity: ready, or nothing is
+            e = scan[0]
+            return e if e.is_ready(now) and e.callback_group.can_execute(e) else None
+        first: Dispatchable | None = None
+        for e in scan:  # the ready ones whose callback group lets them start
+            if e.is_ready(now) and e.callback_group.can_execute(e):
+                if first is None:
+                    first = e
+                else:
+                    cycle.append(e)
+        return first
 
 
 class _Worker:
-    """A worker of a World-API executor, as a state machine that events resume.
+    """A worker of a World-API executor: carries the executor's steps on the event loop.
 
-    It takes the same steps, in the same order, as a thread looping over
-    _next_ready() and _run_on(): pick an entity (or wait for a wake-up), let the
-    cost elapse, run the body, then yield to work due at the same instant. It
-    has no thread of its own: bodies run on the thread carrying the event loop,
-    which a body that blocks (graphsim.sleep, call()) keeps while another
-    carries the loop on (see Kernel). So a callback costs no thread switch.
+    It has no thread of its own: bodies run on the thread carrying the event
+    loop, which a body that blocks (graphsim.sleep, call()) keeps while
+    another carries the loop on (see Kernel). So a callback costs no thread
+    switch. A wait the steps ask for is a Wakeup scheduled; idle, it waits for
+    the executor's notify().
     """
 
-    __slots__ = ("_entity", "_executor", "_job", "_resume", "_t0", "_wakeup")
+    __slots__ = ("_executor", "_resume", "_steps", "_wakeup")
 
     def __init__(self, executor: Executor) -> None:
         self._executor = executor
-        self._entity: Dispatchable | None = None  # whose cost is elapsing
-        self._job: Job | None = None
-        self._t0 = 0
+        self._steps = executor._steps(raw=False)
         self._resume = self.resume
         self._wakeup = Wakeup([self._resume])  # it waits for one thing at a time, so one Wakeup does
 
     def resume(self, _: object = None) -> None:
-        """Go on until it waits: for a cost to elapse, behind work due now, or idle for a wake-up."""
+        """Carry the steps on until they wait: for a cost to elapse, behind work due now, or idle."""
+        try:
+            ns = next(self._steps)
+        except StopIteration:  # shut down
+            return
         ex = self._executor
-        kernel = ex._kernel
-        queue = kernel.queue
-        soon = kernel.soon
-        wakeup = self._wakeup
-        entity = self._entity  # not None: the cost of this one has elapsed, its body runs now
-        job = self._job
-        t0 = self._t0
-        self._entity = None
-        while True:
-            if entity is not None:  # its body, on this driver: the callback's thread while it runs
-                thread = getcurrent()
-                thread.executor = ex  # read by client.call() to detect a deadlock (E4)
-                thread.entity = entity
-                try:
-                    ex._complete(entity, job, t0, False)  # type: ignore[arg-type]
-                finally:
-                    thread.executor = thread.entity = None  # a driver between callbacks runs none
-                if soon or queue[0][0] <= kernel.now:  # Kernel.due_now(), inlined
-                    # Others have work due now: let them go first (Kernel.schedule(wakeup, 0), inlined).
-                    wakeup.callbacks = wakeup.reusable
-                    soon.append((next(kernel.eid), wakeup))
-                    return
-            if ex._is_shutdown:  # (World-API executors have no ok() to ask)
-                return
-            only = ex._only
-            if only is not None and not ex._cycle and not ex._tasks:
-                # Executor._pick for an executor of one entity (the usual node): ready, or nothing is.
-                entity = only if only.is_ready(kernel.now) and only.callback_group.can_execute(only) else None
+        if ns == IDLE:  # resumed by the next notify()
+            if ex._idle_workers is None:
+                ex._idle_workers = [self._resume]
             else:
-                entity = ex._pick()
-            if entity is None:  # idle: resumed by the next notify()
-                if ex._idle_workers is None:
-                    ex._idle_workers = [self._resume]
-                else:
-                    ex._idle_workers.append(self._resume)
-                return
-            job = ex._begin(entity)
-            if job is None:
-                entity = None
-                if soon or queue[0][0] <= kernel.now:
-                    kernel.schedule(wakeup, 0)
-                    return
-                continue
-            t0 = kernel.now
-            if job[2]:  # the cost elapses first, then the body runs
-                self._entity = entity
-                self._job = job
-                self._t0 = t0
-                wakeup.callbacks = wakeup.reusable  # Kernel.schedule(wakeup, cost), inlined
-                heappush(queue, (t0 + job[2], NORMAL, next(kernel.eid), wakeup))
-                return
+                ex._idle_workers.append(self._resume)
+        else:
+            ex._kernel.schedule(self._wakeup, ns)
 
 
 def spin_timeout_ns(timeout_sec: float | None) -> int | None:
@@ -317,7 +312,7 @@ class Executor:
     """
 
     __slots__ = ("_autostart", "_cycle", "_deferred", "_idle_workers", "_is_shutdown", "_kernel", "_nodes",
-                 "_num_threads", "_ok", "_only", "_order", "_policy", "_started", "_tasks", "_tasks_ran", "_wake_event",
+                 "_num_threads", "_ok", "_policy", "_scan", "_started", "_tasks", "_tasks_ran", "_wake_event",
                  "busy_ns", "callbacks", "name")
 
     def __init__(
@@ -326,7 +321,7 @@ class Executor:
         *,
         num_threads: int = 1,
         name: str | None = None,
-        dispatch: RclpyWaitSetOrder | None = None,
+        dispatch: DispatchPolicy | None = None,
         autostart: bool = True,
         ok: Callable[[], bool] | None = None,
     ) -> None:
@@ -339,7 +334,7 @@ class Executor:
         self.name = name or f"executor{kernel.next_id('executor')}"
         self._kernel = kernel
         self._num_threads = num_threads
-        self._policy = dispatch or RclpyWaitSetOrder()
+        self._policy: DispatchPolicy = dispatch or RclpyWaitSetOrder()
         self._nodes: list[ExecutableNode] = []
         self._cycle: deque[Dispatchable] = deque()
         self._wake_event: Signal | None = None  # what idle threads wait on (spinning programs)
@@ -351,14 +346,18 @@ class Executor:
         self._deferred: list[BaseException] = []  # worker errors a spinning caller re-raises (C5)
         self._tasks: list[Task] = []
         self._tasks_ran = False  # the last wait cycle was the tasks' turn (see _pick)
-        self._order: Sequence[Dispatchable] | None = None  # the policy's scan order over the nodes' entities
-        self._only: Dispatchable | None = None  # its one entity, when the order has just one
+        self._scan: Sequence[Dispatchable] | None = None  # the policy's scan order over the nodes' entities
         self.callbacks = 0
         self.busy_ns = 0
 
     @property
     def num_threads(self) -> int:
         return self._num_threads
+
+    @property
+    def dispatch(self) -> DispatchPolicy:
+        """The policy that builds its wait cycles."""
+        return self._policy
 
     # -- the owner protocol, for tasks made with create_task() --------------------------
     @property
@@ -417,8 +416,7 @@ class Executor:
 
     def _forget_order(self) -> None:
         """One of its nodes created or destroyed an entity."""
-        self._order = None
-        self._only = None
+        self._scan = None
 
     def _forget_cycle_of(self, node: ExecutableNode) -> None:
         """A paused node's entities leave the wait cycle under way too."""
@@ -450,8 +448,7 @@ class Executor:
         """
         idle = self._idle_workers
         kernel = self._kernel
-        if (idle is not None and len(idle) == 1 and self._wake_event is None and not kernel.soon
-                and kernel.queue[0][0] > kernel.now):
+        if idle is not None and len(idle) == 1 and self._wake_event is None and not kernel.due_now():
             self._idle_workers = None
             idle[0](None)
         else:
@@ -495,32 +492,95 @@ class Executor:
         thread = current_thread()
         assert thread is not None
         while True:
-            entity = self._next_ready()
-            if entity is None:
-                return  # shut down
             try:
-                self._run_on(thread, entity, raw=True)
+                self._carry(thread, self._steps(raw=True))
+                return  # shut down
             except GreenletExit:
                 raise
             except BaseException as exc:
                 self._deferred.append(exc)
                 self.notify()
 
-    def _run_on(self, thread: SimThread, entity: Dispatchable, *, raw: bool) -> None:
-        saved_executor = thread.executor
-        saved_entity = thread.entity
-        thread.executor = self  # read by client.call() to detect a deadlock (E4)
-        thread.entity = entity
-        try:
-            self._execute(thread, entity, raw)
-        finally:
-            thread.executor = saved_executor
-            thread.entity = saved_entity
-        # Executors are parallel processes: if others have work due at this same
-        # instant, let them run before this thread's next callback (fair interleaving).
+    # -- the one engine ------------------------------------------------------------
+    def _steps(self, *, raw: bool, once: bool = False, deadline: int | None = None,
+               until: Callable[[], bool] | None = None, picked: Dispatchable | None = None,
+               pick_only: bool = False) -> Generator[int, None, Dispatchable | None]:
+        """The steps of every worker: pick an entity of the wait cycle (idle until one is ready), take its
+        work, let the cost elapse, run the body, let work due at the same instant go first; again while the
+        executor runs.
+
+        It yields the waits and its carrier does them: a number of ns (0:
+        behind the work due now), or IDLE when nothing is ready, until
+        notify() (or the deadline). Bodies run on whatever thread carries it.
+        `raw`: a callback's exception propagates (a spinning program) instead
+        of stopping the world or crashing the node. It returns None at
+        shutdown, at the deadline or once `until()` holds; else, with `once`
+        (spin_once), the entity it ran, with `pick_only` the entity it picked
+        without running it, and with `picked` it runs that one first.
+        """
         kernel = self._kernel
-        if kernel.due_now():
-            kernel.wait(thread, 0)
+        ok = self._ok
+        cycle = self._cycle
+        next_cycle = self._policy.next_cycle
+        exploring = kernel.shuffle is not None
+        entity = picked
+        while True:
+            while entity is None:
+                if self._is_shutdown or (ok is not None and not ok()) or (until is not None and until()):
+                    return None
+                scan = self._scan
+                if scan is None or cycle or self._tasks or exploring:
+                    entity = self._pick()
+                else:  # _pick() when there is only a new cycle to build (the usual case): the policy's
+                    self._tasks_ran = False
+                    entity = next_cycle(scan, kernel.now, cycle)
+                if entity is None:
+                    if deadline is not None and kernel.now >= deadline:
+                        return None
+                    yield IDLE
+                elif pick_only:
+                    return entity
+            job = self._begin(entity)
+            if job is not None:
+                t0 = kernel.now
+                if job[2]:
+                    yield job[2]  # the cost elapses first, then the body runs
+                thread = getcurrent()
+                saved_executor = thread.executor
+                saved_entity = thread.entity
+                thread.executor = self  # read by client.call() to detect a deadlock (E4)
+                thread.entity = entity
+                try:
+                    self._complete(entity, job, t0, raw)
+                finally:
+                    thread.executor = saved_executor  # a driver between callbacks runs none
+                    thread.entity = saved_entity
+            # Executors are parallel processes: if others have work due at this same
+            # instant, let them run before this worker's next callback (fair interleaving).
+            if kernel.due_now():
+                yield 0
+            if once:
+                return entity
+            entity = None
+
+    def _carry(self, thread: SimThread, steps: Generator[int, None, T], deadline: int | None = None) -> T:
+        """Carry steps on a simulated thread (a spinning program): its waits are the thread's; their result."""
+        kernel = self._kernel
+        try:
+            ns = next(steps)
+            while True:
+                if ns == IDLE:
+                    self._idle(None if deadline is None else deadline - kernel.now)
+                else:
+                    kernel.wait(thread, ns)
+                ns = next(steps)
+        except StopIteration as stop:
+            result: T = stop.value
+            return result
+
+    def _run_on(self, thread: SimThread, entity: Dispatchable) -> None:
+        """Run a picked entity (wait_for_ready_callbacks' handler) on the calling thread."""
+        self._carry(thread, self._steps(raw=True, once=True, picked=entity))
 
     def _caller(self, what: str) -> SimThread:
         thread = current_thread()
@@ -542,11 +602,10 @@ class Executor:
         """One wait (at most `timeout` ns, or until `until()` holds) and the callback it finds, on this thread."""
         thread = current_thread()
         assert thread is not None
-        entity = self._next_ready(timeout, until)
-        if entity is not None:
-            self._run_on(thread, entity, raw=True)
-        elif timeout == 0:
-            thread.busy_poll()
+        deadline = None if timeout is None else self._kernel.now + timeout
+        if self._carry(thread, self._steps(raw=True, once=True, deadline=deadline, until=until), deadline) is None:
+            if timeout == 0:
+                thread.busy_poll()
 
     def spin(self) -> None:
         """spin_once while ok(); a multi-threaded executor runs its workers meanwhile."""
@@ -582,24 +641,12 @@ class Executor:
 
     def _next_ready(self, timeout_ns: int | None = None,
                     until: Callable[[], bool] | None = None) -> Dispatchable | None:
-        """The next entity to run, waiting for one (at most timeout_ns, or until `until()` holds); None at
-        shutdown, timeout or `until`."""
-        kernel = self._kernel
-        deadline = None if timeout_ns is None else kernel.now + timeout_ns
-        while not self._is_shutdown and (self._ok is None or self._ok()):
-            if until is not None and until():
-                return None
-            entity = self._pick()
-            if entity is not None:
-                return entity
-            now = kernel.now
-            if deadline is None:
-                self._idle()
-            elif deadline <= now:
-                return None
-            else:
-                self._idle(deadline - now)
-        return None
+        """On the calling thread: the next entity to run, waiting for one (at most timeout_ns, or until
+        `until()` holds); None at shutdown, timeout or `until`."""
+        thread = current_thread()
+        assert thread is not None
+        deadline = None if timeout_ns is None else self._kernel.now + timeout_ns
+        return self._carry(thread, self._steps(raw=True, deadline=deadline, until=until, pick_only=True), deadline)
 
     def _pick(self) -> Dispatchable | None:
         """The next ready entity of this wait cycle, or of a new one (C1); None if nothing is ready."""
@@ -610,14 +657,15 @@ class Executor:
             if e.is_ready(now) and e.callback_group.can_execute(e):
                 return e
         # A new wait cycle: the first ready entity runs now, the others are looked at again in turn.
-        if self._order is None:  # an entity or node came or went: scan in the new order
-            self._order = self._policy.order(self._nodes)
-            self._only = self._order[0] if len(self._order) == 1 else None
+        scan = self._scan
+        if scan is None:  # an entity or node came or went: scan in the new order
+            scan = self._scan = self._policy.scan_order([n.wait_set() for n in self._nodes])
         shuffle = self._kernel.shuffle
         if shuffle is not None and len(self._nodes) > 1:
             # Schedule exploration: rclpy keeps an executor's nodes in a set, so their order in a wait
             # cycle is open; each cycle takes another (each node's own order, C1, is kept).
-            self._order = self._policy.order(shuffle.sample(self._nodes, len(self._nodes)))
+            scan = self._scan = self._policy.scan_order(
+                [n.wait_set() for n in shuffle.sample(self._nodes, len(self._nodes))])
         # rclpy's loop: the ready tasks (the newest first), then a wait for entities whose readiness is read
         # after those tasks ran (a task's publish is seen by that wait), then tasks again.
         tasks_turn = not self._tasks_ran
@@ -628,13 +676,7 @@ class Executor:
                 if task is not None:
                     return task
         self._tasks_ran = False
-        first: Dispatchable | None = None
-        for e in self._order:
-            if e.is_ready(now) and e.callback_group.can_execute(e):
-                if first is None:
-                    first = e
-                else:
-                    cycle.append(e)
+        first = self._policy.next_cycle(scan, now, cycle)
         if first is None and self._tasks and not tasks_turn:
             return self._ready_tasks(now)  # no entity is ready: the tasks' turn comes round at once
         return first
@@ -651,15 +693,6 @@ class Executor:
         if first is not None:
             self._tasks_ran = True
         return first
-
-    def _execute(self, thread: SimThread, entity: Dispatchable, raw: bool) -> None:
-        job = self._begin(entity)
-        if job is None:
-            return
-        t0 = self._kernel.now
-        if job[2]:
-            self._kernel.wait(thread, job[2])  # the cost elapses first, then the body runs
-        self._complete(entity, job, t0, raw)
 
     def _begin(self, entity: Dispatchable) -> Job | None:
         """Take the entity's work and enter its callback group; None if there was nothing to take."""
@@ -736,12 +769,13 @@ class Executor:
 class SingleThreadedExecutor(Executor):
     __slots__ = ()
 
-    def __init__(self, world: Any, *, name: str | None = None) -> None:
-        super().__init__(world, num_threads=1, name=name)
+    def __init__(self, world: Any, *, name: str | None = None, dispatch: DispatchPolicy | None = None) -> None:
+        super().__init__(world, num_threads=1, name=name, dispatch=dispatch)
 
 
 class MultiThreadedExecutor(Executor):
     __slots__ = ()
 
-    def __init__(self, world: Any, num_threads: int | None = None, *, name: str | None = None) -> None:
-        super().__init__(world, num_threads=num_threads or DEFAULT_NUM_THREADS, name=name)
+    def __init__(self, world: Any, num_threads: int | None = None, *, name: str | None = None,
+                 dispatch: DispatchPolicy | None = None) -> None:
+        super().__init__(world, num_threads=num_threads or DEFAULT_NUM_THREADS, name=name, dispatch=dispatch)

@@ -58,7 +58,7 @@ class Executor(_CoreExecutor):
                 def handler() -> None:
                     thread = current_thread()
                     assert thread is not None
-                    self._run_on(thread, entity, raw=True)
+                    self._run_on(thread, entity)
 
                 return handler, entity, entity.owner
         if self._is_shutdown:
