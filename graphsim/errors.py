@@ -8,16 +8,13 @@ from __future__ import annotations
 
 from graphsim.kernel import (
     GraphsimError,
+    GraphsimInternalError,
     InstantLoopError,
     InvalidArgumentError,
     InvalidArgumentTypeError,
     KernelError,
     NotFoundError,
 )
-
-
-class GraphsimInternalError(GraphsimError):
-    """A bug in graphsim itself, not in the simulated program: please report it."""
 
 
 class SleepInterruptedError(GraphsimError):

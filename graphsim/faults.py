@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from graphsim.errors import GraphsimError
+from graphsim.eventkinds import FAULT
 from graphsim.kernel import MAX_SECONDS, seconds_to_ns
 from graphsim.node import Node
 from graphsim.transport.link import GilbertElliott, Link, LinkRule
@@ -426,7 +427,7 @@ class Faults:
         self.applied.append((self.world.now, what, detail))
         kernel = self.world.kernel
         if kernel.tracing:
-            kernel.emit("fault", node, "fault", "what", what, "detail", detail)
+            FAULT.emit(kernel, node, "fault", what, detail)
 
     def _later(self, seconds: float, fn: Callable[[], None]) -> None:
         self.world.kernel.call_at(self.world.now_ns + seconds_to_ns(seconds, what="a fault's for"), lambda _: fn())

@@ -31,6 +31,8 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 from greenlet import GreenletExit, getcurrent, greenlet
 
+from graphsim.eventkinds import EventKind
+
 if TYPE_CHECKING:
     import simpy  # imported when first used (Kernel.env): the core does not need it
 
@@ -52,6 +54,10 @@ class GraphsimError(Exception):
     It lives in the kernel (layer 1) so that every layer's errors can derive
     from it; graphsim.errors re-exports it beside the rest of the hierarchy.
     """
+
+
+class GraphsimInternalError(GraphsimError):
+    """A bug in graphsim itself, not in the simulated program: please report it."""
 
 
 class KernelError(GraphsimError):
@@ -108,10 +114,10 @@ class Instrument(Protocol):
     """Receives every trace event. `fields` is None or a dict of JSON scalars.
 
     An instrument may also have a `sink` attribute: a callable taking the event
-    as one flat list [t, kind, node, entity, n, *fields], the n fields
-    alternating names and values. When it is the only instrument, the kernel
-    calls that instead of record(): one call per event, no dict, and nothing
-    for the garbage collector (the list is temporary).
+    as one flat list [t, kind, node, entity, *values], `kind` the EventKind
+    (graphsim.eventkinds) whose fields name the values. When it is the only
+    instrument, the kernel calls that instead of record(): one call per event,
+    no dict, and nothing for the garbage collector (the list is temporary).
     """
 
     def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None: ...
@@ -280,8 +286,8 @@ class Kernel:
         # Checked on the hot path before building an event; False = stats only.
         self.tracing = False
         self.trace_messages = False  # publish events carry the message and its CDR size (World option)
-        # Where a trace record [t, kind, node, entity, n, *fields] goes: emit() without the call, for the
-        # hottest events (publish, deliver, take, drop, callback start and end). Valid while tracing.
+        # Where a trace record [t, kind, node, entity, *values] goes (see Instrument): the hottest events
+        # (publish, deliver, take, drop, callback start and end) build it inline. Valid while tracing.
         self.sink: Callable[[list[Any]], None] = self._record_all
         self.threads: list[SimThread] = []  # kept so none is collected (and unwound) mid-run
         self.closed = False
@@ -630,6 +636,7 @@ class Kernel:
         """
         self.closed = True
         self.tracing = False
+        self.flush_instruments()
         self._instruments = []
         self.sink = self._record_all
         for thread in self.threads:
@@ -646,6 +653,13 @@ class Kernel:
         self.tracing = True
         self._bind_emit()
 
+    def flush_instruments(self) -> None:
+        """Each instrument's flush(), if it has one (a streaming Recorder writes its lines in batches)."""
+        for inst in self._instruments:
+            flush = getattr(inst, "flush", None)
+            if flush is not None:
+                flush()
+
     def _bind_emit(self) -> None:
         """With one instrument that offers a `sink` for records, records go straight to it."""
         sink = getattr(self._instruments[0], "sink", None) if len(self._instruments) == 1 else None
@@ -653,19 +667,19 @@ class Kernel:
 
     def _record_all(self, record: list[Any]) -> None:
         """A record to every instrument's record(), fields as a dict."""
-        t, kind, node, entity, n = record[:5]
-        fields = record[5:5 + n]
-        as_dict = dict(zip(fields[::2], fields[1::2], strict=True)) if n else None
+        t, kind, node, entity = record[:4]
+        as_dict = dict(zip(kind.fields, record[4:], strict=True)) if kind.size else None
         for inst in self._instruments:
-            inst.record(t, kind, node, entity, as_dict)
+            inst.record(t, kind.name, node, entity, as_dict)
 
     def emit(self, kind: str, node: str, entity: str, *fields: Any) -> None:
         """Hand a trace event to the instruments; `fields` alternate names and values: "pub", 3, "n", 7.
 
-        Callers check `tracing` first, so a stats-only run pays nothing. Flat
-        values, not a dict, because a trace holds millions of events.
+        Callers check `tracing` first, so a stats-only run pays nothing. graphsim's
+        own events go through their declarations instead (graphsim.eventkinds:
+        KIND.emit(kernel, node, entity, *values)); this finds the declaration.
         """
-        self.sink([self.now, kind, node, entity, len(fields), *fields])
+        self.sink([self.now, EventKind.of(kind, fields[::2]), node, entity, *fields[1::2]])
 
 
 def flat_fields(fields: dict[str, Any]) -> tuple[Any, ...]:

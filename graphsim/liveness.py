@@ -25,6 +25,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from graphsim import eventkinds as kinds
 from graphsim.errors import GraphsimError
 from graphsim.kernel import InvalidArgumentTypeError, ns_to_seconds, seconds_to_ns
 from graphsim.world import World
@@ -123,7 +124,7 @@ class Expectation:
 
 def _trace(world: World, what: str, held: bool, after_ns: int) -> None:
     if world.kernel.tracing:
-        world.kernel.emit("liveness", "", "liveness", "what", what, "held", held, "after_ns", after_ns)
+        kinds.LIVENESS.emit(world.kernel, "", "liveness", what, held, after_ns)
 
 
 def expect(world: World, predicate: Callable[[], Any], *, after: float, within: float, what: str = "eventually",

@@ -11,6 +11,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from graphsim import eventkinds as kinds
 from graphsim.errors import DestroyedEntityError, GraphsimError, NodeNotFoundError
 from graphsim.executor.costs import CostSpec, compile_cost
 from graphsim.executor.executor import Dispatchable, Executor, WaitSet
@@ -215,8 +216,7 @@ class Node:
             value = list(value)
         elif isinstance(value, (list, tuple)):
             value = [v[0] if isinstance(v, bytes) else v for v in value]
-        self._kernel.emit("param", self._fqn, f"param:{param.name}", "change", change,
-                          "type", param.type_.name, "value", value)
+        kinds.PARAM.emit(self._kernel, self._fqn, f"param:{param.name}", change, param.type_.name, value)
 
     def resolve_service_name(self, service: str, *, only_expand: bool = False) -> str:
         return self.resolve_topic_name(service, only_expand=only_expand, what="service name")
@@ -313,7 +313,7 @@ class Node:
         timer.callback_group.add_entity(timer)
         self._entities_changed()
         if self._kernel.tracing:
-            self._kernel.emit("create", self._fqn, entity_id, "what", "timer", "period", period)
+            kinds.CREATE_TIMER.emit(self._kernel, self._fqn, entity_id, "timer", period)
         return timer
 
     def create_service(
@@ -342,7 +342,7 @@ class Node:
         srv.callback_group.add_entity(srv)
         self._entities_changed()
         if self._kernel.tracing:
-            self._kernel.emit("create", self._fqn, entity_id, "what", "service", "type", srv_type._type)
+            kinds.CREATE_TYPED.emit(self._kernel, self._fqn, entity_id, "service", srv_type._type)
         srv._attach()
         return srv
 
@@ -365,7 +365,7 @@ class Node:
         client.callback_group.add_entity(client)
         self._entities_changed()
         if self._kernel.tracing:
-            self._kernel.emit("create", self._fqn, entity_id, "what", "client", "type", srv_type._type)
+            kinds.CREATE_TYPED.emit(self._kernel, self._fqn, entity_id, "client", srv_type._type)
         client._attach()
         return client
 
@@ -461,7 +461,7 @@ class Node:
         self._destroyed = True
         self._world._forget_node(self)
         if self._kernel.tracing:
-            self._kernel.emit("destroy", self._fqn, "node")
+            kinds.DESTROY.emit(self._kernel, self._fqn, "node")
 
     # -- parameters (ROS2-BEHAVIOUR G1-G4) ----------------------------------------------------
     def declare_parameter(self, name: str, value: Any = None, descriptor: Any = None,
@@ -788,7 +788,7 @@ class Node:
         self.crashed = True
         self._world._node_died(self)  # its name is free for a restarted process
         if self._kernel.tracing:
-            self._kernel.emit("node_crashed", self._fqn, entity, "error", error or reason)
+            kinds.NODE_CRASHED.emit(self._kernel, self._fqn, entity, error or reason)
         self._logger.error(f"node crashed: {reason}")
         for pub in self._publishers:
             pub._crash()
@@ -822,7 +822,7 @@ class Node:
             return
         self.paused = True
         if self._kernel.tracing:
-            self._kernel.emit("node_paused", self._fqn, "node")
+            kinds.NODE_PAUSED.emit(self._kernel, self._fqn, "node")
         self._entities_changed()
         if self._executor is not None:
             self._executor._forget_cycle_of(self)
@@ -833,7 +833,7 @@ class Node:
             return
         self.paused = False
         if self._kernel.tracing:
-            self._kernel.emit("node_resumed", self._fqn, "node")
+            kinds.NODE_RESUMED.emit(self._kernel, self._fqn, "node")
         self._entities_changed()
         self._wake()
 
@@ -842,7 +842,7 @@ class Node:
             return
         self.gone = True
         if self._kernel.tracing:
-            self._kernel.emit("participant_lost", self._fqn, "node", "lease_ns", self._world.participant_lease_ns)
+            kinds.PARTICIPANT_LOST.emit(self._kernel, self._fqn, "node", self._world.participant_lease_ns)
         self._destroy_entities()  # the node stays in the World's statistics, marked gone
 
     def _destroy_entities(self) -> None:
@@ -882,12 +882,11 @@ class Node:
 
     def _trace_create(self, entity_id: str, what: str, type_name: str, qos: QoSProfile, gid: int) -> None:
         if self._kernel.tracing:
-            self._kernel.emit("create", self._fqn, entity_id,
-                              "what", what, "type", type_name, "qos", qos.short(), "gid", gid)
+            kinds.CREATE_ENDPOINT.emit(self._kernel, self._fqn, entity_id, what, type_name, qos.short(), gid)
 
     def _trace_destroy(self, entity_id: str) -> None:
         if self._kernel.tracing:
-            self._kernel.emit("destroy", self._fqn, entity_id)
+            kinds.DESTROY.emit(self._kernel, self._fqn, entity_id)
 
     def statistics(self) -> NodeStatistics:
         entities: list[Any] = [*self._timers, *self._subscriptions, *self._event_queues, *self._services,

@@ -27,6 +27,7 @@ from graphsim.executor.executor import Executor, SingleThreadedExecutor
 if TYPE_CHECKING:
     import simpy
 
+from graphsim import eventkinds as kinds
 from graphsim.kernel import (
     InstantLoopError,
     Instrument,
@@ -157,7 +158,7 @@ class World:
         self._nodes.append(node)
         self._node_names[node.fqn] = self._node_names.get(node.fqn, 0) + 1
         if self.kernel.tracing:
-            self.kernel.emit("create", node.fqn, "node", "what", "node")
+            kinds.CREATE.emit(self.kernel, node.fqn, "node", "node")
 
     def _track_executor(self, executor: Executor) -> None:
         self._executors.setdefault(executor, None)
@@ -251,6 +252,8 @@ class World:
         except BaseException as exc:
             self._failure = exc
             raise
+        finally:
+            self.kernel.flush_instruments()  # a streaming trace has every event so far in its file
 
     def _entity_runs(self) -> dict[tuple[str, str], int]:
         runs: dict[tuple[str, str], int] = {}
@@ -298,7 +301,7 @@ class World:
         record = LogRecord(self.kernel.now, severity, name, text)
         self.logs.append(record)
         if self.kernel.tracing:
-            self.kernel.emit("log", name, "rosout", "level", severity.name, "text", text)
+            kinds.LOG.emit(self.kernel, name, "rosout", severity.name, text)
         if self._log_stream is not None:
             print(record.line(), file=self._log_stream)
 

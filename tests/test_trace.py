@@ -8,6 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from graphsim import GraphsimError, World
+from graphsim.kernel import Kernel
 from graphsim.msgs.std_msgs import Int32
 from graphsim.observe.trace import Recorder, canonical_line, digest_of_events, read_jsonl
 from graphsim.tools.scenario import run_scenario
@@ -201,3 +202,50 @@ def test_a_timeline_draws_publishes_takes_drops_and_busy_callbacks():
     assert "x" not in sub[:first_drop] and first_drop > 3  # the queue of 10 fills first (about 1.7 s)
     assert set(busy) == {"#"}  # a 0.25 s callback per 0.1 s message: always busy
     assert "x dropped" in lines[-1] and lines[-2].strip().startswith("one column = ")
+
+
+def _checked_recorder(seen: set) -> Recorder:
+    """A Recorder whose sink checks each record against its declared kind before keeping it."""
+    from graphsim.eventkinds import EventKind
+
+    recorder = Recorder()
+    keep = recorder.sink
+
+    def sink(record):
+        kind = record[1]
+        assert isinstance(kind, EventKind) and len(record) == 4 + kind.size, record
+        assert isinstance(record[0], int) and isinstance(record[2], str) and isinstance(record[3], str), record
+        seen.add((kind.name, kind.fields))
+        keep(record)
+
+    recorder.sink = sink
+    return recorder
+
+
+def test_every_record_has_the_fields_its_kind_declares():
+    """The hot sites build records inline ([t, KIND, node, entity, *values]): each must match its declaration."""
+    from graphsim import eventkinds
+    from graphsim.tools.scenario import run_scenario, scenario_names
+
+    seen: set = set()
+    for name in scenario_names():
+        run_scenario(name, recorder=_checked_recorder(seen), trace_messages=name == "slow-subscriber")
+    declared = {(k.name, k.fields) for k in vars(eventkinds).values() if isinstance(k, eventkinds.EventKind)}
+    # The scenarios exercise most declarations (the rest have tests of their own); none is undeclared but
+    # qos_event, whose fields are its QoS status's.
+    assert {key for key in seen if key not in declared} <= {key for key in seen if key[0] == "qos_event"}
+    assert len(seen & declared) >= 20
+
+
+def test_a_kinds_emitter_takes_exactly_its_fields():
+    from graphsim.eventkinds import DELIVER, EventKind
+
+    kernel = Kernel()
+    got = []
+    kernel.sink = got.append
+    DELIVER.emit(kernel, "/n", "sub:/t", 3, 7)
+    assert got == [[0, DELIVER, "/n", "sub:/t", 3, 7]]
+    assert DELIVER.line(5, got[0], 0) == '{"entity":"sub:/t","kind":"deliver","n":7,"node":"/n","pub":3,"seq":5,"t":0}'
+    with pytest.raises(TypeError):
+        DELIVER.emit(kernel, "/n", "sub:/t", 3)
+    assert EventKind.of("deliver", ("pub", "n")) is DELIVER

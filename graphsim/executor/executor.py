@@ -21,6 +21,7 @@ from typing import Any, NamedTuple, Protocol, TypeVar
 from greenlet import GreenletExit, getcurrent
 
 from graphsim.errors import CallbackError, GraphsimError
+from graphsim.eventkinds import CALLBACK_END, CALLBACK_ERROR, CALLBACK_START
 from graphsim.kernel import InvalidArgumentTypeError, Kernel, Signal, SimThread, Wakeup, current_thread, seconds_to_ns
 from graphsim.stats import ExecutorStatistics
 from graphsim.transport.futures import Future
@@ -706,7 +707,7 @@ class Executor:
             group.beginning_execution(entity)
         kernel = self._kernel
         if kernel.tracing:
-            kernel.sink([kernel.now, "callback_start", entity.owner.fqn, entity.entity_id, 0])  # emit(), inlined
+            kernel.sink([kernel.now, CALLBACK_START, entity.owner.fqn, entity.entity_id])  # .emit(), inlined
         return job
 
     def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool) -> None:
@@ -731,7 +732,7 @@ class Executor:
         self.callbacks += 1
         self.busy_ns += dt
         if kernel.tracing:
-            kernel.sink([kernel.now, "callback_end", entity.owner.fqn, entity.entity_id, 0])
+            kernel.sink([kernel.now, CALLBACK_END, entity.owner.fqn, entity.entity_id])
         if self._num_threads > 1:
             self.notify()  # the group is free again: another worker may take its entities
 
@@ -752,7 +753,7 @@ class Executor:
         owner = entity.owner
         if not owner._callback_failed(entity, exc):
             if kernel.tracing:
-                kernel.emit("callback_error", owner.fqn, entity.entity_id, "error", f"{type(exc).__name__}: {exc}")
+                CALLBACK_ERROR.emit(kernel, owner.fqn, entity.entity_id, f"{type(exc).__name__}: {exc}")
             raise CallbackError(owner.fqn, entity.entity_id, kernel.now, exc) from exc
         self.notify()
 

@@ -28,88 +28,32 @@ from pathlib import Path
 from typing import IO, Any
 
 from graphsim._version import __version__
-from graphsim.errors import GraphsimError, GraphsimInternalError
-from graphsim.kernel import flat_fields
+from graphsim.errors import GraphsimError
+from graphsim.eventkinds import EventKind
 
 # 3: parameter events, the drop ledger's by_pub/by_n, and (World(trace_messages=True)) each publish's message
 # and CDR size; traces of format 1 and 2 read the same, without them.
 TRACE_FORMAT = 3
 READABLE_FORMATS = (1, 2, 3)
 MAX_LINE_BYTES = 16 * 2**20  # no event comes near it; a file with a longer line is not a trace
-_RESERVED = ("seq", "t", "kind", "node", "entity")
 
-# One event as the kernel hands it over: (t, kind, node, entity, n, *fields), the n fields alternating
-# names and values: (5, "deliver", "/s", "sub:/t", 4, "pub", 3, "n", 7).
+# One event as the kernel hands it over: [t, kind, node, entity, *values], kind an EventKind whose fields
+# name the values: [5, DELIVER, "/s", "sub:/t", 3, 7].
 Record = list[Any]
-Event = tuple[int, str, str, str, tuple[Any, ...]]  # (t, kind, node, entity, fields)
+Event = tuple[int, str, str, str, tuple[Any, ...]]  # (t, kind, node, entity, fields: names and values alternating)
 
 _ENCODER = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=False)
-_encode_str = json.encoder.encode_basestring  # what _ENCODER does with a str (ensure_ascii=False)
-# Per set of field names: (index into (seq, t, kind, node, entity, *values), '"key":') in sorted key
-# order, or None where the names clash (then the dict does it, as before).
-_PLANS: dict[tuple[Any, ...], tuple[tuple[int, str], ...] | None] = {}
-
-
-def _plan(names: tuple[Any, ...]) -> tuple[tuple[int, str], ...] | None:
-    clash = [k for k in names if k in _RESERVED]
-    if clash:  # it would overwrite the event's own seq, t, kind, node or entity
-        raise GraphsimInternalError(f"trace field {clash[0]!r} is reserved for every event; name it otherwise")
-    keys = [*_RESERVED, *names]
-    plan = None
-    if all(isinstance(k, str) for k in names) and len(set(keys)) == len(keys):
-        place = {k: i for i, k in enumerate(keys)}
-        plan = tuple((place[k], _ENCODER.encode(k) + ":") for k in sorted(keys))
-    _PLANS[names] = plan
-    return plan
 
 
 def canonical_line(seq: int, event: Event) -> str:
     """The event's line: compact JSON with sorted keys, exactly what json.dumps(sort_keys=True,
-    separators=(",", ":")) would give (see _line_writer for how it is made fast)."""
+    separators=(",", ":")) would give (its kind's compiled writer makes it, see graphsim.eventkinds)."""
     t, kind, node, entity, fields = event
-    return _line_of(seq, [t, kind, node, entity, len(fields), *fields])
+    layout = EventKind.of(kind, tuple(fields[::2]))
+    return layout.line(seq, [t, layout, node, entity, *fields[1::2]], 0)
 
 
-def _line_of(seq: int, record: Record) -> str:
-    """canonical_line for a record as the kernel hands it over ([t, kind, node, entity, n, *fields])."""
-    names = tuple(record[5:5 + record[4]:2])
-    writer = _WRITERS.get(names)
-    if writer is None:
-        writer = _WRITERS[names] = _line_writer(names)
-    return writer(seq, record)
-
-
-# Per set of field names: a function (seq, record) -> line, compiled once from the sorted keys (the names are
-# trace field names that graphsim's code chose, and only identifiers reach the generated source).
-_WRITERS: dict[tuple[Any, ...], Callable[[int, Record], str]] = {}
-_VALUE = "({0} if (x := r[{1}]).__class__ is str else str(x) if x.__class__ is int else J(x))"
-
-
-def _line_writer(names: tuple[Any, ...]) -> Callable[[int, Record], str]:
-    plan = _PLANS[names] if names in _PLANS else _plan(names)
-    if plan is None or not all(isinstance(k, str) and k.isidentifier() for k in names):
-        def slow(seq: int, r: Record) -> str:  # names that clash or are not plain: the dict does it
-            obj: dict[str, Any] = {"seq": seq, "t": r[0], "kind": r[1], "node": r[2], "entity": r[3]}
-            for i in range(5, 5 + r[4], 2):
-                obj[r[i]] = r[i + 1]
-            return _ENCODER.encode(obj)
-
-        return slow
-    # plan indexes (seq, t, kind, node, entity, *values); in the record, value j sits at 6 + 2j.
-    parts = []
-    for i, key in plan:
-        if i == 0:
-            expr = "str(seq)"
-        elif i <= 4:
-            expr = _VALUE.format("E(x)", i - 1)  # t, kind, node, entity (an int and strs, as the kernel hands them)
-        else:
-            expr = _VALUE.format("E(x)", 6 + 2 * (i - 5))
-        parts.append(key.replace("{", "{{").replace("}", "}}") + "{" + expr + "}")
-    source = "def line(seq, r):\n    return f'{{" + ",".join(parts).replace("'", "\\'") + "}}'\n"
-    namespace: dict[str, Any] = {"E": _encode_str, "J": _ENCODER.encode}
-    exec(compile(source, "<graphsim trace line writer>", "exec"), namespace)
-    line: Callable[[int, Record], str] = namespace["line"]
-    return line
+_BATCH = 512  # streamed lines per write
 
 
 class Recorder:
@@ -133,38 +77,63 @@ class Recorder:
         self._finished = False
         if stream is not None and header is not None:
             stream.write(json.dumps(make_header(**header), sort_keys=True) + "\n")
+        self._pending: list[Record] = []  # streamed records not yet written (see flush)
         # What the kernel hands each Record to (see graphsim.kernel.Instrument).
-        self.sink: Callable[[Record], None] = self._flat.extend if stream is None and keep else self._take
+        self.sink: Callable[[Record], None] = (self._flat.extend if stream is None and keep
+                                               else self._take if keep else self._stream_only)
 
     def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None:
-        items = flat_fields(fields) if fields else ()
-        self.sink([t, kind, node, entity, len(items), *items])
+        layout = EventKind.of(kind, tuple(fields) if fields else ())
+        self.sink([t, layout, node, entity, *(fields.values() if fields else ())])
 
     def _take(self, record: Record) -> None:
-        if self._keep:
-            self._flat.extend(record)
+        self._flat.extend(record)
+        self._stream_only(record)
+
+    def _stream_only(self, record: Record) -> None:
+        pending = self._pending
+        pending.append(record)
+        if len(pending) >= _BATCH:
+            self.flush()
+
+    def flush(self) -> None:
+        """Write the streamed events not yet written: they go out in batches (their lines made in one go,
+        one write and one hash update per batch); every World.run(), digest() and finish() ends with one."""
+        pending = self._pending
+        if not pending:
+            return
+        seq = self._count
+        self._count = seq + len(pending)
         if self._stream is not None:
-            line = _line_of(self._count, record) + "\n"
-            self._stream.write(line)
-            self._hash.update(line.encode())  # type: ignore[union-attr]
-        self._count += 1
+            text = "".join([r[1].line(s, r, 0) + "\n" for s, r in enumerate(pending, seq)])
+            self._stream.write(text)
+            self._hash.update(text.encode())  # type: ignore[union-attr]
+        pending.clear()
 
     def __len__(self) -> int:
         if self._stream is not None or not self._keep:
-            return self._count  # _take counts
-        return sum(1 for _ in self._iter_events())
+            return self._count + len(self._pending)
+        return sum(1 for _ in self._starts())
 
-    def _iter_events(self) -> Iterator[Event]:
+    def _starts(self) -> Iterator[int]:
+        """Where each kept record starts in the flat list."""
         flat = self._flat
         i = 0
         while i < len(flat):
-            yield _event(flat, i)
-            i += 5 + flat[i + 4]
+            yield i
+            i += 4 + flat[i + 1].size
+
+    def _iter_events(self) -> Iterator[Event]:
+        flat = self._flat
+        for i in self._starts():
+            kind = flat[i + 1]
+            yield flat[i], kind.name, flat[i + 2], flat[i + 3], kind.pairs(flat[i + 4:i + 4 + kind.size])
 
     def lines(self) -> Iterator[str]:
         self._require_kept()
-        for seq, event in enumerate(self._iter_events()):
-            yield canonical_line(seq, event)
+        flat = self._flat
+        for seq, i in enumerate(self._starts()):
+            yield flat[i + 1].line(seq, flat, i)
 
     def events(self) -> list[dict[str, Any]]:
         """Every event as a dict (the parsed form of its line)."""
@@ -178,6 +147,7 @@ class Recorder:
 
     def digest(self) -> str:
         if self._hash is not None:
+            self.flush()
             return self._hash.hexdigest()
         h = hashlib.sha256()
         for line in self.lines():
@@ -188,6 +158,7 @@ class Recorder:
     def finish(self) -> None:
         """A streaming Recorder's end line (event count and digest): the file is complete."""
         if self._stream is not None and not self._finished:
+            self.flush()
             self._finished = True
             self._stream.write(json.dumps(end_line(self._count, self.digest()), sort_keys=True) + "\n")
 
@@ -198,11 +169,6 @@ class Recorder:
     def _require_kept(self) -> None:
         if not self._keep:
             raise GraphsimError("this Recorder was made with keep=False; read the streamed file instead")
-
-
-def _event(flat: list[Any], i: int) -> Event:
-    n = flat[i + 4]
-    return flat[i], flat[i + 1], flat[i + 2], flat[i + 3], tuple(flat[i + 5:i + 5 + n])
 
 
 def make_header(

@@ -176,6 +176,7 @@ def replay(path: str, programs: Sequence[str] = (), *, programs_from_header: boo
                          recorder=fresh, faults=faults, schedule_seed=schedule_seed)
         else:
             raise ReplayError(f"trace {path!r} names neither a scenario nor programs, so there is nothing to re-run")
+        fresh.flush()
         comparison.finish()
         if reader.end_mismatch:
             say(f"note: {reader.end_mismatch}")

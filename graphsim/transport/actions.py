@@ -18,6 +18,7 @@ from enum import IntEnum
 from types import CoroutineType
 from typing import Any
 
+from graphsim import eventkinds as kinds
 from graphsim.errors import GraphsimError
 from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, current_thread
 from graphsim.msgs import ActionType, Message
@@ -248,7 +249,7 @@ class ActionServer:
         for srv in (self._goal_srv, self._cancel_srv, self._result_srv):
             srv._attach()
         if self._kernel.tracing:
-            self._kernel.emit("create", node.fqn, self.entity_id, "what", "action_server", "type", action_type._type)
+            kinds.CREATE_TYPED.emit(self._kernel, node.fqn, self.entity_id, "action_server", action_type._type)
         node._add_waitable(self)
 
     # -- the waitable ------------------------------------------------------------------
@@ -399,8 +400,7 @@ class ActionServer:
 
     def _trace_goal(self, goal_id: Message, event: str, before: str, after: str) -> None:
         if self._kernel.tracing and not self._node.crashed:  # a dead process's goals are not seen to move
-            self._kernel.emit("goal", self._node.fqn, self.entity_id,
-                              "goal", _uuid_hex(goal_id), "event", event, "from", before, "to", after)
+            kinds.GOAL.emit(self._kernel, self._node.fqn, self.entity_id, _uuid_hex(goal_id), event, before, after)
 
     # -- lifecycle ----------------------------------------------------------------------------
     @property
@@ -509,7 +509,7 @@ class ActionClient:
         for c in (self._goal_client, self._cancel_client, self._result_client):
             c._attach()
         if self._kernel.tracing:
-            self._kernel.emit("create", node.fqn, self.entity_id, "what", "action_client", "type", action_type._type)
+            kinds.CREATE_TYPED.emit(self._kernel, node.fqn, self.entity_id, "action_client", action_type._type)
         node._add_waitable(self)
 
     # -- the waitable (rclpy's order: feedback, status, goal, cancel, result) --------------------

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from types import CoroutineType
 from typing import Any
 
+from graphsim import eventkinds as kinds
 from graphsim.errors import GraphsimError
 from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, Kernel, current_thread, seconds_to_ns
 from graphsim.msgs import Message, ServiceType, type_name_of
@@ -315,7 +316,7 @@ class Client(_ServiceEndpoint, NodeEntity):
                     del self._pending[seq]
                     self.timed_out += 1
                     if kernel.tracing:
-                        kernel.emit("request_timeout", self.owner.fqn, self.entity_id, "request", seq)
+                        kinds.REQUEST_TIMEOUT.emit(kernel, self.owner.fqn, self.entity_id, seq)
                     future.set_exception(ServiceTimeoutError(
                         f"no response from {self.srv_name} within {timeout_sec:g} s (request #{seq}); ROS never "
                         "tells a client that its server died, so graphsim's deadline gave up"))
@@ -369,7 +370,7 @@ class Client(_ServiceEndpoint, NodeEntity):
         if pending is None:
             self._replies.dropped["unmatched_response"] = self._replies.dropped.get("unmatched_response", 0) + 1
             if kernel.tracing:
-                kernel.emit("drop", self.owner.fqn, self.entity_id, "reason", "unmatched_response", "request", env.seq)
+                kinds.DROP_RESPONSE.emit(kernel, self.owner.fqn, self.entity_id, "unmatched_response", env.seq)
             return
         future, sent_at = pending
         if self._introspection is not None:

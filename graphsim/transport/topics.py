@@ -20,6 +20,7 @@ from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any, Protocol
 
+from graphsim import eventkinds as kinds
 from graphsim.errors import DestroyedEntityError, GraphsimError, PublishError
 from graphsim.kernel import InvalidArgumentTypeError, Kernel, Signal, current_thread, flat_fields
 from graphsim.msgs import to_plain, type_name_of
@@ -405,7 +406,7 @@ class TopicGraph:
             pub.owner._endpoint_warning(text.format(sub.type_name, pub.type_name))
             sub.owner._endpoint_warning(text.format(pub.type_name, sub.type_name))
             if k.tracing:
-                k.emit("incompatible", sub.owner.fqn, sub.entity_id, "pub", pub.gid, "sub", sub.gid, "policy", "TYPE")
+                kinds.INCOMPATIBLE.emit(k, sub.owner.fqn, sub.entity_id, pub.gid, sub.gid, "TYPE")
             return
         compat = check_compatibility(pub.qos_profile, sub.qos_profile)
         if not compat.compatible:
@@ -413,12 +414,8 @@ class TopicGraph:
             sub._on_incompatible(compat.policy)
             pub._on_incompatible(compat.policy)
             if k.tracing:
-                k.emit(
-                    "incompatible",
-                    sub.owner.fqn,
-                    sub.entity_id,
-                    "pub", pub.gid, "sub", sub.gid, "policy", compat.policy, "reason", compat.reason,
-                )
+                kinds.INCOMPATIBLE_QOS.emit(k, sub.owner.fqn, sub.entity_id, pub.gid, sub.gid, compat.policy,
+                                         compat.reason)
             return
         conn = Connection(pub, sub)
         self._relink(conn)
@@ -434,7 +431,7 @@ class TopicGraph:
                 lively.unannounced = True  # MANUAL_BY_TOPIC: alive for this reader at its next assertion
         pub._refresh_size_need()
         if k.tracing:
-            k.emit("match", sub.owner.fqn, sub.entity_id, "pub", pub.gid, "sub", sub.gid)
+            kinds.MATCH.emit(k, sub.owner.fqn, sub.entity_id, pub.gid, sub.gid)
         # A5: a late-joining TRANSIENT_LOCAL subscription gets the writer's history first.
         wants_history = sub.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
         if late_subscriber and pub._writer is not None and wants_history and not pub._blocked:
@@ -683,10 +680,10 @@ class Publisher(NodeEntity):
             entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg, True)
         if k.tracing:
             if k.trace_messages:
-                k.sink([now, "publish", self.owner.fqn, self.entity_id, 8, "pub", self.gid, "n", n,
-                        "size", msg.serialized_size(), "msg", to_plain(msg)])
+                kinds.PUBLISH_MESSAGE.emit(k, self.owner.fqn, self.entity_id, self.gid, n, msg.serialized_size(),
+                                        to_plain(msg))
             else:
-                k.sink([now, "publish", self.owner.fqn, self.entity_id, 4, "pub", self.gid, "n", n])  # emit()
+                k.sink([now, kinds.PUBLISH, self.owner.fqn, self.entity_id, self.gid, n])  # .emit(), inlined
         if self._deadline is not None:
             self._deadline.last = now
         if self._liveliness is not None:
@@ -723,7 +720,7 @@ class Publisher(NodeEntity):
         n = self.published
         entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg._copy(), False)
         if k.tracing:
-            k.emit("publish", self.owner.fqn, self.entity_id, "pub", self.gid, "n", n, "to", sub_gid)
+            kinds.PUBLISH_TO.emit(k, self.owner.fqn, self.entity_id, self.gid, n, sub_gid)
         for conn in self._connections:
             if conn.sub.gid == sub_gid:
                 self.sent_count += 1
@@ -740,8 +737,7 @@ class Publisher(NodeEntity):
         limit = self._graph.max_blocking_ns
         self.blocked += 1
         if k.tracing:
-            k.emit("publish_blocked", self.owner.fqn, self.entity_id, "pub", self.gid,
-                   "waiting_for", self._full[0].sub.gid)
+            kinds.PUBLISH_BLOCKED.emit(k, self.owner.fqn, self.entity_id, self.gid, self._full[0].sub.gid)
         thread = current_thread()
         while self._full and not self._blocked:
             left = t0 + limit - k.now
@@ -755,8 +751,7 @@ class Publisher(NodeEntity):
             self.failed += 1
             reader = self._full[0].sub
             if k.tracing:
-                k.emit("publish_failed", self.owner.fqn, self.entity_id, "pub", self.gid,
-                       "waited_ns", k.now - t0, "waiting_for", reader.gid)
+                kinds.PUBLISH_FAILED.emit(k, self.owner.fqn, self.entity_id, self.gid, k.now - t0, reader.gid)
             where = ("it was called outside a simulated thread, so it could not wait" if thread is None
                      else f"it waited max_blocking_time ({limit / 1e9:g} s)")
             raise PublishError(
@@ -812,10 +807,9 @@ class Publisher(NodeEntity):
         k = self._kernel
         if k.tracing:
             if sub is None:
-                k.emit("drop", self.owner.fqn, self.entity_id, "reason", reason, "pub", self.gid, "n", n)
+                kinds.DROP.emit(k, self.owner.fqn, self.entity_id, reason, self.gid, n)
             else:
-                k.emit("drop", self.owner.fqn, self.entity_id, "reason", reason, "pub", self.gid, "n", n,
-                       "sub", sub.gid)
+                kinds.DROP_FOR.emit(k, self.owner.fqn, self.entity_id, reason, self.gid, n, sub.gid)
 
     def _refresh_size_need(self) -> None:
         self._needs_size = any(c.link is not None and c.link.bandwidth for c in self._connections)
@@ -998,8 +992,8 @@ class Subscription(NodeEntity):
                 dropped = self.dropped
                 dropped["queue_full"] = dropped.get("queue_full", 0) + 1
                 if k.tracing:  # the drop ledger: which sample pushed which out
-                    k.sink([now, "drop", self.owner.fqn, self.entity_id, 10, "reason", "queue_full",
-                            "pub", oldest[2], "n", oldest[3], "by_pub", entry[2], "by_n", entry[3]])
+                    k.sink([now, kinds.DROP_PUSHED_OUT, self.owner.fqn, self.entity_id, "queue_full",
+                            oldest[2], oldest[3], entry[2], entry[3]])
             elif self._reliable:
                 self._hold_back(conn, entry)
                 return
@@ -1011,14 +1005,14 @@ class Subscription(NodeEntity):
         if len(hist) > self.high_water:
             self.high_water = len(hist)
         if k.tracing:
-            k.sink([now, "deliver", self.owner.fqn, self.entity_id, 4, "pub", entry[2], "n", entry[3]])
+            k.sink([now, kinds.DELIVER, self.owner.fqn, self.entity_id, entry[2], entry[3]])
         self.owner._wake()
 
     def _drop(self, reason: str, entry: Entry) -> None:
         self.dropped[reason] = self.dropped.get(reason, 0) + 1
         k = self._kernel
         if k.tracing:
-            k.sink([k.now, "drop", self.owner.fqn, self.entity_id, 6, "reason", reason, "pub", entry[2], "n", entry[3]])
+            kinds.DROP.emit(k, self.owner.fqn, self.entity_id, reason, entry[2], entry[3])
 
     def is_ready(self, now: int) -> bool:
         return bool(self._history)
@@ -1042,7 +1036,7 @@ class Subscription(NodeEntity):
             if len(lat) >= 4096:  # LatencySketch.BUFFER (add(), inlined)
                 self.latencies.fold()
             if k.tracing:
-                k.sink([now, "take", self.owner.fqn, self.entity_id, 4, "pub", entry[2], "n", entry[3]])
+                k.sink([now, kinds.TAKE, self.owner.fqn, self.entity_id, entry[2], entry[3]])
             # Each taker of a shared snapshot gets its own copy (graphsim's own read-only readers need none).
             msg = entry[4]._copy() if entry[5] and self._copies else entry[4]
             cost = self._cost
@@ -1084,7 +1078,7 @@ class Subscription(NodeEntity):
         self._history.append(entry)
         self.received += 1
         if self._kernel.tracing:
-            self._kernel.emit("deliver", self.owner.fqn, self.entity_id, "pub", entry[2], "n", entry[3])
+            kinds.DELIVER.emit(self._kernel, self.owner.fqn, self.entity_id, entry[2], entry[3])
 
     # -- events and lifecycle ------------------------------------------------------
     def _on_incompatible(self, policy: str) -> None:

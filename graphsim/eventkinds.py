@@ -1,0 +1,146 @@
+"""Layer 1: the kinds of trace event, each declared once: its name and its fields.
+
+A record is what the kernel hands its instruments: [t, kind, node, entity,
+*values], `kind` an EventKind whose `fields` name the values, in order. From
+the declaration come the fast paths, generated once per kind:
+
+- `kind.emit(kernel, node, entity, *values)`: a function of exactly those
+  values (a wrong count is a TypeError) that builds the record and sinks it;
+  the hottest sites build the same list inline, `[now, KIND, node, entity,
+  *values]`, and a test checks every record's length against its kind;
+- `kind.line(seq, flat, i)`: the canonical JSON line of the record at
+  flat[i:] (compact, sorted keys: exactly json.dumps(sort_keys=True,
+  separators=(",", ":"), ensure_ascii=False)), an f-string compiled per kind.
+
+A kind may have several declarations (a drop of a queue_full sample also
+names the sample that pushed it out); `EventKind.of(name, fields)` finds the
+declaration of a layout, or makes one for fields an instrument brought.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from typing import Any
+
+RESERVED = ("seq", "t", "kind", "node", "entity")  # every event's own keys
+
+_ENCODER = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+_encode_str = json.encoder.encode_basestring  # what _ENCODER does with a str (ensure_ascii=False)
+# A value in a line: str and int (the usual ones) by hand, the rest as json does them.
+_VALUE = "({0} if (x := r[i + {1}]).__class__ is str else str(x) if x.__class__ is int else J(x))"
+
+
+class EventKind:
+    """One kind of trace event with one layout of fields, and the encoders generated from it."""
+
+    __slots__ = ("emit", "fields", "line", "name", "size")
+
+    def __init__(self, name: str, fields: tuple[Any, ...] = ()) -> None:
+        clash = [f for f in fields if f in RESERVED]
+        if clash:  # it would overwrite the event's own seq, t, kind, node or entity
+            from graphsim.kernel import GraphsimInternalError  # (the kernel imports this module)
+
+            raise GraphsimInternalError(f"trace field {clash[0]!r} is reserved for every event; name it otherwise")
+        self.name = name
+        self.fields = fields
+        self.size = len(fields)
+        self.line: Callable[[int, list[Any], int], str] = _line_writer(name, fields)
+        self.emit: Callable[..., None] = _emitter(self)
+        if len(_LAYOUTS) < 4096:  # graphsim's own are a few dozen; instruments' fields bring a few more
+            _LAYOUTS[(name, fields)] = self
+
+    @staticmethod
+    def of(name: str, fields: tuple[Any, ...]) -> EventKind:
+        """The declaration of this layout (made now if none was: fields an instrument or a user brought)."""
+        kind = _LAYOUTS.get((name, fields))
+        return kind if kind is not None else EventKind(name, fields)
+
+    def pairs(self, values: list[Any] | tuple[Any, ...]) -> tuple[Any, ...]:
+        """Field names and values alternating: ("pub", 3, "n", 7)."""
+        return tuple(x for item in zip(self.fields, values, strict=True) for x in item)
+
+    def __repr__(self) -> str:
+        return f"EventKind({self.name!r}, {self.fields!r})"
+
+
+_LAYOUTS: dict[tuple[str, tuple[Any, ...]], EventKind] = {}
+
+
+def _emitter(kind: EventKind) -> Callable[..., None]:
+    values = ", ".join(f"v{j}" for j in range(kind.size))
+    head = f"def emit(kernel, node, entity{', ' if values else ''}{values}):\n"
+    source = head + f"    kernel.sink([kernel.now, K, node, entity{', ' if values else ''}{values}])\n"
+    namespace: dict[str, Any] = {"K": kind}
+    exec(compile(source, "<graphsim event emitter>", "exec"), namespace)
+    emit: Callable[..., None] = namespace["emit"]
+    return emit
+
+
+def _line_writer(name: str, fields: tuple[Any, ...]) -> Callable[[int, list[Any], int], str]:
+    keys = [*RESERVED, *fields]
+    plain = all(isinstance(f, str) and f.isidentifier() for f in fields) and len(set(keys)) == len(keys)
+    if not plain:
+        def slow(seq: int, r: list[Any], i: int) -> str:  # names that are not identifiers: the dict does it
+            obj: dict[str, Any] = {"seq": seq, "t": r[i], "kind": name, "node": r[i + 2], "entity": r[i + 3]}
+            for j, f in enumerate(fields):
+                obj[f] = r[i + 4 + j]
+            return _ENCODER.encode(obj)
+
+        return slow
+    # Where each key's value is: seq is the argument, the kind a constant, the rest r[i + k].
+    where = {"seq": None, "t": 0, "kind": None, "node": 2, "entity": 3} | {f: 4 + j for j, f in enumerate(fields)}
+    parts = []
+    for key in sorted(keys):
+        if key == "seq":
+            expr = "str(seq)"
+        elif key == "kind":
+            expr = "KIND"
+        else:
+            expr = _VALUE.format("E(x)", where[key])
+        parts.append(_ENCODER.encode(key) + ":{" + expr + "}")  # identifiers: nothing to escape
+    source = "def line(seq, r, i):\n    return f'{{" + ",".join(parts) + "}}'\n"
+    namespace: dict[str, Any] = {"E": _encode_str, "J": _ENCODER.encode, "KIND": _ENCODER.encode(name)}
+    exec(compile(source, "<graphsim trace line writer>", "exec"), namespace)
+    line: Callable[[int, list[Any], int], str] = namespace["line"]
+    return line
+
+
+# -- graphsim's event kinds -------------------------------------------------------------------------
+# Topics (ROS2-BEHAVIOUR A, B): a sample is named by its writer's gid (pub) and its number there (n).
+PUBLISH = EventKind("publish", ("pub", "n"))
+PUBLISH_MESSAGE = EventKind("publish", ("pub", "n", "size", "msg"))  # World(trace_messages=True)
+PUBLISH_TO = EventKind("publish", ("pub", "n", "to"))  # a reliable resend to one reader
+PUBLISH_BLOCKED = EventKind("publish_blocked", ("pub", "waiting_for"))
+PUBLISH_FAILED = EventKind("publish_failed", ("pub", "waited_ns", "waiting_for"))
+DELIVER = EventKind("deliver", ("pub", "n"))
+TAKE = EventKind("take", ("pub", "n"))
+DROP = EventKind("drop", ("reason", "pub", "n"))
+DROP_FOR = EventKind("drop", ("reason", "pub", "n", "sub"))  # dropped on the way to one reader
+DROP_PUSHED_OUT = EventKind("drop", ("reason", "pub", "n", "by_pub", "by_n"))  # queue_full: the drop ledger
+DROP_RESPONSE = EventKind("drop", ("reason", "request"))  # a service response nobody waits for
+MATCH = EventKind("match", ("pub", "sub"))
+INCOMPATIBLE = EventKind("incompatible", ("pub", "sub", "policy"))  # of type
+INCOMPATIBLE_QOS = EventKind("incompatible", ("pub", "sub", "policy", "reason"))
+# Executors (C)
+CALLBACK_START = EventKind("callback_start")
+CALLBACK_END = EventKind("callback_end")
+CALLBACK_ERROR = EventKind("callback_error", ("error",))
+# Services, actions, parameters (E, F, G)
+REQUEST_TIMEOUT = EventKind("request_timeout", ("request",))
+GOAL = EventKind("goal", ("goal", "event", "from", "to"))
+PARAM = EventKind("param", ("change", "type", "value"))
+# Entities and nodes
+CREATE = EventKind("create", ("what",))
+CREATE_TIMER = EventKind("create", ("what", "period"))
+CREATE_TYPED = EventKind("create", ("what", "type"))  # services, clients, action servers and clients
+CREATE_ENDPOINT = EventKind("create", ("what", "type", "qos", "gid"))  # publishers and subscriptions
+DESTROY = EventKind("destroy")
+NODE_CRASHED = EventKind("node_crashed", ("error",))
+NODE_PAUSED = EventKind("node_paused")
+NODE_RESUMED = EventKind("node_resumed")
+PARTICIPANT_LOST = EventKind("participant_lost", ("lease_ns",))
+# Logs, faults, checks
+LOG = EventKind("log", ("level", "text"))
+FAULT = EventKind("fault", ("what", "detail"))
+LIVENESS = EventKind("liveness", ("what", "held", "after_ns"))
