@@ -8,11 +8,10 @@ from __future__ import annotations
 
 import traceback
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from graphsim import eventkinds as kinds
-from graphsim.errors import DestroyedEntityError, GraphsimError, NodeNotFoundError
+from graphsim.errors import DestroyedEntityError, GraphsimError
 from graphsim.executor.costs import CostSpec, compile_cost
 from graphsim.executor.executor import Dispatchable, Executor, WaitSet
 from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
@@ -29,13 +28,14 @@ from graphsim.names import (
 from graphsim.qos import QoSProfile, qos_from, qos_profile_services_default
 from graphsim.stats import NodeStatistics
 from graphsim.timebase import Clock
+from graphsim.transport.discovery import GraphView, NamesAndTypes, TopicEndpointInfo
 from graphsim.transport.events import EventQueue, PublisherEventCallbacks, SubscriptionEventCallbacks
 from graphsim.transport.guards import GuardCondition, Rate
 from graphsim.transport.parameters import (
     Parameter,
     ParameterNotDeclaredException,
     ParameterStore,
-    ParameterUninitializedException,
+    parameter_services_of,
 )
 from graphsim.transport.services import Client, Service
 from graphsim.transport.timers import Timer
@@ -53,24 +53,6 @@ def _one_qos(qos_profile: QoSProfile | int, qos: QoSProfile | int | None) -> QoS
     if qos_profile is not qos_profile_services_default:
         raise InvalidArgumentTypeError("pass either qos_profile= or qos=, not both (they are the same setting)")
     return qos
-
-
-@dataclass(frozen=True)
-class TopicEndpointInfo:
-    """One endpoint of a topic, as rclpy's get_publishers_info_by_topic returns it."""
-
-    node_name: str
-    node_namespace: str
-    topic_type: str
-    endpoint_type: str
-    endpoint_gid: int
-    qos_profile: QoSProfile
-
-    @classmethod
-    def of(cls, endpoint: Any, kind: str) -> TopicEndpointInfo:
-        node = endpoint.owner
-        return cls(node.get_name(), node.get_namespace(), endpoint.type_name, kind, endpoint.gid,
-                   endpoint.qos_profile)
 
 
 class _RosoutSink:
@@ -111,6 +93,7 @@ class Node:
         "_event_queues",
         "_executor",
         "_fqn",
+        "_graph",
         "_guards",
         "_ids",
         "_kernel",
@@ -148,6 +131,7 @@ class Node:
         if on_exception not in ON_EXCEPTION:
             raise GraphsimError(f"on_exception must be 'raise' or 'crash', got {on_exception!r}")
         self._world = world
+        self._graph: GraphView = world.graph
         self._kernel = world.kernel
         self._node_name = validate_node_name(name)
         self._node_namespace = validate_namespace(namespace)
@@ -562,49 +546,8 @@ class Node:
         if not store.has("start_type_description_service"):  # Jazzy's nodes have it, read-only
             store.declare("start_type_description_service", True, rcl.ParameterDescriptor(read_only=True))
 
-        # As rclpy's parameter service: one unknown (or, for get, uninitialized) name empties the answer.
-        def describe(req: Any, res: Any) -> Any:
-            res.descriptors = [store.describe(n) for n in req.names] if all(map(store.has, req.names)) else []
-            return res
-
-        def get(req: Any, res: Any) -> Any:
-            try:
-                res.values = [store.get(n).get_parameter_value() for n in req.names]
-            except (ParameterNotDeclaredException, ParameterUninitializedException):
-                res.values = []
-            return res
-
-        def get_types(req: Any, res: Any) -> Any:
-            res.types = [int(store._values[n].type_) for n in req.names] if all(map(store.has, req.names)) else []
-            return res
-
-        def list_(req: Any, res: Any) -> Any:
-            res.result = store.list_names(list(req.prefixes), req.depth)
-            return res
-
-        def set_one(params: list[Parameter]) -> Any:
-            try:
-                return store.set_atomically(params)
-            except ParameterNotDeclaredException as exc:
-                return rcl.SetParametersResult(successful=False, reason=str(exc))
-
-        def set_(req: Any, res: Any) -> Any:
-            res.results = [set_one([Parameter.from_parameter_msg(p)]) for p in req.parameters]
-            return res
-
-        def set_atomically(req: Any, res: Any) -> Any:
-            res.result = set_one([Parameter.from_parameter_msg(p) for p in req.parameters])
-            return res
-
-        for name, srv_type, callback in (
-            ("describe_parameters", rcl.DescribeParameters, describe),
-            ("get_parameters", rcl.GetParameters, get),
-            ("get_parameter_types", rcl.GetParameterTypes, get_types),
-            ("list_parameters", rcl.ListParameters, list_),
-            ("set_parameters", rcl.SetParameters, set_),
-            ("set_parameters_atomically", rcl.SetParametersAtomically, set_atomically),
-        ):
-            if parameter_services:
+        if parameter_services:
+            for name, srv_type, callback in parameter_services_of(store):
                 self.create_service(srv_type, f"~/{name}", callback)
 
     # -- graph queries -------------------------------------------------------------------
@@ -628,83 +571,65 @@ class Node:
     def clients(self) -> list[Client]:
         return list(self._clients)
 
+    @property
+    def actions(self) -> list[Any]:
+        """Its action servers and clients (graphsim.transport.actions), in creation order."""
+        return list(self._action_waitables)
+
     def count_publishers(self, topic_name: str) -> int:
-        topic = self._world.topics.topics.get(self.resolve_topic_name(topic_name))
-        return len(topic.publishers) if topic else 0
+        return self._graph.count(self._graph.topics, self.resolve_topic_name(topic_name), "publishers")
 
     def count_subscribers(self, topic_name: str) -> int:
         """Every subscription on the topic, compatible or not (B2)."""
-        topic = self._world.topics.topics.get(self.resolve_topic_name(topic_name))
-        return len(topic.subscriptions) if topic else 0
-
-    def get_topic_names_and_types(self, no_demangle: bool = False) -> list[tuple[str, list[str]]]:
-        return self._names_and_types(self._world.topics, ("publishers", "subscriptions"))
-
-    def get_publisher_names_and_types_by_node(self, node_name: str, node_namespace: str,
-                                              no_demangle: bool = False) -> list[tuple[str, list[str]]]:
-        return self._names_and_types(self._world.topics, ("publishers",), self._remote(node_name, node_namespace))
-
-    def get_subscriber_names_and_types_by_node(self, node_name: str, node_namespace: str,
-                                               no_demangle: bool = False) -> list[tuple[str, list[str]]]:
-        return self._names_and_types(self._world.topics, ("subscriptions",),
-                                     self._remote(node_name, node_namespace))
-
-    def get_service_names_and_types_by_node(self, node_name: str, node_namespace: str) -> list[tuple[str, list[str]]]:
-        return self._names_and_types(self._world.services.requests, ("subscriptions",),
-                                     self._remote(node_name, node_namespace))
-
-    def get_client_names_and_types_by_node(self, node_name: str, node_namespace: str) -> list[tuple[str, list[str]]]:
-        return self._names_and_types(self._world.services.requests, ("publishers",),
-                                     self._remote(node_name, node_namespace))
+        return self._graph.count(self._graph.topics, self.resolve_topic_name(topic_name), "subscriptions")
 
     def count_clients(self, service_name: str) -> int:
-        topic = self._world.services.requests.topics.get(self.resolve_topic_name(service_name, what="service name"))
-        return len(topic.publishers) if topic else 0
+        name = self.resolve_topic_name(service_name, what="service name")
+        return self._graph.count(self._graph.requests, name, "publishers")
 
     def count_services(self, service_name: str) -> int:
-        topic = self._world.services.requests.topics.get(self.resolve_topic_name(service_name, what="service name"))
-        return len(topic.subscriptions) if topic else 0
+        name = self.resolve_topic_name(service_name, what="service name")
+        return self._graph.count(self._graph.requests, name, "subscriptions")
 
-    def _remote(self, node_name: str, node_namespace: str) -> Node:
-        """The node a by-node graph query names."""
-        namespace = node_namespace if node_namespace.startswith("/") else "/" + node_namespace
-        for node in self._world.nodes:
-            if node.get_name() == node_name and node.get_namespace() == namespace and not node.gone:
-                return node
-        known = ", ".join(n.fqn for n in self._world.nodes) or "none"
-        raise NodeNotFoundError(f"node {node_name!r} in namespace {namespace!r} is not in the graph (nodes: {known})")
+    def get_topic_names_and_types(self, no_demangle: bool = False) -> NamesAndTypes:
+        return self._graph.topic_names_and_types()
 
-    @staticmethod
-    def _names_and_types(graph: Any, sides: tuple[str, ...], owner: Node | None = None) -> list[tuple[str, list[str]]]:
-        """(name, [type]) of each topic of `graph` with an endpoint on `sides` (of `owner`, if given), by name."""
-        out = []
-        for name, topic in sorted(graph.topics.items()):
-            ends = [e for side in sides for e in getattr(topic, side)]
-            if owner is not None:
-                ends = [e for e in ends if e.owner is owner]
-            if ends:
-                out.append((name, [topic.type_name]))
-        return out
+    def get_service_names_and_types(self) -> NamesAndTypes:
+        return self._graph.service_names_and_types()
+
+    def get_publisher_names_and_types_by_node(self, node_name: str, node_namespace: str,
+                                              no_demangle: bool = False) -> NamesAndTypes:
+        return self._graph.by_node("publishers", node_name, node_namespace)
+
+    def get_subscriber_names_and_types_by_node(self, node_name: str, node_namespace: str,
+                                               no_demangle: bool = False) -> NamesAndTypes:
+        return self._graph.by_node("subscriptions", node_name, node_namespace)
+
+    def get_service_names_and_types_by_node(self, node_name: str, node_namespace: str) -> NamesAndTypes:
+        return self._graph.by_node("services", node_name, node_namespace)
+
+    def get_client_names_and_types_by_node(self, node_name: str, node_namespace: str) -> NamesAndTypes:
+        return self._graph.by_node("clients", node_name, node_namespace)
 
     def get_publishers_info_by_topic(self, topic_name: str, no_mangle: bool = False) -> list[TopicEndpointInfo]:
-        topic = self._world.topics.topics.get(topic_name if no_mangle else self.resolve_topic_name(topic_name))
-        return [TopicEndpointInfo.of(p, "PUBLISHER") for p in topic.publishers] if topic else []
+        name = topic_name if no_mangle else self.resolve_topic_name(topic_name)
+        return self._graph.endpoints_info(name, "publishers", "PUBLISHER")
 
     def get_subscriptions_info_by_topic(self, topic_name: str, no_mangle: bool = False) -> list[TopicEndpointInfo]:
-        topic = self._world.topics.topics.get(topic_name if no_mangle else self.resolve_topic_name(topic_name))
-        return [TopicEndpointInfo.of(s, "SUBSCRIPTION") for s in topic.subscriptions] if topic else []
+        name = topic_name if no_mangle else self.resolve_topic_name(topic_name)
+        return self._graph.endpoints_info(name, "subscriptions", "SUBSCRIPTION")
 
     def get_node_names(self) -> list[str]:
-        return [n.get_name() for n in self._world.nodes]
+        return [n.get_name() for n in self._graph.nodes()]
 
     def get_node_names_and_namespaces(self) -> list[tuple[str, str]]:
-        return [(n.get_name(), n.get_namespace()) for n in self._world.nodes]
+        return [(n.get_name(), n.get_namespace()) for n in self._graph.nodes()]
 
     def get_node_names_and_namespaces_with_enclaves(self) -> list[tuple[str, str, str]]:
-        return [(n.get_name(), n.get_namespace(), "/") for n in self._world.nodes]  # one enclave: the root
+        return [(n.get_name(), n.get_namespace(), "/") for n in self._graph.nodes()]  # one enclave: the root
 
     def get_fully_qualified_node_names(self) -> list[str]:
-        return [n.fqn for n in self._world.nodes if not n.gone]
+        return self._graph.fully_qualified_node_names()
 
     def wait_for_node(self, fully_qualified_node_name: str, timeout: float) -> bool:
         """True once a node of that name exists, checking every 0.1 simulated seconds as rclpy does; False
@@ -750,9 +675,6 @@ class Node:
         if waitable in self._action_waitables:
             self._action_waitables.remove(waitable)
             self._entities_changed()
-
-    def get_service_names_and_types(self) -> list[tuple[str, list[str]]]:
-        return self._names_and_types(self._world.services.requests, ("subscriptions",))
 
     def _attach_executor(self, executor: Executor | None) -> None:
         if executor is not None and self._executor is not None and self._executor is not executor:

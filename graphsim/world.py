@@ -41,6 +41,7 @@ from graphsim.logs import LoggingSeverity, LogLevels, LogRecord
 from graphsim.node import Node
 from graphsim.qos import MAX_DEPTH
 from graphsim.stats import WorldStatistics
+from graphsim.transport.discovery import GraphView
 from graphsim.transport.link import Link, LinkRule
 from graphsim.transport.services import ServiceChannels
 from graphsim.transport.topics import Publisher, Subscription, TopicGraph
@@ -79,6 +80,7 @@ class World:
         blocking_ns = seconds_to_ns(max_blocking_time, what="max_blocking_time")
         self.topics = TopicGraph(self.kernel, max_samples=max_samples, max_blocking_ns=blocking_ns)
         self.services = ServiceChannels(self.kernel, self.topics)
+        self.graph = GraphView(self.topics, self.services.requests, lambda: self._nodes)  # nodes' graph queries
         self._nodes: list[Node] = []
         self._node_names: dict[str, int] = {}  # fqn -> how many nodes have it (a graph may have 10^4 nodes)
         self._executors: dict[Executor, None] = {}  # an ordered set
@@ -103,6 +105,10 @@ class World:
         """A simpy.Environment on the simulated clock, for simpy code of your own (made on first use)."""
         env: simpy.Environment = self.kernel.env
         return env
+
+    def node_name_counts(self) -> dict[str, int]:
+        """How many nodes were created with each fully qualified name (a name used twice is a lint)."""
+        return dict(self._node_names)
 
     @property
     def now(self) -> float:

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 from graphsim.kernel import GraphsimError, InvalidArgumentError
 from graphsim.names import INFRASTRUCTURE_TOPICS
+from graphsim.transport.actions import ActionServer
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -67,7 +68,7 @@ def to_networkx(world: World, *, expand: bool = False) -> nx.MultiDiGraph:
             b.endpoint("publisher", pub.owner.fqn, name, topic.type_name, qos=pub.qos_profile.short(),
                        matched=pub.get_subscription_count(), type=pub.type_name)
         for sub in topic.subscriptions:
-            unmatched = sum(1 for p in topic.publishers for s, _ in p._incompatible if s is sub)
+            unmatched = sum(1 for p in topic.publishers for s, _ in p.incompatible_readers if s is sub)
             b.endpoint("subscription", sub.owner.fqn, name, topic.type_name, qos=sub.qos_profile.short(),
                        matched=sub.get_publisher_count(), unmatched=unmatched, type=sub.type_name)
     for name, channel in world.services.requests.topics.items():
@@ -76,8 +77,8 @@ def to_networkx(world: World, *, expand: bool = False) -> nx.MultiDiGraph:
         for server in channel.subscriptions:
             b.endpoint("server", server.owner.fqn, name, channel.type_name)
     for node in world.nodes:
-        for waitable in node._action_waitables:
-            kind = "action_server" if hasattr(waitable, "recent_goals") else "action_client"
+        for waitable in node.actions:
+            kind = "action_server" if isinstance(waitable, ActionServer) else "action_client"
             b.endpoint(kind, node.fqn, waitable.action_name, _type_name(waitable.action_type))
     return b.g
 

@@ -167,7 +167,7 @@ def pair_violations(world: World, rec: Recorder) -> list[str]:
             fates[key] = fates.get(key, 0) + 1
     out = []
     for sub in world.subscriptions():
-        for conn in sub._connections:
+        for conn in sub.connections:
             queued, flight = sub.pair_backlog(conn.pub.gid)
             done = fates.get((sub.owner.fqn, sub.entity_id, conn.pub.gid), 0)
             if conn.sent != done + queued + flight:

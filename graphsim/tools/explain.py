@@ -21,7 +21,7 @@ def _history(sub: Subscription) -> str:
 def _interval(sub: Subscription) -> tuple[float, str]:
     """How often messages came to `sub`, from its publishers' own publish times: a 10 Hz timer's
     publisher gives 0.1 s exactly (not the run's length over the count)."""
-    pubs = [c.pub for c in sub._connections if c.pub.published > 1]
+    pubs = [c.pub for c in sub.connections if c.pub.published > 1]
     if not pubs:
         return 0.0, ""
     total = sum(p.published for p in pubs)
@@ -93,7 +93,7 @@ def explain_drops(world: World, skip_topics: tuple[str, ...] = ()) -> list[str]:
                     f"{n} of {sub.sent} messages to {node} on {topic} were gone before it had them: their "
                     "publisher's KEEP_LAST writer history had replaced them while they waited to be resent (a "
                     "lost transmission, or a full KEEP_ALL reader); a deeper writer history keeps more to resend")
-        if sub.in_flight and not sub._keep_last and sub._reliable:
+        if sub.in_flight and not sub.keep_last and sub.reliable:
             out.append(
                 f"{node} on {topic} was too slow for its RELIABLE KEEP_ALL publishers: {sub.in_flight} messages "
                 f"were still backed up at the end (nothing dropped, but latency grew)"
@@ -111,8 +111,8 @@ def explain_drops(world: World, skip_topics: tuple[str, ...] = ()) -> list[str]:
                 )
             elif reason == "incompatible_qos":
                 policies = sorted({check_compatibility(pub.qos_profile, s.qos_profile).policy
-                                   for s, r in pub._incompatible if r == reason})
-                subs_n = sum(1 for _, r in pub._incompatible if r == reason)
+                                   for s, r in pub.incompatible_readers if r == reason})
+                subs_n = sum(1 for _, r in pub.incompatible_readers if r == reason)
                 out.append(
                     f"{n} message copies from {node} on {topic} never reached {subs_n} subscription(s) with "
                     f"incompatible QoS (last incompatible policy: {', '.join(policies) or 'unknown'}); ROS only "
@@ -139,7 +139,7 @@ def explain_services(world: World) -> list[str]:
     """One sentence per service client that called: answers, round trips, what is still pending."""
     out: list[str] = []
     for node in world.nodes:
-        for client in node._clients:
+        for client in node.clients:
             st = client.statistics()
             if not st.sent:
                 continue
@@ -151,12 +151,12 @@ def explain_services(world: World) -> list[str]:
             if st.pending:
                 text += (f"; {st.pending} still pending at the end: ROS never tells a client that its server is "
                          "gone (E3)")
-            late = client._replies.dropped.get("unmatched_response", 0)
+            late = client.responses_dropped.get("unmatched_response", 0)
             if late:
                 text += (f"; {late} response(s) came after their request was given up (timeout_sec or "
                          "remove_pending_request) and were dropped")
             out.append(text)
-        for srv in node._services:
+        for srv in node.services:
             sst = srv.statistics()
             for reason, n in sst.dropped_by_reason.items():
                 if reason == "queue_full":
@@ -186,7 +186,7 @@ def explain_actions(world: World, trace: Recorder | None = None) -> list[str]:
                 timelines.setdefault((action, event["goal"]), []).append(f"{event['to']} {event['t'] / 1e9:.3f} s")
         return [f"goal {goal[:8]} on {action}: {' -> '.join(steps)}" for (action, goal), steps in timelines.items()]
     for node in world.nodes:
-        for waitable in node._action_waitables:
+        for waitable in node.actions:
             if not isinstance(waitable, ActionServer):
                 continue
             for handle in waitable.recent_goals:

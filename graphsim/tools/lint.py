@@ -75,11 +75,11 @@ def lint_world(world: Any) -> list[Lint]:
     """The graph lints of a World, and its timers whose fixed cost is above their period."""
     from graphsim.observe.graph import to_networkx
 
-    creates = [fqn for fqn, n in world._node_names.items() for _ in range(n)]
+    creates = [fqn for fqn, n in world.node_name_counts().items() for _ in range(n)]
     out = lint_graph(to_networkx(world), creates)
     for node in world.nodes:
-        for timer in node._timers:
-            cost, period = timer._cost, timer.timer_period_ns
+        for timer in node.timers:
+            cost, period = timer.cost, timer.timer_period_ns
             if cost.__class__ is int and period and cost > period:
                 out.append(Lint("cost-above-period", f"{node.fqn}/{timer.entity_id}",
                                 f"{node.fqn}'s timer every {period / 1e9:g} s costs {cost / 1e9:g} s a call: ticks "
@@ -130,9 +130,9 @@ def queueing(world: Any, until_s: float) -> list[QueueModel]:
     """Predicted against measured drop rates of the World's KEEP_LAST subscriptions (after a run)."""
     out = []
     for sub in world.subscriptions():
-        if not sub._keep_last or not sub.sent or until_s <= 0:
+        if not sub.keep_last or not sub.sent or until_s <= 0:
             continue
-        cost = sub._cost
+        cost = sub.cost
         dist = getattr(cost, "distribution", None)
         if cost.__class__ is int and cost > 0:
             model, mean_s = "D/D/1/K", cost / 1e9

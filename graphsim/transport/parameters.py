@@ -503,3 +503,53 @@ class ParameterStore:
                 f"parameter {name!r}: neither its value nor the alternative fits the new descriptor: {problem}")
         self._descriptors[name] = descriptor
         return self.get(name).get_parameter_value()
+
+
+def parameter_services_of(store: ParameterStore) -> list[tuple[str, Any, Callable[[Any, Any], Any]]]:
+    """The parameter services every rclpy node offers (G5) for `store`: (name under ~/, type, callback).
+
+    As rclpy's: one unknown (or, for get, uninitialized) name empties the answer.
+    """
+    from graphsim.msgs import rcl_interfaces as rcl
+
+    def describe(req: Any, res: Any) -> Any:
+        res.descriptors = [store.describe(n) for n in req.names] if all(map(store.has, req.names)) else []
+        return res
+
+    def get(req: Any, res: Any) -> Any:
+        try:
+            res.values = [store.get(n).get_parameter_value() for n in req.names]
+        except (ParameterNotDeclaredException, ParameterUninitializedException):
+            res.values = []
+        return res
+
+    def get_types(req: Any, res: Any) -> Any:
+        res.types = [int(store._values[n].type_) for n in req.names] if all(map(store.has, req.names)) else []
+        return res
+
+    def list_(req: Any, res: Any) -> Any:
+        res.result = store.list_names(list(req.prefixes), req.depth)
+        return res
+
+    def set_one(params: list[Parameter]) -> Any:
+        try:
+            return store.set_atomically(params)
+        except ParameterNotDeclaredException as exc:
+            return rcl.SetParametersResult(successful=False, reason=str(exc))
+
+    def set_(req: Any, res: Any) -> Any:
+        res.results = [set_one([Parameter.from_parameter_msg(p)]) for p in req.parameters]
+        return res
+
+    def set_atomically(req: Any, res: Any) -> Any:
+        res.result = set_one([Parameter.from_parameter_msg(p) for p in req.parameters])
+        return res
+
+    return [
+        ("describe_parameters", rcl.DescribeParameters, describe),
+        ("get_parameters", rcl.GetParameters, get),
+        ("get_parameter_types", rcl.GetParameterTypes, get_types),
+        ("list_parameters", rcl.ListParameters, list_),
+        ("set_parameters", rcl.SetParameters, set_),
+        ("set_parameters_atomically", rcl.SetParametersAtomically, set_atomically),
+    ]

@@ -260,6 +260,11 @@ class Client(_ServiceEndpoint, NodeEntity):
         self.latencies = LatencySketch()  # request -> response round trips, streamed
         self.timed_out = 0
 
+    @property
+    def responses_dropped(self) -> dict[str, int]:
+        """Responses that came to it and were dropped, by reason (unmatched_response: given up on)."""
+        return dict(self._replies.dropped)
+
     def _attach(self) -> None:
         self._channels.replies.resolve_subscription(self._replies)
         self._channels.replies.add_subscription(self._replies)

@@ -123,6 +123,11 @@ class Timer(NodeEntity):
         return self._next
 
     @property
+    def cost(self) -> int | Callable[[Any], int]:
+        """Its callback's cost: fixed ns, or a function drawing one (with a .distribution)."""
+        return self._cost
+
+    @property
     def handle(self) -> Timer:
         return self
 

@@ -771,6 +771,11 @@ class Publisher(NodeEntity):
         """Only QoS-compatible matches count (B2)."""
         return len(self._connections)
 
+    @property
+    def incompatible_readers(self) -> tuple[tuple[Subscription, str], ...]:
+        """The subscriptions on its topic it cannot reach, each with why: incompatible_qos or its type."""
+        return tuple(self._incompatible)
+
     # How often wait_for_all_acked() looks again while samples are still on their way.
     ACK_POLL_NS = 1_000_000
 
@@ -946,6 +951,26 @@ class Subscription(NodeEntity):
     # -- rclpy surface ----------------------------------------------------------
     def get_publisher_count(self) -> int:
         return len(self._connections)
+
+    # -- what observers read (lints, explanations, checks) ---------------------------
+    @property
+    def keep_last(self) -> bool:
+        """Its history is KEEP_LAST (the oldest sample makes room), not KEEP_ALL."""
+        return bool(self._keep_last)
+
+    @property
+    def reliable(self) -> bool:
+        return bool(self._reliable)
+
+    @property
+    def cost(self) -> int | Callable[[Any], int]:
+        """Its callback's cost: fixed ns, or a function of the message (drawn costs have a .distribution)."""
+        return self._cost
+
+    @property
+    def connections(self) -> tuple[Connection, ...]:
+        """Its matched publishers' connections (each: .pub, .sent), in matching order."""
+        return tuple(self._connections)
 
     def pair_backlog(self, pub_gid: int) -> tuple[int, int]:
         """(queued, in flight) samples from one publisher: for per-connection conservation."""

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from graphsim.transport.discovery import names_and_types
+
 _SUFFIX = "/_action/send_goal"
 
 
@@ -25,9 +27,7 @@ def get_action_server_names_and_types_by_node(node: Any, remote_node_name: str,
 
 def get_action_names_and_types(node: Any) -> list[tuple[str, list[str]]]:
     """Every action with a server or a client."""
-    requests = node._world.services.requests
-    both = node._names_and_types(requests, ("publishers", "subscriptions"))
-    return _actions(both)
+    return _actions(names_and_types(node._graph.requests, ("publishers", "subscriptions")))
 
 
 __all__ = ["get_action_client_names_and_types_by_node", "get_action_names_and_types",
