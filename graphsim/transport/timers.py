@@ -159,7 +159,7 @@ class Timer(NodeEntity):
 
     def _fire(self, wakeup: object) -> None:
         if wakeup is self._armed and not self._cancelled:  # not superseded by a reset() or cancel()
-            executor = self.owner._executor
+            executor = self.owner.executor
             if executor is not None:
                 executor.notify_last()  # nothing follows in this event
 
