@@ -3,6 +3,8 @@
 The public API; see README.md for a tour.
 """
 
+from typing import TYPE_CHECKING
+
 from graphsim._version import __version__
 from graphsim.errors import CallbackError, GraphsimError, GraphsimInternalError, InvalidNameError, QoSError
 from graphsim.executor.costs import Exponential, Normal, Uniform
@@ -22,23 +24,33 @@ from graphsim.qos import (
     qos_profile_system_default,
 )
 from graphsim.timebase import Duration, Time
-from graphsim.transport.actions import (
-    ActionClient,
-    ActionServer,
-    CancelResponse,
-    ClientGoalHandle,
-    GoalResponse,
-    GoalTransitionError,
-    ServerGoalHandle,
-)
 from graphsim.transport.events import PublisherEventCallbacks, SubscriptionEventCallbacks
 from graphsim.transport.futures import Future
 from graphsim.transport.link import Link
 from graphsim.transport.services import ServiceDeadlockError, ServiceTimeoutError
 from graphsim.world import World
 
+if TYPE_CHECKING:  # what __getattr__ gives, for type checkers
+    from graphsim.transport.actions import (
+        ActionClient,
+        ActionServer,
+        CancelResponse,
+        ClientGoalHandle,
+        GoalResponse,
+        GoalTransitionError,
+        ServerGoalHandle,
+    )
+
+# Actions are loaded on first use (most graphs have none): `import graphsim` stays light.
+_ACTIONS = ("ActionClient", "ActionServer", "CancelResponse", "ClientGoalHandle", "GoalResponse",
+            "GoalTransitionError", "ServerGoalHandle")
+
 
 def __getattr__(name: str) -> object:
+    if name in _ACTIONS:
+        from graphsim.transport import actions
+
+        return getattr(actions, name)
     # The launcher pulls in the rclpy mirror: loaded on first use, keeping `import graphsim` light.
     if name == "launch":
         from graphsim.compat.launcher import launch

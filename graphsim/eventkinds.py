@@ -19,14 +19,22 @@ declaration of a layout, or makes one for fields an instrument brought.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
+from functools import cache
 from typing import Any
 
 RESERVED = ("seq", "t", "kind", "node", "entity")  # every event's own keys
 
-_ENCODER = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=False)
-_encode_str = json.encoder.encode_basestring  # what _ENCODER does with a str (ensure_ascii=False)
+
+@cache
+def _json() -> tuple[Callable[[Any], str], Callable[[str], str]]:
+    """(encode any value, encode a str) as the canonical lines have them (json loaded when first needed)."""
+    import json
+
+    encoder = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    return encoder.encode, json.encoder.encode_basestring  # what the encoder does with a str (ensure_ascii=False)
+
+
 # A value in a line: str and int (the usual ones) by hand, the rest as json does them.
 _VALUE = "({0} if (x := r[i + {1}]).__class__ is str else str(x) if x.__class__ is int else J(x))"
 
@@ -45,8 +53,9 @@ class EventKind:
         self.name = name
         self.fields = fields
         self.size = len(fields)
-        self.line: Callable[[int, list[Any], int], str] = _line_writer(name, fields)
-        self.emit: Callable[..., None] = _emitter(self)
+        # Compiled on first use (importing graphsim compiles nothing), then called directly.
+        self.line: Callable[[int, list[Any], int], str] = self._first_line
+        self.emit: Callable[..., None] = self._first_emit
         if len(_LAYOUTS) < 4096:  # graphsim's own are a few dozen; instruments' fields bring a few more
             _LAYOUTS[(name, fields)] = self
 
@@ -55,6 +64,14 @@ class EventKind:
         """The declaration of this layout (made now if none was: fields an instrument or a user brought)."""
         kind = _LAYOUTS.get((name, fields))
         return kind if kind is not None else EventKind(name, fields)
+
+    def _first_line(self, seq: int, r: list[Any], i: int) -> str:
+        self.line = _line_writer(self.name, self.fields)
+        return self.line(seq, r, i)
+
+    def _first_emit(self, kernel: Any, node: str, entity: str, *values: Any) -> None:
+        self.emit = _emitter(self)
+        self.emit(kernel, node, entity, *values)
 
     def pairs(self, values: list[Any] | tuple[Any, ...]) -> tuple[Any, ...]:
         """Field names and values alternating: ("pub", 3, "n", 7)."""
@@ -78,6 +95,7 @@ def _emitter(kind: EventKind) -> Callable[..., None]:
 
 
 def _line_writer(name: str, fields: tuple[Any, ...]) -> Callable[[int, list[Any], int], str]:
+    encode, encode_str = _json()
     keys = [*RESERVED, *fields]
     plain = all(isinstance(f, str) and f.isidentifier() for f in fields) and len(set(keys)) == len(keys)
     if not plain:
@@ -85,7 +103,7 @@ def _line_writer(name: str, fields: tuple[Any, ...]) -> Callable[[int, list[Any]
             obj: dict[str, Any] = {"seq": seq, "t": r[i], "kind": name, "node": r[i + 2], "entity": r[i + 3]}
             for j, f in enumerate(fields):
                 obj[f] = r[i + 4 + j]
-            return _ENCODER.encode(obj)
+            return encode(obj)
 
         return slow
     # Where each key's value is: seq is the argument, the kind a constant, the rest r[i + k].
@@ -98,9 +116,9 @@ def _line_writer(name: str, fields: tuple[Any, ...]) -> Callable[[int, list[Any]
             expr = "KIND"
         else:
             expr = _VALUE.format("E(x)", where[key])
-        parts.append(_ENCODER.encode(key) + ":{" + expr + "}")  # identifiers: nothing to escape
+        parts.append(encode(key) + ":{" + expr + "}")  # identifiers: nothing to escape
     source = "def line(seq, r, i):\n    return f'{{" + ",".join(parts) + "}}'\n"
-    namespace: dict[str, Any] = {"E": _encode_str, "J": _ENCODER.encode, "KIND": _ENCODER.encode(name)}
+    namespace: dict[str, Any] = {"E": encode_str, "J": encode, "KIND": encode(name)}
     exec(compile(source, "<graphsim trace line writer>", "exec"), namespace)
     line: Callable[[int, list[Any], int], str] = namespace["line"]
     return line

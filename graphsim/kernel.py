@@ -20,7 +20,6 @@ before the kernel's, and its clock follows the kernel's.
 
 from __future__ import annotations
 
-import hashlib
 import itertools
 import math
 import random
@@ -278,6 +277,8 @@ class Kernel:
         if schedule_seed is not None:
             if isinstance(schedule_seed, bool) or not isinstance(schedule_seed, int) or schedule_seed < 0:
                 raise InvalidArgumentError(f"schedule_seed must be an int >= 0 or None, got {schedule_seed!r}")
+            import hashlib
+
             digest = hashlib.sha256(f"schedule\x00{schedule_seed}".encode()).digest()
             self.shuffle = random.Random(int.from_bytes(digest[:8], "big"))
         self._streams: dict[str, random.Random] = {}
@@ -541,6 +542,8 @@ class Kernel:
         """
         stream = self._streams.get(name)
         if stream is None:
+            import hashlib  # (here: importing graphsim need not load it)
+
             digest = hashlib.sha256(f"{self.seed}\x00{name}".encode()).digest()
             stream = self._streams[name] = random.Random(int.from_bytes(digest[:8], "big"))
         return stream
