@@ -510,6 +510,10 @@ class Kernel:
             "instant; something reschedules itself without letting time pass (raise max_events_per_instant "
             "if this instant is really that busy)")
 
+    def grant_events(self, n: int) -> None:
+        """Let the loop process n more events at this instant before it calls on_stuck again."""
+        self._left = n
+
     def progress(self) -> tuple[int, int]:
         """Where the event loop is: changes with every event (read by watchdogs on other OS threads)."""
         return self.now, self._left

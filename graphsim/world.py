@@ -267,7 +267,7 @@ class World:
             for e in itertools.chain.from_iterable(node.wait_set()):
                 runs[(node.fqn, e.entity_id)] = e.runs
         for ex in self._executors:
-            for task in ex._tasks:
+            for task in ex.tasks:
                 runs[(task.owner.fqn, task.entity_id)] = task.runs
         return runs
 
@@ -277,7 +277,7 @@ class World:
         kernel = self.kernel
         if self._stuck_runs is None:
             self._stuck_runs = self._entity_runs()
-            kernel._left = min(kernel.budget, 10_000)  # a short look at what keeps running
+            kernel.grant_events(min(kernel.budget, 10_000))  # a short look at what keeps running
             return
         before, self._stuck_runs = self._stuck_runs, None
         after = self._entity_runs()

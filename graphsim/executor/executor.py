@@ -356,6 +356,11 @@ class Executor:
         return self._num_threads
 
     @property
+    def tasks(self) -> list[Task]:
+        """Its tasks not yet done (create_task, goals being executed), oldest first."""
+        return [t for t in self._tasks if not t._done]
+
+    @property
     def dispatch(self) -> DispatchPolicy:
         """The policy that builds its wait cycles."""
         return self._policy
