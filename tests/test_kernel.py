@@ -265,3 +265,25 @@ def test_busy_instants_below_the_budget_run():
         node.create_timer(0.1, lambda: calls.append(world.now))  # 20 callbacks due at every 0.1 s
     world.run(until=1.05)
     assert len(calls) == 200
+
+
+def test_a_simpy_environment_made_mid_run_starts_on_the_simulated_clock():
+    world = World()
+    seen: list[float] = []
+
+    def at_one() -> None:
+        env = world.env  # made now, at 1 s
+        env.timeout(500_000_000).callbacks.append(lambda _: seen.append(world.now))
+
+    world.call_at(1.0, at_one)
+    world.run(until=2.0)
+    assert seen == [1.5] and world.env.now == 2_000_000_000
+
+
+def test_the_core_does_not_import_simpy():
+    import subprocess
+    import sys
+
+    code = "import sys, graphsim; w = graphsim.World(); w.run(until=1.0); print('simpy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"
