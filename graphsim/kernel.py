@@ -1,9 +1,9 @@
 """Layer 1: the simulation kernel.
 
-The Kernel keeps
-time as integer nanoseconds, hands out named random streams, runs simulated
-threads of control (greenlets the event loop resumes) and forwards trace
-events to the attached instruments. Everything else is built on top of it.
+The Kernel keeps time as integer nanoseconds, hands out named random
+streams, runs simulated threads of control (greenlets the event loop
+resumes) and forwards trace events to the attached instruments. Everything
+else is built on top of it.
 
 The kernel owns its event loop outright: its own heap of (time, priority,
 insertion id, entry), ordered as simpy orders events, its own id counter and
