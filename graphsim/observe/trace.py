@@ -105,7 +105,7 @@ class Recorder:
         seq = self._count
         self._count = seq + len(pending)
         if self._stream is not None:
-            text = "".join([r[1].line(s, r, 0) + "\n" for s, r in enumerate(pending, seq)])
+            text = "\n".join([r[1].line(s, r, 0) for s, r in enumerate(pending, seq)]) + "\n"
             self._stream.write(text)
             self._hash.update(text.encode())  # type: ignore[union-attr]
         pending.clear()
