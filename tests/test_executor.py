@@ -394,3 +394,18 @@ def test_a_dispatch_policy_builds_every_wait_cycle(make):  # ROS2-BEHAVIOUR C1 i
 
     assert order_with(None) == ["T", "S"]
     assert order_with(_SubscriptionsFirst()) == ["S", "T"]
+
+
+def test_a_dispatch_policy_that_is_not_one_is_named():
+    with pytest.raises(TypeError, match=r"dispatch='fifo' is not a DispatchPolicy: it lacks scan_order, next_cycle"):
+        SingleThreadedExecutor(World(), dispatch="fifo")
+
+    class Nameless:
+        def scan_order(self, wait_sets):
+            return []
+
+        def next_cycle(self, scan, now, cycle):
+            return None
+
+    with pytest.raises(TypeError, match="it lacks a str name"):
+        MultiThreadedExecutor(World(), 2, dispatch=Nameless())

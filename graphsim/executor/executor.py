@@ -335,6 +335,13 @@ class Executor:
         self.name = name or f"executor{kernel.next_id('executor')}"
         self._kernel = kernel
         self._num_threads = num_threads
+        if dispatch is not None:
+            missing = [m for m in ("scan_order", "next_cycle") if not callable(getattr(dispatch, m, None))]
+            if missing or not isinstance(getattr(dispatch, "name", None), str):
+                what = ", ".join(missing) if missing else "a str name"
+                raise InvalidArgumentTypeError(
+                    f"dispatch={dispatch!r} is not a DispatchPolicy: it lacks {what}; give it name, "
+                    "scan_order(wait_sets) and next_cycle(scan, now, cycle) (see RclpyWaitSetOrder)")
         self._policy: DispatchPolicy = dispatch or RclpyWaitSetOrder()
         self._nodes: list[ExecutableNode] = []
         self._cycle: deque[Dispatchable] = deque()
