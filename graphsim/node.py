@@ -37,9 +37,9 @@ from graphsim.transport.parameters import (
     ParameterStore,
     parameter_services_of,
 )
-from graphsim.transport.services import Client, Service
+from graphsim.transport.services import Client, Service, ServiceChannels
 from graphsim.transport.timers import Timer
-from graphsim.transport.topics import Publisher, Subscription
+from graphsim.transport.topics import Publisher, Subscription, TopicGraph
 
 if TYPE_CHECKING:
     from graphsim.world import World
@@ -106,9 +106,11 @@ class Node:
         "_publishers",
         "_remap",
         "_rosout",
+        "_service_channels",
         "_services",
         "_subscriptions",
         "_timers",
+        "_topic_graph",
         "_wait_set",
         "_wake",
         "_world",
@@ -132,6 +134,8 @@ class Node:
             raise GraphsimError(f"on_exception must be 'raise' or 'crash', got {on_exception!r}")
         self._world = world
         self._graph: GraphView = world.graph
+        self._topic_graph: TopicGraph = world.topics  # where its endpoints live (its actions' too)
+        self._service_channels: ServiceChannels = world.services
         self._kernel = world.kernel
         self._node_name = validate_node_name(name)
         self._node_namespace = validate_namespace(namespace)
@@ -224,13 +228,13 @@ class Node:
         qos = qos_from(qos_profile)
         group = callback_group or self.default_callback_group
         cls = publisher_class or Publisher
-        pub = cls(self._world.topics, self, msg_type, name, qos, self._entity_id("pub", name),
+        pub = cls(self._topic_graph, self, msg_type, name, qos, self._entity_id("pub", name),
                   event_callbacks=event_callbacks, callback_group=group)
         pub.given_name = topic
         self._publishers.append(pub)
         self._add_events(pub.events)
         self._trace_create(pub.entity_id, "publisher", pub.type_name, pub.qos_profile, pub.gid)
-        self._world.topics.add_publisher(pub)
+        self._topic_graph.add_publisher(pub)
         return pub
 
     def create_subscription(
@@ -260,7 +264,7 @@ class Node:
         entity_id = self._entity_id("sub", name)
         compiled = compile_cost(cost, what=f"{entity_id} on {self._fqn}",
                                 rng=lambda: self._world.rng(f"cost {self._fqn}/{entity_id}"))
-        sub = Subscription(self._world.topics, self, msg_type, name, callback, qos, entity_id,
+        sub = Subscription(self._topic_graph, self, msg_type, name, callback, qos, entity_id,
                            callback_group=callback_group or self.default_callback_group, cost=compiled,
                            event_callbacks=event_callbacks)
         sub.given_name = topic
@@ -268,9 +272,9 @@ class Node:
         sub.callback_group.add_entity(sub)
         self._entities_changed()
         self._add_events(sub.events)
-        self._world.topics.resolve_subscription(sub)
+        self._topic_graph.resolve_subscription(sub)
         self._trace_create(sub.entity_id, "subscription", sub.type_name, sub.qos_profile, sub.gid)
-        self._world.topics.add_subscription(sub)
+        self._topic_graph.add_subscription(sub)
         return sub
 
     def create_timer(
@@ -320,7 +324,7 @@ class Node:
         entity_id = self._entity_id("srv", name)
         compiled = compile_cost(cost, what=f"{entity_id} on {self._fqn}",
                                 rng=lambda: self._world.rng(f"cost {self._fqn}/{entity_id}"))
-        srv = Service(self._world.services, self, srv_type, name, callback, qos_from(qos_profile), entity_id,
+        srv = Service(self._service_channels, self, srv_type, name, callback, qos_from(qos_profile), entity_id,
                       callback_group=callback_group or self.default_callback_group, cost=compiled)
         self._services.append(srv)
         srv.callback_group.add_entity(srv)
@@ -343,7 +347,7 @@ class Node:
         qos_profile = _one_qos(qos_profile, qos)
         name = self.resolve_topic_name(srv_name, what="service name")
         entity_id = self._entity_id("client", name)
-        client = Client(self._world.services, self, srv_type, name, qos_from(qos_profile), entity_id,
+        client = Client(self._service_channels, self, srv_type, name, qos_from(qos_profile), entity_id,
                         callback_group=callback_group or self.default_callback_group)
         self._clients.append(client)
         client.callback_group.add_entity(client)
@@ -406,7 +410,7 @@ class Node:
         self._publishers.remove(publisher)
         publisher._destroy()
         self._remove_events(publisher.events)
-        self._world.topics.remove(publisher)
+        self._topic_graph.remove(publisher)
         self._trace_destroy(publisher.entity_id)
         return True
 
@@ -417,7 +421,7 @@ class Node:
         self._entities_changed()
         subscription._kill("destroyed")
         self._remove_events(subscription.events)
-        self._world.topics.remove(subscription)
+        self._topic_graph.remove(subscription)
         self._trace_destroy(subscription.entity_id)
         return True
 

@@ -16,11 +16,11 @@ from collections import deque
 from collections.abc import Callable
 from enum import IntEnum
 from types import CoroutineType
-from typing import Any
+from typing import Any, Protocol
 
 from graphsim import eventkinds as kinds
 from graphsim.errors import GraphsimError
-from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, current_thread
+from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, Kernel, current_thread
 from graphsim.msgs import ActionType, Message
 from graphsim.msgs import action_msgs as am
 from graphsim.msgs.action_msgs import CancelGoal, GoalInfo, GoalStatus, GoalStatusArray
@@ -28,7 +28,8 @@ from graphsim.msgs.builtin_interfaces import Time as TimeMsg
 from graphsim.msgs.unique_identifier_msgs import UUID
 from graphsim.qos import QoSProfile, qos_profile_action_status_default, qos_profile_services_default
 from graphsim.transport.futures import Future
-from graphsim.transport.services import Client, Envelope, Service
+from graphsim.transport.services import Client, Envelope, Service, ServiceChannels
+from graphsim.transport.topics import EndpointOwner, Publisher, TopicGraph
 
 S = am  # the STATUS_* constants (F1)
 STATE_NAMES = {0: "UNKNOWN", 1: "ACCEPTED", 2: "EXECUTING", 3: "CANCELING", 4: "SUCCEEDED", 5: "CANCELED",
@@ -185,12 +186,40 @@ class ServerGoalHandle:
         self._server._on_transition(self, event, before)
 
 
+class ActionOwner(EndpointOwner, Protocol):
+    """What an action server or client needs from its node (graphsim.node.Node provides it): the graphs it
+    makes its endpoints in, its publishers, ids, its executor and logger, a place among its waitables."""
+
+    default_callback_group: Any
+    crashed: bool
+    _kernel: Kernel
+    _topic_graph: TopicGraph
+    _service_channels: ServiceChannels
+
+    @property
+    def executor(self) -> Any: ...
+
+    def get_logger(self) -> Any: ...
+
+    def resolve_topic_name(self, topic: str, *, only_expand: bool = False, what: str = "topic name") -> str: ...
+
+    def create_publisher(self, msg_type: type, topic: str, qos_profile: QoSProfile | int) -> Publisher: ...
+
+    def destroy_publisher(self, publisher: Publisher) -> bool: ...
+
+    def _entity_id(self, kind: str, name: str) -> str: ...
+
+    def _add_waitable(self, waitable: Any) -> None: ...
+
+    def _remove_waitable(self, waitable: Any) -> None: ...
+
+
 class ActionServer:
     """rclpy's ActionServer(node, action_type, action_name, execute_callback, *, ...)."""
 
     def __init__(
         self,
-        node: Any,
+        node: ActionOwner,
         action_type: type[ActionType],
         action_name: str,
         execute_callback: Callable[[ServerGoalHandle], Any] | None = None,
@@ -232,7 +261,7 @@ class ActionServer:
         self.busy_ns = 0
         impl = action_type.Impl
         base = f"{self.action_name}/_action"
-        channels = node._world.services
+        channels = node._service_channels
 
         def service(kind: str, srv_type: Any, qos: QoSProfile, handler: Callable[[Envelope], None]) -> Service:
             return Service(channels, node, srv_type, f"{base}/{kind}", lambda req, res: res, qos,
@@ -457,7 +486,7 @@ class ActionClient:
 
     def __init__(
         self,
-        node: Any,
+        node: ActionOwner,
         action_type: type[ActionType],
         action_name: str,
         *,
@@ -482,7 +511,7 @@ class ActionClient:
         self._handles: dict[bytes, ClientGoalHandle] = {}
         impl = action_type.Impl
         base = f"{self.action_name}/_action"
-        channels = node._world.services
+        channels = node._service_channels
 
         def client(kind: str, srv_type: Any, qos: QoSProfile) -> Client:
             return Client(channels, node, srv_type, f"{base}/{kind}", qos, f"{self.entity_id}/{kind}",
@@ -493,7 +522,7 @@ class ActionClient:
         self._result_client = client("get_result", impl.GetResultService, result_service_qos_profile)
         from graphsim.transport.topics import Subscription
 
-        graph = node._world.topics
+        graph = node._topic_graph
 
         def subscribe(topic: str, msg_type: Any, qos: QoSProfile, callback: Callable[[Any], None]) -> Subscription:
             sub = Subscription(graph, node, msg_type, f"{base}/{topic}", callback, qos,
@@ -628,7 +657,7 @@ class ActionClient:
     def destroy(self) -> None:
         for c in (self._goal_client, self._cancel_client, self._result_client):
             c._destroy()
-        graph = self._node._world.topics
+        graph = self._node._topic_graph
         for sub in (self._feedback_sub, self._status_sub):
             sub._kill("destroyed")
             graph.remove(sub)
