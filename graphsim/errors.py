@@ -6,7 +6,7 @@ root; ValueError/TypeError are mixed in where Python users expect them.
 
 from __future__ import annotations
 
-from graphsim.kernel import (
+from graphsim.kernel_errors import (
     GraphsimError,
     GraphsimInternalError,
     InstantLoopError,

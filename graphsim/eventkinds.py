@@ -47,7 +47,7 @@ class EventKind:
     def __init__(self, name: str, fields: tuple[Any, ...] = ()) -> None:
         clash = [f for f in fields if f in RESERVED]
         if clash:  # it would overwrite the event's own seq, t, kind, node or entity
-            from graphsim.kernel import GraphsimInternalError  # (the kernel imports this module)
+            from graphsim.kernel_errors import GraphsimInternalError
 
             raise GraphsimInternalError(f"trace field {clash[0]!r} is reserved for every event; name it otherwise")
         self.name = name

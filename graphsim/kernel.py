@@ -28,9 +28,11 @@ from collections.abc import Callable
 from heapq import heappop, heappush
 from typing import TYPE_CHECKING, Any, Protocol
 
-from greenlet import GreenletExit, getcurrent, greenlet
+from greenlet import GreenletExit, getcurrent
 
 from graphsim.eventkinds import EventKind
+from graphsim.kernel_errors import InstantLoopError, InvalidArgumentError, InvalidArgumentTypeError, KernelError
+from graphsim.simthread import SimThread
 
 if TYPE_CHECKING:
     import simpy  # imported when first used (Kernel.env): the core does not need it
@@ -47,48 +49,13 @@ MAX_NS = 2**63 - 1
 MAX_SECONDS = MAX_NS // NS_PER_S
 
 
-class GraphsimError(Exception):
-    """The root of graphsim's own errors: bad input to graphsim, or misuse of it.
-
-    It lives in the kernel (layer 1) so that every layer's errors can derive
-    from it; graphsim.errors re-exports it beside the rest of the hierarchy.
-    """
-
-
-class GraphsimInternalError(GraphsimError):
-    """A bug in graphsim itself, not in the simulated program: please report it."""
-
-
-class KernelError(GraphsimError):
-    """Misuse of the kernel (waiting outside a simulated thread, running a closed world...)."""
-
-
-class InstantLoopError(GraphsimError):
-    """The event loop spent its whole budget at one simulated instant: something loops without time passing."""
-
-
-class InvalidArgumentError(GraphsimError, ValueError):
-    """A value graphsim cannot use (out of range, not finite, ...): the message names it and the fix."""
-
-
-class InvalidArgumentTypeError(GraphsimError, TypeError):
-    """A value of the wrong type."""
-
-
-class NotFoundError(GraphsimError, KeyError):
-    """No such node, subscription, type...: the message lists what there is."""
-
-    def __str__(self) -> str:  # KeyError would quote the message
-        return str(self.args[0]) if self.args else "not found"
-
-
-def seconds_to_ns(seconds: float, *, what: str, allow_zero: bool = True) -> int:
-    """Convert seconds at the API edge to integer nanoseconds, validating.
+def seconds_to_ns(seconds: object, *, what: str, allow_zero: bool = True) -> int:
+    """Convert seconds at the API edge to integer nanoseconds, validating (any object: it says what is wrong).
 
     >>> seconds_to_ns(1e308, what="until")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    graphsim.kernel.InvalidArgumentError: until must be at most 9223372036 s (simulated time is int64 ...
+    graphsim.kernel_errors.InvalidArgumentError: until must be at most 9223372036 s (simulated time is int64 ...
     """
     if isinstance(seconds, bool) or not isinstance(seconds, (int, float)):
         raise InvalidArgumentTypeError(f"{what} must be a number of seconds, got {type(seconds).__name__} {seconds!r}")
@@ -162,68 +129,6 @@ class Signal:
         self.triggered = True
         kernel = self._kernel
         kernel.soon.append((next(kernel.eid), self))
-
-
-class SimThread(greenlet):  # type: ignore[misc]
-    """A simulated thread of control: a program's main, a program's thread, or a driver.
-
-    It runs only when an event resumes it and gives control back whenever it
-    blocks on a simulated event, so exactly one runs at a time. A driver is a
-    thread that carries the event loop (see Kernel.run): executors run their
-    callbacks on it directly, and it becomes that callback's thread if the
-    callback blocks, while another driver carries the loop on.
-    """
-
-    # Slots: the executor marks the thread running a callback (executor, entity) twice per callback.
-    __slots__ = ("_paying", "_polls", "driving", "entity", "executor", "kernel", "killed", "name", "program", "view")
-
-    def __init__(self, kernel: Kernel, name: str, run: Callable[[], None], *, driving: bool = False) -> None:
-        super().__init__(run)
-        self.kernel = kernel
-        self.name = name
-        self.driving = driving  # a driver: carries the event loop
-        self.executor: Any = None  # the executor whose callback it is running now, if any
-        self.entity: Any = None  # the entity whose callback it is running now
-        parent = getcurrent()
-        # The simulated process (a launched program) it belongs to: inherited from its creator.
-        self.program: Any = parent.program if isinstance(parent, SimThread) else None
-        self._polls = 0  # non-blocking polls since this thread last really waited (see busy_poll)
-        self._paying = False
-        self.killed = False  # its process ended: it unwinds (GreenletExit) when next resumed
-        self.view: Any = None  # the threading.Thread that programs see for it (made when first asked for)
-
-    # A loop that polls without ever blocking would run forever at one simulated instant (and hang the
-    # wall clock). After this many polls at one instant, each further poll costs this much simulated time.
-    POLLS_BEFORE_COST = 1000
-    POLL_COST_NS = 1_000_000
-
-    def busy_poll(self) -> None:
-        """Record a non-blocking poll (spin_once(timeout_sec=0), rclpy.ok()); let time pass if it loops."""
-        self._polls += 1
-        if self._polls > self.POLLS_BEFORE_COST:
-            self._paying = True
-            try:
-                self.kernel.sleep_ns(self.POLL_COST_NS)
-            finally:
-                self._paying = False
-
-    def resume(self, _: object = None) -> None:
-        """An event callback: run this thread now, until it blocks again (or ends)."""
-        current = getcurrent()
-        if self.driving:
-            # A blocked callback on a driver: when it is done, this driver carries the loop on, so the
-            # one resuming it now is spare until another blocking callback needs it.
-            self.kernel._spare.append(current)
-        else:
-            # Where it goes back to when it blocks, ends or raises (greenlet's own attribute, not a slot).
-            self.parent = current  # type: ignore[misc]
-        self.switch()
-
-    def throw(self, *args: Any) -> Any:
-        """Raise in this thread (ending a launch, closing a world): control comes back here when it is done."""
-        if not self.driving:
-            self.parent = getcurrent()
-        return super().throw(*args)
 
 
 def current_thread() -> SimThread | None:

@@ -27,7 +27,8 @@ from typing import Any
 
 from graphsim import eventkinds as kinds
 from graphsim.errors import GraphsimError
-from graphsim.kernel import InvalidArgumentTypeError, ns_to_seconds, seconds_to_ns
+from graphsim.kernel import ns_to_seconds, seconds_to_ns
+from graphsim.kernel_errors import InvalidArgumentTypeError
 from graphsim.world import World
 
 DEFAULT_POLL_S = 0.001

@@ -19,7 +19,7 @@ from graphsim.errors import (
     InvalidServiceNameError,
     InvalidTopicNameError,
 )
-from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError
+from graphsim.kernel_errors import InvalidArgumentError, InvalidArgumentTypeError
 
 # rmw's limits (rmw/validate_node_name.h, validate_full_topic_name.h, validate_namespace.h): a fully
 # qualified topic or service name leaves room for the DDS prefixes and suffixes rmw adds.

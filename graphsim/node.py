@@ -15,7 +15,8 @@ from graphsim.errors import DestroyedEntityError, GraphsimError
 from graphsim.executor.costs import CostSpec, compile_cost
 from graphsim.executor.executor import Dispatchable, Executor, WaitSet
 from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
-from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, seconds_to_ns
+from graphsim.kernel import seconds_to_ns
+from graphsim.kernel_errors import InvalidArgumentError, InvalidArgumentTypeError
 from graphsim.logs import Logger
 from graphsim.msgs import ServiceType
 from graphsim.names import (
@@ -362,6 +363,7 @@ class Node:
             return False
         self._services.remove(service)
         self._entities_changed()
+        service.callback_group.remove_entity(service)
         service._destroy()
         self._trace_destroy(service.entity_id)
         return True
@@ -371,6 +373,7 @@ class Node:
             return False
         self._clients.remove(client)
         self._entities_changed()
+        client.callback_group.remove_entity(client)
         client._destroy()
         self._trace_destroy(client.entity_id)
         return True
@@ -390,6 +393,7 @@ class Node:
             return False
         self._guards.remove(guard)
         self._entities_changed()
+        guard.callback_group.remove_entity(guard)
         return True
 
     def create_rate(self, frequency: float, clock: Any = None) -> Rate:
@@ -419,6 +423,7 @@ class Node:
             return False
         self._subscriptions.remove(subscription)
         self._entities_changed()
+        subscription.callback_group.remove_entity(subscription)
         subscription._kill("destroyed")
         self._remove_events(subscription.events)
         self._topic_graph.remove(subscription)
@@ -430,6 +435,7 @@ class Node:
             return False
         self._timers.remove(timer)
         self._entities_changed()
+        timer.callback_group.remove_entity(timer)
         timer._destroy()
         self._trace_destroy(timer.entity_id)
         return True

@@ -10,7 +10,7 @@ from enum import IntEnum
 from typing import Any, NamedTuple
 
 from graphsim.errors import QoSError
-from graphsim.kernel import InvalidArgumentTypeError
+from graphsim.kernel_errors import InvalidArgumentTypeError
 from graphsim.timebase import Duration, as_duration
 
 

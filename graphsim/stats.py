@@ -17,7 +17,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from graphsim.kernel import GraphsimError, NotFoundError
+from graphsim.kernel_errors import GraphsimError, NotFoundError
 
 # Why a sample was discarded. Every drop is counted and traced with one of these.
 DROP_REASONS = (

@@ -6,7 +6,8 @@ import math
 from enum import IntEnum
 from typing import TYPE_CHECKING, Any
 
-from graphsim.kernel import MAX_NS, NS_PER_S, InvalidArgumentError, InvalidArgumentTypeError
+from graphsim.kernel import MAX_NS, NS_PER_S
+from graphsim.kernel_errors import InvalidArgumentError, InvalidArgumentTypeError
 
 if TYPE_CHECKING:
     from graphsim.kernel import Kernel

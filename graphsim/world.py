@@ -28,15 +28,8 @@ if TYPE_CHECKING:
     import simpy
 
 from graphsim import eventkinds as kinds
-from graphsim.kernel import (
-    InstantLoopError,
-    Instrument,
-    InvalidArgumentError,
-    Kernel,
-    NotFoundError,
-    ns_to_seconds,
-    seconds_to_ns,
-)
+from graphsim.kernel import Instrument, Kernel, ns_to_seconds, seconds_to_ns
+from graphsim.kernel_errors import InstantLoopError, InvalidArgumentError, NotFoundError
 from graphsim.logs import LoggingSeverity, LogLevels, LogRecord
 from graphsim.node import Node
 from graphsim.qos import MAX_DEPTH

@@ -318,6 +318,22 @@ def test_a_group_that_overrides_the_hooks_still_has_them_called():  # ROS2-BEHAV
     assert calls == ["begin", "body", "end"] * 2 and group.running == 0
 
 
+def test_a_group_knows_its_entities_until_they_are_destroyed():  # ROS2-BEHAVIOUR C4
+    world = World()
+    node = world.create_node("n")
+    group = ReentrantCallbackGroup()
+    timer = node.create_timer(0.1, lambda: None, callback_group=group)
+    sub = node.create_subscription(Int32, "t", lambda m: None, 10, callback_group=group)
+    assert group.has_entity(timer) and group.has_entity(sub)
+    assert not node.default_callback_group.has_entity(timer)
+    node.destroy_timer(timer)
+    sub.destroy()
+    assert not group.has_entity(timer) and not group.has_entity(sub)
+    for _ in range(1000):  # made and destroyed in a loop: the group stays bounded
+        node.destroy_timer(node.create_timer(0.1, lambda: None, callback_group=group))
+    assert len(group._entities) == 0
+
+
 # -- one engine, two carriers ---------------------------------------------------------------------
 def _busy_graph(world, executor):
     """Timers, subscriptions with costs, a shared mutually exclusive group, a callback that sleeps."""

@@ -7,7 +7,8 @@ import pytest
 import simpy
 
 from graphsim import CallbackError, World, sleep
-from graphsim.kernel import Kernel, KernelError
+from graphsim.kernel import Kernel
+from graphsim.kernel_errors import KernelError
 from graphsim.msgs.std_msgs import Int32
 
 

@@ -28,7 +28,8 @@ from typing import Any
 import greenlet
 
 from graphsim.errors import GraphsimError
-from graphsim.kernel import SimThread, current_thread, seconds_to_ns
+from graphsim.kernel import current_thread, seconds_to_ns
+from graphsim.simthread import SimThread
 
 _REAL_THREAD = threading.Thread
 _REAL_LOCK = threading.Lock

@@ -18,7 +18,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from graphsim.errors import GraphsimError
-from graphsim.kernel import MAX_SECONDS, NS_PER_S, InvalidArgumentTypeError, seconds_to_ns
+from graphsim.kernel import MAX_SECONDS, NS_PER_S, seconds_to_ns
+from graphsim.kernel_errors import InvalidArgumentTypeError
 
 
 class CostError(GraphsimError, ValueError):

@@ -15,14 +15,16 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable, Coroutine, Generator, Sequence
-from types import CoroutineType
 from typing import Any, NamedTuple, Protocol, TypeVar
 
 from greenlet import GreenletExit, getcurrent
+from mypy_extensions import mypyc_attr
 
 from graphsim.errors import CallbackError, GraphsimError
 from graphsim.eventkinds import CALLBACK_END, CALLBACK_ERROR, CALLBACK_START
-from graphsim.kernel import InvalidArgumentTypeError, Kernel, Signal, SimThread, Wakeup, current_thread, seconds_to_ns
+from graphsim.kernel import Kernel, Signal, Wakeup, current_thread, seconds_to_ns
+from graphsim.kernel_errors import InvalidArgumentTypeError
+from graphsim.simthread import SimThread
 from graphsim.stats import ExecutorStatistics
 from graphsim.transport.futures import Future
 
@@ -129,7 +131,7 @@ class Task(Future):
         except Exception as exc:
             self.set_exception(exc)
             raise
-        if isinstance(value, CoroutineType):
+        if isinstance(value, Coroutine):
             # The work goes on as a coroutine (an async execute callback): the executor drives it,
             # and this task completes with it.
             return self._complete_after(value)
@@ -301,6 +303,7 @@ def spin_timeout_ns(timeout_sec: float | None) -> int | None:
     return seconds_to_ns(timeout_sec, what="timeout_sec")
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)
 class Executor:
     """Runs the callbacks of its nodes in simulated time.
 
@@ -387,7 +390,7 @@ class Executor:
                     **kwargs: Any) -> Task:
         """Run callback(*args, **kwargs) (or a coroutine) at the start of the next wait cycle."""
         entity_id = f"task:{self._kernel.next_id('task')}"
-        if isinstance(callback, CoroutineType):
+        if isinstance(callback, Coroutine):
             task: Task = CoroutineTask(self, entity_id, callback, NO_GROUP, None)
             task._ready = True  # type: ignore[attr-defined]
             return self._add_task(task)
@@ -450,7 +453,8 @@ class Executor:
             self._wake_event = None  # the next thread to go idle waits on a new one
             ev.succeed()
 
-    wake = notify
+    def wake(self) -> None:  # what a node calls when one of its entities became ready
+        self.notify()
 
     def notify_last(self) -> None:
         """notify(), called as the very last thing an event does (a timer coming due).
@@ -650,7 +654,8 @@ class Executor:
             self._caller("spin_until_future_complete")
             self._spin_once(left, done)
 
-    spin_once_until_future_complete = spin_until_future_complete
+    def spin_once_until_future_complete(self, future: Future, timeout_sec: float | None = None) -> None:
+        self.spin_until_future_complete(future, timeout_sec)
 
     def _next_ready(self, timeout_ns: int | None = None,
                     until: Callable[[], bool] | None = None) -> Dispatchable | None:
@@ -727,7 +732,7 @@ class Executor:
         group = entity.callback_group
         try:
             result = job[0](*job[1])
-            if result is not None and isinstance(result, CoroutineType):
+            if result is not None and isinstance(result, Coroutine):  # the ABC: compiled coroutines count too
                 group = NO_GROUP  # the task holds and releases the group from now on
                 self._start_async(entity, result)
         except Exception as exc:
@@ -766,7 +771,9 @@ class Executor:
         if not owner._callback_failed(entity, exc):
             if kernel.tracing:
                 CALLBACK_ERROR.emit(kernel, owner.fqn, entity.entity_id, f"{type(exc).__name__}: {exc}")
-            raise CallbackError(owner.fqn, entity.entity_id, kernel.now, exc) from exc
+            error = CallbackError(owner.fqn, entity.entity_id, kernel.now, exc)
+            error.__cause__ = exc  # `raise error from exc`, spelled out: compiled, raise-from drops it here
+            raise error
         self.notify()
 
     def statistics(self) -> ExecutorStatistics:
@@ -779,14 +786,20 @@ class Executor:
         )
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)
 class SingleThreadedExecutor(Executor):
+    """One thread runs every callback (C1's order)."""
+
     __slots__ = ()
 
     def __init__(self, world: Any, *, name: str | None = None, dispatch: DispatchPolicy | None = None) -> None:
         super().__init__(world, num_threads=1, name=name, dispatch=dispatch)
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)
 class MultiThreadedExecutor(Executor):
+    """num_threads threads take callbacks (DEFAULT_NUM_THREADS unless given), within their groups (C4)."""
+
     __slots__ = ()
 
     def __init__(self, world: Any, num_threads: int | None = None, *, name: str | None = None,

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-import weakref
 from typing import Any
 
+from mypy_extensions import mypyc_attr
 
+
+@mypyc_attr(allow_interpreted_subclasses=True)
 class CallbackGroup:
     """Base of the two group kinds; counts callbacks of the group now running, knows its entities."""
 
@@ -21,10 +23,17 @@ class CallbackGroup:
 
     def __init__(self) -> None:
         self.running = 0
-        self._entities: weakref.WeakSet[Any] = weakref.WeakSet()  # a destroyed entity drops out by itself
+        # Its entities, until each is destroyed (rclpy's groups hold them weakly; graphsim's node forgets a
+        # destroyed one here, so a program that makes and destroys entities in a loop stays bounded). Only
+        # ever asked for membership, never iterated.
+        self._entities: set[Any] = set()
 
     def add_entity(self, entity: Any) -> None:
         self._entities.add(entity)
+
+    def remove_entity(self, entity: Any) -> None:
+        """graphsim's: a destroyed entity leaves its group (its node's destroy_* calls this)."""
+        self._entities.discard(entity)
 
     def has_entity(self, entity: Any) -> bool:
         return entity in self._entities
@@ -43,6 +52,7 @@ class CallbackGroup:
         self.running -= 1
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)
 class MutuallyExclusiveCallbackGroup(CallbackGroup):
     """At most one callback of the group runs at a time (every node's default group)."""
 
@@ -52,6 +62,7 @@ class MutuallyExclusiveCallbackGroup(CallbackGroup):
         return self.running == 0
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)
 class ReentrantCallbackGroup(CallbackGroup):
     """No limit: callbacks, even of the same entity, may overlap."""
 

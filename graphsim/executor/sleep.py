@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from graphsim.kernel import KernelError, current_thread, seconds_to_ns
+from graphsim.kernel import current_thread, seconds_to_ns
+from graphsim.kernel_errors import KernelError
 
 
 def sleep(seconds: float) -> None:

@@ -21,7 +21,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from graphsim.errors import MessageFieldError
-from graphsim.kernel import InvalidArgumentTypeError, NotFoundError
+from graphsim.kernel_errors import InvalidArgumentTypeError, NotFoundError
 
 _INT_RANGES = {
     "int8": (-(2**7), 2**7 - 1),

@@ -16,7 +16,7 @@ import json
 from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
-from graphsim.kernel import GraphsimError, InvalidArgumentError
+from graphsim.kernel_errors import GraphsimError, InvalidArgumentError
 from graphsim.names import INFRASTRUCTURE_TOPICS
 from graphsim.transport.actions import ActionServer
 

@@ -16,7 +16,7 @@ from typing import Any
 
 from graphsim.executor.executor import MultiThreadedExecutor
 from graphsim.executor.groups import ReentrantCallbackGroup
-from graphsim.kernel import InvalidArgumentError
+from graphsim.kernel_errors import InvalidArgumentError
 from graphsim.msgs.std_msgs import Int64
 from graphsim.observe.trace import Recorder
 from graphsim.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy

@@ -22,7 +22,8 @@ from hypothesis import strategies as st
 
 from graphsim.executor.costs import Exponential, Uniform
 from graphsim.faults import Fault
-from graphsim.kernel import MAX_SECONDS, InvalidArgumentError
+from graphsim.kernel import MAX_SECONDS
+from graphsim.kernel_errors import InvalidArgumentError
 from graphsim.msgs import Message, lookup_type
 from graphsim.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from graphsim.testing.specs import graph_specs

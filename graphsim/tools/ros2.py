@@ -233,7 +233,7 @@ def topic_echo(events: Any, topic: str, once: bool = False, field: str | None = 
     """ros2 topic echo: each message as YAML, then '---'; `field` picks one (a.b.c)."""
     import yaml
 
-    from graphsim.kernel import NotFoundError
+    from graphsim.kernel_errors import NotFoundError
     from graphsim.msgs import lookup_type
 
     found = _published(events, topic)
@@ -261,7 +261,7 @@ def _in_field_order(value: Any, cls: Any) -> Any:
     """A traced message (keys sorted, as trace lines are) back in its type's field order."""
     if not isinstance(value, dict) or cls is None or not hasattr(cls, "_fields_and_field_types"):
         return value
-    from graphsim.kernel import NotFoundError
+    from graphsim.kernel_errors import NotFoundError
     from graphsim.msgs import lookup_type
 
     out = {}

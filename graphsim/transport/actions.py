@@ -20,7 +20,8 @@ from typing import Any, Protocol
 
 from graphsim import eventkinds as kinds
 from graphsim.errors import GraphsimError
-from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, Kernel, current_thread
+from graphsim.kernel import Kernel, current_thread
+from graphsim.kernel_errors import InvalidArgumentError, InvalidArgumentTypeError
 from graphsim.msgs import ActionType, Message
 from graphsim.msgs import action_msgs as am
 from graphsim.msgs.action_msgs import CancelGoal, GoalInfo, GoalStatus, GoalStatusArray

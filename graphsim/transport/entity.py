@@ -5,11 +5,14 @@ from __future__ import annotations
 
 from typing import Any, ClassVar
 
+from mypy_extensions import mypyc_attr
 
+
+@mypyc_attr(allow_interpreted_subclasses=True)
 class NodeEntity:
     """destroy() asks the owning node's destroy_* (so the node forgets it, as rclpy's does)."""
 
-    __slots__ = ("__weakref__",)  # callback groups know their entities weakly
+    __slots__ = ()  # the pure build's: its subclasses' slots stay the only storage (see setup.py)
     _destroy_with: ClassVar[str]  # the node's method that destroys one of these
     owner: Any
 

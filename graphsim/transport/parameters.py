@@ -16,7 +16,7 @@ from enum import IntEnum
 from typing import Any
 
 from graphsim.errors import GraphsimError
-from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError
+from graphsim.kernel_errors import InvalidArgumentError, InvalidArgumentTypeError
 from graphsim.msgs import Message
 from graphsim.msgs.rcl_interfaces import (
     ListParametersResult,

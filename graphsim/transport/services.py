@@ -16,7 +16,8 @@ from typing import Any
 
 from graphsim import eventkinds as kinds
 from graphsim.errors import GraphsimError
-from graphsim.kernel import InvalidArgumentError, InvalidArgumentTypeError, Kernel, current_thread, seconds_to_ns
+from graphsim.kernel import Kernel, current_thread, seconds_to_ns
+from graphsim.kernel_errors import InvalidArgumentError, InvalidArgumentTypeError
 from graphsim.msgs import Message, ServiceType, type_name_of
 from graphsim.qos import QoSProfile
 from graphsim.stats import ClientStatistics, LatencySketch, ServiceStatistics, merge_counts

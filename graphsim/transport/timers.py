@@ -12,6 +12,8 @@ import inspect
 from collections.abc import Callable
 from typing import Any
 
+from mypy_extensions import mypyc_attr
+
 from graphsim.errors import DestroyedEntityError
 from graphsim.kernel import Kernel, Wakeup
 from graphsim.stats import TimerStatistics
@@ -48,6 +50,7 @@ def _wants_info(callback: Callable[..., Any]) -> bool:
     return any(p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) and p.default is p.empty for p in parameters)
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)
 class Timer(NodeEntity):
     _destroy_with = "destroy_timer"
     __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_info", "_kernel", "_next", "_period", "busy_ns",

@@ -20,9 +20,12 @@ from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any, Protocol
 
+from mypy_extensions import mypyc_attr
+
 from graphsim import eventkinds as kinds
 from graphsim.errors import DestroyedEntityError, GraphsimError, PublishError
-from graphsim.kernel import InvalidArgumentTypeError, Kernel, Signal, current_thread, flat_fields
+from graphsim.kernel import Kernel, Signal, current_thread, flat_fields
+from graphsim.kernel_errors import InvalidArgumentTypeError
 from graphsim.msgs import to_plain, type_name_of
 from graphsim.qos import (
     DurabilityPolicy,
@@ -232,6 +235,8 @@ RETIRED_PER_TOPIC = 100  # destroyed endpoints a topic keeps whole; older ones a
 
 
 class Topic:
+    """One topic name: its endpoints, and what its destroyed ones (retired) leave in its counts."""
+
     __slots__ = ("_folded", "_folded_dropped", "name", "publishers", "retired", "subscriptions", "type_name")
 
     def __init__(self, name: str, type_name: str) -> None:
@@ -568,6 +573,7 @@ class EntityHandle:
         return getattr(self._entity, name)
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)
 class Publisher(NodeEntity):
     """A topic's writer: publish(), its writer history, its matched readers."""
 
@@ -871,6 +877,7 @@ class Publisher(NodeEntity):
         )
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)
 class Subscription(NodeEntity):
     """A topic's reader: its reader history, taken by the executor one sample at a time."""
 
