@@ -162,3 +162,13 @@ def test_timed_runs_with_the_collector_off_and_restores_it():
     seen = []
     wall = bench.timed(lambda: seen.append(gc.isenabled()))
     assert seen == [False] and gc.isenabled() and wall >= 0
+
+
+def test_the_bench_names_the_build_it_measures():
+    import graphsim.kernel
+    from graphsim.tools.bench import build
+
+    compiled = not graphsim.kernel.__file__.endswith(".py")
+    name = build()
+    assert name.startswith("compiled with mypyc (") if compiled else name == "pure Python"
+    assert ("kernel" in name) == compiled

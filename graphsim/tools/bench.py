@@ -601,12 +601,25 @@ def _child_json(code: str) -> dict[str, Any]:
 
 
 # -- the whole bench -------------------------------------------------------------------------------
+def build() -> str:
+    """Which build runs: "pure Python" (the reference), or the modules compiled with mypyc (see setup.py)."""
+    import importlib
+    import importlib.machinery
+
+    importlib.import_module("graphsim.world")  # and with it every module of the hot path
+    native = tuple(importlib.machinery.EXTENSION_SUFFIXES)
+    compiled = sorted(name.removeprefix("graphsim.") for name, module in list(sys.modules.items())
+                      if name.startswith("graphsim.") and str(getattr(module, "__file__", "")).endswith(native))
+    return f"compiled with mypyc ({', '.join(compiled)})" if compiled else "pure Python"
+
+
 def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Every section; `quick` shrinks the workloads (a smoke test, not numbers to quote)."""
     say = progress or (lambda _: None)
     report: dict[str, Any] = {
         "graphsim": __version__, "python": platform.python_version(), "simpy": simpy.__version__,
         "machine": f"{platform.machine()}, {os.cpu_count()} cores", "quick": quick, "targets": TARGETS,
+        "build": build(),
     }
     say("pipeline: graphsim against the SimPy baseline")
     pipeline = bench_pipeline(3 if quick else 7, PipelineSpec(until_s=10.0) if quick else PipelineSpec())
@@ -654,7 +667,7 @@ def format_report(r: dict[str, Any]) -> str:
 
     lines = [
         f"graphsim {r['graphsim']} bench{' (quick)' if r['quick'] else ''}: Python {r['python']}, "
-        f"simpy {r['simpy']}, {r['machine']}",
+        f"simpy {r['simpy']}, {r['machine']}; {r.get('build', 'pure Python')}",
         "",
         f"pipeline ({p['spec']['rate_hz']:g} Hz -> {p['spec']['subscribers']} subscribers, depth "
         f"{p['spec']['depth']}, {p['spec']['cost_s'] * 1000:g} ms callbacks, {p['spec']['until_s']:g} s; "
