@@ -2,9 +2,9 @@
 
 `pip install .` (or `-e .`) installs pure Python, the reference build: no compiler needed. With
 GRAPHSIM_COMPILE=1, mypyc compiles the hot path (publish -> deliver -> callback) to C extension modules;
-the build then needs mypy and a C compiler, so install mypy first and pass --no-build-isolation:
+the build then needs a C compiler, mypy, and what mypy follows imports into, in the build environment:
 
-    pip install mypy && GRAPHSIM_COMPILE=1 pip install --no-build-isolation .
+    pip install mypy numpy greenlet wheel "setuptools>=68" && GRAPHSIM_COMPILE=1 pip install --no-build-isolation .
 
 or, in a checkout, `GRAPHSIM_COMPILE=1 python setup.py build_ext --inplace` (the .so files beside the
 sources take precedence; delete them to go back to pure Python). Both builds run the same tests and give
