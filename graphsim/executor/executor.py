@@ -453,7 +453,7 @@ class Executor:
             self._wake_event = None  # the next thread to go idle waits on a new one
             ev.succeed()
 
-    def wake(self) -> None:  # what a node calls when one of its entities became ready
+    def wake(self) -> None:  # rclpy's Executor.wake(): let idle workers look again
         self.notify()
 
     def notify_last(self) -> None:
