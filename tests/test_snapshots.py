@@ -45,6 +45,73 @@ def test_each_subscriber_gets_its_own_object():
     assert b.data == -1 and original.data == 7  # b saw 7 (then set -1 itself); the publisher's object untouched
 
 
+def _count_copies(monkeypatch, msg_type) -> list[int]:
+    copies = [0]
+    original = msg_type._copy
+
+    def counted(self):
+        copies[0] += 1
+        return original(self)
+
+    monkeypatch.setattr(msg_type, "_copy", counted)
+    return copies
+
+
+def test_n_readers_cost_n_copies(monkeypatch):
+    # The publish-time snapshot is handed to its last taker (nobody else can reach it then); every
+    # earlier taker copies it. Three readers: the snapshot and two more copies, not four.
+    copies = _count_copies(monkeypatch, Int32)
+    world = World()
+    pub = world.create_node("talker").create_publisher(Int32, "n", 10)
+    got: list[Int32] = []
+    for i, cost in enumerate((0.0, 0.01, 0.02)):
+        world.create_node(f"r{i}").create_subscription(Int32, "n", got.append, 10, cost=cost)
+    original = Int32(data=7)
+    world.call_at(0.0, lambda: pub.publish(original))
+    world.run(until=0.1)
+    assert copies[0] == 3
+    assert [m.data for m in got] == [7, 7, 7]
+    assert len({id(m) for m in [*got, original]}) == 4
+
+
+def test_a_reader_that_dropped_a_sample_still_counts_as_its_holder(monkeypatch):  # ROS2-BEHAVIOUR A1
+    # Three samples in one instant: reader "full" (depth 1) keeps only the newest, so samples 1 and 2
+    # are pushed out of it. A drop does not release the snapshot (the safe side): "all" copies them.
+    copies = _count_copies(monkeypatch, Int32)
+    world = World()
+    pub = world.create_node("talker").create_publisher(Int32, "n", 10)
+    full: list[int] = []
+    everything: list[Int32] = []
+    world.create_node("full").create_subscription(Int32, "n", lambda m: full.append(m.data), 1, cost=0.05)
+    world.create_node("all").create_subscription(Int32, "n", everything.append, 10, cost=0.02)
+    msg = Int32()
+
+    def burst() -> None:
+        for n in (1, 2, 3):
+            msg.data = n
+            pub.publish(msg)
+
+    world.call_at(0.0, burst)
+    world.run(until=0.5)
+    assert full == [3] and [m.data for m in everything] == [1, 2, 3]
+    # 3 snapshots; "all" copies samples 1 and 2; "full" takes sample 3 first (a copy), "all" gets its snapshot
+    assert copies[0] == 6
+
+
+def test_a_late_joiners_history_is_copied_for_every_taker(monkeypatch):  # ROS2-BEHAVIOUR A5
+    copies = _count_copies(monkeypatch, String)
+    world = World()
+    qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    pub = world.create_node("map").create_publisher(String, "map", qos)
+    got: list[String] = []
+    world.create_node("early").create_subscription(String, "map", got.append, qos)
+    world.call_at(0.0, lambda: pub.publish(String(data="v1")))
+    world.call_at(0.5, lambda: world.create_node("late").create_subscription(String, "map", got.append, qos))
+    world.run(until=1.0)
+    assert [m.data for m in got] == ["v1", "v1"] and got[0] is not got[1]
+    assert copies[0] == 3  # the writer history keeps the snapshot: each of the two takers copies it
+
+
 def test_nested_sequences_are_copied_deeply():
     world = World()
     pub = world.create_node("p").create_publisher(Fibonacci.Result, "r", 10)

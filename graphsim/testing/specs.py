@@ -24,6 +24,7 @@ from graphsim.world import World
 
 Spec = dict[str, Any]
 _STRIDE = 1_000_000  # a sample carries pub_gid * _STRIDE + its number, so receivers can name it
+_SHARED = -1  # in what a subscription saw, (_SHARED, j): its message object was one subscription j had taken
 _REL = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
 _DUR = {"volatile": DurabilityPolicy.VOLATILE, "transient_local": DurabilityPolicy.TRANSIENT_LOCAL}
 
@@ -106,6 +107,9 @@ def build(spec: Spec) -> tuple[World, Recorder, dict[int, list[tuple[int, int]]]
 
         world.call_at(p["start"], start)
     seen: dict[int, list[tuple[int, int]]] = {}
+    # Who received each message object (kept alive, so an id is never reused within a run): no two takes
+    # may get the same object, or one subscriber's change would reach another.
+    receivers: dict[int, tuple[int, Any]] = {}
     for j, s in enumerate(spec["subscriptions"]):
         node_i = s["node"]
         hist = HistoryPolicy.KEEP_LAST if s["history"] == "keep_last" else HistoryPolicy.KEEP_ALL
@@ -113,7 +117,10 @@ def build(spec: Spec) -> tuple[World, Recorder, dict[int, list[tuple[int, int]]]
                          durability=_DUR[s["durability"]])
         got = seen.setdefault(j, [])
 
-        def take(m: Any, got: list[Any] = got) -> None:
+        def take(m: Any, got: list[Any] = got, j: int = j) -> None:
+            if id(m) in receivers:
+                got.append((_SHARED, receivers[id(m)][0]))
+            receivers[id(m)] = (j, m)
             got.append(divmod(m.data, _STRIDE))
             m.data = -2  # a subscriber may change what it received: no other subscriber may see it
 
@@ -143,6 +150,9 @@ def violations(world: World, seen: dict[int, list[tuple[int, int]]], rec: Record
     for j, got in seen.items():
         last: dict[int, int] = {}
         for gid, n in got:
+            if gid == _SHARED:
+                out.append(f"snapshot: subscription {j} took the very message object subscription {n} had taken")
+                break
             if not 1 <= n <= published.get(gid, 0):
                 out.append(f"snapshot: subscription {j} took {gid * _STRIDE + n}, which no publish sent (a message "
                            "changed after publish, or by another subscriber, reached it)")

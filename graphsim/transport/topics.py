@@ -1,16 +1,22 @@
 """Layer 3: topics: publishers (writer histories), subscriptions (reader histories),
 connections between them, QoS matching, durability, deadline and lifespan.
 
-A sample travels as one tuple `(t_pub, expires_at, pub_gid, n, msg, shared)`;
+A sample travels as one list `[t_pub, expires_at, pub_gid, n, msg, holders]`;
 with an ideal link it is put into every matched reader history inside
 publish(), so the hot path allocates no event and no process per message.
 
 What a subscriber receives is what was published: publish() keeps a snapshot
 (msg._copy(), generated per type), never the caller's object, as rclpy
-serializes at publish. A snapshot that only one reader can ever take is handed
-to it as is; one that several may take (`shared`: a fan-out, or a writer
-history kept for late joiners) is copied again for each taker, so no two
-subscribers hold the same object.
+serializes at publish. `holders` counts the readers that may still take that
+snapshot: one per connection it was sent on, less one per taker. A taker that
+leaves others holding it gets a copy of its own; the last one is handed the
+snapshot itself, which nobody else can reach any more. So no two subscribers
+hold the same object, and N readers that all take it cost N copies, not N + 1.
+(A reader that drops the sample still counts as a holder: every later taker
+copies, which is safe; releasing on drops bought nothing measurable, since
+drops mostly come after the takes.) A snapshot kept in a writer history for
+late joiners, or a graphsim-built message shared as is, has no count (None):
+every taker copies it.
 """
 
 from __future__ import annotations
@@ -56,7 +62,8 @@ from graphsim.transport.events import (
 )
 from graphsim.transport.link import IDEAL, Link, LinkRule, LinkState, Pipe
 
-Entry = tuple[int, int, int, int, Any, bool]  # (t_pub, expires_at or 0, pub_gid, n, snapshot, shared)
+# [t_pub, expires_at or 0, pub_gid, n, snapshot, holders: how many readers may still take it, or None]
+Entry = list[Any]
 CostFn = Callable[[Any], int]
 
 
@@ -679,11 +686,13 @@ class Publisher(NodeEntity):
         conns = self._connections
         writer = self._writer
         # The snapshot (see the module's docstring); nobody to receive it: no copy needed.
-        if self._snapshot:
-            entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n,
-                     msg._copy() if conns or writer is not None else msg, len(conns) > 1 or writer is not None)
-        else:  # graphsim's own message, never changed after: shared by readers, copied for any user's
-            entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg, True)
+        if not self._snapshot:  # graphsim's own message, never changed after: shared by readers, copied for any user's
+            entry = [now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg, None]
+        elif writer is not None:  # kept for late joiners too: every taker copies
+            entry = [now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg._copy(), None]
+        else:
+            entry = [now, now + self._lifespan if self._lifespan else 0, self.gid, n,
+                     msg._copy() if conns else msg, len(conns)]
         if k.tracing:
             if k.trace_messages:
                 kinds.PUBLISH_MESSAGE.emit(k, self.owner.fqn, self.entity_id, self.gid, n, msg.serialized_size(),
@@ -724,7 +733,7 @@ class Publisher(NodeEntity):
         now = k.now
         self.published += 1
         n = self.published
-        entry = (now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg._copy(), False)
+        entry = [now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg._copy(), 1]
         if k.tracing:
             kinds.PUBLISH_TO.emit(k, self.owner.fqn, self.entity_id, self.gid, n, sub_gid)
         for conn in self._connections:
@@ -1069,8 +1078,16 @@ class Subscription(NodeEntity):
                 self.latencies.fold()
             if k.tracing:
                 k.sink([now, kinds.TAKE, self.owner.fqn, self.entity_id, entry[2], entry[3]])
-            # Each taker of a shared snapshot gets its own copy (graphsim's own read-only readers need none).
-            msg = entry[4]._copy() if entry[5] and self._copies else entry[4]
+            # Its own copy, unless it is the snapshot's last holder (see the module's docstring). graphsim's
+            # own read-only readers copy nothing and stay holders, so a user's reader never gets theirs.
+            msg = entry[4]
+            if self._copies:
+                holders = entry[5]
+                if holders is None:
+                    msg = msg._copy()
+                elif holders > 1:
+                    entry[5] = holders - 1
+                    msg = msg._copy()
             cost = self._cost
             return self.callback, (msg,), cost if cost.__class__ is int else cost(msg)  # type: ignore[operator]
         return None
