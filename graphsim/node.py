@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 from graphsim import eventkinds as kinds
 from graphsim.errors import DestroyedEntityError, GraphsimError
 from graphsim.executor.costs import CostSpec, compile_cost
-from graphsim.executor.executor import Dispatchable, Executor, WaitSet
+from graphsim.executor.executor import Executor, WaitSet
 from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
 from graphsim.kernel import seconds_to_ns
 from graphsim.kernel_errors import InvalidArgumentError, InvalidArgumentTypeError
@@ -30,6 +30,7 @@ from graphsim.qos import QoSProfile, qos_from, qos_profile_services_default
 from graphsim.stats import NodeStatistics
 from graphsim.timebase import Clock
 from graphsim.transport.discovery import GraphView, NamesAndTypes, TopicEndpointInfo
+from graphsim.transport.entity import Dispatchable
 from graphsim.transport.events import EventQueue, PublisherEventCallbacks, SubscriptionEventCallbacks
 from graphsim.transport.guards import GuardCondition, Rate
 from graphsim.transport.parameters import (

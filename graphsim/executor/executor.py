@@ -22,34 +22,20 @@ from mypy_extensions import mypyc_attr
 
 from graphsim.errors import CallbackError, GraphsimError
 from graphsim.eventkinds import CALLBACK_END, CALLBACK_ERROR, CALLBACK_START
+from graphsim.executor.groups import CallbackGroup
 from graphsim.kernel import Kernel, Signal, Wakeup, current_thread, seconds_to_ns
 from graphsim.kernel_errors import InvalidArgumentTypeError
 from graphsim.simthread import SimThread
 from graphsim.stats import ExecutorStatistics
+from graphsim.transport.entity import Dispatchable, Job
 from graphsim.transport.futures import Future
 
 # Fixed instead of the CPU count so that a run is the same on every machine (C4).
 DEFAULT_NUM_THREADS = 4
 
-Job = tuple[Callable[..., Any], tuple[Any, ...], int]
-
 # What Executor._steps yields besides a wait in ns (0: behind the work due at this instant): nothing is ready.
 IDLE = -1
 T = TypeVar("T")
-
-
-class Dispatchable(Protocol):
-    """An entity the executor can run: a timer, subscription, event queue, ..."""
-
-    owner: Any
-    entity_id: str
-    callback_group: Any
-    runs: int
-    busy_ns: int
-
-    def is_ready(self, now: int) -> bool: ...
-
-    def take(self) -> Job | None: ...
 
 
 class WaitSet(NamedTuple):
@@ -80,16 +66,16 @@ class ExecutableNode(Protocol):
     def _attach_executor(self, executor: Executor | None) -> None: ...
 
 
-class _NoGroup:
-    """Tasks belong to no callback group: they may always start (as in rclpy)."""
+class _NoGroup(CallbackGroup):
+    """Tasks belong to no callback group: they may always start (as in rclpy), and claim nothing."""
 
-    counts_only = False
+    __slots__ = ()
 
     def can_execute(self, entity: Any = None) -> bool:
         return True
 
-    def beginning_execution(self, entity: Any = None) -> None:
-        pass
+    def beginning_execution(self, entity: Any = None) -> bool:
+        return True
 
     def ending_execution(self, entity: Any = None) -> None:
         pass
@@ -98,7 +84,7 @@ class _NoGroup:
 NO_GROUP = _NoGroup()
 
 
-class Task(Future):
+class Task(Future, Dispatchable):
     """Work the executor runs at the start of its next wait cycle; a Future of its return value."""
 
     def __init__(self, owner: Any, entity_id: str, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
@@ -249,12 +235,16 @@ class RclpyWaitSetOrder:
         return tuple(order)
 
     def next_cycle(self, scan: Sequence[Dispatchable], now: int, cycle: deque[Dispatchable]) -> Dispatchable | None:
+        group: CallbackGroup
         if len(scan) == 1:  # the usual node, one entity: ready, or nothing is
             e = scan[0]
-            return e if e.is_ready(now) and e.callback_group.can_execute(e) else None
+            if not e.is_ready(now):
+                return None
+            group = e.callback_group
+            return e if group.can_execute(e) else None
         first: Dispatchable | None = None
         for e in scan:  # the ready ones whose callback group lets them start
-            if e.is_ready(now) and e.callback_group.can_execute(e):
+            if e.is_ready(now) and (group := e.callback_group).can_execute(e):
                 if first is None:
                     first = e
                 else:
@@ -717,11 +707,12 @@ class Executor:
         job = entity.take()
         if job is None:
             return None
-        group = entity.callback_group
+        group: CallbackGroup = entity.callback_group
         if group.counts_only:
             group.running += 1  # CallbackGroup.beginning_execution, without the call (hot path)
         else:
-            group.beginning_execution(entity)
+            hooks: Any = group  # a program's override may return anything: not read, so not checked
+            hooks.beginning_execution(entity)
         kernel = self._kernel
         if kernel.tracing:
             kernel.sink([kernel.now, CALLBACK_START, entity.owner.fqn, entity.entity_id])  # .emit(), inlined
@@ -729,7 +720,7 @@ class Executor:
 
     def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool) -> None:
         """Run the callback's body (its cost has elapsed), leave the group, count it."""
-        group = entity.callback_group
+        group: CallbackGroup = entity.callback_group
         try:
             result = job[0](*job[1])
             if result is not None and isinstance(result, Coroutine):  # the ABC: compiled coroutines count too
@@ -741,7 +732,8 @@ class Executor:
         if group.counts_only:
             group.running -= 1
         else:
-            group.ending_execution(entity)
+            hooks: Any = group
+            hooks.ending_execution(entity)
         kernel = self._kernel
         dt = kernel.now - t0
         entity.runs += 1

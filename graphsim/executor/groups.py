@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 from mypy_extensions import mypyc_attr
 
@@ -14,7 +14,7 @@ class CallbackGroup:
     __slots__ = ("_entities", "running")
     # True when beginning/ending_execution only count (these hooks, not overridden): the World's
     # executor then counts itself instead of calling them, twice per callback on the hot path.
-    counts_only = True
+    counts_only: ClassVar[bool] = True
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)

@@ -28,6 +28,7 @@ from graphsim.msgs.action_msgs import CancelGoal, GoalInfo, GoalStatus, GoalStat
 from graphsim.msgs.builtin_interfaces import Time as TimeMsg
 from graphsim.msgs.unique_identifier_msgs import UUID
 from graphsim.qos import QoSProfile, qos_profile_action_status_default, qos_profile_services_default
+from graphsim.transport.entity import Dispatchable, Job
 from graphsim.transport.futures import Future
 from graphsim.transport.services import Client, Envelope, Service, ServiceChannels
 from graphsim.transport.topics import EndpointOwner, Publisher, TopicGraph
@@ -104,9 +105,6 @@ def _uuid_hex(uuid: Message) -> str:
 def _stamp(ns: int) -> Message:
     sec, nsec = divmod(ns, 1_000_000_000)
     return TimeMsg(sec=sec, nanosec=nsec)
-
-
-Job = tuple[Callable[..., Any], tuple[Any, ...], int]
 
 
 class ServerGoalHandle:
@@ -215,7 +213,7 @@ class ActionOwner(EndpointOwner, Protocol):
     def _remove_waitable(self, waitable: Any) -> None: ...
 
 
-class ActionServer:
+class ActionServer(Dispatchable):
     """rclpy's ActionServer(node, action_type, action_name, execute_callback, *, ...)."""
 
     def __init__(
@@ -482,7 +480,7 @@ class ClientGoalHandle:
         return f"<ClientGoalHandle {_uuid_hex(self.goal_id)[:8]} {STATE_NAMES[self._status]}>"
 
 
-class ActionClient:
+class ActionClient(Dispatchable):
     """rclpy's ActionClient(node, action_type, action_name, *, callback_group=None, ...)."""
 
     def __init__(

@@ -1,20 +1,50 @@
 """Layer 3: what rclpy's node entities (publishers, subscriptions, timers, services, clients, guard conditions)
-share: destroy(), and `with` blocks that end with it."""
+share: destroy(), and `with` blocks that end with it; and what an executor reads of anything it runs.
+
+`Dispatchable` declares that second part once, as a class rather than a
+protocol, so that the compiled build reads those attributes directly (a
+protocol's attributes are looked up by name, about a dozen times per
+callback). It is the base of every node entity and of the waitables (event
+queues, action servers and clients) and tasks an executor runs.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, ClassVar
 
 from mypy_extensions import mypyc_attr
 
+Job = tuple[Callable[..., Any], tuple[Any, ...], int]  # (callable, its arguments, cost in ns)
+
 
 @mypyc_attr(allow_interpreted_subclasses=True)
-class NodeEntity:
+class Dispatchable:
+    """What an executor can run and reads: `owner` (the node), `entity_id`, `callback_group`, and
+    counters of its runs. One that has no work of its own (a publisher) is never ready."""
+
+    # The pure build's storage for all of them (its subclasses' slots list only their own names).
+    __slots__ = ("busy_ns", "callback_group", "entity_id", "owner", "runs")
+    owner: Any
+    entity_id: str
+    callback_group: Any  # a graphsim.executor.groups.CallbackGroup (a layer above: not imported here)
+    runs: int
+    busy_ns: int
+
+    def is_ready(self, now: int) -> bool:
+        return False
+
+    def take(self) -> Job | None:
+        """Its work now: (callable, args, cost_ns), or None when there is none."""
+        return None
+
+
+@mypyc_attr(allow_interpreted_subclasses=True)
+class NodeEntity(Dispatchable):
     """destroy() asks the owning node's destroy_* (so the node forgets it, as rclpy's does)."""
 
-    __slots__ = ()  # the pure build's: its subclasses' slots stay the only storage (see setup.py)
+    __slots__ = ()
     _destroy_with: ClassVar[str]  # the node's method that destroys one of these
-    owner: Any
 
     def destroy(self) -> None:
         getattr(self.owner, self._destroy_with)(self)

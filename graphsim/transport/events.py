@@ -14,6 +14,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
+from graphsim.transport.entity import Dispatchable, Job
+
 
 @dataclass(frozen=True)
 class QoSRequestedDeadlineMissedInfo:
@@ -134,11 +136,10 @@ class PublisherEventCallbacks:
 EVENT_KINDS = ("deadline", "incompatible_qos", "liveliness", "message_lost", "incompatible_type", "matched")
 
 
-class EventQueue:
+class EventQueue(Dispatchable):
     """The QoS event handlers of one endpoint: a waitable its executor runs (C1)."""
 
-    __slots__ = ("_handlers", "_pending", "busy_ns", "callback_group", "callbacks", "entity_id", "matched_total",
-                 "owner", "runs")
+    __slots__ = ("_handlers", "_pending", "callbacks", "matched_total")
 
     def __init__(
         self,
@@ -181,7 +182,7 @@ class EventQueue:
     def clear(self) -> None:
         self._pending.clear()
 
-    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+    def take(self) -> Job | None:
         """The oldest kind's status, taken now: its handler runs once for every occurrence since the last."""
         if not self._pending:
             return None

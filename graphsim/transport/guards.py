@@ -12,7 +12,7 @@ from typing import Any
 
 from graphsim.errors import GraphsimError, SleepInterruptedError
 from graphsim.kernel import Kernel, current_thread
-from graphsim.transport.entity import NodeEntity
+from graphsim.transport.entity import Job, NodeEntity
 
 
 class GuardCondition(NodeEntity):
@@ -35,7 +35,7 @@ class GuardCondition(NodeEntity):
     def is_ready(self, now: int) -> bool:
         return self._triggered
 
-    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+    def take(self) -> Job | None:
         if not self._triggered:
             return None
         self._triggered = False

@@ -21,7 +21,7 @@ from graphsim.kernel_errors import InvalidArgumentError, InvalidArgumentTypeErro
 from graphsim.msgs import Message, ServiceType, type_name_of
 from graphsim.qos import QoSProfile
 from graphsim.stats import ClientStatistics, LatencySketch, ServiceStatistics, merge_counts
-from graphsim.transport.entity import NodeEntity
+from graphsim.transport.entity import Job, NodeEntity
 from graphsim.transport.futures import Future
 from graphsim.transport.topics import EndpointOwner, Publisher, Subscription, TopicGraph
 
@@ -184,7 +184,7 @@ class Service(_ServiceEndpoint, NodeEntity):
     def is_ready(self, now: int) -> bool:
         return self._requests.is_ready(now)
 
-    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+    def take(self) -> Job | None:
         return self._requests.take()
 
     def _handle(self, env: Envelope) -> Any:
@@ -367,7 +367,7 @@ class Client(_ServiceEndpoint, NodeEntity):
     def is_ready(self, now: int) -> bool:
         return self._replies.is_ready(now)
 
-    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+    def take(self) -> Job | None:
         return self._replies.take()
 
     def _on_reply(self, env: Envelope) -> None:

@@ -18,7 +18,7 @@ from graphsim.errors import DestroyedEntityError
 from graphsim.kernel import Kernel, Wakeup
 from graphsim.stats import TimerStatistics
 from graphsim.timebase import ClockType, Time
-from graphsim.transport.entity import NodeEntity
+from graphsim.transport.entity import Job, NodeEntity
 
 
 class TimerInfo:
@@ -53,8 +53,8 @@ def _wants_info(callback: Callable[..., Any]) -> bool:
 @mypyc_attr(allow_interpreted_subclasses=True)
 class Timer(NodeEntity):
     _destroy_with = "destroy_timer"
-    __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_info", "_kernel", "_next", "_period", "busy_ns",
-                 "callback", "callback_group", "calls", "entity_id", "owner", "runs")
+    __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_info", "_kernel", "_next", "_period", "callback",
+                 "calls")
 
     def __init__(
         self,
@@ -135,7 +135,7 @@ class Timer(NodeEntity):
         return self
 
     # -- executor side ------------------------------------------------------------
-    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+    def take(self) -> Job | None:
         now = self._kernel.now
         if self._cancelled or now < self._next:
             return None

@@ -44,7 +44,7 @@ from graphsim.qos import (
     resolve_requested,
 )
 from graphsim.stats import LatencySketch, PublisherStatistics, SubscriptionStatistics, TopicStatistics, merge_counts
-from graphsim.transport.entity import NodeEntity
+from graphsim.transport.entity import Job, NodeEntity
 from graphsim.transport.events import (
     EVENT_KINDS,
     EventQueue,
@@ -589,9 +589,9 @@ class Publisher(NodeEntity):
     # Slots: publish() and the executor read these on every message.
     __slots__ = ("_blocked", "_connections", "_deadline", "_destroyed", "_event_callbacks", "_full", "_graph",
                  "_incompatible", "_incompatible_count", "_keep_last", "_kernel", "_lifespan", "_liveliness",
-                 "_needs_size", "_pipes", "_snapshot", "_space", "_writer", "blocked", "blocked_ns", "callback_group",
-                 "dropped", "entity_id", "events", "failed", "first_ns", "gid", "given_name", "last_ns", "msg_type",
-                 "owner", "published", "qos_profile", "sent_count", "topic_name", "type_name")
+                 "_needs_size", "_pipes", "_snapshot", "_space", "_writer", "blocked", "blocked_ns", "dropped",
+                 "events", "failed", "first_ns", "gid", "given_name", "last_ns", "msg_type", "published", "qos_profile",
+                 "sent_count", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -609,6 +609,8 @@ class Publisher(NodeEntity):
         self._graph = graph
         self._kernel = graph.kernel
         self.owner = owner
+        self.runs = 0  # nothing of its own to run (its event queue is a waitable of its own)
+        self.busy_ns = 0
         self.msg_type: type[Any] = msg_type
         self.type_name = type_name or type_name_of(msg_type)
         self.topic_name = topic_name
@@ -894,9 +896,9 @@ class Subscription(NodeEntity):
 
     __slots__ = ("_alive_writers", "_backlog", "_connections", "_copies", "_cost", "_dead_reason", "_deadline",
                  "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel",
-                 "_lat_buffer", "_limit", "_reliable", "busy_ns", "callback", "callback_group", "dropped", "entity_id",
-                 "events", "gid", "given_name", "high_water", "in_flight", "last_source_ns", "latencies", "lost_count",
-                 "msg_type", "owner", "qos_profile", "received", "runs", "sent", "taken", "topic_name", "type_name")
+                 "_lat_buffer", "_limit", "_reliable", "callback", "dropped", "events", "gid", "given_name",
+                 "high_water", "in_flight", "last_source_ns", "latencies", "lost_count", "msg_type", "qos_profile",
+                 "received", "sent", "taken", "topic_name", "type_name")
 
     def __init__(
         self,
@@ -1058,7 +1060,7 @@ class Subscription(NodeEntity):
     def is_ready(self, now: int) -> bool:
         return bool(self._history)
 
-    def take(self) -> tuple[Callable[..., Any], tuple[Any, ...], int] | None:
+    def take(self) -> Job | None:
         """Take the oldest live sample: (callback, (msg,), cost_ns), or None."""
         hist = self._history
         k = self._kernel
