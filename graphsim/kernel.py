@@ -20,7 +20,6 @@ before the kernel's, and its clock follows the kernel's.
 
 from __future__ import annotations
 
-import itertools
 import math
 import random
 from collections import deque
@@ -128,7 +127,21 @@ class Signal:
             raise KernelError("a Signal happens once and this one already has; make a new one with kernel.signal()")
         self.triggered = True
         kernel = self._kernel
-        kernel.soon.append((next(kernel.eid), self))
+        eid = kernel.eid
+        kernel.eid = eid + 1
+        kernel.soon.append((eid, self))
+
+
+class Running:
+    """The callback a simulated thread is running now: its executor and entity (None between callbacks),
+    read by client.call() to detect a deadlock (E4). A native object of its own (SimThread, a greenlet,
+    stays interpreted), so the compiled executor sets them directly, twice per callback."""
+
+    __slots__ = ("entity", "executor")
+
+    def __init__(self) -> None:
+        self.executor: Any = None
+        self.entity: Any = None
 
 
 def current_thread() -> SimThread | None:
@@ -170,7 +183,7 @@ class Kernel:
         # The event loop's heap of (time, priority, id, entry) and the id counter every entry takes its id
         # from (the ids order entries due at one time and priority: first scheduled, first processed).
         self.queue: list[tuple[int, int, int, Any]] = []
-        self.eid = itertools.count()
+        self.eid = 0  # the next entry's (an int, not itertools.count: compiled, next() is a lookup by name)
         self.now = 0  # simulated ns
         self._env: simpy.Environment | None = None  # made when user code first asks for it (see env)
         self.seed = seed
@@ -238,10 +251,12 @@ class Kernel:
     def schedule(self, wakeup: Wakeup, ns: int) -> None:
         """Process `wakeup` ns from now again (its owner keeps one and waits for one thing at a time)."""
         wakeup.callbacks = wakeup.reusable
+        eid = self.eid
+        self.eid = eid + 1
         if ns > 0:  # _enqueue(), inlined: the hot path's waits (costs, a worker yielding) come here
-            heappush(self.queue, (self.now + ns, NORMAL, next(self.eid), wakeup))
+            heappush(self.queue, (self.now + ns, NORMAL, eid, wakeup))
         else:
-            self.soon.append((next(self.eid), wakeup))
+            self.soon.append((eid, wakeup))
 
     def schedule_at(self, wakeup: Wakeup, t_ns: int) -> None:
         """schedule(), at absolute time t_ns (>= now)."""
@@ -250,14 +265,18 @@ class Kernel:
 
     def _enqueue(self, t_ns: int, wakeup: Wakeup) -> None:
         """Into the heap if it is due later, into `soon` if due now (or earlier: it cannot be late)."""
+        eid = self.eid
+        self.eid = eid + 1
         if t_ns > self.now:
-            heappush(self.queue, (t_ns, NORMAL, next(self.eid), wakeup))
+            heappush(self.queue, (t_ns, NORMAL, eid, wakeup))
         else:
-            self.soon.append((next(self.eid), wakeup))
+            self.soon.append((eid, wakeup))
 
     def trigger(self, callbacks: list[Callable[[Any], Any]]) -> None:
         """Run the callbacks in the event loop after what is already due now (what Event.succeed() does)."""
-        self.soon.append((next(self.eid), Wakeup(callbacks)))
+        eid = self.eid
+        self.eid = eid + 1
+        self.soon.append((eid, Wakeup(callbacks)))
 
     def due_now(self) -> bool:
         """Is anything else due at this instant (so a worker that just finished should let it go first)?"""
@@ -288,7 +307,7 @@ class Kernel:
                               "simulation (a callback can wait with graphsim.sleep)")
         self._home = home
         self._stop = Wakeup([])
-        heappush(self.queue, (until_ns, URGENT, next(self.eid), self._stop))
+        heappush(self.queue, (until_ns, URGENT, self._new_eid(), self._stop))
         driver = self._spare.pop() if self._spare else self._new_driver()
         driver.parent = home
         driver.switch()  # back here at until_ns, at stop_soon(), or with what a callback raised
@@ -362,7 +381,7 @@ class Kernel:
             except _StopRun:
                 # Stopped from a callback (stop_soon): the entry's other callbacks run when the world resumes.
                 event.callbacks = list(it)
-                heappush(queue, (self.now, URGENT - 1, next(self.eid), event))
+                heappush(queue, (self.now, URGENT - 1, self._new_eid(), event))
                 self._park(me)
 
     def _simpy_step(self) -> bool:
@@ -392,6 +411,11 @@ class Kernel:
         if env.now < t and t > self.now:
             env.run(until=t)  # nothing of simpy's is due before t: its clock moves to the kernel's next time
         return False
+
+    def _new_eid(self) -> int:
+        eid = self.eid
+        self.eid = eid + 1
+        return eid
 
     def _shuffled(self, t: int, eid: int, event: Any) -> Any:
         """Schedule exploration: the events due at the new instant t, in a drawn order; the first of them."""
@@ -514,7 +538,7 @@ class Kernel:
             nonlocal scheduled
             if not scheduled:  # the later of the two does nothing
                 scheduled = True
-                self.soon.append((next(self.eid), first))
+                self.soon.append((self._new_eid(), first))
 
         if event.processed:
             check(None)

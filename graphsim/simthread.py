@@ -25,16 +25,17 @@ class SimThread(greenlet):  # type: ignore[misc]
     callback blocks, while another driver carries the loop on.
     """
 
-    # Slots: the executor marks the thread running a callback (executor, entity) twice per callback.
-    __slots__ = ("_paying", "_polls", "driving", "entity", "executor", "kernel", "killed", "name", "program", "view")
+    # Slots: the executor marks the callback it runs (`running`) twice per callback.
+    __slots__ = ("_paying", "_polls", "driving", "kernel", "killed", "name", "program", "running", "view")
 
     def __init__(self, kernel: Kernel, name: str, run: Callable[[], None], *, driving: bool = False) -> None:
         super().__init__(run)
         self.kernel = kernel
         self.name = name
         self.driving = driving  # a driver: carries the event loop
-        self.executor: Any = None  # the executor whose callback it is running now, if any
-        self.entity: Any = None  # the entity whose callback it is running now
+        from graphsim.kernel import Running  # (kernel imports this module)
+
+        self.running = Running()  # the executor and entity of the callback it is running now, if any
         parent = getcurrent()
         # The simulated process (a launched program) it belongs to: inherited from its creator.
         self.program: Any = parent.program if isinstance(parent, SimThread) else None
@@ -42,6 +43,16 @@ class SimThread(greenlet):  # type: ignore[misc]
         self._paying = False
         self.killed = False  # its process ended: it unwinds (GreenletExit) when next resumed
         self.view: Any = None  # the threading.Thread that programs see for it (made when first asked for)
+
+    @property
+    def executor(self) -> Any:
+        """The executor whose callback it is running now, if any."""
+        return self.running.executor
+
+    @property
+    def entity(self) -> Any:
+        """The entity whose callback it is running now, if any."""
+        return self.running.entity
 
     # A loop that polls without ever blocking would run forever at one simulated instant (and hang the
     # wall clock). After this many polls at one instant, each further poll costs this much simulated time.

@@ -23,7 +23,7 @@ from mypy_extensions import mypyc_attr
 from graphsim.errors import CallbackError, GraphsimError
 from graphsim.eventkinds import CALLBACK_END, CALLBACK_ERROR, CALLBACK_START
 from graphsim.executor.groups import CallbackGroup
-from graphsim.kernel import Kernel, Signal, Wakeup, current_thread, seconds_to_ns
+from graphsim.kernel import Kernel, Running, Signal, Wakeup, current_thread, seconds_to_ns
 from graphsim.kernel_errors import InvalidArgumentTypeError
 from graphsim.simthread import SimThread
 from graphsim.stats import ExecutorStatistics
@@ -262,18 +262,19 @@ class _Worker:
     the executor's notify().
     """
 
-    __slots__ = ("_executor", "_resume", "_steps", "_wakeup")
+    __slots__ = ("_executor", "_next_step", "_resume", "_wakeup")
 
     def __init__(self, executor: Executor) -> None:
         self._executor = executor
-        self._steps = executor._steps(raw=False)
+        # The steps' __next__, bound once (compiled, next() would look itself up by name on every call).
+        self._next_step: Callable[[], int] = executor._steps(raw=False).__next__
         self._resume = self.resume
         self._wakeup = Wakeup([self._resume])  # it waits for one thing at a time, so one Wakeup does
 
     def resume(self, _: object = None) -> None:
         """Carry the steps on until they wait: for a cost to elapse, behind work due now, or idle."""
         try:
-            ns = next(self._steps)
+            ns = self._next_step()
         except StopIteration:  # shut down
             return
         ex = self._executor
@@ -552,16 +553,16 @@ class Executor:
                 t0 = kernel.now
                 if job[2]:
                     yield job[2]  # the cost elapses first, then the body runs
-                thread = getcurrent()
-                saved_executor = thread.executor
-                saved_entity = thread.entity
-                thread.executor = self  # read by client.call() to detect a deadlock (E4)
-                thread.entity = entity
+                running: Running = getcurrent().running
+                saved_executor = running.executor
+                saved_entity = running.entity
+                running.executor = self  # read by client.call() to detect a deadlock (E4)
+                running.entity = entity
                 try:
                     self._complete(entity, job, t0, raw)
                 finally:
-                    thread.executor = saved_executor  # a driver between callbacks runs none
-                    thread.entity = saved_entity
+                    running.executor = saved_executor  # a driver between callbacks runs none
+                    running.entity = saved_entity
             # Executors are parallel processes: if others have work due at this same
             # instant, let them run before this worker's next callback (fair interleaving).
             if kernel.due_now():
@@ -573,14 +574,15 @@ class Executor:
     def _carry(self, thread: SimThread, steps: Generator[int, None, T], deadline: int | None = None) -> T:
         """Carry steps on a simulated thread (a spinning program): its waits are the thread's; their result."""
         kernel = self._kernel
+        next_step = steps.__next__
         try:
-            ns = next(steps)
+            ns = next_step()
             while True:
                 if ns == IDLE:
                     self._idle(None if deadline is None else deadline - kernel.now)
                 else:
                     kernel.wait(thread, ns)
-                ns = next(steps)
+                ns = next_step()
         except StopIteration as stop:
             result: T = stop.value
             return result

@@ -155,7 +155,7 @@ class _Pool:
                 finally:
                     self._idle -= 1
             entity, job, t0 = self._queue.popleft()
-            thread.executor, thread.entity = executor, entity  # read by client.call() (E4)
+            thread.running.executor, thread.running.entity = executor, entity  # read by client.call() (E4)
             try:
                 if job[2]:
                     kernel.wait(thread, job[2])  # the cost elapses first, then the body runs
@@ -166,7 +166,7 @@ class _Pool:
                 executor._deferred.append(exc)  # a later spin_once raises it (C5)
                 executor.notify()
             finally:
-                thread.executor = thread.entity = None
+                thread.running.executor = thread.running.entity = None
 
 
 def __getattr__(name: str) -> Any:  # rclpy.executors.Future etc. as rclpy re-exports them
