@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import cache
-from typing import Any
+from typing import Any, Final
 
 RESERVED = ("seq", "t", "kind", "node", "entity")  # every event's own keys
 
@@ -126,39 +126,39 @@ def _line_writer(name: str, fields: tuple[Any, ...]) -> Callable[[int, list[Any]
 
 # -- graphsim's event kinds -------------------------------------------------------------------------
 # Topics (ROS2-BEHAVIOUR A, B): a sample is named by its writer's gid (pub) and its number there (n).
-PUBLISH = EventKind("publish", ("pub", "n"))
-PUBLISH_MESSAGE = EventKind("publish", ("pub", "n", "size", "msg"))  # World(trace_messages=True)
-PUBLISH_TO = EventKind("publish", ("pub", "n", "to"))  # a reliable resend to one reader
-PUBLISH_BLOCKED = EventKind("publish_blocked", ("pub", "waiting_for"))
-PUBLISH_FAILED = EventKind("publish_failed", ("pub", "waited_ns", "waiting_for"))
-DELIVER = EventKind("deliver", ("pub", "n"))
-TAKE = EventKind("take", ("pub", "n"))
-DROP = EventKind("drop", ("reason", "pub", "n"))
-DROP_FOR = EventKind("drop", ("reason", "pub", "n", "sub"))  # dropped on the way to one reader
-DROP_PUSHED_OUT = EventKind("drop", ("reason", "pub", "n", "by_pub", "by_n"))  # queue_full: the drop ledger
-DROP_RESPONSE = EventKind("drop", ("reason", "request"))  # a service response nobody waits for
-MATCH = EventKind("match", ("pub", "sub"))
-INCOMPATIBLE = EventKind("incompatible", ("pub", "sub", "policy"))  # of type
-INCOMPATIBLE_QOS = EventKind("incompatible", ("pub", "sub", "policy", "reason"))
+PUBLISH: Final = EventKind("publish", ("pub", "n"))
+PUBLISH_MESSAGE: Final = EventKind("publish", ("pub", "n", "size", "msg"))  # World(trace_messages=True)
+PUBLISH_TO: Final = EventKind("publish", ("pub", "n", "to"))  # a reliable resend to one reader
+PUBLISH_BLOCKED: Final = EventKind("publish_blocked", ("pub", "waiting_for"))
+PUBLISH_FAILED: Final = EventKind("publish_failed", ("pub", "waited_ns", "waiting_for"))
+DELIVER: Final = EventKind("deliver", ("pub", "n"))
+TAKE: Final = EventKind("take", ("pub", "n"))
+DROP: Final = EventKind("drop", ("reason", "pub", "n"))
+DROP_FOR: Final = EventKind("drop", ("reason", "pub", "n", "sub"))  # dropped on the way to one reader
+DROP_PUSHED_OUT: Final = EventKind("drop", ("reason", "pub", "n", "by_pub", "by_n"))  # queue_full: the drop ledger
+DROP_RESPONSE: Final = EventKind("drop", ("reason", "request"))  # a service response nobody waits for
+MATCH: Final = EventKind("match", ("pub", "sub"))
+INCOMPATIBLE: Final = EventKind("incompatible", ("pub", "sub", "policy"))  # of type
+INCOMPATIBLE_QOS: Final = EventKind("incompatible", ("pub", "sub", "policy", "reason"))
 # Executors (C)
-CALLBACK_START = EventKind("callback_start")
-CALLBACK_END = EventKind("callback_end")
-CALLBACK_ERROR = EventKind("callback_error", ("error",))
+CALLBACK_START: Final = EventKind("callback_start")
+CALLBACK_END: Final = EventKind("callback_end")
+CALLBACK_ERROR: Final = EventKind("callback_error", ("error",))
 # Services, actions, parameters (E, F, G)
-REQUEST_TIMEOUT = EventKind("request_timeout", ("request",))
-GOAL = EventKind("goal", ("goal", "event", "from", "to"))
-PARAM = EventKind("param", ("change", "type", "value"))
+REQUEST_TIMEOUT: Final = EventKind("request_timeout", ("request",))
+GOAL: Final = EventKind("goal", ("goal", "event", "from", "to"))
+PARAM: Final = EventKind("param", ("change", "type", "value"))
 # Entities and nodes
-CREATE = EventKind("create", ("what",))
-CREATE_TIMER = EventKind("create", ("what", "period"))
-CREATE_TYPED = EventKind("create", ("what", "type"))  # services, clients, action servers and clients
-CREATE_ENDPOINT = EventKind("create", ("what", "type", "qos", "gid"))  # publishers and subscriptions
-DESTROY = EventKind("destroy")
-NODE_CRASHED = EventKind("node_crashed", ("error",))
-NODE_PAUSED = EventKind("node_paused")
-NODE_RESUMED = EventKind("node_resumed")
-PARTICIPANT_LOST = EventKind("participant_lost", ("lease_ns",))
+CREATE: Final = EventKind("create", ("what",))
+CREATE_TIMER: Final = EventKind("create", ("what", "period"))
+CREATE_TYPED: Final = EventKind("create", ("what", "type"))  # services, clients, action servers and clients
+CREATE_ENDPOINT: Final = EventKind("create", ("what", "type", "qos", "gid"))  # publishers and subscriptions
+DESTROY: Final = EventKind("destroy")
+NODE_CRASHED: Final = EventKind("node_crashed", ("error",))
+NODE_PAUSED: Final = EventKind("node_paused")
+NODE_RESUMED: Final = EventKind("node_resumed")
+PARTICIPANT_LOST: Final = EventKind("participant_lost", ("lease_ns",))
 # Logs, faults, checks
-LOG = EventKind("log", ("level", "text"))
-FAULT = EventKind("fault", ("what", "detail"))
-LIVENESS = EventKind("liveness", ("what", "held", "after_ns"))
+LOG: Final = EventKind("log", ("level", "text"))
+FAULT: Final = EventKind("fault", ("what", "detail"))
+LIVENESS: Final = EventKind("liveness", ("what", "held", "after_ns"))

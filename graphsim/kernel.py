@@ -25,7 +25,7 @@ import random
 from collections import deque
 from collections.abc import Callable
 from heapq import heappop, heappush
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Any, Final, Protocol
 
 from greenlet import GreenletExit, getcurrent
 
@@ -37,8 +37,8 @@ if TYPE_CHECKING:
     import simpy  # imported when first used (Kernel.env): the core does not need it
 
 # Priorities in the heap, as simpy's: at one time, URGENT entries come before NORMAL ones.
-URGENT = 0
-NORMAL = 1
+URGENT: Final = 0
+NORMAL: Final = 1
 
 NS_PER_S = 1_000_000_000
 
@@ -88,7 +88,15 @@ class Instrument(Protocol):
     def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None: ...
 
 
-class Wakeup:
+class Entry:
+    """An entry of the kernel's event queue: the callbacks to run when it comes up (None once processed).
+    Declared once, so the compiled loop reads them directly: a Wakeup or a Signal."""
+
+    __slots__ = ("callbacks",)
+    callbacks: list[Callable[[Any], Any]] | None
+
+
+class Wakeup(Entry):
     """An entry of the kernel's event queue: callbacks to run at a time.
 
     The hot path's waits (a callback's cost, a sleep, a timer coming due) need
@@ -96,14 +104,14 @@ class Wakeup:
     sets `callbacks` to None; its owner may schedule it again (Kernel.schedule).
     """
 
-    __slots__ = ("callbacks", "reusable")
+    __slots__ = ("reusable",)
 
     def __init__(self, callbacks: list[Callable[[Any], Any]]) -> None:
         self.callbacks: list[Callable[[Any], Any]] | None = callbacks
         self.reusable = callbacks  # what Kernel.schedule() gives it back once processed
 
 
-class Signal:
+class Signal(Entry):
     """Something simulated threads wait for that happens once (simpy.Event's succeed, on the kernel's loop).
 
     succeed() schedules it behind what is already due at this instant, as
@@ -111,7 +119,7 @@ class Signal:
     resume when the loop processes it, in the order they began to wait.
     """
 
-    __slots__ = ("_kernel", "callbacks", "triggered")
+    __slots__ = ("_kernel", "triggered")
 
     def __init__(self, kernel: Kernel) -> None:
         self._kernel = kernel
@@ -182,7 +190,7 @@ class Kernel:
         self.on_stuck: Callable[[int], None] = self._stuck
         # The event loop's heap of (time, priority, id, entry) and the id counter every entry takes its id
         # from (the ids order entries due at one time and priority: first scheduled, first processed).
-        self.queue: list[tuple[int, int, int, Any]] = []
+        self.queue: list[tuple[int, int, int, Entry]] = []
         self.eid = 0  # the next entry's (an int, not itertools.count: compiled, next() is a lookup by name)
         self.now = 0  # simulated ns
         self._env: simpy.Environment | None = None  # made when user code first asks for it (see env)
@@ -215,12 +223,12 @@ class Kernel:
         self._spare: list[SimThread] = []
         self._home: Any = None
         self._stop: Wakeup | None = None
-        self._event: Any = Wakeup([])
+        self._event: Entry = Wakeup([])
         self._callbacks: Any = _DONE
         # Wake-ups due at this very instant, in order: a queue beside the heap, as most are (a worker
         # yielding to others, an idle worker woken). Only the current instant's: time moves on only
         # once it is empty, and the heap's entries at this instant keep their place by insertion id.
-        self.soon: deque[tuple[int, Any]] = deque()
+        self.soon: deque[tuple[int, Entry]] = deque()
 
     @property
     def env(self) -> simpy.Environment:
@@ -368,6 +376,7 @@ class Kernel:
                                 self._park(me)
                                 break
                         callbacks = event.callbacks
+                        assert callbacks is not None  # what is queued has its callbacks (processing clears them)
                         event.callbacks = None
                         if len(callbacks) != 1:
                             self._callbacks = iter(callbacks)
@@ -417,7 +426,7 @@ class Kernel:
         self.eid = eid + 1
         return eid
 
-    def _shuffled(self, t: int, eid: int, event: Any) -> Any:
+    def _shuffled(self, t: int, eid: int, event: Entry) -> Entry:
         """Schedule exploration: the events due at the new instant t, in a drawn order; the first of them."""
         queue = self.queue
         ids = [eid]

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable, Coroutine, Generator, Sequence
-from typing import Any, NamedTuple, Protocol, TypeVar
+from typing import Any, Final, NamedTuple, Protocol, TypeVar
 
 from greenlet import GreenletExit, getcurrent
 from mypy_extensions import mypyc_attr
@@ -34,7 +34,7 @@ from graphsim.transport.futures import Future
 DEFAULT_NUM_THREADS = 4
 
 # What Executor._steps yields besides a wait in ns (0: behind the work due at this instant): nothing is ready.
-IDLE = -1
+IDLE: Final = -1
 T = TypeVar("T")
 
 
