@@ -340,6 +340,7 @@ class Kernel:
         queue = self.queue
         soon = self.soon
         done = _DONE
+        pop = heappop  # a local: compiled, a module global is a lookup by name
         while True:
             it = self._callbacks
             event = self._event
@@ -361,7 +362,7 @@ class Kernel:
                             if self._left < 0:
                                 self.on_stuck(self.now)
                         else:
-                            t, priority, eid, event = heappop(queue)
+                            t, priority, eid, event = pop(queue)
                             if t != self.now:
                                 self._left = self.budget  # time moves on: a new instant's budget
                                 if self.shuffle is not None and priority == NORMAL:

@@ -530,6 +530,7 @@ class Executor:
         ok = self._ok
         cycle = self._cycle
         next_cycle = self._policy.next_cycle
+        current = getcurrent  # a local: compiled, a module global is a lookup by name
         exploring = kernel.shuffle is not None
         entity = picked
         while True:
@@ -553,7 +554,7 @@ class Executor:
                 t0 = kernel.now
                 if job[2]:
                     yield job[2]  # the cost elapses first, then the body runs
-                running: Running = getcurrent().running
+                running: Running = current().running
                 saved_executor = running.executor
                 saved_entity = running.entity
                 running.executor = self  # read by client.call() to detect a deadlock (E4)
