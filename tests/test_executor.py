@@ -425,3 +425,33 @@ def test_a_dispatch_policy_that_is_not_one_is_named():
 
     with pytest.raises(TypeError, match="it lacks a str name"):
         MultiThreadedExecutor(World(), 2, dispatch=Nameless())
+
+
+def test_everything_an_executor_runs_is_a_dispatchable():
+    # One class declares what an executor reads of what it runs (so the compiled build reads it directly);
+    # a publisher is one with nothing of its own to run.
+    import itertools
+
+    from graphsim import ActionClient, ActionServer
+    from graphsim.msgs.example_interfaces import AddTwoInts, Fibonacci
+    from graphsim.qos import QoSProfile
+    from graphsim.transport.entity import Dispatchable
+    from graphsim.transport.events import SubscriptionEventCallbacks
+
+    world = World()
+    node = world.create_node("n")
+    pub = node.create_publisher(Int32, "t", 10)
+    node.create_subscription(Int32, "t", lambda m: None, QoSProfile(depth=10),
+                             event_callbacks=SubscriptionEventCallbacks(message_lost=lambda info: None))
+    node.create_timer(0.1, lambda: None)
+    node.create_service(AddTwoInts, "add", lambda req, res: res)
+    node.create_client(AddTwoInts, "add")
+    node.create_guard_condition(lambda: None)
+    ActionServer(node, Fibonacci, "fib", lambda handle: Fibonacci.Result())
+    ActionClient(node, Fibonacci, "fib")
+    entities = list(itertools.chain.from_iterable(node.wait_set()))
+    assert len(entities) >= 8 and all(isinstance(e, Dispatchable) for e in entities)
+    task = node.executor.create_task(lambda: None)
+    assert isinstance(task, Dispatchable)
+    assert isinstance(pub, Dispatchable) and not pub.is_ready(0) and pub.take() is None
+    assert pub.runs == 0 and pub.busy_ns == 0
