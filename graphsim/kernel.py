@@ -423,6 +423,7 @@ class Kernel:
         return False
 
     def _new_eid(self) -> int:
+        """The next entry id (the hot paths, schedule, _enqueue, trigger and Signal.succeed, inline it)."""
         eid = self.eid
         self.eid = eid + 1
         return eid

@@ -1,8 +1,8 @@
 """Layer 3: topics: publishers (writer histories), subscriptions (reader histories),
 connections between them, QoS matching, durability, deadline and lifespan.
 
-A sample travels as one list `[t_pub, expires_at, pub_gid, n, msg, holders]`;
-with an ideal link it is put into every matched reader history inside
+A sample travels as one list `[t_pub, expires_at, pub_gid, n, msg, holders]`
+(a list: its holder count changes in place); with an ideal link it is put into every matched reader history inside
 publish(), so the hot path allocates no event and no process per message.
 
 What a subscriber receives is what was published: publish() keeps a snapshot
