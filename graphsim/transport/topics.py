@@ -2,8 +2,9 @@
 connections between them, QoS matching, durability, deadline and lifespan.
 
 A sample travels as one list `[t_pub, expires_at, pub_gid, n, msg, holders]`
-(a list: its holder count changes in place); with an ideal link it is put into every matched reader history inside
-publish(), so the hot path allocates no event and no process per message.
+(a list: its holder count changes in place); with an ideal link it is put
+into every matched reader history inside publish(), so the hot path
+allocates no event and no process per message.
 
 What a subscriber receives is what was published: publish() keeps a snapshot
 (msg._copy(), generated per type), never the caller's object, as rclpy
