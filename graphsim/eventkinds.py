@@ -10,7 +10,12 @@ the declaration come the fast paths, generated once per kind:
   *values]`, and a test checks every record's length against its kind;
 - `kind.line(seq, flat, i)`: the canonical JSON line of the record at
   flat[i:] (compact, sorted keys: exactly json.dumps(sort_keys=True,
-  separators=(",", ":"), ensure_ascii=False)), an f-string compiled per kind.
+  separators=(",", ":"), ensure_ascii=False)), an f-string compiled per kind;
+- `kind.write(out, seq, flat, i)`: the same line, appended to `out` in pieces:
+  the text between the values is made once per node and entity, so only the
+  numbers are formatted per record. The compiled build streams with it (a
+  native loop beats the f-string); interpreted, the f-string is faster, and
+  `lines_text` picks for the build that runs.
 
 A kind may have several declarations (a drop of a queue_full sample also
 names the sample that pushed it out); `EventKind.of(name, fields)` finds the
@@ -42,7 +47,8 @@ _VALUE = "({0} if (x := r[i + {1}]).__class__ is str else str(x) if x.__class__ 
 class EventKind:
     """One kind of trace event with one layout of fields, and the encoders generated from it."""
 
-    __slots__ = ("emit", "fields", "line", "name", "size")
+    __slots__ = ("_encode", "_encode_str", "_heads", "_kept", "_plan", "_sorted", "emit", "fields", "line",
+                 "name", "plain", "size")
 
     def __init__(self, name: str, fields: tuple[Any, ...] = ()) -> None:
         clash = [f for f in fields if f in RESERVED]
@@ -56,6 +62,21 @@ class EventKind:
         # Compiled on first use (importing graphsim compiles nothing), then called directly.
         self.line: Callable[[int, list[Any], int], str] = self._first_line
         self.emit: Callable[..., None] = self._first_emit
+        # Field names that are identifiers, none twice: the fast writers; other names go through a dict.
+        keys = [*RESERVED, *fields]
+        self.plain = all(isinstance(f, str) and f.isidentifier() for f in fields) and len(set(keys)) == len(keys)
+        # The plan of write(): the keys in sorted order with where each value is (see _WHERE), and the
+        # positions of the values formatted per record (seq and t and the fields, -1 for seq).
+        self._sorted: list[tuple[str, int]] = []
+        self._plan: list[int] = []
+        if self.plain:
+            where = _WHERE | {f: 4 + j for j, f in enumerate(fields)}
+            self._sorted = [(key, where[key]) for key in sorted(keys)]
+            self._plan = [w for _, w in self._sorted if w not in (_KIND, _NODE, _ENTITY)]
+        self._heads: dict[str, dict[str, list[str]]] = {}  # node -> entity -> the text between the values
+        self._kept = 0  # how many texts _heads holds (bounded: see _MAX_HEADS)
+        self._encode: Callable[[Any], str] | None = None  # json's, loaded when the first line is written
+        self._encode_str: Callable[[str], str] | None = None
         if len(_LAYOUTS) < 4096:  # graphsim's own are a few dozen; instruments' fields bring a few more
             _LAYOUTS[(name, fields)] = self
 
@@ -66,12 +87,68 @@ class EventKind:
         return kind if kind is not None else EventKind(name, fields)
 
     def _first_line(self, seq: int, r: list[Any], i: int) -> str:
-        self.line = _line_writer(self.name, self.fields)
+        self.line = _line_writer(self)
         return self.line(seq, r, i)
 
     def _first_emit(self, kernel: Any, node: str, entity: str, *values: Any) -> None:
         self.emit = _emitter(self)
         self.emit(kernel, node, entity, *values)
+
+    def write(self, out: list[str], seq: int, r: list[Any], i: int) -> None:
+        """Append the line of the record at r[i:] to `out`, in pieces (no newline): the same text as
+        line(seq, r, i)."""
+        if not self.plain:
+            out.append(self.line(seq, r, i))
+            return
+        node = r[i + 2]
+        entity = r[i + 3]
+        texts: list[str] | None = None
+        if type(node) is str and type(entity) is str:
+            by_entity = self._heads.get(node)
+            if by_entity is not None:
+                texts = by_entity.get(entity)
+        if texts is None:
+            texts = self._texts(node, entity)
+        encode = self._encode
+        encode_str = self._encode_str
+        assert encode is not None and encode_str is not None  # _texts loaded them
+        out.append(texts[0])
+        j = 1
+        for k in self._plan:
+            x = seq if k < 0 else r[i + k]
+            if type(x) is int:
+                out.append(str(x))
+            elif type(x) is str:
+                out.append(encode_str(x))
+            else:
+                out.append(encode(x))
+            out.append(texts[j])
+            j += 1
+
+    def _texts(self, node: Any, entity: Any) -> list[str]:
+        """The constant text of this kind's lines for one node and entity: what comes before, between and
+        after the values of the plan. Kept for the next record of the pair, up to _MAX_HEADS pairs."""
+        if self._encode is None:
+            self._encode, self._encode_str = _json()
+        encode = self._encode
+        texts: list[str] = []
+        text = "{"
+        for key, w in self._sorted:
+            text += ("" if text == "{" and not texts else ",") + encode(key) + ":"
+            if w == _KIND:
+                text += encode(self.name)
+            elif w == _NODE:
+                text += encode(node)
+            elif w == _ENTITY:
+                text += encode(entity)
+            else:
+                texts.append(text)
+                text = ""
+        texts.append(text + "}")
+        if type(node) is str and type(entity) is str and self._kept < _MAX_HEADS:
+            self._kept += 1
+            self._heads.setdefault(node, {})[entity] = texts
+        return texts
 
     def pairs(self, values: list[Any] | tuple[Any, ...]) -> tuple[Any, ...]:
         """Field names and values alternating: ("pub", 3, "n", 7)."""
@@ -82,6 +159,63 @@ class EventKind:
 
 
 _LAYOUTS: dict[tuple[str, tuple[Any, ...]], EventKind] = {}
+# Where write() finds a key's value: a record position, or one of these. seq is write()'s argument; the
+# kind, node and entity are folded into the constant text.
+_SEQ: Final = -1
+_KIND: Final = -2
+_NODE: Final = 2
+_ENTITY: Final = 3
+_WHERE: Final = {"seq": _SEQ, "t": 0, "kind": _KIND, "node": _NODE, "entity": _ENTITY}
+_MAX_HEADS: Final = 16384  # (node, entity) texts kept per kind: a few per entity of a large graph
+# Compiled by mypyc (a .so, not this .py): write() in a native loop beats the f-string; interpreted, not.
+NATIVE: Final = not __file__.endswith(".py")
+
+
+def lines_text(records: list[list[Any]], seq: int) -> str:
+    """The lines of these records, numbered from seq, each ending in a newline: a streamed batch."""
+    if not NATIVE:
+        return "\n".join([r[1].line(s, r, 0) for s, r in enumerate(records, seq)]) + "\n"
+    out: list[str] = []
+    for r in records:
+        kind: EventKind = r[1]
+        kind.write(out, seq, r, 0)
+        out.append("\n")
+        seq += 1
+    return "".join(out)
+
+
+class LineBatch:
+    """Records streamed as lines: sink() keeps each record and, every `size` of them and at flush(),
+    hands their lines (numbered on from the last, see lines_text) to `write` as one text. Compiled with
+    the kernel, so the per-record step costs no interpreted call; write=None only counts."""
+
+    __slots__ = ("count", "pending", "size", "write")
+
+    def __init__(self, write: Callable[[str], None] | None, size: int = 512) -> None:
+        self.write = write
+        self.size = size
+        self.count = 0  # records flushed
+        self.pending: list[list[Any]] = []
+
+    def sink(self, record: list[Any]) -> None:
+        pending = self.pending
+        pending.append(record)
+        if len(pending) >= self.size:
+            self.flush()
+
+    def flush(self) -> None:
+        pending = self.pending
+        if not pending:
+            return
+        seq = self.count
+        self.count = seq + len(pending)
+        write = self.write
+        if write is not None:
+            write(lines_text(pending, seq))
+        pending.clear()
+
+    def __len__(self) -> int:
+        return self.count + len(self.pending)
 
 
 def _emitter(kind: EventKind) -> Callable[..., None]:
@@ -94,11 +228,10 @@ def _emitter(kind: EventKind) -> Callable[..., None]:
     return emit
 
 
-def _line_writer(name: str, fields: tuple[Any, ...]) -> Callable[[int, list[Any], int], str]:
+def _line_writer(kind: EventKind) -> Callable[[int, list[Any], int], str]:
     encode, encode_str = _json()
-    keys = [*RESERVED, *fields]
-    plain = all(isinstance(f, str) and f.isidentifier() for f in fields) and len(set(keys)) == len(keys)
-    if not plain:
+    name, fields = kind.name, kind.fields
+    if not kind.plain:
         def slow(seq: int, r: list[Any], i: int) -> str:  # names that are not identifiers: the dict does it
             obj: dict[str, Any] = {"seq": seq, "t": r[i], "kind": name, "node": r[i + 2], "entity": r[i + 3]}
             for j, f in enumerate(fields):
@@ -106,16 +239,9 @@ def _line_writer(name: str, fields: tuple[Any, ...]) -> Callable[[int, list[Any]
             return encode(obj)
 
         return slow
-    # Where each key's value is: seq is the argument, the kind a constant, the rest r[i + k].
-    where = {"seq": None, "t": 0, "kind": None, "node": 2, "entity": 3} | {f: 4 + j for j, f in enumerate(fields)}
     parts = []
-    for key in sorted(keys):
-        if key == "seq":
-            expr = "str(seq)"
-        elif key == "kind":
-            expr = "KIND"
-        else:
-            expr = _VALUE.format("E(x)", where[key])
+    for key, where in kind._sorted:  # seq is the argument, the kind a constant, the rest r[i + where]
+        expr = "str(seq)" if where == _SEQ else "KIND" if where == _KIND else _VALUE.format("E(x)", where)
         parts.append(encode(key) + ":{" + expr + "}")  # identifiers: nothing to escape
     source = "def line(seq, r, i):\n    return f'{{" + ",".join(parts) + "}}'\n"
     namespace: dict[str, Any] = {"E": encode_str, "J": encode, "KIND": encode(name)}

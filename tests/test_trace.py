@@ -8,6 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from graphsim import GraphsimError, World
+from graphsim.eventkinds import EventKind, lines_text
 from graphsim.kernel import Kernel
 from graphsim.msgs.std_msgs import Int32
 from graphsim.observe.trace import Recorder, canonical_line, digest_of_events, read_jsonl
@@ -167,6 +168,15 @@ def test_canonical_line_is_compact_sorted_json(seq, t, kind, node, entity, field
     expected = {"seq": seq, "t": t, "kind": kind, "node": node, "entity": entity, **fields}
     line = canonical_line(seq, (t, kind, node, entity, flat))
     assert line == json.dumps(expected, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    # The pieces write() appends (what the compiled build streams) are that line too, and again from the
+    # texts it keeps for the node and entity.
+    layout = EventKind.of(kind, tuple(fields))
+    record = [t, layout, node, entity, *fields.values()]
+    for _ in range(2):
+        out: list[str] = []
+        layout.write(out, seq, ["before", *record], 1)
+        assert "".join(out) == line
+    assert lines_text([record, record], seq) == f"{line}\n{canonical_line(seq + 1, (t, kind, node, entity, flat))}\n"
 
 
 def test_a_reserved_field_name_is_refused():

@@ -29,7 +29,7 @@ from typing import IO, Any
 
 from graphsim._version import __version__
 from graphsim.errors import GraphsimError
-from graphsim.eventkinds import EventKind
+from graphsim.eventkinds import EventKind, LineBatch
 
 # 3: parameter events, the drop ledger's by_pub/by_n, and (World(trace_messages=True)) each publish's message
 # and CDR size; traces of format 1 and 2 read the same, without them.
@@ -53,17 +53,14 @@ def canonical_line(seq: int, event: Event) -> str:
     return layout.line(seq, [t, layout, node, entity, *fields[1::2]], 0)
 
 
-_BATCH = 512  # streamed lines per write
-
-
 class Recorder:
     """An Instrument that keeps every event and can stream it.
 
     Kept events live in one flat list, record after record (see Record): no
     object per event, so a trace of millions of events is compact and the
     garbage collector has nothing to look at. With `stream`, each event is
-    written as a line when it happens and the digest is computed on the way;
-    with keep=False nothing stays in memory.
+    written as a line when it happens (in batches, see LineBatch) and the
+    digest is computed on the way; with keep=False nothing stays in memory.
     """
 
     def __init__(self, *, keep: bool = True, stream: IO[str] | None = None,
@@ -73,14 +70,14 @@ class Recorder:
         self._flat: list[Any] = []
         self._stream = stream
         self._hash = hashlib.sha256() if stream is not None else None
-        self._count = 0
         self._finished = False
         if stream is not None and header is not None:
             stream.write(json.dumps(make_header(**header), sort_keys=True) + "\n")
-        self._pending: list[Record] = []  # streamed records not yet written (see flush)
+        # Streamed (or, keep=False without a stream, only counted) records not yet written: see flush.
+        self._batch = LineBatch(self._write if stream is not None else None)
         # What the kernel hands each Record to (see graphsim.kernel.Instrument).
         self.sink: Callable[[Record], None] = (self._flat.extend if stream is None and keep
-                                               else self._take if keep else self._stream_only)
+                                               else self._take if keep else self._batch.sink)
 
     def record(self, t: int, kind: str, node: str, entity: str, fields: dict[str, Any] | None) -> None:
         layout = EventKind.of(kind, tuple(fields) if fields else ())
@@ -88,31 +85,20 @@ class Recorder:
 
     def _take(self, record: Record) -> None:
         self._flat.extend(record)
-        self._stream_only(record)
+        self._batch.sink(record)
 
-    def _stream_only(self, record: Record) -> None:
-        pending = self._pending
-        pending.append(record)
-        if len(pending) >= _BATCH:
-            self.flush()
+    def _write(self, text: str) -> None:
+        self._stream.write(text)  # type: ignore[union-attr]
+        self._hash.update(text.encode())  # type: ignore[union-attr]
 
     def flush(self) -> None:
         """Write the streamed events not yet written: they go out in batches (their lines made in one go,
         one write and one hash update per batch); every World.run(), digest() and finish() ends with one."""
-        pending = self._pending
-        if not pending:
-            return
-        seq = self._count
-        self._count = seq + len(pending)
-        if self._stream is not None:
-            text = "\n".join([r[1].line(s, r, 0) for s, r in enumerate(pending, seq)]) + "\n"
-            self._stream.write(text)
-            self._hash.update(text.encode())  # type: ignore[union-attr]
-        pending.clear()
+        self._batch.flush()
 
     def __len__(self) -> int:
         if self._stream is not None or not self._keep:
-            return self._count + len(self._pending)
+            return len(self._batch)
         return sum(1 for _ in self._starts())
 
     def _starts(self) -> Iterator[int]:
@@ -160,7 +146,7 @@ class Recorder:
         if self._stream is not None and not self._finished:
             self.flush()
             self._finished = True
-            self._stream.write(json.dumps(end_line(self._count, self.digest()), sort_keys=True) + "\n")
+            self._stream.write(json.dumps(end_line(self._batch.count, self.digest()), sort_keys=True) + "\n")
 
     def write_jsonl(self, path: str | Path, header: dict[str, Any], *, protect: Iterable[str | Path] = ()) -> None:
         """The whole trace to `path`, atomically (see write_trace_file); never over a file in `protect`."""
