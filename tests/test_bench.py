@@ -128,12 +128,34 @@ def test_humanoid_graph_has_seven_nodes_and_runs():
     assert topics["/plan"].published == 9 and topics["/cmd_vel"].published == 199
 
 
+def test_the_humanoid_copy_bound_counts_the_copies_the_snapshots_make(monkeypatch):  # ROS2-BEHAVIOUR A5
+    from graphsim.msgs.sensor_msgs import Image
+
+    copies = [0]
+    original = Image._copy
+
+    def counted(self):
+        copies[0] += 1
+        return original(self)
+
+    monkeypatch.setattr(Image, "_copy", counted)
+    world = bench.humanoid_world()
+    world.run(until=1.0)
+    made, copies[0] = copies[0], 0
+    world.close()
+    bound = bench.humanoid_copy_bound(1.0, repetitions=1)
+    # Two readers (the detector, the visualizer) take each frame: two copies, the snapshot and one more.
+    assert bound["image_copies"] == made == 2 * 30
+    assert bound["image_bytes"] == 640 * 480 * 3 and bound["rtf_bound"] > 0
+
+
 def test_cli_bench_quick_json(capsys):
     assert main(["bench", "--quick", "--json"]) == 0
     out, err = capsys.readouterr()
     report = json.loads(out)
     for key in ("ratio_stats", "ratio_full_trace", "ratio_stats_spread", "scale_growth_vs_baseline", "rtf",
-                "rtf_humanoid", "trace_stream_us_per_event", "peak_rss_mb", "import_s", "memory_growth_mb"):
+                "rtf_humanoid", "rtf_humanoid_copy_bound", "trace_stream_us_per_event", "peak_rss_mb", "import_s",
+                "memory_growth_mb"):
         assert key in report, key
     assert set(report["rtf"]) == {"greeting", "fibonacci", "humanoid"} and report["quick"] is True
     assert set(report["meets_targets"]) == set(bench.TARGETS)

@@ -531,6 +531,11 @@ def bench_memory_growth(start_s: float = 100.0, end_s: float = 1000.0) -> dict[s
             "memory_growth_mb": (after - before) / 1e6, "wall_s": time.perf_counter() - t0}
 
 
+HUMANOID_IMAGE = {"image_width": 640, "image_height": 480}  # VGA
+HUMANOID_IMAGE_BYTES = 640 * 480 * 3  # rgb8
+HUMANOID_IMAGE_TOPIC = "/camera/image_raw"
+
+
 def humanoid_world() -> Any:
     """The humanoid scenario at full size: a VGA camera, and a visualizer subscribing to everything."""
     from graphsim.observe.trace import Recorder
@@ -539,7 +544,7 @@ def humanoid_world() -> Any:
 
     scenario = load_scenario("humanoid")
     world = World(instruments=[Recorder()])
-    scenario.build(world, **scenario.resolve_params({"image_width": 640, "image_height": 480, "visualizer": "yes"}))
+    scenario.build(world, **scenario.resolve_params({**HUMANOID_IMAGE, "visualizer": "yes"}))
     return world
 
 
@@ -566,13 +571,35 @@ def real_time_factor(build: Callable[[], Any], sim_s: float, repetitions: int = 
     return sim_s / statistics.median(walls)
 
 
+def humanoid_copy_bound(sim_s: float, repetitions: int = 3) -> dict[str, Any]:
+    """The real-time factor the humanoid could reach if graphsim cost nothing but the image copies its
+    snapshots must make (ROS2-BEHAVIOUR A5: a reader gets what was published, never a shared buffer): one
+    per reader that takes a frame, each a copy of the frame's bytes. This machine's memory bandwidth sets it."""
+    from array import array
+
+    world = humanoid_world()
+    world.run(until=sim_s)
+    image = world.statistics().topics[HUMANOID_IMAGE_TOPIC]
+    world.close()
+    frame = array("B", bytes(HUMANOID_IMAGE_BYTES))
+    copies = image.taken
+
+    def copy_all() -> None:
+        for _ in range(copies):
+            frame[:]
+
+    copy_s = min(timed(copy_all) for _ in range(repetitions))
+    return {"image_copies": copies, "image_bytes": HUMANOID_IMAGE_BYTES, "copy_s": copy_s,
+            "rtf_bound": sim_s / copy_s if copy_s > 0 else float("inf")}
+
+
 def bench_rtf(humanoid_s: float = 60.0) -> dict[str, Any]:
     from graphsim.tools.scenario import load_scenario
 
     rtf = {name: real_time_factor(_scenario_world(name), load_scenario(name).until, repetitions=5)
            for name in ("greeting", "fibonacci")}
     rtf["humanoid"] = real_time_factor(humanoid_world, humanoid_s)
-    return {"rtf": rtf, "humanoid_sim_s": humanoid_s}
+    return {"rtf": rtf, "humanoid_sim_s": humanoid_s, "humanoid_copy_bound": humanoid_copy_bound(humanoid_s)}
 
 
 # -- 6. start-up ------------------------------------------------------------------------------------
@@ -643,6 +670,7 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
         scale_growth_vs_baseline_spread=scale["scale_growth_vs_baseline_spread"],
         trace_stream_us_per_event=memory["wall_s"] / memory["events"] * 1e6,
         rtf=rtf["rtf"], rtf_humanoid=rtf["rtf"]["humanoid"], peak_rss_mb=memory["peak_rss_mb"],
+        rtf_humanoid_copy_bound=rtf["humanoid_copy_bound"]["rtf_bound"], humanoid_copies=rtf["humanoid_copy_bound"],
         import_s=startup["import_s"], memory_growth_mb=growth["memory_growth_mb"],
         round_trips_per_s=services["round_trips_per_s"],
         goals_per_s=services["goals_per_s"],
@@ -712,6 +740,9 @@ def format_report(r: dict[str, Any]) -> str:
         "real-time factor (simulated s per wall s, full trace)",
         *(f"  {name:<26} {factor:12.0f}" for name, factor in r["rtf"].items()),
         f"  rtf_humanoid {r['rtf_humanoid']:.0f}   {mark('rtf_humanoid')}",
+        f"  its bound: {r['humanoid_copies']['image_copies']} copies of a {r['humanoid_copies']['image_bytes']:,}-byte "
+        f"frame (one per reader that takes it) alone take {r['humanoid_copies']['copy_s'] * 1000:.1f} ms, "
+        f"rtf_humanoid_copy_bound {r['rtf_humanoid_copy_bound']:.0f}",
         "",
         f"start-up: import graphsim {st['import_s']:.3f} s   {mark('import_s')};   graphsim list "
         f"{st['list_s']:.3f} s (whole process)",
@@ -737,6 +768,7 @@ __all__ = [
     "bench_startup",
     "format_report",
     "graphsim_pipeline",
+    "humanoid_copy_bound",
     "humanoid_world",
     "peak_rss_mb",
     "run_bench",
