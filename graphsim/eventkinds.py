@@ -184,6 +184,25 @@ def lines_text(records: list[list[Any]], seq: int) -> str:
     return "".join(out)
 
 
+def flat_text(flat: list[Any], i: int, seq: int, count: int) -> tuple[str, int, int]:
+    """The lines of up to `count` records kept one after another in `flat` from position i (a Recorder's
+    kept trace), numbered from seq, each ending in a newline; where the record after them starts; and
+    how many lines there are."""
+    out: list[str] = []
+    end = len(flat)
+    first = seq
+    while seq - first < count and i < end:
+        kind: EventKind = flat[i + 1]
+        if NATIVE:
+            kind.write(out, seq, flat, i)
+        else:
+            out.append(kind.line(seq, flat, i))
+        out.append("\n")
+        i += 4 + kind.size
+        seq += 1
+    return "".join(out), i, seq - first
+
+
 class LineBatch:
     """Records streamed as lines: sink() keeps each record and, every `size` of them and at flush(),
     hands their lines (numbered on from the last, see lines_text) to `write` as one text. Compiled with

@@ -40,15 +40,20 @@ def test_streamed_trace_has_the_same_digest(tmp_path):
     kept = Recorder()
     w = World(instruments=[kept])
     build(w)
-    w.run(until=3.0)
+    w.run(until=30.0)
     with open(tmp_path / "s.jsonl", "w") as f:
         streamed = Recorder(keep=False, stream=f)
         w2 = World(instruments=[streamed])
         build(w2)
-        w2.run(until=3.0)
+        w2.run(until=30.0)
     assert streamed.digest() == kept.digest() and len(streamed) == len(kept)
     with pytest.raises(GraphsimError, match="keep=False"):
         streamed.events()
+    # The kept trace's text in batches (how digest() and write_jsonl() read it) is its lines, in order.
+    batches = list(kept.texts())
+    assert len(batches) > 1 and sum(n for _, n in batches) == len(kept)
+    assert "".join(text for text, _ in batches) == "".join(line + "\n" for line in kept.lines())
+    assert (tmp_path / "s.jsonl").read_text() == "".join(text for text, _ in batches)
 
 
 HEADER = '{"format": 2, "graphsim": "0.1.0", "scenario": "greeting", "params": {}, "seed": 0, "until": 1.0}'

@@ -29,7 +29,7 @@ from typing import IO, Any
 
 from graphsim._version import __version__
 from graphsim.errors import GraphsimError
-from graphsim.eventkinds import EventKind, LineBatch
+from graphsim.eventkinds import EventKind, LineBatch, flat_text
 
 # 3: parameter events, the drop ledger's by_pub/by_n, and (World(trace_messages=True)) each publish's message
 # and CDR size; traces of format 1 and 2 read the same, without them.
@@ -51,6 +51,9 @@ def canonical_line(seq: int, event: Event) -> str:
     t, kind, node, entity, fields = event
     layout = EventKind.of(kind, tuple(fields[::2]))
     return layout.line(seq, [t, layout, node, entity, *fields[1::2]], 0)
+
+
+_BATCH = 512  # lines per batch of a kept trace's text (a streamed one's: LineBatch)
 
 
 class Recorder:
@@ -131,14 +134,23 @@ class Recorder:
 
         return events_frame(self)
 
+    def texts(self) -> Iterator[tuple[str, int]]:
+        """The kept trace as text in batches: (lines, each ending in a newline; how many)."""
+        self._require_kept()
+        flat = self._flat
+        i = seq = 0
+        while i < len(flat):
+            text, i, n = flat_text(flat, i, seq, _BATCH)
+            seq += n
+            yield text, n
+
     def digest(self) -> str:
         if self._hash is not None:
             self.flush()
             return self._hash.hexdigest()
         h = hashlib.sha256()
-        for line in self.lines():
-            h.update(line.encode())
-            h.update(b"\n")
+        for text, _ in self.texts():
+            h.update(text.encode())
         return h.hexdigest()
 
     def finish(self) -> None:
@@ -150,7 +162,7 @@ class Recorder:
 
     def write_jsonl(self, path: str | Path, header: dict[str, Any], *, protect: Iterable[str | Path] = ()) -> None:
         """The whole trace to `path`, atomically (see write_trace_file); never over a file in `protect`."""
-        write_trace_file(path, header, self.lines(), protect=protect)
+        write_trace_texts(path, header, self.texts(), protect=protect)
 
     def _require_kept(self) -> None:
         if not self._keep:
@@ -177,6 +189,12 @@ def write_trace_file(path: str | Path, header: dict[str, Any], lines: Iterable[s
     """Header, event lines and end line to `path`: written beside it under a temporary name and renamed
     into place once complete, so a reader never sees half a trace; refuses to replace any file in
     `protect` (the programs a launch ran, the trace a replay reads)."""
+    write_trace_texts(path, header, ((line + "\n", 1) for line in lines), protect=protect)
+
+
+def write_trace_texts(path: str | Path, header: dict[str, Any], texts: Iterable[tuple[str, int]], *,
+                      protect: Iterable[str | Path] = ()) -> None:
+    """write_trace_file, the event lines given in batches: (lines, each ending in a newline; how many)."""
     text = str(path)
     if not text:
         raise TraceFileError("--trace needs a file name, got ''; e.g. --trace run.jsonl")
@@ -193,11 +211,10 @@ def write_trace_file(path: str | Path, header: dict[str, Any], lines: Iterable[s
     try:
         with open(tmp, "w", encoding="utf-8") as f:
             f.write(json.dumps(make_header(**header) if "format" not in header else header, sort_keys=True) + "\n")
-            for line in lines:
-                data = line + "\n"
-                f.write(data)
-                digest.update(data.encode())
-                count += 1
+            for text, lines in texts:
+                f.write(text)
+                digest.update(text.encode())
+                count += lines
             f.write(json.dumps(end_line(count, digest.hexdigest()), sort_keys=True) + "\n")
         os.replace(tmp, target)
     except BaseException:
