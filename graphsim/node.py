@@ -115,6 +115,7 @@ class Node:
         "_topic_graph",
         "_wait_set",
         "_wake",
+        "_wake_last",
         "_world",
         "crashed",
         "default_callback_group",
@@ -155,8 +156,10 @@ class Node:
         self.default_callback_group: CallbackGroup = MutuallyExclusiveCallbackGroup()
         self._executor: Executor | None = None
         self._private_executor: Executor | None = None
-        # Called by its entities when one may have become ready: its executor's notify (one call, hot path).
+        # Called by its entities when one may have become ready: its executor's notify (one call, hot path);
+        # by a timer coming due, its notify_last.
         self._wake: Callable[[], None] = _no_executor
+        self._wake_last: Callable[[], None] = _no_executor
         self._publishers: list[Publisher] = []
         self._subscriptions: list[Subscription] = []
         self._timers: list[Timer] = []
@@ -700,6 +703,7 @@ class Node:
             private.remove_node(self)
         self._executor = executor
         self._wake = executor.notify if executor is not None else _no_executor
+        self._wake_last = executor.notify_last if executor is not None else _no_executor
 
     def _callback_failed(self, entity: Dispatchable, exc: Exception) -> bool:
         """True if the failure is absorbed (the node crashes, the rest runs on)."""

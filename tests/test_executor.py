@@ -309,7 +309,7 @@ def test_a_group_that_overrides_the_hooks_still_has_them_called():  # ROS2-BEHAV
             calls.append("end")
             super().ending_execution(entity)
 
-    assert MutuallyExclusiveCallbackGroup.counts_only and not Audited.counts_only
+    assert MutuallyExclusiveCallbackGroup().counts_only and not Audited().counts_only
     world = World()
     node = world.create_node("audited")
     group = Audited()

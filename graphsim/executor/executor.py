@@ -90,6 +90,7 @@ class Task(Future, Dispatchable):
     def __init__(self, owner: Any, entity_id: str, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
         super().__init__()
         self.owner = owner
+        self.owner_fqn = owner.fqn
         self.entity_id = entity_id
         self.callback_group: Any = NO_GROUP
         self.runs = 0
@@ -718,7 +719,7 @@ class Executor:
             hooks.beginning_execution(entity)
         kernel = self._kernel
         if kernel.tracing:
-            kernel.sink([kernel.now, CALLBACK_START, entity.owner.fqn, entity.entity_id])  # .emit(), inlined
+            kernel.sink([kernel.now, CALLBACK_START, entity.owner_fqn, entity.entity_id])  # .emit(), inlined
         return job
 
     def _complete(self, entity: Dispatchable, job: Job, t0: int, raw: bool) -> None:
@@ -744,7 +745,7 @@ class Executor:
         self.callbacks += 1
         self.busy_ns += dt
         if kernel.tracing:
-            kernel.sink([kernel.now, CALLBACK_END, entity.owner.fqn, entity.entity_id])
+            kernel.sink([kernel.now, CALLBACK_END, entity.owner_fqn, entity.entity_id])
         if self._num_threads > 1:
             self.notify()  # the group is free again: another worker may take its entities
 

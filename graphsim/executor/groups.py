@@ -11,18 +11,21 @@ from mypy_extensions import mypyc_attr
 class CallbackGroup:
     """Base of the two group kinds; counts callbacks of the group now running, knows its entities."""
 
-    __slots__ = ("_entities", "running")
+    __slots__ = ("_entities", "counts_only", "running")
     # True when beginning/ending_execution only count (these hooks, not overridden): the World's
     # executor then counts itself instead of calling them, twice per callback on the hot path.
-    counts_only: ClassVar[bool] = True
+    _hooks_only_count: ClassVar[bool] = True
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
-        cls.counts_only = (cls.beginning_execution is CallbackGroup.beginning_execution
-                           and cls.ending_execution is CallbackGroup.ending_execution)
+        cls._hooks_only_count = (cls.beginning_execution is CallbackGroup.beginning_execution
+                                 and cls.ending_execution is CallbackGroup.ending_execution)
 
     def __init__(self) -> None:
         self.running = 0
+        # The class's _hooks_only_count, per group: read per callback, and compiled an instance attribute is
+        # read directly where a class attribute is looked up by name.
+        self.counts_only: bool = type(self)._hooks_only_count
         # Its entities, until each is destroyed (rclpy's groups hold them weakly; graphsim's node forgets a
         # destroyed one here, so a program that makes and destroys entities in a loop stays bounded). Only
         # ever asked for membership, never iterated.

@@ -239,6 +239,7 @@ class ActionServer(Dispatchable):
         self._node = node
         self._kernel = node._kernel
         self.owner = node
+        self.owner_fqn = node.fqn
         self.action_type = action_type
         self.action_name = node.resolve_topic_name(action_name)
         self.entity_id = node._entity_id("action_server", self.action_name)
@@ -499,6 +500,7 @@ class ActionClient(Dispatchable):
         self._node = node
         self._kernel = node._kernel
         self.owner = node
+        self.owner_fqn = node.fqn
         self.action_type = action_type
         self.action_name = node.resolve_topic_name(action_name)
         self.entity_id = node._entity_id("action_client", self.action_name)

@@ -20,12 +20,13 @@ Job = tuple[Callable[..., Any], tuple[Any, ...], int]  # (callable, its argument
 
 @mypyc_attr(allow_interpreted_subclasses=True)
 class Dispatchable:
-    """What an executor can run and reads: `owner` (the node), `entity_id`, `callback_group`, and
-    counters of its runs. One that has no work of its own (a publisher) is never ready."""
+    """What an executor can run and reads: `owner` (the node) and its `owner_fqn`, `entity_id`,
+    `callback_group`, and counters of its runs. One that has no work of its own (a publisher) is never ready."""
 
     # The pure build's storage for all of them (its subclasses' slots list only their own names).
-    __slots__ = ("busy_ns", "callback_group", "entity_id", "owner", "runs")
+    __slots__ = ("busy_ns", "callback_group", "entity_id", "owner", "owner_fqn", "runs")
     owner: Any
+    owner_fqn: str  # owner.fqn, kept: every trace record names it, and compiled, owner.fqn is a lookup by name
     entity_id: str
     callback_group: Any  # a graphsim.executor.groups.CallbackGroup (a layer above: not imported here)
     runs: int

@@ -149,6 +149,7 @@ class EventQueue(Dispatchable):
         callback_group: Any,
     ) -> None:
         self.owner = owner
+        self.owner_fqn = owner.fqn
         self.entity_id = entity_id + ":events"
         self.callbacks = callbacks
         self.callback_group = callback_group

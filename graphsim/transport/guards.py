@@ -21,6 +21,7 @@ class GuardCondition(NodeEntity):
     def __init__(self, owner: Any, callback: Callable[[], Any] | None, entity_id: str, *,
                  callback_group: Any) -> None:
         self.owner = owner
+        self.owner_fqn = owner.fqn
         self.callback = callback
         self.entity_id = entity_id
         self.callback_group = callback_group

@@ -85,6 +85,7 @@ class _ServiceEndpoint:
     def __init__(self, channels: ServiceChannels, owner: EndpointOwner, srv_type: type[ServiceType], name: str,
                  qos_profile: QoSProfile, entity_id: str, callback_group: Any) -> None:
         self.owner = owner
+        self.owner_fqn = owner.fqn
         self.srv_type = srv_type
         self.srv_name = name
         self.service_name = name
@@ -229,7 +230,7 @@ class Service(_ServiceEndpoint, NodeEntity):
         req = self._requests.statistics()
         dropped = dict(req.dropped_by_reason)
         merge_counts(dropped, self._replies.dropped)  # requests lost at the server + responses never sent
-        return ServiceStatistics(node=self.owner.fqn, service=self.srv_name, received=self.received,
+        return ServiceStatistics(node=self.owner_fqn, service=self.srv_name, received=self.received,
                                  answered=self.answered, queued=req.queued,
                                  dropped_by_reason=dict(sorted(dropped.items())))
 
@@ -322,7 +323,7 @@ class Client(_ServiceEndpoint, NodeEntity):
                     del self._pending[seq]
                     self.timed_out += 1
                     if kernel.tracing:
-                        kinds.REQUEST_TIMEOUT.emit(kernel, self.owner.fqn, self.entity_id, seq)
+                        kinds.REQUEST_TIMEOUT.emit(kernel, self.owner_fqn, self.entity_id, seq)
                     future.set_exception(ServiceTimeoutError(
                         f"no response from {self.srv_name} within {timeout_sec:g} s (request #{seq}); ROS never "
                         "tells a client that its server died, so graphsim's deadline gave up"))
@@ -347,7 +348,7 @@ class Client(_ServiceEndpoint, NodeEntity):
                 and not self.callback_group.can_execute(self))
         ):
             raise ServiceDeadlockError(
-                f"client.call() on {self.srv_name} inside a callback of {self.owner.fqn}'s executor would never "
+                f"client.call() on {self.srv_name} inside a callback of {self.owner_fqn}'s executor would never "
                 "return: that executor must run the client to deliver the response (ROS2-BEHAVIOUR E4). Use "
                 "call_async() with a done callback, or a MultiThreadedExecutor with the client in another "
                 "callback group"
@@ -376,7 +377,7 @@ class Client(_ServiceEndpoint, NodeEntity):
         if pending is None:
             self._replies.dropped["unmatched_response"] = self._replies.dropped.get("unmatched_response", 0) + 1
             if kernel.tracing:
-                kinds.DROP_RESPONSE.emit(kernel, self.owner.fqn, self.entity_id, "unmatched_response", env.seq)
+                kinds.DROP_RESPONSE.emit(kernel, self.owner_fqn, self.entity_id, "unmatched_response", env.seq)
             return
         future, sent_at = pending
         if self._introspection is not None:
@@ -392,6 +393,6 @@ class Client(_ServiceEndpoint, NodeEntity):
 
     def statistics(self) -> ClientStatistics:
         lat = self.latencies
-        return ClientStatistics(node=self.owner.fqn, service=self.srv_name, sent=self._seq,
+        return ClientStatistics(node=self.owner_fqn, service=self.srv_name, sent=self._seq,
                                 answered=len(lat), pending=len(self._pending), timed_out=self.timed_out,
                                 round_trip_p50_ns=lat.quantile(50), round_trip_p99_ns=lat.quantile(99))

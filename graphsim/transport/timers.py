@@ -70,6 +70,7 @@ class Timer(NodeEntity):
     ) -> None:
         self._kernel = kernel
         self.owner = owner
+        self.owner_fqn = owner.fqn
         self._period = period_ns
         self.callback = callback
         self.entity_id = entity_id
@@ -162,12 +163,10 @@ class Timer(NodeEntity):
 
     def _fire(self, wakeup: object) -> None:
         if wakeup is self._armed and not self._cancelled:  # not superseded by a reset() or cancel()
-            executor = self.owner.executor
-            if executor is not None:
-                executor.notify_last()  # nothing follows in this event
+            self.owner._wake_last()  # its executor's notify_last: nothing follows in this event
 
     def statistics(self) -> TimerStatistics:
-        return TimerStatistics(node=self.owner.fqn, period_ns=self._period, calls=self.calls, busy_ns=self.busy_ns)
+        return TimerStatistics(node=self.owner_fqn, period_ns=self._period, calls=self.calls, busy_ns=self.busy_ns)
 
     def _destroy(self) -> None:
         self.cancel()

@@ -75,6 +75,7 @@ class EndpointOwner(Protocol):
     def fqn(self) -> str: ...
 
     _wake: Callable[[], None]
+    _wake_last: Callable[[], None]  # a timer's: its executor's notify_last
 
     def _endpoint_warning(self, text: str) -> None: ...
 
@@ -610,6 +611,7 @@ class Publisher(NodeEntity):
         self._graph = graph
         self._kernel = graph.kernel
         self.owner = owner
+        self.owner_fqn = owner.fqn
         self.runs = 0  # nothing of its own to run (its event queue is a waitable of its own)
         self.busy_ns = 0
         self.msg_type: type[Any] = msg_type
@@ -698,10 +700,10 @@ class Publisher(NodeEntity):
                      msg._copy() if conns else msg, len(conns)]
         if k.tracing:
             if k.trace_messages:
-                kinds.PUBLISH_MESSAGE.emit(k, self.owner.fqn, self.entity_id, self.gid, n, msg.serialized_size(),
+                kinds.PUBLISH_MESSAGE.emit(k, self.owner_fqn, self.entity_id, self.gid, n, msg.serialized_size(),
                                         to_plain(msg))
             else:
-                k.sink([now, kinds.PUBLISH, self.owner.fqn, self.entity_id, self.gid, n])  # .emit(), inlined
+                k.sink([now, kinds.PUBLISH, self.owner_fqn, self.entity_id, self.gid, n])  # .emit(), inlined
         if self._deadline is not None:
             self._deadline.last = now
         if self._liveliness is not None:
@@ -738,7 +740,7 @@ class Publisher(NodeEntity):
         n = self.published
         entry = [now, now + self._lifespan if self._lifespan else 0, self.gid, n, msg._copy(), 1]
         if k.tracing:
-            kinds.PUBLISH_TO.emit(k, self.owner.fqn, self.entity_id, self.gid, n, sub_gid)
+            kinds.PUBLISH_TO.emit(k, self.owner_fqn, self.entity_id, self.gid, n, sub_gid)
         for conn in self._connections:
             if conn.sub.gid == sub_gid:
                 self.sent_count += 1
@@ -755,7 +757,7 @@ class Publisher(NodeEntity):
         limit = self._graph.max_blocking_ns
         self.blocked += 1
         if k.tracing:
-            kinds.PUBLISH_BLOCKED.emit(k, self.owner.fqn, self.entity_id, self.gid, self._full[0].sub.gid)
+            kinds.PUBLISH_BLOCKED.emit(k, self.owner_fqn, self.entity_id, self.gid, self._full[0].sub.gid)
         thread = current_thread()
         while self._full and not self._blocked:
             left = t0 + limit - k.now
@@ -769,7 +771,7 @@ class Publisher(NodeEntity):
             self.failed += 1
             reader = self._full[0].sub
             if k.tracing:
-                kinds.PUBLISH_FAILED.emit(k, self.owner.fqn, self.entity_id, self.gid, k.now - t0, reader.gid)
+                kinds.PUBLISH_FAILED.emit(k, self.owner_fqn, self.entity_id, self.gid, k.now - t0, reader.gid)
             where = ("it was called outside a simulated thread, so it could not wait" if thread is None
                      else f"it waited max_blocking_time ({limit / 1e9:g} s)")
             raise PublishError(
@@ -830,9 +832,9 @@ class Publisher(NodeEntity):
         k = self._kernel
         if k.tracing:
             if sub is None:
-                kinds.DROP.emit(k, self.owner.fqn, self.entity_id, reason, self.gid, n)
+                kinds.DROP.emit(k, self.owner_fqn, self.entity_id, reason, self.gid, n)
             else:
-                kinds.DROP_FOR.emit(k, self.owner.fqn, self.entity_id, reason, self.gid, n, sub.gid)
+                kinds.DROP_FOR.emit(k, self.owner_fqn, self.entity_id, reason, self.gid, n, sub.gid)
 
     def _refresh_size_need(self) -> None:
         self._needs_size = any(c.link is not None and c.link.bandwidth for c in self._connections)
@@ -878,7 +880,7 @@ class Publisher(NodeEntity):
 
     def statistics(self) -> PublisherStatistics:
         return PublisherStatistics(
-            node=self.owner.fqn,
+            node=self.owner_fqn,
             topic=self.topic_name,
             published=self.published,
             sent=self.sent_count,
@@ -919,6 +921,7 @@ class Subscription(NodeEntity):
         self._graph = graph
         self._kernel = graph.kernel
         self.owner = owner
+        self.owner_fqn = owner.fqn
         self.msg_type = msg_type
         self.type_name = type_name or type_name_of(msg_type)
         self.topic_name = topic_name
@@ -1036,7 +1039,7 @@ class Subscription(NodeEntity):
                 dropped = self.dropped
                 dropped["queue_full"] = dropped.get("queue_full", 0) + 1
                 if k.tracing:  # the drop ledger: which sample pushed which out
-                    k.sink([now, kinds.DROP_PUSHED_OUT, self.owner.fqn, self.entity_id, "queue_full",
+                    k.sink([now, kinds.DROP_PUSHED_OUT, self.owner_fqn, self.entity_id, "queue_full",
                             oldest[2], oldest[3], entry[2], entry[3]])
             elif self._reliable:
                 self._hold_back(conn, entry)
@@ -1049,14 +1052,14 @@ class Subscription(NodeEntity):
         if len(hist) > self.high_water:
             self.high_water = len(hist)
         if k.tracing:
-            k.sink([now, kinds.DELIVER, self.owner.fqn, self.entity_id, entry[2], entry[3]])
+            k.sink([now, kinds.DELIVER, self.owner_fqn, self.entity_id, entry[2], entry[3]])
         self.owner._wake()
 
     def _drop(self, reason: str, entry: Entry) -> None:
         self.dropped[reason] = self.dropped.get(reason, 0) + 1
         k = self._kernel
         if k.tracing:
-            kinds.DROP.emit(k, self.owner.fqn, self.entity_id, reason, entry[2], entry[3])
+            kinds.DROP.emit(k, self.owner_fqn, self.entity_id, reason, entry[2], entry[3])
 
     def is_ready(self, now: int) -> bool:
         return bool(self._history)
@@ -1080,7 +1083,7 @@ class Subscription(NodeEntity):
             if len(lat) >= 4096:  # LatencySketch.BUFFER (add(), inlined)
                 self.latencies.fold()
             if k.tracing:
-                k.sink([now, kinds.TAKE, self.owner.fqn, self.entity_id, entry[2], entry[3]])
+                k.sink([now, kinds.TAKE, self.owner_fqn, self.entity_id, entry[2], entry[3]])
             # Its own copy, unless it is the snapshot's last holder (see the module's docstring). graphsim's
             # own read-only readers copy nothing and stay holders, so a user's reader never gets theirs.
             msg = entry[4]
@@ -1130,7 +1133,7 @@ class Subscription(NodeEntity):
         self._history.append(entry)
         self.received += 1
         if self._kernel.tracing:
-            kinds.DELIVER.emit(self._kernel, self.owner.fqn, self.entity_id, entry[2], entry[3])
+            kinds.DELIVER.emit(self._kernel, self.owner_fqn, self.entity_id, entry[2], entry[3])
 
     # -- events and lifecycle ------------------------------------------------------
     def _on_incompatible(self, policy: str) -> None:
@@ -1198,7 +1201,7 @@ class Subscription(NodeEntity):
     def statistics(self) -> SubscriptionStatistics:
         lat = self.latencies
         return SubscriptionStatistics(
-            node=self.owner.fqn,
+            node=self.owner_fqn,
             topic=self.topic_name,
             depth=self.qos_profile.depth if self._keep_last else None,
             sent=self.sent,
