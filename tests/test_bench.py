@@ -159,6 +159,9 @@ def test_cli_bench_quick_json(capsys):
         assert key in report, key
     assert set(report["rtf"]) == {"greeting", "fibonacci", "humanoid"} and report["quick"] is True
     assert set(report["meets_targets"]) == set(bench.TARGETS)
+    # Streaming is repeated like every other measure, and judged by its worst run.
+    assert len(report["memory"]["us_per_event"]) == 2
+    assert report["trace_stream_us_per_event_spread"]["max"] == max(report["memory"]["us_per_event"])
     assert "bench: pipeline" in err  # progress goes to stderr, the report alone to stdout
     table = bench.format_report(report)
     for heading in ("pipeline", "scale", "services and actions", "memory", "real-time factor", "start-up"):

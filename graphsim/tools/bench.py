@@ -496,16 +496,22 @@ def stream_events(events: int, path: str) -> dict[str, Any]:
             "peak_rss_mb": peak_rss_mb()}
 
 
-def bench_memory(events: int = 10_000_000) -> dict[str, Any]:
-    """stream_events in a fresh process (so the peak is that run's alone), into a temporary file."""
+def bench_memory(events: int = 10_000_000, repetitions: int = 3) -> dict[str, Any]:
+    """stream_events, each repetition in a fresh process (so the peak is that run's alone), into a temporary
+    file: the first run's details, every run's microseconds per event (`us_per_event`) and their spread."""
     fd, path = tempfile.mkstemp(suffix=".jsonl", prefix="graphsim-bench-")
     os.close(fd)
     try:
         code = f"import json; from graphsim.tools.bench import stream_events; " \
                f"print(json.dumps(stream_events({events}, {path!r})))"
-        return _child_json(code)
+        runs = [_child_json(code) for _ in range(repetitions)]
     finally:
         os.unlink(path)
+    if len({run["digest"] for run in runs}) != 1:
+        raise BenchError("the streamed runs of the memory bench gave different digests; a run is not deterministic")
+    us = [run["wall_s"] / run["events"] * 1e6 for run in runs]
+    return {**runs[0], "peak_rss_mb": max(run["peak_rss_mb"] for run in runs), "us_per_event": us,
+            "us_per_event_spread": spread(us)}
 
 
 # -- 5. real-time factors ------------------------------------------------------------------------
@@ -656,7 +662,7 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
     say("services and actions")
     services = bench_services(sim_s=2.0 if quick else 20.0)
     say("memory: a streamed trace, in a child process")
-    memory = bench_memory(events=500_000 if quick else 10_000_000)
+    memory = bench_memory(events=500_000 if quick else 10_000_000, repetitions=2 if quick else 3)
     say("memory growth: a long stats-only run, traced")
     growth = bench_memory_growth(*((10.0, 100.0) if quick else (100.0, 1000.0)))
     say("real-time factors")
@@ -668,7 +674,8 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
         ratio_stats_spread=pipeline["ratio_stats"], ratio_full_trace_spread=pipeline["ratio_full_trace"],
         scale_flatness=max(scale["flatness"].values()), scale_growth_vs_baseline=scale["scale_growth_vs_baseline"],
         scale_growth_vs_baseline_spread=scale["scale_growth_vs_baseline_spread"],
-        trace_stream_us_per_event=memory["wall_s"] / memory["events"] * 1e6,
+        trace_stream_us_per_event=memory["us_per_event_spread"]["median"],
+        trace_stream_us_per_event_spread=memory["us_per_event_spread"],
         rtf=rtf["rtf"], rtf_humanoid=rtf["rtf"]["humanoid"], peak_rss_mb=memory["peak_rss_mb"],
         rtf_humanoid_copy_bound=rtf["humanoid_copy_bound"]["rtf_bound"], humanoid_copies=rtf["humanoid_copy_bound"],
         import_s=startup["import_s"], memory_growth_mb=growth["memory_growth_mb"],
@@ -730,9 +737,9 @@ def format_report(r: dict[str, Any]) -> str:
         f"  action goals               {sv['goals_per_s']:10.0f} per wall second",
         "",
         f"memory: {m['events']} events streamed to a file ({m['file_mb']:.0f} MB, {m['sim_s']:g} simulated s, "
-        f"{m['wall_s']:.1f} s wall)",
+        f"{m['wall_s']:.1f} s wall), {len(m['us_per_event'])} times, each in a fresh process",
         f"  peak RSS {m['peak_rss_mb']:.0f} MB (after import {m['start_rss_mb']:.0f} MB)   {mark('peak_rss_mb')}",
-        f"  trace_stream_us_per_event {r['trace_stream_us_per_event']:.2f}   {mark('trace_stream_us_per_event')}",
+        f"  trace_stream_us_per_event  {three(m['us_per_event_spread'])}   {mark('trace_stream_us_per_event')}",
         f"memory growth: the pipeline, stats only, from {g['start_s']:g} to {g['end_s']:g} simulated s (tracemalloc)",
         f"  {g['traced_mb_at_start']:.2f} MB -> {g['traced_mb_at_end']:.2f} MB: memory_growth_mb "
         f"{r['memory_growth_mb']:.3f}   {mark('memory_growth_mb')}",
