@@ -28,3 +28,16 @@ def block_node_until(world: World, node: Any, start: float, seconds: float) -> N
         sleep(seconds)
 
     timer = node.create_timer(start, busy)
+
+
+def count_copies(monkeypatch: Any, msg_type: type) -> list[int]:
+    """How many snapshots of msg_type are made from now on (copies[0]): its _copy, counted."""
+    copies = [0]
+    original = msg_type._copy  # type: ignore[attr-defined]
+
+    def counted(self: Any) -> Any:
+        copies[0] += 1
+        return original(self)
+
+    monkeypatch.setattr(msg_type, "_copy", counted)
+    return copies

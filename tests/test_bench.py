@@ -18,6 +18,7 @@ from graphsim.tools import bench
 from graphsim.tools.bench import Counts, PipelineSpec, baseline_pipeline, graphsim_pipeline
 from graphsim.tools.cli import main
 from graphsim.world import World
+from tests.helpers import count_copies
 
 
 def test_the_pipeline_drops_the_oldest_as_keep_last_says():  # ROS2-BEHAVIOUR A4, C6
@@ -131,14 +132,7 @@ def test_humanoid_graph_has_seven_nodes_and_runs():
 def test_the_humanoid_copy_bound_counts_the_copies_the_snapshots_make(monkeypatch):  # ROS2-BEHAVIOUR A5
     from graphsim.msgs.sensor_msgs import Image
 
-    copies = [0]
-    original = Image._copy
-
-    def counted(self):
-        copies[0] += 1
-        return original(self)
-
-    monkeypatch.setattr(Image, "_copy", counted)
+    copies = count_copies(monkeypatch, Image)
     world = bench.humanoid_world()
     world.run(until=1.0)
     made, copies[0] = copies[0], 0

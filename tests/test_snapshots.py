@@ -3,6 +3,7 @@
 from graphsim import ActionClient, ActionServer, DurabilityPolicy, QoSProfile, World
 from graphsim.msgs.example_interfaces import AddTwoInts, Fibonacci
 from graphsim.msgs.std_msgs import Int32, String
+from tests.helpers import count_copies
 
 
 def test_a_reused_message_is_taken_as_it_was_published():
@@ -45,22 +46,10 @@ def test_each_subscriber_gets_its_own_object():
     assert b.data == -1 and original.data == 7  # b saw 7 (then set -1 itself); the publisher's object untouched
 
 
-def _count_copies(monkeypatch, msg_type) -> list[int]:
-    copies = [0]
-    original = msg_type._copy
-
-    def counted(self):
-        copies[0] += 1
-        return original(self)
-
-    monkeypatch.setattr(msg_type, "_copy", counted)
-    return copies
-
-
 def test_n_readers_cost_n_copies(monkeypatch):
     # The publish-time snapshot is handed to its last taker (nobody else can reach it then); every
     # earlier taker copies it. Three readers: the snapshot and two more copies, not four.
-    copies = _count_copies(monkeypatch, Int32)
+    copies = count_copies(monkeypatch, Int32)
     world = World()
     pub = world.create_node("talker").create_publisher(Int32, "n", 10)
     got: list[Int32] = []
@@ -77,7 +66,7 @@ def test_n_readers_cost_n_copies(monkeypatch):
 def test_a_reader_that_dropped_a_sample_still_counts_as_its_holder(monkeypatch):  # ROS2-BEHAVIOUR A1
     # Three samples in one instant: reader "full" (depth 1) keeps only the newest, so samples 1 and 2
     # are pushed out of it. A drop does not release the snapshot (the safe side): "all" copies them.
-    copies = _count_copies(monkeypatch, Int32)
+    copies = count_copies(monkeypatch, Int32)
     world = World()
     pub = world.create_node("talker").create_publisher(Int32, "n", 10)
     full: list[int] = []
@@ -99,7 +88,7 @@ def test_a_reader_that_dropped_a_sample_still_counts_as_its_holder(monkeypatch):
 
 
 def test_a_late_joiners_history_is_copied_for_every_taker(monkeypatch):  # ROS2-BEHAVIOUR A5
-    copies = _count_copies(monkeypatch, String)
+    copies = count_copies(monkeypatch, String)
     world = World()
     qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     pub = world.create_node("map").create_publisher(String, "map", qos)
