@@ -19,9 +19,13 @@ def test_the_six_notebooks_are_there():
 def test_notebook_runs_and_is_stored_clean(path):
     nb = nbformat.read(path, as_version=4)
     assert all(not c.get("outputs") and c.get("execution_count") is None for c in nb.cells if c.cell_type == "code")
-    started = time.monotonic()
-    NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}).execute()
-    assert time.monotonic() - started < 60
+    client = NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}})
+    with client.setup_kernel():  # the kernel's start (a process, once per notebook) is not the notebook's time
+        started = time.monotonic()
+        for index, cell in enumerate(nb.cells):
+            client.execute_cell(cell, index)
+        took = time.monotonic() - started
+    assert took < 60, f"{path.name} took {took:.0f} s to run; a notebook should run in under a minute"
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
     assert [o for o in outputs if o.output_type == "error"] == []
     if "plots." in "".join(c.source for c in nb.cells):  # its figures are drawn, not just named
