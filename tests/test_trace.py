@@ -184,6 +184,20 @@ def test_canonical_line_is_compact_sorted_json(seq, t, kind, node, entity, field
     assert lines_text([record, record], seq) == f"{line}\n{canonical_line(seq + 1, (t, kind, node, entity, flat))}\n"
 
 
+def test_the_texts_kept_per_node_and_entity_are_bounded():
+    # A graph with more entities than a kind keeps texts for still gets exact lines, and memory stays bounded.
+    layout = EventKind("bounded_test_kind", ("pub", "n"))
+    records = [[5, layout, "/node", f"sub:/t{j}", j, 2 * j] for j in range(16384 + 50)]
+    out: list[str] = []
+    for seq, record in enumerate(records):
+        layout.write(out, seq, record, 0)
+        out.append("\n")
+    expected = [canonical_line(s, (5, "bounded_test_kind", "/node", f"sub:/t{s}", ("pub", s, "n", 2 * s)))
+                for s in range(len(records))]
+    assert "".join(out) == lines_text(records, 0) == "".join(line + "\n" for line in expected)
+    assert sum(len(by_entity) for by_entity in layout._heads.values()) == 16384
+
+
 def test_a_reserved_field_name_is_refused():
     from graphsim.errors import GraphsimInternalError
 
