@@ -226,11 +226,10 @@ class LineBatch:
         pending = self.pending
         if not pending:
             return
-        seq = self.count
-        self.count = seq + len(pending)
         write = self.write
         if write is not None:
-            write(lines_text(pending, seq))
+            write(lines_text(pending, self.count))  # if it raises (a full disk), nothing counts as written
+        self.count += len(pending)
         pending.clear()
 
     def __len__(self) -> int:

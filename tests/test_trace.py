@@ -112,6 +112,30 @@ def test_a_streaming_recorder_writes_header_and_end_line(tmp_path):
     assert header["seed"] == 1 and len(events) == len(rec) > 0
 
 
+def test_a_failed_write_leaves_the_batch_to_write_again():
+    import io
+
+    class Flaky(io.StringIO):
+        fail = True
+
+        def write(self, text):
+            if self.fail:
+                self.fail = False
+                raise OSError(28, "No space left on device")
+            return super().write(text)
+
+    out = Flaky()
+    rec = Recorder(keep=False, stream=out)
+    world = World(seed=1, instruments=[rec])
+    world.create_node("a").create_timer(0.1, lambda: None)
+    with pytest.raises(OSError, match="No space"):
+        world.run(until=1.0)
+    n = len(rec)
+    rec.flush()  # the disk has room again: the same lines, numbered from 0, none lost or doubled
+    lines = out.getvalue().splitlines()
+    assert len(lines) == n and [json.loads(line)["seq"] for line in lines] == list(range(n))
+
+
 def test_writing_a_trace_is_atomic_and_refuses_inputs(tmp_path):
     from graphsim.observe.trace import write_trace_file
 
