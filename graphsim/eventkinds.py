@@ -133,8 +133,8 @@ class EventKind:
         encode = self._encode
         texts: list[str] = []
         text = "{"
-        for key, w in self._sorted:
-            text += ("" if text == "{" and not texts else ",") + encode(key) + ":"
+        for n, (key, w) in enumerate(self._sorted):
+            text += ("," if n else "") + encode(key) + ":"
             if w == _KIND:
                 text += encode(self.name)
             elif w == _NODE:
@@ -166,6 +166,7 @@ _KIND: Final = -2
 _NODE: Final = 2
 _ENTITY: Final = 3
 _WHERE: Final = {"seq": _SEQ, "t": 0, "kind": _KIND, "node": _NODE, "entity": _ENTITY}
+BATCH_LINES: Final = 512  # lines a trace writes, and hashes, at a time (streamed or kept)
 _MAX_HEADS: Final = 16384  # (node, entity) texts kept per kind: a few per entity of a large graph
 # Compiled by mypyc (a .so, not this .py): write() in a native loop beats the f-string; interpreted, not.
 NATIVE: Final = not __file__.endswith(".py")
@@ -210,7 +211,7 @@ class LineBatch:
 
     __slots__ = ("count", "pending", "size", "write")
 
-    def __init__(self, write: Callable[[str], None] | None, size: int = 512) -> None:
+    def __init__(self, write: Callable[[str], None] | None, size: int = BATCH_LINES) -> None:
         self.write = write
         self.size = size
         self.count = 0  # records flushed

@@ -29,7 +29,7 @@ from typing import IO, Any
 
 from graphsim._version import __version__
 from graphsim.errors import GraphsimError
-from graphsim.eventkinds import EventKind, LineBatch, flat_text
+from graphsim.eventkinds import BATCH_LINES, EventKind, LineBatch, flat_text
 
 # 3: parameter events, the drop ledger's by_pub/by_n, and (World(trace_messages=True)) each publish's message
 # and CDR size; traces of format 1 and 2 read the same, without them.
@@ -42,8 +42,6 @@ MAX_LINE_BYTES = 16 * 2**20  # no event comes near it; a file with a longer line
 Record = list[Any]
 Event = tuple[int, str, str, str, tuple[Any, ...]]  # (t, kind, node, entity, fields: names and values alternating)
 
-_ENCODER = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=False)
-
 
 def canonical_line(seq: int, event: Event) -> str:
     """The event's line: compact JSON with sorted keys, exactly what json.dumps(sort_keys=True,
@@ -51,9 +49,6 @@ def canonical_line(seq: int, event: Event) -> str:
     t, kind, node, entity, fields = event
     layout = EventKind.of(kind, tuple(fields[::2]))
     return layout.line(seq, [t, layout, node, entity, *fields[1::2]], 0)
-
-
-_BATCH = 512  # lines per batch of a kept trace's text (a streamed one's: LineBatch)
 
 
 class Recorder:
@@ -140,7 +135,7 @@ class Recorder:
         flat = self._flat
         i = seq = 0
         while i < len(flat):
-            text, i, n = flat_text(flat, i, seq, _BATCH)
+            text, i, n = flat_text(flat, i, seq, BATCH_LINES)
             seq += n
             yield text, n
 
