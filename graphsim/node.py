@@ -30,7 +30,7 @@ from graphsim.qos import QoSProfile, qos_from, qos_profile_services_default
 from graphsim.stats import NodeStatistics
 from graphsim.timebase import Clock
 from graphsim.transport.discovery import GraphView, NamesAndTypes, TopicEndpointInfo
-from graphsim.transport.entity import Dispatchable
+from graphsim.transport.entity import NO_EXECUTOR, Dispatchable, Waker
 from graphsim.transport.events import EventQueue, PublisherEventCallbacks, SubscriptionEventCallbacks
 from graphsim.transport.guards import GuardCondition, Rate
 from graphsim.transport.parameters import (
@@ -116,6 +116,7 @@ class Node:
         "_wait_set",
         "_wake",
         "_wake_last",
+        "_waker",
         "_world",
         "crashed",
         "default_callback_group",
@@ -160,6 +161,7 @@ class Node:
         # by a timer coming due, its notify_last.
         self._wake: Callable[[], None] = _no_executor
         self._wake_last: Callable[[], None] = _no_executor
+        self._waker = Waker()  # the same, for the hot path: subscriptions and timers call through it
         self._publishers: list[Publisher] = []
         self._subscriptions: list[Subscription] = []
         self._timers: list[Timer] = []
@@ -704,6 +706,7 @@ class Node:
         self._executor = executor
         self._wake = executor.notify if executor is not None else _no_executor
         self._wake_last = executor.notify_last if executor is not None else _no_executor
+        self._waker.executor = executor if executor is not None else NO_EXECUTOR
 
     def _callback_failed(self, entity: Dispatchable, exc: Exception) -> bool:
         """True if the failure is absorbed (the node crashes, the rest runs on)."""

@@ -97,6 +97,14 @@ def test_the_simpy_scale_model_delivers_what_graphsim_delivers():
         assert bench._taken(world) - before == simpy_taken > 0, kind
 
 
+@pytest.mark.parametrize("kind", ["chain", "fanout"])
+def test_scale_messages_runs_either_side_for_the_messages_asked(kind):  # what a cache simulator counts
+    taken = {side: bench.scale_messages(kind, side, 30, 600) for side in ("graphsim", "simpy")}
+    assert taken["graphsim"] == taken["simpy"] and abs(taken["graphsim"] - 600) <= 30
+    with pytest.raises(bench.BenchError, match=f"side 'graphsim' or 'simpy', got '{kind}', 'rclcpp'"):
+        bench.scale_messages(kind, "rclcpp", 30, 600)
+
+
 def test_services_and_actions_make_progress():
     report = bench.bench_services(sim_s=0.2)
     assert report["round_trips"] == 199  # a 1 ms server callback, back to back, for 0.2 s

@@ -13,6 +13,7 @@ from graphsim import (
     sleep,
 )
 from graphsim.executor.costs import CostError
+from graphsim.executor.executor import RclpyWaitSetOrder
 from graphsim.msgs.std_msgs import Int32
 from graphsim.observe.trace import Recorder
 from tests.helpers import block_node_until, traced_world
@@ -235,6 +236,53 @@ def test_moving_a_node_to_another_executor():
         MultiThreadedExecutor(world, num_threads=-1)
     with pytest.raises(TypeError, match="needs the World"):
         SingleThreadedExecutor("world")
+
+
+def test_a_moved_node_wakes_its_new_executor_and_a_removed_one_none():
+    # Its entities reach the executor through the node's Waker: moving the node must move every wake-up.
+    world = World()
+    node = world.create_node("n")
+    runs = []
+    pub = node.create_publisher(Int32, "t", 10)
+    node.create_subscription(Int32, "t", lambda m: runs.append(("sub", m.data)), 10)
+    node.create_timer(1.0, lambda: runs.append(("timer", round(world.now, 3))))
+    world.call_at(0.5, lambda: pub.publish(Int32(data=1)))
+    world.run(until=1.2)
+    assert runs == [("sub", 1), ("timer", 1.0)]
+    ex = MultiThreadedExecutor(world, 2)
+    ex.add_node(node)  # from its private executor to this one
+    world.call_at(1.5, lambda: pub.publish(Int32(data=2)))
+    world.run(until=2.2)
+    assert runs[2:] == [("sub", 2), ("timer", 2.0)] and ex.statistics().callbacks == 2
+    ex.remove_node(node)  # in no executor: its messages queue, nothing runs
+    world.call_at(2.5, lambda: pub.publish(Int32(data=3)))
+    world.run(until=3.2)
+    assert runs[4:] == []
+    SingleThreadedExecutor(world).add_node(node)  # the queued message and the overdue timer run at once
+    world.run(until=3.3)
+    assert sorted(runs[4:]) == [("sub", 3), ("timer", 3.2)]
+
+
+def test_executors_share_the_default_policy_and_a_subclass_of_it_is_honoured():  # ROS2-BEHAVIOUR C1
+    world = World()
+    assert SingleThreadedExecutor(world).dispatch is MultiThreadedExecutor(world, 2).dispatch  # it keeps no state
+
+    class LastReadyFirst(RclpyWaitSetOrder):  # the default's scan order, its own cycles
+        name = "last-ready-first"
+
+        def next_cycle(self, scan, now, cycle):
+            ready = [e for e in scan if e.is_ready(now) and e.callback_group.can_execute(e)][::-1]
+            cycle.extend(ready[1:])
+            return ready[0] if ready else None
+
+    order = []
+    node = world.create_node("n", executor=SingleThreadedExecutor(world, dispatch=LastReadyFirst()))
+    pub = node.create_publisher(Int32, "s", 10)
+    node.create_subscription(Int32, "s", lambda m: order.append("S"), 10)
+    node.create_timer(0.5, lambda: order.append("T"))
+    world.call_at(0.5, lambda: pub.publish(Int32()))
+    world.run(until=0.6)
+    assert order == ["S", "T"]  # the default would run the timer first
 
 
 def test_multi_threaded_default_thread_count_is_fixed():  # ROS2-BEHAVIOUR C4

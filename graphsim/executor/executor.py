@@ -27,7 +27,7 @@ from graphsim.kernel import Kernel, Running, Signal, Wakeup, current_thread, sec
 from graphsim.kernel_errors import InvalidArgumentTypeError
 from graphsim.simthread import SimThread
 from graphsim.stats import ExecutorStatistics
-from graphsim.transport.entity import Dispatchable, Job
+from graphsim.transport.entity import Dispatchable, Job, Notifiable
 from graphsim.transport.futures import Future
 
 # Fixed instead of the CPU count so that a run is the same on every machine (C4).
@@ -236,21 +236,31 @@ class RclpyWaitSetOrder:
         return tuple(order)
 
     def next_cycle(self, scan: Sequence[Dispatchable], now: int, cycle: deque[Dispatchable]) -> Dispatchable | None:
-        group: CallbackGroup
-        if len(scan) == 1:  # the usual node, one entity: ready, or nothing is
-            e = scan[0]
-            if not e.is_ready(now):
-                return None
-            group = e.callback_group
-            return e if group.can_execute(e) else None
-        first: Dispatchable | None = None
-        for e in scan:  # the ready ones whose callback group lets them start
-            if e.is_ready(now) and (group := e.callback_group).can_execute(e):
-                if first is None:
-                    first = e
-                else:
-                    cycle.append(e)
-        return first
+        return rclpy_next_cycle(scan, now, cycle)
+
+
+# The default policy: it keeps no state, so every executor shares this one (and calls the function below
+# directly: compiled, that is a C call, where a policy's method is a call by name with boxed arguments).
+RCLPY_ORDER: Final = RclpyWaitSetOrder()
+
+
+def rclpy_next_cycle(scan: Sequence[Dispatchable], now: int, cycle: deque[Dispatchable]) -> Dispatchable | None:
+    """RclpyWaitSetOrder.next_cycle."""
+    group: CallbackGroup
+    if len(scan) == 1:  # the usual node, one entity: ready, or nothing is
+        e = scan[0]
+        if not e.is_ready(now):
+            return None
+        group = e.callback_group
+        return e if group.can_execute(e) else None
+    first: Dispatchable | None = None
+    for e in scan:  # the ready ones whose callback group lets them start
+        if e.is_ready(now) and (group := e.callback_group).can_execute(e):
+            if first is None:
+                first = e
+            else:
+                cycle.append(e)
+    return first
 
 
 class _Worker:
@@ -280,10 +290,12 @@ class _Worker:
             return
         ex = self._executor
         if ns == IDLE:  # resumed by the next notify()
-            if ex._idle_workers is None:
-                ex._idle_workers = [self._resume]
+            if ex._idle_worker is None:
+                ex._idle_worker = self
+            elif ex._idle_more is None:
+                ex._idle_more = [self._resume]
             else:
-                ex._idle_workers.append(self._resume)
+                ex._idle_more.append(self._resume)
         else:
             ex._kernel.schedule(self._wakeup, ns)
 
@@ -296,7 +308,7 @@ def spin_timeout_ns(timeout_sec: float | None) -> int | None:
 
 
 @mypyc_attr(allow_interpreted_subclasses=True)
-class Executor:
+class Executor(Notifiable):
     """Runs the callbacks of its nodes in simulated time.
 
     In the World API (autostart=True) it has `num_threads` workers of its own
@@ -307,7 +319,7 @@ class Executor:
     as in rclpy (C2, C3, C5).
     """
 
-    __slots__ = ("_autostart", "_cycle", "_deferred", "_idle_workers", "_is_shutdown", "_kernel", "_nodes",
+    __slots__ = ("_autostart", "_cycle", "_deferred", "_idle_more", "_idle_worker", "_is_shutdown", "_kernel", "_nodes",
                  "_num_threads", "_ok", "_policy", "_scan", "_started", "_tasks", "_tasks_ran", "_wake_event",
                  "busy_ns", "callbacks", "name")
 
@@ -327,9 +339,6 @@ class Executor:
                 f"an executor needs the World it runs in, got {type(world).__name__}; pass world")
         if isinstance(num_threads, bool) or not isinstance(num_threads, int) or num_threads < 1:
             raise GraphsimError(f"num_threads must be an int >= 1, got {num_threads!r}")
-        self.name = name or f"executor{kernel.next_id('executor')}"
-        self._kernel = kernel
-        self._num_threads = num_threads
         if dispatch is not None:
             missing = [m for m in ("scan_order", "next_cycle") if not callable(getattr(dispatch, m, None))]
             if missing or not isinstance(getattr(dispatch, "name", None), str):
@@ -337,21 +346,29 @@ class Executor:
                 raise InvalidArgumentTypeError(
                     f"dispatch={dispatch!r} is not a DispatchPolicy: it lacks {what}; give it name, "
                     "scan_order(wait_sets) and next_cycle(scan, now, cycle) (see RclpyWaitSetOrder)")
-        self._policy: DispatchPolicy = dispatch or RclpyWaitSetOrder()
-        self._nodes: list[ExecutableNode] = []
-        self._cycle: deque[Dispatchable] = deque()
+        # What every callback reads comes first: compiled, attributes are laid out in the order they are
+        # first assigned, so those share a cache line or two (in a large graph each line is a miss).
+        self._kernel = kernel
+        # Idle workers (World API), in the order they went idle: the first, and the resume of any others.
+        # Kept apart so that waking the usual one allocates nothing (its own Wakeup is free while it idles).
+        self._idle_worker: _Worker | None = None
+        self._idle_more: list[Callable[[Any], None]] | None = None
         self._wake_event: Signal | None = None  # what idle threads wait on (spinning programs)
-        self._idle_workers: list[Callable[[Any], None]] | None = None  # idle _Workers' resume, World API
-        self._autostart = autostart
-        self._ok = ok
-        self._started = False
         self._is_shutdown = False
-        self._deferred: list[BaseException] = []  # worker errors a spinning caller re-raises (C5)
+        self._ok = ok
+        self._scan: Sequence[Dispatchable] | None = None  # the policy's scan order over the nodes' entities
+        self._cycle: deque[Dispatchable] = deque()
         self._tasks: list[Task] = []
         self._tasks_ran = False  # the last wait cycle was the tasks' turn (see _pick)
-        self._scan: Sequence[Dispatchable] | None = None  # the policy's scan order over the nodes' entities
+        self._num_threads = num_threads
         self.callbacks = 0
         self.busy_ns = 0
+        self._policy: DispatchPolicy = dispatch or RCLPY_ORDER
+        self.name = name or f"executor{kernel.next_id('executor')}"
+        self._nodes: list[ExecutableNode] = []
+        self._autostart = autostart
+        self._started = False
+        self._deferred: list[BaseException] = []  # worker errors a spinning caller re-raises (C5)
 
     @property
     def num_threads(self) -> int:
@@ -436,10 +453,15 @@ class Executor:
     # -- waking ------------------------------------------------------------------
     def notify(self) -> None:
         """Something may have become ready: wake idle workers."""
-        idle = self._idle_workers
-        if idle is not None:
-            self._idle_workers = None
-            self._kernel.trigger(idle)  # one event for all of them, as ev.succeed() would schedule
+        first = self._idle_worker
+        if first is not None:
+            self._idle_worker = None
+            more = self._idle_more
+            if more is None:
+                self._kernel.schedule(first._wakeup, 0)  # behind what is due now, as ev.succeed() would be
+            else:
+                self._idle_more = None
+                self._kernel.trigger([first._resume, *more])  # one event for all of them, as ev.succeed()
         ev = self._wake_event
         if ev is not None:
             self._wake_event = None  # the next thread to go idle waits on a new one
@@ -455,11 +477,10 @@ class Executor:
         schedule is the next event processed anyway, so one idle worker can
         resume at once instead: the same order, one event fewer per timer tick.
         """
-        idle = self._idle_workers
-        kernel = self._kernel
-        if idle is not None and len(idle) == 1 and self._wake_event is None and not kernel.due_now():
-            self._idle_workers = None
-            idle[0](None)
+        first = self._idle_worker
+        if first is not None and self._idle_more is None and self._wake_event is None and not self._kernel.due_now():
+            self._idle_worker = None
+            first.resume()
         else:
             self.notify()
 
@@ -530,7 +551,8 @@ class Executor:
         kernel = self._kernel
         ok = self._ok
         cycle = self._cycle
-        next_cycle = self._policy.next_cycle
+        policy = self._policy
+        next_cycle = None if policy.__class__ is RclpyWaitSetOrder else policy.next_cycle  # None: the default's
         current = getcurrent  # a local: compiled, a module global is a lookup by name
         exploring = kernel.shuffle is not None
         entity = picked
@@ -543,7 +565,8 @@ class Executor:
                     entity = self._pick()
                 else:  # _pick() when there is only a new cycle to build (the usual case): the policy's
                     self._tasks_ran = False
-                    entity = next_cycle(scan, kernel.now, cycle)
+                    entity = (rclpy_next_cycle(scan, kernel.now, cycle) if next_cycle is None
+                              else next_cycle(scan, kernel.now, cycle))
                 if entity is None:
                     if deadline is not None and kernel.now >= deadline:
                         return None
@@ -688,7 +711,9 @@ class Executor:
                 if task is not None:
                     return task
         self._tasks_ran = False
-        first = self._policy.next_cycle(scan, now, cycle)
+        policy = self._policy
+        first = (rclpy_next_cycle(scan, now, cycle) if policy.__class__ is RclpyWaitSetOrder
+                 else policy.next_cycle(scan, now, cycle))
         if first is None and self._tasks and not tasks_turn:
             return self._ready_tasks(now)  # no entity is ready: the tasks' turn comes round at once
         return first

@@ -270,10 +270,8 @@ def _scale_topology(kind: str, nodes: int) -> tuple[list[int], list[list[int]]]:
     return hubs, [list(range(h + 1, min(h + FAN_OUT, nodes))) for h in hubs]
 
 
-def baseline_scale(kind: str, nodes: int, segment_s: float, segments: int) -> tuple[list[float], int]:
-    """The scale workload hand-written on SimPy (see HandWritten): wall seconds per taken message
-    for each segment, so the kernel's own growth with size can be told from graphsim's, and the
-    messages taken in them."""
+def _scale_model(kind: str, nodes: int) -> HandWritten:
+    """The scale workload hand-written on SimPy, built, not yet run."""
     model = HandWritten(10, round(SCALE_COST_S * NS))
     period = round(NS / SCALE_RATE_HZ)
     publishers, readers = _scale_topology(kind, nodes)
@@ -282,7 +280,15 @@ def baseline_scale(kind: str, nodes: int, segment_s: float, segments: int) -> tu
             model.reader(r)
     for i, group in zip(publishers, readers, strict=True):
         model.publisher(round(_phase_s(i) * NS) + period, period, group)
-    until = 2 * period
+    return model
+
+
+def baseline_scale(kind: str, nodes: int, segment_s: float, segments: int) -> tuple[list[float], int]:
+    """The scale workload hand-written on SimPy (see HandWritten): wall seconds per taken message
+    for each segment, so the kernel's own growth with size can be told from graphsim's, and the
+    messages taken in them."""
+    model = _scale_model(kind, nodes)
+    until = 2 * round(NS / SCALE_RATE_HZ)
     model.env.run(until=until)
     start = model.taken
     samples = []
@@ -384,6 +390,32 @@ def bench_scale(sizes: tuple[int, ...] = (10, 100, 1000, 10_000), deliveries: in
             "simpy_growth": theirs, "growth_vs_baseline": relative,
             "scale_growth_vs_baseline": max(relative.values()),
             "scale_growth_vs_baseline_spread": spread(worst)}
+
+
+def scale_messages(kind: str, side: str, nodes: int, messages: int) -> int:
+    """Build the scale workload (graphsim's World, or side="simpy" the hand-written model), run it past its
+    start-up, then for about `messages` more taken messages; the number taken in that last run.
+
+    For counting what a message costs where wall time is too noisy: run it under a cache simulator
+    at two message counts and divide the difference (see the README's Performance section).
+    """
+    if side not in ("graphsim", "simpy") or kind not in ("chain", "fanout"):
+        raise BenchError(f"scale_messages takes kind 'chain' or 'fanout' and side 'graphsim' or 'simpy', "
+                         f"got {kind!r}, {side!r}")
+    readers = sum(len(group) for group in _scale_topology(kind, nodes)[1])
+    segment_s = messages / (readers * SCALE_RATE_HZ)
+    if side == "graphsim":
+        world = _scale_world(kind, nodes)
+        world.run(until=2.0 / SCALE_RATE_HZ)
+        before = _taken(world)
+        world.run(until=world.now + segment_s)
+        return _taken(world) - before
+    model = _scale_model(kind, nodes)
+    period = round(NS / SCALE_RATE_HZ)
+    model.env.run(until=2 * period)
+    before = model.taken
+    model.env.run(until=2 * period + round(segment_s * NS))
+    return model.taken - before
 
 
 # -- 3. services and actions ------------------------------------------------------------------

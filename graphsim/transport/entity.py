@@ -11,7 +11,7 @@ queues, action servers and clients) and tasks an executor runs.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Final
 
 from mypy_extensions import mypyc_attr
 
@@ -55,3 +55,34 @@ class NodeEntity(Dispatchable):
 
     def __exit__(self, *exc: object) -> None:
         self.destroy()
+
+
+@mypyc_attr(allow_interpreted_subclasses=True)
+class Notifiable:
+    """What a node's entities tell when one of them may have work: the node's executor (Executor subclasses
+    this). The base stands for no executor at all, and hears nothing."""
+
+    __slots__ = ()
+
+    def notify(self) -> None:
+        """Something may have become ready."""
+
+    def notify_last(self) -> None:
+        """notify(), called as the very last thing an event does (a timer coming due)."""
+
+
+NO_EXECUTOR: Final = Notifiable()
+
+
+class Waker:
+    """A node's line to its executor, shared by its entities; `executor` is replaced when the node moves.
+
+    A message arriving or a timer coming due reaches the executor through it
+    with two reads and a direct call: compiled, no lookup by name, and no
+    bound method to fetch from the node (each a cache miss in a large graph).
+    """
+
+    __slots__ = ("executor",)
+
+    def __init__(self) -> None:
+        self.executor: Notifiable = NO_EXECUTOR

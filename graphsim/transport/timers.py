@@ -18,7 +18,7 @@ from graphsim.errors import DestroyedEntityError
 from graphsim.kernel import Kernel, Wakeup
 from graphsim.stats import TimerStatistics
 from graphsim.timebase import ClockType, Time
-from graphsim.transport.entity import Job, NodeEntity
+from graphsim.transport.entity import Job, NodeEntity, Waker
 
 
 class TimerInfo:
@@ -53,8 +53,8 @@ def _wants_info(callback: Callable[..., Any]) -> bool:
 @mypyc_attr(allow_interpreted_subclasses=True)
 class Timer(NodeEntity):
     _destroy_with = "destroy_timer"
-    __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_info", "_kernel", "_next", "_period", "callback",
-                 "calls")
+    __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_info", "_kernel", "_next", "_period", "_waker",
+                 "callback", "calls")
 
     def __init__(
         self,
@@ -68,22 +68,24 @@ class Timer(NodeEntity):
         autostart: bool = True,
         cost: int | Callable[[Any], int] = 0,
     ) -> None:
-        self._kernel = kernel
+        # What the hot path reads first (compiled, attributes are laid out in the order they are first assigned).
         self.owner = owner
         self.owner_fqn = owner.fqn
-        self._period = period_ns
-        self.callback = callback
         self.entity_id = entity_id
         self.callback_group = callback_group
-        self._cost = cost
-        self._next = kernel.now + period_ns
-        self._cancelled = not autostart
-        self._destroyed = False
-        self._info = _wants_info(callback)  # rclpy hands such a callback a TimerInfo
-        self._armed: Wakeup | None = None  # the pending wake-up; an older one that fires is ignored
-        self.calls = 0
         self.runs = 0
         self.busy_ns = 0
+        self._armed: Wakeup | None = None  # the pending wake-up; an older one that fires is ignored
+        self._cancelled = not autostart
+        self._waker: Waker = owner._waker
+        self._kernel = kernel
+        self._next = kernel.now + period_ns
+        self._period = period_ns
+        self.calls = 0
+        self._cost = cost
+        self._info = _wants_info(callback)  # rclpy hands such a callback a TimerInfo
+        self.callback = callback
+        self._destroyed = False
         if autostart:
             self._arm()
 
@@ -163,7 +165,7 @@ class Timer(NodeEntity):
 
     def _fire(self, wakeup: object) -> None:
         if wakeup is self._armed and not self._cancelled:  # not superseded by a reset() or cancel()
-            self.owner._wake_last()  # its executor's notify_last: nothing follows in this event
+            self._waker.executor.notify_last()  # nothing follows in this event
 
     def statistics(self) -> TimerStatistics:
         return TimerStatistics(node=self.owner_fqn, period_ns=self._period, calls=self.calls, busy_ns=self.busy_ns)

@@ -45,7 +45,7 @@ from graphsim.qos import (
     resolve_requested,
 )
 from graphsim.stats import LatencySketch, PublisherStatistics, SubscriptionStatistics, TopicStatistics, merge_counts
-from graphsim.transport.entity import Job, NodeEntity
+from graphsim.transport.entity import Job, NodeEntity, Waker
 from graphsim.transport.events import (
     EVENT_KINDS,
     EventQueue,
@@ -76,6 +76,7 @@ class EndpointOwner(Protocol):
 
     _wake: Callable[[], None]
     _wake_last: Callable[[], None]  # a timer's: its executor's notify_last
+    _waker: Waker  # the same two, for the hot path (Subscription._arrive, Timer._fire)
 
     def _endpoint_warning(self, text: str) -> None: ...
 
@@ -402,7 +403,7 @@ class TopicGraph:
             topic.subscriptions.remove(endpoint)
             for pub in topic.publishers:
                 before = len(pub._connections)
-                pub._connections = [c for c in pub._connections if c.sub is not endpoint]
+                pub._connections = tuple(c for c in pub._connections if c.sub is not endpoint)
                 if len(pub._connections) < before:
                     _matched(pub, -1, len(pub._connections))
                 pub._incompatible = [(s, r) for s, r in pub._incompatible if s is not endpoint]
@@ -433,7 +434,7 @@ class TopicGraph:
             return
         conn = Connection(pub, sub)
         self._relink(conn)
-        pub._connections.append(conn)
+        pub._connections = (*pub._connections, conn)  # a tuple: one object fewer for publish() to touch
         sub._connections.append(conn)
         _matched(pub, +1, len(pub._connections))
         _matched(sub, +1, len(sub._connections))
@@ -608,36 +609,43 @@ class Publisher(NodeEntity):
         callback_group: Any = None,
         type_name: str | None = None,
     ) -> None:
-        self._graph = graph
-        self._kernel = graph.kernel
+        # What publish() reads comes first: compiled, attributes are laid out in the order they are first
+        # assigned, so those share a few cache lines (in a 10,000-node graph each line is a miss of its own).
         self.owner = owner
         self.owner_fqn = owner.fqn
+        self.entity_id = entity_id
+        self.callback_group = callback_group
         self.runs = 0  # nothing of its own to run (its event queue is a waitable of its own)
         self.busy_ns = 0
+        self._blocked = False  # destroyed, or its node crashed: checked first on the hot path
         self.msg_type: type[Any] = msg_type
+        self._full: list[Connection] = []
+        self._kernel = graph.kernel
+        self.published = 0
+        self.first_ns = self.last_ns = 0  # when it first and last published (its period, for explanations)
+        self._connections: tuple[Connection, ...] = ()  # replaced, not changed, as readers come and go
+        self._writer: deque[Entry] | None = None
+        # False for graphsim's own publishers of messages it builds afresh and never changes (action status,
+        # parameter events, rosout): publish() then skips the snapshot; readers still copy for the user.
+        self._snapshot = True
+        self._lifespan = 0
+        self.gid = graph.new_gid()
+        self._deadline: DeadlineMonitor | None = None
+        self._liveliness: LivelinessMonitor | None = None
+        self._needs_size = False
+        self.sent_count = 0
+        self._incompatible: list[tuple[Subscription, str]] = []
+        self._graph = graph
         self.type_name = type_name or type_name_of(msg_type)
         self.topic_name = topic_name
         self.given_name = topic_name  # as the program wrote it (rclpy warns with that); its node sets it
         self.qos_profile = resolve_offered(qos_profile)
-        self.entity_id = entity_id
-        self.gid = graph.new_gid()
-        self.published = 0
-        self.first_ns = self.last_ns = 0  # when it first and last published (its period, for explanations)
-        self.sent_count = 0
         self.dropped: dict[str, int] = {}
-        self._connections: list[Connection] = []
-        self._incompatible: list[tuple[Subscription, str]] = []
         self._incompatible_count = 0
-        self._needs_size = False
         self._destroyed = False
-        self._blocked = False  # destroyed, or its node crashed: checked first on the hot path
-        # False for graphsim's own publishers of messages it builds afresh and never changes (action status,
-        # parameter events, rosout): publish() then skips the snapshot; readers still copy for the user.
-        self._snapshot = True
         self._pipes: dict[int, Pipe] = {}  # link rule index -> this writer's uplink under that rule
         # Back-pressure (A4): connections whose reader holds back max_samples of this writer's samples,
-        # which fill a KEEP_ALL writer's history; publish() then blocks until there is room.
-        self._full: list[Connection] = []
+        # which fill a KEEP_ALL writer's history (_full); publish() then blocks until there is room.
         self._space: Signal | None = None  # what a blocked publish() waits for
         self.blocked = 0  # publishes that had to wait for room
         self.blocked_ns = 0
@@ -645,19 +653,15 @@ class Publisher(NodeEntity):
         qos = self.qos_profile
         self._keep_last = qos.history == HistoryPolicy.KEEP_LAST
         self._lifespan = qos.lifespan.nanoseconds
-        self._writer: deque[Entry] | None = None
         if qos.durability == DurabilityPolicy.TRANSIENT_LOCAL:
             keep = qos.depth if qos.history == HistoryPolicy.KEEP_LAST else graph.max_samples
             self._writer = deque(maxlen=keep)
         self._event_callbacks = event_callbacks
-        self.callback_group = callback_group
         self.events: EventQueue | None = None
         if event_callbacks is not None:
             self.events = EventQueue(owner, entity_id, event_callbacks, callback_group)
-        self._deadline: DeadlineMonitor | None = None
         if qos.deadline.nanoseconds:
             self._deadline = DeadlineMonitor(self._kernel, qos.deadline.nanoseconds, self._on_deadline_missed)
-        self._liveliness: LivelinessMonitor | None = None
         if qos.liveliness_lease_duration.nanoseconds:
             self._liveliness = LivelinessMonitor(self._kernel, self, qos.liveliness_lease_duration.nanoseconds,
                                                  qos.liveliness == LivelinessPolicy.MANUAL_BY_TOPIC)
@@ -714,7 +718,7 @@ class Publisher(NodeEntity):
             size = msg.serialized_size() if self._needs_size else 0
             self.sent_count += len(conns)
             if k.shuffle is not None and len(conns) > 1:
-                conns = k.shuffle.sample(conns, len(conns))  # exploration: DDS orders no two readers
+                conns = tuple(k.shuffle.sample(conns, len(conns)))  # exploration: DDS orders no two readers
             for conn in conns:
                 if conn.link is None:  # Connection.send, inlined for the ideal link
                     conn.sent += 1
@@ -899,7 +903,7 @@ class Subscription(NodeEntity):
 
     __slots__ = ("_alive_writers", "_backlog", "_connections", "_copies", "_cost", "_dead_reason", "_deadline",
                  "_event_callbacks", "_graph", "_history", "_incompatible_count", "_keep_last", "_kernel",
-                 "_lat_buffer", "_limit", "_reliable", "callback", "dropped", "events", "gid", "given_name",
+                 "_lat_buffer", "_limit", "_reliable", "_waker", "callback", "dropped", "events", "gid", "given_name",
                  "high_water", "in_flight", "last_source_ns", "latencies", "lost_count", "msg_type", "qos_profile",
                  "received", "sent", "taken", "topic_name", "type_name")
 
@@ -918,48 +922,52 @@ class Subscription(NodeEntity):
         event_callbacks: SubscriptionEventCallbacks | None = None,
         type_name: str | None = None,
     ) -> None:
-        self._graph = graph
-        self._kernel = graph.kernel
+        # What the hot path reads comes first: compiled, attributes are laid out in the order they are first
+        # assigned, and what _arrive() and take() read then shares a few cache lines (in a 10,000-node graph
+        # each line is a miss of its own).
         self.owner = owner
         self.owner_fqn = owner.fqn
-        self.msg_type = msg_type
-        self.type_name = type_name or type_name_of(msg_type)
-        self.topic_name = topic_name
-        self.given_name = topic_name  # as the program wrote it (rclpy warns with that); its node sets it
-        self.last_source_ns = 0  # the publish time of the sample taken last
-        self.callback = callback
-        self.callback_group = callback_group
-        self.qos_profile = qos_profile
         self.entity_id = entity_id
-        self.gid = graph.new_gid()
-        self._cost = cost
+        self.callback_group = callback_group
+        self.runs = 0
+        self.busy_ns = 0
+        self._kernel = graph.kernel
+        self._waker = owner._waker
         self._history: deque[Entry] = deque()
         # RELIABLE + KEEP_ALL at max_samples: samples the reader has refused, still held (unacknowledged) by
         # their writers, in arrival order; a deque once something is (most never need one).
         self._backlog: deque[tuple[Connection, Entry]] | tuple[()] = ()
-        self._connections: list[Connection] = []
-        self._incompatible_count = 0
-        self._alive_writers: dict[int, bool] = {}  # pub gid -> alive, for writers with a liveliness lease
         self._dead_reason = ""  # "destroyed" or "node_crashed" once it takes nothing more
+        self._deadline: DeadlineMonitor | None = None
+        self._limit = 0
+        self._keep_last = True
         self.sent = 0
         self.received = 0  # samples that entered its reader history
-        self.taken = 0
-        self.in_flight = 0
-        self.lost_count = 0  # BEST_EFFORT samples lost on links (the message-lost event's total_count)
         self.high_water = 0
-        self.dropped: dict[str, int] = {}
+        self.taken = 0
+        self.last_source_ns = 0  # the publish time of the sample taken last
         self.latencies = LatencySketch()  # publish -> take, streamed (O(1) memory)
         self._lat_buffer = self.latencies._buffer  # what take() appends to
         self._copies = True  # False: a graphsim-internal reader that only reads what it takes
-        self.runs = 0
-        self.busy_ns = 0
+        self._cost = cost
+        self.callback = callback
+        self.dropped: dict[str, int] = {}
+        self._graph = graph
+        self.msg_type = msg_type
+        self.type_name = type_name or type_name_of(msg_type)
+        self.topic_name = topic_name
+        self.given_name = topic_name  # as the program wrote it (rclpy warns with that); its node sets it
+        self.qos_profile = qos_profile
+        self.gid = graph.new_gid()
+        self._connections: list[Connection] = []
+        self._incompatible_count = 0
+        self._alive_writers: dict[int, bool] = {}  # pub gid -> alive, for writers with a liveliness lease
+        self.in_flight = 0
+        self.lost_count = 0  # BEST_EFFORT samples lost on links (the message-lost event's total_count)
         self._event_callbacks = event_callbacks
         self.events: EventQueue | None = None
         if event_callbacks is not None:
             self.events = EventQueue(owner, entity_id, event_callbacks, callback_group)
-        self._deadline: DeadlineMonitor | None = None
-        self._limit = 0
-        self._keep_last = True
 
     def _configure(self) -> None:
         """Called once the profile is resolved (BEST_AVAILABLE needs the publishers)."""
@@ -1053,7 +1061,7 @@ class Subscription(NodeEntity):
             self.high_water = len(hist)
         if k.tracing:
             k.sink([now, kinds.DELIVER, self.owner_fqn, self.entity_id, entry[2], entry[3]])
-        self.owner._wake()
+        self._waker.executor.notify()
 
     def _drop(self, reason: str, entry: Entry) -> None:
         self.dropped[reason] = self.dropped.get(reason, 0) + 1
