@@ -211,6 +211,7 @@ class DispatchPolicy(Protocol):
         ...
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # a policy of one's own may start from it
 class RclpyWaitSetOrder:
     """The dispatch order of ROS2-BEHAVIOUR C1 as rclpy (Jazzy) runs it, as a named policy.
 
