@@ -265,7 +265,10 @@ def test_a_moved_node_wakes_its_new_executor_and_a_removed_one_none():
 
 def test_executors_share_the_default_policy_and_a_subclass_of_it_is_honoured():  # ROS2-BEHAVIOUR C1
     world = World()
-    assert SingleThreadedExecutor(world).dispatch is MultiThreadedExecutor(world, 2).dispatch  # it keeps no state
+    default = SingleThreadedExecutor(world).dispatch
+    assert default is MultiThreadedExecutor(world, 2).dispatch and default.name == "rclpy"  # it keeps no state
+    with pytest.raises(AttributeError):
+        default.name = "mine"  # shared, so not to be changed (make a policy of your own)
 
     class LastReadyFirst(RclpyWaitSetOrder):  # the default's scan order, its own cycles
         name = "last-ready-first"

@@ -197,7 +197,10 @@ class DispatchPolicy(Protocol):
     Executor._pick). A policy may be shared by executors; it keeps no state.
     """
 
-    name: str
+    @property
+    def name(self) -> str:
+        """What it is called (a class attribute will do)."""
+        ...
 
     def scan_order(self, wait_sets: Sequence[WaitSet]) -> Sequence[Dispatchable]:
         """Every entity of the executor's nodes (their wait sets in node order), in the order a wait cycle
@@ -223,7 +226,11 @@ class RclpyWaitSetOrder:
     fixes their order to executor add order.
     """
 
-    name = "rclpy"
+    __slots__ = ()  # no state: one instance is every executor's default (RCLPY_ORDER)
+
+    @property
+    def name(self) -> str:  # read-only: the instance is shared
+        return "rclpy"
 
     def scan_order(self, wait_sets: Sequence[WaitSet]) -> tuple[Dispatchable, ...]:
         order: list[Dispatchable] = []
