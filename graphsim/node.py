@@ -78,14 +78,10 @@ class _RosoutSink:
             pub.publish(Log(stamp=self._node.get_clock().now().to_msg(), level=int(severity), name=name, msg=text))
 
 
-def _no_executor() -> None:
-    """A node in no executor: nothing to wake."""
-
-
 class Node:
     """A ROS 2 node in a simulated World. Create it with world.create_node()."""
 
-    # Slots: its entities reach it (fqn, _wake) on every message. Subclasses, rclpy-style, get a dict.
+    # Slots: its entities reach it (fqn, _waker) on every message. Subclasses, rclpy-style, get a dict.
     __slots__ = (
         "__weakref__",
         "_action_waitables",
@@ -114,8 +110,6 @@ class Node:
         "_timers",
         "_topic_graph",
         "_wait_set",
-        "_wake",
-        "_wake_last",
         "_waker",
         "_world",
         "crashed",
@@ -157,11 +151,9 @@ class Node:
         self.default_callback_group: CallbackGroup = MutuallyExclusiveCallbackGroup()
         self._executor: Executor | None = None
         self._private_executor: Executor | None = None
-        # Called by its entities when one may have become ready: its executor's notify (one call, hot path);
-        # by a timer coming due, its notify_last.
-        self._wake: Callable[[], None] = _no_executor
-        self._wake_last: Callable[[], None] = _no_executor
-        self._waker = Waker()  # the same, for the hot path: subscriptions and timers call through it
+        # Its entities tell its executor through this when one may have work (notify; a timer coming due,
+        # notify_last); _attach_executor points it at the executor.
+        self._waker = Waker()
         self._publishers: list[Publisher] = []
         self._subscriptions: list[Subscription] = []
         self._timers: list[Timer] = []
@@ -685,7 +677,7 @@ class Node:
         self._check_alive()
         self._action_waitables.append(waitable)
         self._entities_changed()
-        self._wake()
+        self._waker.executor.notify()
 
     def _remove_waitable(self, waitable: Any) -> None:
         if waitable in self._action_waitables:
@@ -704,8 +696,6 @@ class Node:
             assert private is not None
             private.remove_node(self)
         self._executor = executor
-        self._wake = executor.notify if executor is not None else _no_executor
-        self._wake_last = executor.notify_last if executor is not None else _no_executor
         self._waker.executor = executor if executor is not None else NO_EXECUTOR
 
     def _callback_failed(self, entity: Dispatchable, exc: Exception) -> bool:
@@ -775,7 +765,7 @@ class Node:
         if self._kernel.tracing:
             kinds.NODE_RESUMED.emit(self._kernel, self._fqn, "node")
         self._entities_changed()
-        self._wake()
+        self._waker.executor.notify()
 
     def _participant_lost(self, _: object = None) -> None:
         if self._destroyed or self.gone:

@@ -418,7 +418,7 @@ class ActionServer(Dispatchable):
     def _expire(self, key: bytes) -> None:
         if key in self._goals:
             self._expired.append(key)
-            self._node._wake()
+            self._node._waker.executor.notify()
 
     def _publish_feedback(self, handle: ServerGoalHandle, feedback: Message) -> None:
         self._feedback_pub.publish(self.action_type.Impl.FeedbackMessage(goal_id=handle.goal_id, feedback=feedback))

@@ -173,7 +173,7 @@ class EventQueue(Dispatchable):
         pending = self._pending.get(kind)
         if pending is None:
             self._pending[kind] = info
-            self.owner._wake()
+            self.owner._waker.executor.notify()
         else:
             self._pending[kind] = coalesce(pending, info)
 

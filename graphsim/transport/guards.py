@@ -31,7 +31,7 @@ class GuardCondition(NodeEntity):
 
     def trigger(self) -> None:
         self._triggered = True
-        self.owner._wake()
+        self.owner._waker.executor.notify()
 
     def is_ready(self, now: int) -> bool:
         return self._triggered

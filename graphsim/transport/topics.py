@@ -74,9 +74,7 @@ class EndpointOwner(Protocol):
     @property
     def fqn(self) -> str: ...
 
-    _wake: Callable[[], None]
-    _wake_last: Callable[[], None]  # a timer's: its executor's notify_last
-    _waker: Waker  # the same two, for the hot path (Subscription._arrive, Timer._fire)
+    _waker: Waker  # its line to its executor: every entity that may have work tells it through this
 
     def _endpoint_warning(self, text: str) -> None: ...
 
