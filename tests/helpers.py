@@ -32,12 +32,29 @@ def block_node_until(world: World, node: Any, start: float, seconds: float) -> N
 
 def count_copies(monkeypatch: Any, msg_type: type) -> list[int]:
     """How many snapshots of msg_type are made from now on (copies[0]): its _copy, counted."""
+    from graphsim.msgs import compile_copies
+
     copies = [0]
-    original = msg_type._copy  # type: ignore[attr-defined]
+    original = compile_copies(msg_type)._copy  # type: ignore[attr-defined]  # generated first, then wrapped
 
     def counted(self: Any) -> Any:
         copies[0] += 1
         return original(self)
 
     monkeypatch.setattr(msg_type, "_copy", counted)
+    if msg_type.__dict__.get("_view") is original:  # a type without mutable fields: its views are copies
+        monkeypatch.setattr(msg_type, "_view", counted)
     return copies
+
+
+def count_reads(monkeypatch: Any, msg_type: type, field: str) -> list[int]:
+    """How many times views of msg_type copy `field` from their snapshot on a first read (reads[0])."""
+    reads = [0]
+    bit, copier = msg_type._lazy[field]  # type: ignore[attr-defined]
+
+    def counted(value: Any) -> Any:
+        reads[0] += 1
+        return copier(value)
+
+    monkeypatch.setattr(msg_type, "_lazy", {**msg_type._lazy, field: (bit, counted)})  # type: ignore[attr-defined]
+    return reads

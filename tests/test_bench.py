@@ -18,7 +18,7 @@ from graphsim.tools import bench
 from graphsim.tools.bench import Counts, PipelineSpec, baseline_pipeline, graphsim_pipeline
 from graphsim.tools.cli import main
 from graphsim.world import World
-from tests.helpers import count_copies
+from tests.helpers import count_copies, count_reads
 
 
 def test_the_pipeline_drops_the_oldest_as_keep_last_says():  # ROS2-BEHAVIOUR A4, C6
@@ -141,14 +141,32 @@ def test_the_humanoid_copy_bound_counts_the_copies_the_snapshots_make(monkeypatc
     from graphsim.msgs.sensor_msgs import Image
 
     copies = count_copies(monkeypatch, Image)
+    reads = count_reads(monkeypatch, Image, "data")
     world = bench.humanoid_world()
     world.run(until=1.0)
     made, copies[0] = copies[0], 0
     world.close()
     bound = bench.humanoid_copy_bound(1.0, repetitions=1)
-    # Two readers (the detector, the visualizer) take each frame: two copies, the snapshot and one more.
-    assert bound["image_copies"] == made == 2 * 30
+    # Two readers (the detector, the visualizer) take each frame and neither reads its pixels: the snapshot
+    # made at publish is the only copy.
+    assert bound["image_copies"] == made == 30 and reads[0] == 0
     assert bound["image_bytes"] == 640 * 480 * 3 and bound["rtf_bound"] > 0
+
+
+def test_the_humanoid_copy_bound_counts_a_reader_that_reads_the_pixels(monkeypatch):  # ROS2-BEHAVIOUR A5
+    from graphsim.msgs.sensor_msgs import Image
+    from graphsim.qos import qos_profile_sensor_data
+
+    original = bench.humanoid_world
+
+    def with_a_pixel_reader():
+        world = original()
+        world.create_node("recorder").create_subscription(Image, bench.HUMANOID_IMAGE_TOPIC,
+                                                          lambda m: len(m.data), qos_profile_sensor_data)
+        return world
+
+    monkeypatch.setattr(bench, "humanoid_world", with_a_pixel_reader)
+    assert bench.humanoid_copy_bound(1.0, repetitions=1)["image_copies"] == 30 + 30
 
 
 def test_cli_bench_quick_json(capsys):

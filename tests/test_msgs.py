@@ -39,6 +39,8 @@ def test_user_types_with_sequences_and_nesting():
     with pytest.raises(MessageFieldError, match="exactly 3"):
         p.ids = [1]
     assert p.serialized_size() > Point().serialized_size()
+    with pytest.raises(MessageFieldError, match="'_src' is not an identifier of its own"):
+        define_message("demo/msg/Bad", {"_src": "int32", "items": "sequence<int32>"})  # a view's own slot
 
 
 def test_float_fields_are_strict_like_rclpy():

@@ -3,7 +3,7 @@
 from graphsim import ActionClient, ActionServer, DurabilityPolicy, QoSProfile, World
 from graphsim.msgs.example_interfaces import AddTwoInts, Fibonacci
 from graphsim.msgs.std_msgs import Int32, String
-from tests.helpers import count_copies
+from tests.helpers import count_copies, count_reads
 
 
 def test_a_reused_message_is_taken_as_it_was_published():
@@ -248,3 +248,104 @@ def test_a_user_changing_the_action_status_array_changes_nothing_for_others():
     world.run(until=2.0)
     assert 99 not in [s for statuses in seen for s in statuses] and seen[-1] == [4]
     assert handles[0].status == 4  # the client's own view (STATUS_SUCCEEDED)
+
+
+def _camera(world: World, readers: dict[str, object], depth: int = 10):
+    """A camera publishing one reused 4-pixel frame, and a reader per callback."""
+    from graphsim.msgs.sensor_msgs import Image
+
+    pub = world.create_node("camera").create_publisher(Image, "image", 10)
+    frame = Image(height=1, width=4, encoding="mono8", step=4, data=bytes([1, 2, 3, 4]))
+    for i, (name, cb) in enumerate(readers.items()):
+        world.create_node(name).create_subscription(Image, "image", cb, depth, cost=0.01 * i)
+    return pub, frame
+
+
+def test_a_reader_that_never_reads_the_pixels_never_copies_them(monkeypatch):  # ROS2-BEHAVIOUR A5
+    from graphsim.msgs.sensor_msgs import Image
+
+    copies = count_copies(monkeypatch, Image)
+    reads = count_reads(monkeypatch, Image, "data")
+    world = World()
+    widths: list[int] = []
+    pixels: list[list[int]] = []
+    pub, frame = _camera(world, {"meta": lambda m: widths.append(m.width), "viewer": lambda m: pixels.append(
+        list(m.data))})
+    world.call_at(0.0, lambda: pub.publish(frame))
+    world.run(until=0.1)
+    assert widths == [4] and pixels == [[1, 2, 3, 4]]
+    # One snapshot at publish; the viewer's first read of data copies it; "meta" never pays for the pixels.
+    assert copies[0] == 1 and reads[0] == 1
+
+
+def test_views_of_one_snapshot_never_see_each_others_changes():  # ROS2-BEHAVIOUR A5
+    world = World()
+    kept: list[object] = []
+
+    def vandal(m) -> None:
+        m.data[0] = 99  # in place, in its own copy
+        m.header.frame_id = "vandal"
+
+    pub, frame = _camera(world, {"vandal": vandal, "keeper": kept.append})
+    world.call_at(0.0, lambda: pub.publish(frame))
+    world.call_at(0.001, lambda: frame.data.append(5))  # the publisher changes its own message after publish
+    world.run(until=0.1)
+    (m,) = kept  # took the sample after the vandal, and reads it only now
+    assert list(m.data) == [1, 2, 3, 4] and m.header.frame_id == ""
+    assert list(frame.data) == [1, 2, 3, 4, 5]
+
+
+def test_a_field_assigned_before_it_is_read_is_the_readers_own(monkeypatch):
+    from graphsim.msgs.sensor_msgs import Image
+
+    reads = count_reads(monkeypatch, Image, "data")
+    world = World()
+    relayed: list[object] = []
+    out = world.create_node("relay_out").create_publisher(Image, "out", 10)
+
+    def relay(m) -> None:
+        m.data = bytes([7])  # never read: nothing copied from the snapshot
+        out.publish(m)
+        m.data.append(8)  # after the publish: the relay's own business
+
+    pub, frame = _camera(world, {"relay": relay, "other": lambda m: None})
+    world.create_node("sink").create_subscription(Image, "out", relayed.append, 10)
+    world.call_at(0.0, lambda: pub.publish(frame))
+    world.run(until=0.1)
+    assert [list(m.data) for m in relayed] == [[7]] and reads[0] == 0
+
+
+def test_relaying_an_unread_frame_copies_no_pixels(monkeypatch):  # ROS2-BEHAVIOUR A5
+    from graphsim.msgs.sensor_msgs import Image
+
+    reads = count_reads(monkeypatch, Image, "data")
+    world = World()
+    out = world.create_node("relay_out").create_publisher(Image, "out", 10)
+    relayed: list[object] = []
+    pub, frame = _camera(world, {"relay": out.publish, "other": lambda m: None})
+    world.create_node("sink").create_subscription(Image, "out", relayed.append, 10)
+    world.call_at(0.0, lambda: pub.publish(frame))
+    world.run(until=0.1)
+    assert reads[0] == 0  # the relay's snapshot reads the same untouched pixels
+    (m,) = relayed
+    assert list(m.data) == [1, 2, 3, 4] and reads[0] == 1
+
+
+def test_a_view_is_a_message_like_any_other():
+    import copy
+    import pickle
+
+    from graphsim.msgs.sensor_msgs import Image
+
+    frame = Image(height=1, width=2, encoding="mono8", step=2, data=bytes([5, 6]))
+    view = frame._copy()._view()
+    assert view == frame and repr(view) == repr(frame)
+    assert pickle.loads(pickle.dumps(frame._copy()._view())) == frame
+    assert copy.deepcopy(frame._copy()._view()) == frame and copy.copy(frame._copy()._view()) == frame
+    assert view.serialized_size() == frame.serialized_size()
+    try:
+        view.pixels  # noqa: B018
+    except AttributeError as e:
+        assert "pixels" in str(e)
+    else:
+        raise AssertionError("an unknown attribute must raise AttributeError")

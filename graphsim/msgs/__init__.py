@@ -99,6 +99,13 @@ class Message:
     _fields_and_field_types: ClassVar[dict[str, str]] = {}
     _checks: ClassVar[dict[str, Callable[[Any], Any]]] = {}
     _defaults: ClassVar[dict[str, Callable[[], Any]]] = {}
+    # Copy on read. A type with mutable fields (sequences, arrays, nested messages) has two more slots:
+    # `_unset`, a bit per such field a taker's view has not copied yet, and `_src`, the snapshot those
+    # fields are read from (see _view). Here, the values of every message that is all its own.
+    _lazy: ClassVar[dict[str, tuple[int, Callable[[Any], Any]]]] = {}  # field -> (its bit, how a view copies it)
+    _views_share_source: ClassVar[bool] = False  # True: a view reads its snapshot later, so must outlive no change
+    _unset: int = 0
+    _src: Any = None
 
     def __init__(self, **kwargs: Any) -> None:
         checks = self._checks
@@ -109,6 +116,8 @@ class Message:
         put = object.__setattr__  # the checks run here, so skip __setattr__'s second lookup
         for name, make in self._defaults.items():
             put(self, name, checks[name](kwargs[name]) if name in kwargs else make())
+        if self._lazy:
+            put(self, "_unset", 0)
 
     @classmethod
     def _trusted(cls, **fields: Any) -> Any:
@@ -117,6 +126,8 @@ class Message:
         put = object.__setattr__
         for name, make in cls._defaults.items():
             put(msg, name, fields[name] if name in fields else make())
+        if cls._lazy:
+            put(msg, "_unset", 0)
         return msg
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -124,6 +135,16 @@ class Message:
         if check is None:
             raise AttributeError(f"{self._type} has no field {name!r}")
         object.__setattr__(self, name, check(value))
+        if self._unset:  # a view's field, assigned before it was ever read: the view's own from now on
+            lazy = self._lazy.get(name)
+            if lazy is not None:
+                self._settle(lazy[0])
+
+    def _settle(self, bit: int) -> None:
+        unset = self._unset & ~bit
+        object.__setattr__(self, "_unset", unset)
+        if not unset:
+            object.__setattr__(self, "_src", None)  # nothing more to read from the snapshot: let it go
 
     def __reduce__(self) -> tuple[Any, ...]:
         # Rebuilt by type name: the class's module ('std_msgs.msg') exists only inside the rclpy mirror.
@@ -161,9 +182,23 @@ class Message:
         return 4 + _size_of(self, 0)
 
     def _copy(self) -> Any:
-        """A deep copy that shares only immutable values: what a subscriber receives (rclpy serializes
-        at publish, so every sample is a snapshot). Generated per type by define_message()."""
-        return self  # a message type without fields has nothing to copy
+        """A deep copy that shares only immutable values: the snapshot publish() keeps (rclpy serializes
+        at publish); a view's fields it has not copied yet stay uncopied in the copy too, read from the
+        same snapshot. Generated per type on its first use (compile_copies)."""
+        cls = type(self)
+        if not cls._fields_and_field_types:
+            return self  # a message type without fields has nothing to copy
+        return compile_copies(cls)._copy(self)
+
+    def _view(self) -> Any:
+        """What a taker of this snapshot receives: a message of its own whose immutable fields are the
+        snapshot's and whose mutable ones are copied from the snapshot when first read (or never, for a
+        callback that does not read them). Only for a snapshot that nobody changes any more. A type
+        without mutable fields has no view: its _view is its _copy."""
+        cls = type(self)
+        if not cls._fields_and_field_types:
+            return self
+        return compile_copies(cls)._view(self)
 
     def __copy__(self) -> Any:
         return self._copy()
@@ -211,15 +246,19 @@ def _size_value(value: Any, ros: str, offset: int) -> int:
     arr = _ARRAY.match(ros)
     if seq or (arr and not arr.group(2)):
         inner = seq.group(1) if seq else arr.group(1)  # type: ignore[union-attr]
-        offset = _align(offset, 4) + 4
-        for item in value:
-            offset = _size_value(item, inner, offset)
-        return offset
+        return _size_items(value, inner, _align(offset, 4) + 4)
     if arr:
-        for item in value:
-            offset = _size_value(item, arr.group(1), offset)
-        return offset
+        return _size_items(value, arr.group(1), offset)
     return _size_of(value, offset)
+
+
+def _size_items(items: Any, ros: str, offset: int) -> int:
+    if ros in _SIZES:  # fixed-size items follow the first one's alignment: no loop over a frame's pixels
+        n = _SIZES[ros]
+        return _align(offset, n) + n * len(items) if len(items) else offset
+    for item in items:
+        offset = _size_value(item, ros, offset)
+    return offset
 
 
 def _copy_expr(field: str, ros: str) -> str:
@@ -239,28 +278,83 @@ def _copy_expr(field: str, ros: str) -> str:
     return f"{get}._copy()"
 
 
+def _first_read(self: Message, name: str) -> Any:
+    """The __getattr__ of a type with mutable fields, so only for a field a view has not copied yet
+    (every other read finds its slot): copy it now from the snapshot, which nobody can change, and
+    keep it. (Only those types have one: a __getattr__ slows every attribute read of its type.)"""
+    lazy = self._lazy.get(name)
+    if lazy is None or not self._unset & lazy[0]:
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}", name=name, obj=self)
+    value = lazy[1](getattr(self._src, name))
+    object.__setattr__(self, name, value)
+    self._settle(lazy[0])
+    return value
+
+
+def _view_copier(ros: str) -> Callable[[Any], Any]:
+    """How a view copies one of its mutable fields from the snapshot, on its first read: containers of
+    immutable items are copied, messages (alone or in a list) get views of their own."""
+    seq = _SEQ.match(ros)
+    arr = _ARRAY.match(ros)
+    if seq or arr:
+        inner = seq.group(1) if seq else arr.group(1)  # type: ignore[union-attr]
+        if arr and arr.group(2) and inner in _TYPECODES:
+            return lambda v: v.copy()  # numpy
+        if _is_primitive(inner):
+            return lambda v: v[:]
+        return lambda v: [x._view() for x in v]
+    return lambda v: v._view()
+
+
 def _is_primitive(ros: str) -> bool:
     return ros in _SIZES or ros in ("string", "wstring") or ros.startswith(("string<", "wstring<"))
 
 
-def _make_copy(cls: type[Message], fields: dict[str, str]) -> Callable[[Message], Message]:
-    """Compile cls._copy: one statement per field, no loop and no lookups by name at run time.
+def _mutable_fields(type_name: str, fields: dict[str, str]) -> dict[str, tuple[int, Callable[[Any], Any]]]:
+    """A bit per field that a view copies on its first read, and how it copies it.
 
-    Only field names that are Python identifiers reach the source (they are also the class's
-    __slots__, which must be identifiers), so the generated code cannot be anything else.
+    Only field names that are Python identifiers are accepted (they are the class's __slots__ and
+    reach the source compile_copies generates, so that code cannot be anything else).
     """
     for name in fields:
-        if not name.isidentifier() or keyword.iskeyword(name):
-            raise MessageFieldError(f"{cls._type} field name {name!r} is not an identifier; use e.g. 'my_field'")
+        if not name.isidentifier() or keyword.iskeyword(name) or name in ("_src", "_unset"):
+            raise MessageFieldError(f"{type_name} field name {name!r} is not an identifier of its own; "
+                                    "use e.g. 'my_field'")
+    mutable = [(name, ros) for name, ros in fields.items() if not _is_primitive(ros)]
+    return {name: (1 << i, _view_copier(ros)) for i, (name, ros) in enumerate(mutable)}
+
+
+def compile_copies(cls: type[Message]) -> type[Message]:
+    """Give cls its generated _copy and _view (once; on first use, so importing a package of types
+    compiles nothing): one statement per field, no loop and no lookups by name at run time."""
+    if "_copy" in cls.__dict__:
+        return cls
+    lazy = cls._lazy
     # Each field is stored through its slot's own descriptor: no lookup by name, no __setattr__ checks.
-    body = "".join(f"    set_{i}(new, {_copy_expr(name, ros)})\n" for i, (name, ros) in enumerate(fields.items()))
-    source = f"def _copy(self):\n    new = make(cls)\n{body}    return new\n"
+    copy_body, view_body = [], []
+    for i, (name, ros) in enumerate(cls._fields_and_field_types.items()):
+        if name in lazy:  # what a view has not copied yet stays the snapshot's to copy
+            copy_body.append(f"    if not unset & {lazy[name][0]}:\n        set_{i}(new, {_copy_expr(name, ros)})\n")
+        else:
+            copy_body.append(f"    set_{i}(new, self.{name})\n")
+            view_body.append(f"    set_{i}(new, self.{name})\n")
     namespace: dict[str, Any] = {"make": object.__new__, "cls": cls}
-    for i, name in enumerate(fields):
+    for i, name in enumerate(cls._fields_and_field_types):
         namespace[f"set_{i}"] = cls.__dict__[name].__set__
-    exec(compile(source, f"<graphsim copy of {cls._type}>", "exec"), namespace)
-    copy: Callable[[Message], Message] = namespace["_copy"]
-    return copy
+    if lazy:
+        namespace["set_unset"] = cls.__dict__["_unset"].__set__
+        namespace["set_src"] = cls.__dict__["_src"].__set__
+        source = ("def _copy(self):\n    new = make(cls)\n    unset = self._unset\n" + "".join(copy_body)
+                  + "    set_unset(new, unset)\n    if unset:\n        set_src(new, self._src)\n    return new\n"
+                  + "def _view(self):\n    new = make(cls)\n" + "".join(view_body)
+                  + f"    set_unset(new, {sum(bit for bit, _ in lazy.values())})\n    set_src(new, self)\n"
+                  + "    return new\n")
+    else:
+        source = "def _copy(self):\n    new = make(cls)\n" + "".join(copy_body) + "    return new\n"
+    exec(compile(source, f"<graphsim copies of {cls._type}>", "exec"), namespace)
+    cls._copy = namespace["_copy"]  # type: ignore[method-assign]
+    cls._view = namespace.get("_view", namespace["_copy"])  # type: ignore[method-assign]
+    return cls
 
 
 def _fixed_numeric_array(inner: str, size: int, item_check: Callable[[Any], Any],
@@ -389,22 +483,24 @@ def define_message(
         checks[name], factories[name] = _checker(type_name, name, ros)
         if defaults and name in defaults:
             factories[name] = constant_factory(checks[name](_as_declared(ros, defaults[name])))
+    lazy = _mutable_fields(type_name, fields)  # copied on a view's first read
     cls = type(
         short,
         (Message,),
         {
-            "__slots__": tuple(fields),
+            "__slots__": (*fields, "_src", "_unset") if lazy else tuple(fields),
             "__module__": module or f"{pkg}.{kind}",
             "__qualname__": short,
             "_type": type_name,
             "_fields_and_field_types": dict(fields),
             "_checks": checks,
             "_defaults": factories,
+            "_lazy": lazy,
+            "_views_share_source": bool(lazy),
+            **({"__getattr__": _first_read} if lazy else {}),
             **(constants or {}),
         },
     )
-    if fields:
-        cls._copy = _make_copy(cls, fields)  # type: ignore[attr-defined]
     _REGISTRY[type_name] = cls
     return cls
 

@@ -32,7 +32,8 @@ import sys
 import tempfile
 import time
 from collections import deque
-from collections.abc import Callable, Generator
+from collections.abc import Callable, Generator, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -610,25 +611,53 @@ def real_time_factor(build: Callable[[], Any], sim_s: float, repetitions: int = 
 
 
 def humanoid_copy_bound(sim_s: float, repetitions: int = 3) -> dict[str, Any]:
-    """The real-time factor the humanoid could reach if graphsim cost nothing but the image copies its
-    snapshots must make (ROS2-BEHAVIOUR A5: a reader gets what was published, never a shared buffer): one
-    per reader that takes a frame, each a copy of the frame's bytes. This machine's memory bandwidth sets it."""
+    """The real-time factor the humanoid could reach if graphsim cost nothing but the copies of camera
+    frames its snapshots must make (ROS2-BEHAVIOUR A5: a reader gets what was published, never a shared
+    buffer): one per published frame (rclpy serializes at publish), and one for each reader that reads a
+    frame's pixels, when it first reads them. Counted in a run, then timed as copies of a frame's bytes
+    alone: this machine's memory bandwidth sets it."""
     from array import array
 
-    world = humanoid_world()
-    world.run(until=sim_s)
-    image = world.statistics().topics[HUMANOID_IMAGE_TOPIC]
-    world.close()
+    with _frame_copies_counted() as copies:
+        world = humanoid_world()
+        world.run(until=sim_s)
+        world.close()
     frame = array("B", bytes(HUMANOID_IMAGE_BYTES))
-    copies = image.taken
+    made = copies[0]
 
     def copy_all() -> None:
-        for _ in range(copies):
+        for _ in range(made):
             frame[:]
 
     copy_s = min(timed(copy_all) for _ in range(repetitions))
-    return {"image_copies": copies, "image_bytes": HUMANOID_IMAGE_BYTES, "copy_s": copy_s,
+    return {"image_copies": made, "image_bytes": HUMANOID_IMAGE_BYTES, "copy_s": copy_s,
             "rtf_bound": sim_s / copy_s if copy_s > 0 else float("inf")}
+
+
+@contextmanager
+def _frame_copies_counted() -> Iterator[list[int]]:
+    """Count every copy of an Image's pixels while it lasts: snapshots (Image._copy) and a view's first
+    read of `data`."""
+    from graphsim.msgs import compile_copies
+    from graphsim.msgs.sensor_msgs import Image
+
+    count = [0]
+    copy, lazy = compile_copies(Image)._copy, Image._lazy  # generated first, then wrapped
+    bit, read = lazy["data"]
+
+    def counted_copy(msg: Any) -> Any:
+        count[0] += 1
+        return copy(msg)
+
+    def counted_read(data: Any) -> Any:
+        count[0] += 1
+        return read(data)
+
+    Image._copy, Image._lazy = counted_copy, {**lazy, "data": (bit, counted_read)}  # type: ignore[assignment]
+    try:
+        yield count
+    finally:
+        Image._copy, Image._lazy = copy, lazy  # type: ignore[method-assign]
 
 
 def bench_rtf(humanoid_s: float = 60.0) -> dict[str, Any]:
@@ -780,7 +809,8 @@ def format_report(r: dict[str, Any]) -> str:
         *(f"  {name:<26} {factor:12.0f}" for name, factor in r["rtf"].items()),
         f"  rtf_humanoid {r['rtf_humanoid']:.0f}   {mark('rtf_humanoid')}",
         f"  its bound: {r['humanoid_copies']['image_copies']} copies of a {r['humanoid_copies']['image_bytes']:,}-byte "
-        f"frame (one per reader that takes it) alone take {r['humanoid_copies']['copy_s'] * 1000:.1f} ms, "
+        "frame (one per publish, one per reader that reads its pixels) alone take "
+        f"{r['humanoid_copies']['copy_s'] * 1000:.1f} ms, "
         f"rtf_humanoid_copy_bound {r['rtf_humanoid_copy_bound']:.0f}",
         "",
         f"start-up: import graphsim {st['import_s']:.3f} s   {mark('import_s')};   graphsim list "

@@ -64,6 +64,9 @@ class Envelope:
         """A snapshot of the request or response it carries (see graphsim.transport.topics)."""
         return Envelope(self.client, self.seq, self.body._copy(), self.sent_at)
 
+    _view = _copy  # a taker's own: the body copied whole (a request is small; see graphsim.msgs for views)
+    _views_share_source = False
+
 
 class ServiceChannels:
     """The request and reply graphs of a World; link rules are shared with the topics."""

@@ -10,14 +10,18 @@ What a subscriber receives is what was published: publish() keeps a snapshot
 (msg._copy(), generated per type), never the caller's object, as rclpy
 serializes at publish. `holders` counts the readers that may still take that
 snapshot: one per connection it was sent on, less one per taker. A taker that
-leaves others holding it gets a copy of its own; the last one is handed the
-snapshot itself, which nobody else can reach any more. So no two subscribers
-hold the same object, and N readers that all take it cost N copies, not N + 1.
-(A reader that drops the sample still counts as a holder: every later taker
-copies, which is safe; releasing on drops bought nothing measurable, since
+leaves others holding it gets a message of its own, msg._view(): a copy, or for
+a type with sequences, arrays or nested messages, a view whose mutable fields
+are copied from the snapshot when first read (graphsim.msgs), so a callback
+that never reads a camera frame's pixels never pays for copying them. The last
+taker is handed the snapshot itself, which nobody else can reach any more,
+unless a view still reads from it (then every taker gets a view). So no two
+subscribers hold the same object, and N readers that all take it cost N copies,
+not N + 1. (A reader that drops the sample still counts as a holder: every later
+taker copies, which is safe; releasing on drops bought nothing measurable, since
 drops mostly come after the takes.) A snapshot kept in a writer history for
 late joiners, or a graphsim-built message shared as is, has no count (None):
-every taker copies it.
+every taker gets a view of it.
 """
 
 from __future__ import annotations
@@ -1090,16 +1094,17 @@ class Subscription(NodeEntity):
                 self.latencies.fold()
             if k.tracing:
                 k.sink([now, kinds.TAKE, self.owner_fqn, self.entity_id, entry[2], entry[3]])
-            # Its own copy, unless it is the snapshot's last holder (see the module's docstring). graphsim's
+            # Its own view, unless it is the snapshot's last holder (see the module's docstring). graphsim's
             # own read-only readers copy nothing and stay holders, so a user's reader never gets theirs.
             msg = entry[4]
             if self._copies:
                 holders = entry[5]
                 if holders is None:
-                    msg = msg._copy()
+                    msg = msg._view()
                 elif holders > 1:
-                    entry[5] = holders - 1
-                    msg = msg._copy()
+                    msg = msg._view()
+                    # A view that reads the snapshot later needs it unchanged: then nobody gets it itself.
+                    entry[5] = None if msg._views_share_source else holders - 1
             cost = self._cost
             return self.callback, (msg,), cost if cost.__class__ is int else cost(msg)  # type: ignore[operator]
         return None
