@@ -343,6 +343,7 @@ def test_a_view_is_a_message_like_any_other():
     assert pickle.loads(pickle.dumps(frame._copy()._view())) == frame
     assert copy.deepcopy(frame._copy()._view()) == frame and copy.copy(frame._copy()._view()) == frame
     assert view.serialized_size() == frame.serialized_size()
+    assert [getattr(frame, s) for s in type(frame).__slots__][-2:] == [None, 0]  # code may read every slot
     try:
         view.pixels  # noqa: B018
     except AttributeError as e:

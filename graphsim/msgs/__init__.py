@@ -284,6 +284,8 @@ def _first_read(self: Message, name: str) -> Any:
     keep it. (Only those types have one: a __getattr__ slows every attribute read of its type.)"""
     lazy = self._lazy.get(name)
     if lazy is None or not self._unset & lazy[0]:
+        if name == "_src":
+            return None  # a message that is all its own reads from no snapshot (code may list __slots__)
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}", name=name, obj=self)
     value = lazy[1](getattr(self._src, name))
     object.__setattr__(self, name, value)
