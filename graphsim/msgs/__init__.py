@@ -9,6 +9,11 @@ A type is declared as rclpy generates it, from field names and ROS types:
 Assignments are checked (wrong type -> MessageFieldError naming the field and
 the expected type) and every instance has a CDR size estimate that the link
 bandwidth model uses.
+
+Samples are snapshots: publish() keeps msg._copy(), and a subscriber that
+shares a sample with others gets snapshot._view(), a message whose sequences,
+arrays and nested messages stay in the snapshot until their first read copies
+them (copy on read; graphsim.transport.topics says who gets what).
 """
 
 from __future__ import annotations
