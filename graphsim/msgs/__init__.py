@@ -324,7 +324,7 @@ def _mutable_fields(type_name: str, fields: dict[str, str]) -> dict[str, tuple[i
     reach the source compile_copies generates, so that code cannot be anything else).
     """
     for name in fields:
-        if not name.isidentifier() or keyword.iskeyword(name) or name in ("_src", "_unset"):
+        if not name.isidentifier() or keyword.iskeyword(name) or name in ("_src", "_unset") or name.startswith("__"):
             raise MessageFieldError(f"{type_name} field name {name!r} is not an identifier of its own; "
                                     "use e.g. 'my_field'")
     mutable = [(name, ros) for name, ros in fields.items() if not _is_primitive(ros)]
@@ -337,27 +337,28 @@ def compile_copies(cls: type[Message]) -> type[Message]:
     if "_copy" in cls.__dict__:
         return cls
     lazy = cls._lazy
-    # Each field is stored through its slot's own descriptor: no lookup by name, no __setattr__ checks.
+    # A copy is filled in as an instance of a twin class with the same slots and no checking
+    # __setattr__ (plain stores, which the interpreter specialises), then made a cls: twice as fast
+    # as a call to each slot's descriptor, from two fields on.
+    twin = type(cls.__name__, (Message,), {"__slots__": cls.__slots__, "__setattr__": object.__setattr__})
     copy_body, view_body = [], []
-    for i, (name, ros) in enumerate(cls._fields_and_field_types.items()):
+    for name, ros in cls._fields_and_field_types.items():
         if name in lazy:  # what a view has not copied yet stays the snapshot's to copy
-            copy_body.append(f"    if not unset & {lazy[name][0]}:\n        set_{i}(new, {_copy_expr(name, ros)})\n")
+            copy_body.append(f"    if not unset & {lazy[name][0]}:\n        new.{name} = {_copy_expr(name, ros)}\n")
         else:
-            copy_body.append(f"    set_{i}(new, self.{name})\n")
-            view_body.append(f"    set_{i}(new, self.{name})\n")
-    namespace: dict[str, Any] = {"make": object.__new__, "cls": cls}
-    for i, name in enumerate(cls._fields_and_field_types):
-        namespace[f"set_{i}"] = cls.__dict__[name].__set__
+            copy_body.append(f"    new.{name} = self.{name}\n")
+            view_body.append(f"    new.{name} = self.{name}\n")
+    namespace: dict[str, Any] = {"make": object.__new__, "cls": cls, "twin": twin}
     if lazy:
-        namespace["set_unset"] = cls.__dict__["_unset"].__set__
-        namespace["set_src"] = cls.__dict__["_src"].__set__
-        source = ("def _copy(self):\n    new = make(cls)\n    unset = self._unset\n" + "".join(copy_body)
-                  + "    set_unset(new, unset)\n    if unset:\n        set_src(new, self._src)\n    return new\n"
-                  + "def _view(self):\n    new = make(cls)\n" + "".join(view_body)
-                  + f"    set_unset(new, {sum(bit for bit, _ in lazy.values())})\n    set_src(new, self)\n"
-                  + "    return new\n")
+        source = ("def _copy(self):\n    new = make(twin)\n    unset = self._unset\n" + "".join(copy_body)
+                  + "    new._unset = unset\n    if unset:\n        new._src = self._src\n"
+                  + "    new.__class__ = cls\n    return new\n"
+                  + "def _view(self):\n    new = make(twin)\n" + "".join(view_body)
+                  + f"    new._unset = {sum(bit for bit, _ in lazy.values())}\n    new._src = self\n"
+                  + "    new.__class__ = cls\n    return new\n")
     else:
-        source = "def _copy(self):\n    new = make(cls)\n" + "".join(copy_body) + "    return new\n"
+        source = ("def _copy(self):\n    new = make(twin)\n" + "".join(copy_body)
+                  + "    new.__class__ = cls\n    return new\n")
     exec(compile(source, f"<graphsim copies of {cls._type}>", "exec"), namespace)
     cls._copy = namespace["_copy"]  # type: ignore[method-assign]
     cls._view = namespace.get("_view", namespace["_copy"])  # type: ignore[method-assign]
