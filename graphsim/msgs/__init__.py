@@ -108,7 +108,7 @@ class Message:
     # `_unset`, a bit per such field a taker's view has not copied yet, and `_src`, the snapshot those
     # fields are read from (see _view). Here, the values of every message that is all its own.
     _lazy: ClassVar[dict[str, tuple[int, Callable[[Any], Any]]]] = {}  # field -> (its bit, how a view copies it)
-    _views_share_source: ClassVar[bool] = False  # True: a view reads its snapshot later, so must outlive no change
+    _views_share_source: ClassVar[bool] = False  # True: views read their snapshot later: never hand it out
     _unset: int = 0
     _src: Any = None
 
