@@ -350,3 +350,22 @@ def test_a_view_is_a_message_like_any_other():
         assert "pixels" in str(e)
     else:
         raise AssertionError("an unknown attribute must raise AttributeError")
+
+
+def test_a_subclass_of_a_message_type_is_snapshotted_as_its_type():  # ROS2-BEHAVIOUR A5
+    from graphsim.msgs import define_message
+
+    Base = define_message("graphsim_test/msg/Tagged", {"tag": "string", "values": "sequence<int32>"})
+
+    class Mine(Base):  # type: ignore[misc,valid-type]
+        pass
+
+    world = World()
+    pub = world.create_node("p").create_publisher(Base, "tagged", 10)
+    got: list[object] = []
+    for name in ("a", "b"):
+        world.create_node(name).create_subscription(Base, "tagged", got.append, 10)
+    world.call_at(0.0, lambda: pub.publish(Mine(tag="x", values=[1, 2])))
+    world.run(until=0.1)
+    assert [type(m) for m in got] == [Base, Base]  # the topic's type, as rclpy deserializes it
+    assert [(m.tag, list(m.values)) for m in got] == [("x", [1, 2])] * 2

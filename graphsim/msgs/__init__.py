@@ -333,7 +333,9 @@ def _mutable_fields(type_name: str, fields: dict[str, str]) -> dict[str, tuple[i
 
 def compile_copies(cls: type[Message]) -> type[Message]:
     """Give cls its generated _copy and _view (once; on first use, so importing a package of types
-    compiles nothing): one statement per field, no loop and no lookups by name at run time."""
+    compiles nothing): one statement per field, no loop and no lookups by name at run time. For a
+    user's subclass, its message type's: a copy is of the topic's type, as rclpy deserializes one."""
+    cls = next(k for k in cls.__mro__ if "_fields_and_field_types" in k.__dict__)
     if "_copy" in cls.__dict__:
         return cls
     lazy = cls._lazy
