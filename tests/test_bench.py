@@ -17,6 +17,7 @@ from graphsim.observe.trace import Recorder
 from graphsim.tools import bench
 from graphsim.tools.bench import Counts, PipelineSpec, baseline_pipeline, graphsim_pipeline
 from graphsim.tools.cli import main
+from graphsim.tools.scenario import load_scenario
 from graphsim.world import World
 from tests.helpers import count_copies, count_reads
 
@@ -137,6 +138,59 @@ def test_humanoid_graph_has_seven_nodes_and_runs():
     assert topics["/plan"].published == 9 and topics["/cmd_vel"].published == 199
 
 
+def humanoid_counts(detector_cost_s: float, balance_cost_s: float, until_s: float) -> tuple[dict, dict]:
+    """(graphsim's, the hand-written model's) counts per topic for the humanoid with its visualizer."""
+    scenario = load_scenario("humanoid")
+    world = World()
+    scenario.build(world, **scenario.resolve_params(
+        {"visualizer": "yes", "detector_cost_s": detector_cost_s, "balance_cost_s": balance_cost_s}))
+    world.run(until=until_s)
+    model = bench.baseline_humanoid(detector_cost_s, balance_cost_s)
+    model.env.run(until=round(until_s * bench.NS))
+    return bench.topic_counts(world), model.counts()
+
+
+@given(
+    detector_cost_s=st.sampled_from([0.0, 0.01, 0.025, 0.0334, 0.05, 0.1, 0.3]),
+    balance_cost_s=st.sampled_from([0.0, 0.0005, 0.002, 0.0049, 0.006, 0.02]),
+    until_s=st.sampled_from([1.0, 2.5]),
+)
+def test_graphsim_matches_the_hand_written_humanoid(detector_cost_s, balance_cost_s, until_s):
+    # A differential check of executors running several callbacks per node (rclpy's wait-set order: timers,
+    # then subscriptions; one take per ready entity per cycle), and what `graphsim bench` relies on when it
+    # compares the humanoid's speed with the model's.
+    ours, model = humanoid_counts(detector_cost_s, balance_cost_s, until_s)
+    replay = (f"python -c 'from tests.test_bench import humanoid_counts as h; "
+              f"print(*h({detector_cost_s}, {balance_cost_s}, {until_s}), sep=chr(10))'")
+    assert ours == model, f"replay: {replay}"
+
+
+def test_the_hand_written_humanoid_drops_when_a_callback_outlasts_its_period():  # ROS2-BEHAVIOUR A4
+    # A 100 ms detector against a 30 Hz camera (sensor data QoS: KEEP_LAST 5): it takes one frame in three or
+    # so and the oldest are dropped; a 6 ms balance loop falls behind the 200 Hz IMU, and the joint states
+    # sharing its executor wait behind it. Both sides count the same.
+    ours, model = humanoid_counts(0.1, 0.006, 2.0)
+    assert ours == model
+    assert model["/camera/image_raw"].dropped > 0 and model["/imu"].dropped > 0
+
+
+def test_bench_humanoid_reports_both_sides_and_refuses_disagreeing_models(monkeypatch):
+    report = bench.bench_humanoid(0.5, repetitions=2)
+    assert report["rtf"] > 0 and report["rtf_baseline"] > 0 and report["ratio"]["min"] > 0
+    assert report["counts"]["/imu"] == {"published": 99, "taken": 198, "dropped": 0}
+
+    original = bench.baseline_humanoid
+
+    def disagreeing(detector_cost_s: float, balance_cost_s: float) -> bench.HandWrittenNodes:
+        model = original(detector_cost_s, balance_cost_s)
+        model.timer("imu", 0.5, "/imu")  # a second IMU timer: the model publishes more than graphsim
+        return model
+
+    monkeypatch.setattr(bench, "baseline_humanoid", disagreeing)
+    with pytest.raises(bench.BenchError, match="disagree on the humanoid"):
+        bench.bench_humanoid(0.6, repetitions=1)
+
+
 def test_the_humanoid_copy_bound_counts_the_copies_the_snapshots_make(monkeypatch):  # ROS2-BEHAVIOUR A5
     from graphsim.msgs.sensor_msgs import Image
 
@@ -174,7 +228,8 @@ def test_cli_bench_quick_json(capsys):
     out, err = capsys.readouterr()
     report = json.loads(out)
     for key in ("ratio_stats", "ratio_full_trace", "ratio_stats_spread", "scale_growth_vs_baseline", "rtf",
-                "rtf_humanoid", "rtf_humanoid_copy_bound", "trace_stream_us_per_event", "peak_rss_mb", "import_s",
+                "rtf_humanoid", "rtf_humanoid_copy_bound", "rtf_humanoid_baseline", "ratio_humanoid",
+                "ratio_humanoid_spread", "trace_stream_us_per_event", "peak_rss_mb", "import_s",
                 "memory_growth_mb"):
         assert key in report, key
     assert set(report["rtf"]) == {"greeting", "fibonacci", "humanoid"} and report["quick"] is True

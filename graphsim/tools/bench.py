@@ -575,16 +575,169 @@ HUMANOID_IMAGE_BYTES = 640 * 480 * 3  # rgb8
 HUMANOID_IMAGE_TOPIC = "/camera/image_raw"
 
 
+class HandWrittenNodes:
+    """Nodes with single-threaded executors written directly on SimPy: the baseline of the humanoid, whose
+    nodes run several callbacks each (HandWritten gives every reader a process of its own, which is only
+    right when each node has one).
+
+    A node waits on one event when nothing is ready (a publish or a timer coming due succeeds it); each wait
+    cycle runs what was ready when it began, timers first, then subscriptions in creation order, as rclpy's
+    executor does. A callback takes its sample, lets its cost elapse, then publishes (graphsim's order). A
+    timer keeps its phase (next deadline = last deadline + period). Samples are ints and nothing is traced.
+    """
+
+    def __init__(self) -> None:
+        self.env = simpy.Environment()
+        self.wake: dict[str, simpy.Event | None] = {}
+        self.timers: dict[str, list[list[Any]]] = {}  # node -> [[due, cost, out topic]]
+        self.subs: dict[str, list[tuple[deque[int], str, int, str | None]]] = {}  # node -> (queue, topic, cost, out)
+        self.readers: dict[str, list[tuple[str, deque[int], int]]] = {}  # topic -> (node, queue, depth)
+        self.published: dict[str, int] = {}
+        self.taken: dict[str, int] = {}
+        self.dropped: dict[str, int] = {}
+
+    def node(self, name: str) -> None:
+        self.wake[name], self.timers[name], self.subs[name] = None, [], []
+
+    def timer(self, node: str, period_s: float, out: str, cost_s: float = 0.0) -> None:
+        state = [False, round(cost_s * NS), out]
+        self.timers[node].append(state)
+        self.published.setdefault(out, 0)
+        self.env.process(self._tick(node, round(period_s * NS), state))
+
+    def subscription(self, node: str, topic: str, depth: int, cost_s: float, out: str | None = None) -> None:
+        queue: deque[int] = deque()
+        self.subs[node].append((queue, topic, round(cost_s * NS), out))
+        self.readers.setdefault(topic, []).append((node, queue, depth))
+        for counts in (self.published, self.taken, self.dropped):
+            counts.setdefault(topic, 0)
+
+    def start(self) -> None:
+        for name in self.wake:
+            self.env.process(self._spin(name))
+
+    def counts(self) -> dict[str, Counts]:
+        return {topic: Counts(self.published[topic], self.taken.get(topic, 0), self.dropped.get(topic, 0))
+                for topic in sorted(self.published)}
+
+    def _publish(self, topic: str) -> None:
+        self.published[topic] += 1
+        wake = self.wake
+        for node, queue, depth in self.readers.get(topic, ()):
+            if len(queue) >= depth:
+                queue.popleft()
+                self.dropped[topic] += 1
+            queue.append(1)
+            event = wake[node]
+            if event is not None:
+                wake[node] = None
+                event.succeed()
+
+    def _tick(self, node: str, period: int, state: list[Any]) -> Generator[simpy.Event, None, None]:
+        env, wake = self.env, self.wake
+        due = 0
+        while True:
+            due += period
+            yield env.timeout(due - env.now)
+            state[0] = True
+            event = wake[node]
+            if event is not None:
+                wake[node] = None
+                event.succeed()
+
+    def _spin(self, node: str) -> Generator[simpy.Event, None, None]:
+        env, wake, timers, subs = self.env, self.wake, self.timers[node], self.subs[node]
+        taken = self.taken
+        while True:
+            ready_timers = [t for t in timers if t[0]]
+            ready_subs = [s for s in subs if s[0]]
+            if not ready_timers and not ready_subs:
+                event = wake[node] = env.event()
+                yield event
+                continue
+            for state in ready_timers:
+                state[0] = False
+                if state[1]:
+                    yield env.timeout(state[1])
+                self._publish(state[2])
+            for queue, topic, cost, out in ready_subs:
+                if queue:  # taken once per cycle, if still there
+                    queue.popleft()
+                    taken[topic] += 1
+                    if cost:
+                        yield env.timeout(cost)
+                    if out is not None:
+                        self._publish(out)
+
+
+def baseline_humanoid(detector_cost_s: float, balance_cost_s: float) -> HandWrittenNodes:
+    """The humanoid scenario with its visualizer (scenarios/humanoid.py) hand-written on SimPy, built, not
+    yet run: the same nodes, rates, depths and costs (sensor data QoS keeps 5)."""
+    model = HandWrittenNodes()
+    for name, period, topic in (("imu", 1 / 200, "/imu"), ("joint_state_publisher", 1 / 100, "/joint_states"),
+                                ("camera", 1 / 30, HUMANOID_IMAGE_TOPIC)):
+        model.node(name)
+        model.timer(name, period, topic)
+    for name in ("detector", "planner", "balance_controller", "visualizer"):
+        model.node(name)
+    model.subscription("detector", HUMANOID_IMAGE_TOPIC, 5, detector_cost_s, out="/detections")
+    model.timer("planner", 0.1, "/plan", cost_s=0.02)
+    model.subscription("planner", "/detections", 1, 0.0)
+    model.subscription("balance_controller", "/imu", 5, balance_cost_s, out="/cmd_vel")
+    model.subscription("balance_controller", "/joint_states", 5, 0.0002)
+    for topic in ("/imu", "/joint_states", HUMANOID_IMAGE_TOPIC, "/detections", "/plan", "/cmd_vel"):
+        model.subscription("visualizer", topic, 5, 0.001)
+    model.start()
+    return model
+
+
+def _humanoid_params() -> dict[str, Any]:
+    from graphsim.tools.scenario import load_scenario
+
+    return load_scenario("humanoid").resolve_params({**HUMANOID_IMAGE, "visualizer": "yes"})
+
+
 def humanoid_world() -> Any:
     """The humanoid scenario at full size: a VGA camera, and a visualizer subscribing to everything."""
     from graphsim.observe.trace import Recorder
     from graphsim.tools.scenario import load_scenario
     from graphsim.world import World
 
-    scenario = load_scenario("humanoid")
     world = World(instruments=[Recorder()])
-    scenario.build(world, **scenario.resolve_params({**HUMANOID_IMAGE, "visualizer": "yes"}))
+    load_scenario("humanoid").build(world, **_humanoid_params())
     return world
+
+
+def topic_counts(world: Any) -> dict[str, Counts]:
+    """Every topic's counts, by name, as HandWrittenNodes.counts() gives them."""
+    return {name: Counts(t.published, t.taken, t.dropped) for name, t in sorted(world.statistics().topics.items())}
+
+
+def bench_humanoid(sim_s: float, repetitions: int = 3) -> dict[str, Any]:
+    """The humanoid's real-time factor with its full trace, against the same graph hand-written on SimPy
+    (baseline_humanoid), interleaved as the pipeline is; both must agree on every topic's counts."""
+    params = _humanoid_params()
+    until = round(sim_s * NS)
+    walls: dict[str, list[float]] = {"baseline": [], "graphsim": []}
+    ratios = []
+    for _ in range(repetitions):
+        model = baseline_humanoid(params["detector_cost_s"], params["balance_cost_s"])
+        base = timed(model.env.run, until=until)
+        world = humanoid_world()
+        wall = timed(world.run, until=sim_s)
+        counts = topic_counts(world)
+        world.close()
+        if counts != model.counts():
+            raise BenchError(f"graphsim and the SimPy baseline disagree on the humanoid: baseline {model.counts()}, "
+                             f"graphsim {counts}")
+        walls["baseline"].append(base)
+        walls["graphsim"].append(wall)
+        ratios.append(wall / base)
+    return {"sim_s": sim_s, "repetitions": repetitions, "counts": {name: vars(c) for name, c in counts.items()},
+            "wall_s": {name: spread(w) for name, w in walls.items()},
+            "rtf": sim_s / statistics.median(walls["graphsim"]),
+            "rtf_baseline": sim_s / statistics.median(walls["baseline"]),
+            "ratio": spread(ratios)}
 
 
 def _scenario_world(name: str) -> Callable[[], Any]:
@@ -665,8 +818,10 @@ def bench_rtf(humanoid_s: float = 60.0) -> dict[str, Any]:
 
     rtf = {name: real_time_factor(_scenario_world(name), load_scenario(name).until, repetitions=5)
            for name in ("greeting", "fibonacci")}
-    rtf["humanoid"] = real_time_factor(humanoid_world, humanoid_s)
-    return {"rtf": rtf, "humanoid_sim_s": humanoid_s, "humanoid_copy_bound": humanoid_copy_bound(humanoid_s)}
+    humanoid = bench_humanoid(humanoid_s)
+    rtf["humanoid"] = humanoid["rtf"]
+    return {"rtf": rtf, "humanoid_sim_s": humanoid_s, "humanoid": humanoid,
+            "humanoid_copy_bound": humanoid_copy_bound(humanoid_s)}
 
 
 # -- 6. start-up ------------------------------------------------------------------------------------
@@ -739,6 +894,8 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
         trace_stream_us_per_event_spread=memory["us_per_event_spread"],
         rtf=rtf["rtf"], rtf_humanoid=rtf["rtf"]["humanoid"], peak_rss_mb=memory["peak_rss_mb"],
         rtf_humanoid_copy_bound=rtf["humanoid_copy_bound"]["rtf_bound"], humanoid_copies=rtf["humanoid_copy_bound"],
+        rtf_humanoid_baseline=rtf["humanoid"]["rtf_baseline"], ratio_humanoid=rtf["humanoid"]["ratio"]["median"],
+        ratio_humanoid_spread=rtf["humanoid"]["ratio"], humanoid=rtf["humanoid"],
         import_s=startup["import_s"], memory_growth_mb=growth["memory_growth_mb"],
         round_trips_per_s=services["round_trips_per_s"],
         goals_per_s=services["goals_per_s"],
@@ -808,6 +965,10 @@ def format_report(r: dict[str, Any]) -> str:
         "real-time factor (simulated s per wall s, full trace)",
         *(f"  {name:<26} {factor:12.0f}" for name, factor in r["rtf"].items()),
         f"  rtf_humanoid {r['rtf_humanoid']:.0f}   {mark('rtf_humanoid')}",
+        f"  the same graph hand-written on SimPy (ints for messages, no trace; counts agree): "
+        f"rtf_humanoid_baseline {r['rtf_humanoid_baseline']:.0f}",
+        f"  ratio_humanoid (graphsim / the model, {r['humanoid']['repetitions']} interleaved repetitions) "
+        f"{three(r['ratio_humanoid_spread'])}",
         f"  its bound: {r['humanoid_copies']['image_copies']} copies of a {r['humanoid_copies']['image_bytes']:,}-byte "
         "frame (one per publish, one per reader that reads its pixels) alone take "
         f"{r['humanoid_copies']['copy_s'] * 1000:.1f} ms, "
@@ -824,10 +985,13 @@ __all__ = [
     "BenchError",
     "Counts",
     "HandWritten",
+    "HandWrittenNodes",
     "PipelineSpec",
+    "baseline_humanoid",
     "baseline_model",
     "baseline_pipeline",
     "baseline_scale",
+    "bench_humanoid",
     "bench_memory",
     "bench_memory_growth",
     "bench_pipeline",
@@ -846,4 +1010,5 @@ __all__ = [
     "target_met",
     "timed",
     "timed_baseline",
+    "topic_counts",
 ]
