@@ -1,3 +1,5 @@
+from typing import ClassVar
+
 import pytest
 
 from graphsim.errors import MessageFieldError
@@ -92,3 +94,69 @@ def test_messages_copy_and_pickle_across_processes():
     code = "import pickle, sys; print(pickle.loads(sys.stdin.buffer.read()).pose.position.x)"
     out = subprocess.run([sys.executable, "-c", code], input=pickle.dumps(p), capture_output=True, check=True)
     assert out.stdout.strip() == b"1.5"
+
+
+def test_each_type_gets_its_own_constructor_on_first_use_and_it_checks_as_before():
+    Odd = define_message("demo/msg/OddNames", {"self": "int32", "kwargs": "sequence<int32>", "put": "string"})
+    assert "__init__" not in vars(Odd)  # nothing generated at definition (import stays cheap)
+    m = Odd(self=1, kwargs=[2], put="x")  # field names that are the generator's own words still work
+    assert "__init__" in vars(Odd) and (m.self, list(m.kwargs), m.put) == (1, [2], "x")
+    a, b = Odd(), Odd()
+    a.kwargs.append(1)
+    assert list(b.kwargs) == []  # a mutable default is made per message, never shared
+    with pytest.raises(TypeError, match="demo/msg/OddNames has no field 'slef'; its fields are: self, kwargs, put"):
+        Odd(self=1, slef=2)
+    with pytest.raises(MessageFieldError, match="'self' field of demo/msg/OddNames must be of type 'int'"):
+        Odd(self="1")
+    with pytest.raises(TypeError, match="positional"):
+        Odd(1)  # type: ignore[misc]
+    Empty = define_message("demo/msg/NoFields", {})
+    assert Empty() == Empty() and repr(Empty()) == "demo.msg.NoFields()"
+    with pytest.raises(TypeError, match="has no field 'x'; its fields are: none"):
+        Empty(x=1)
+
+
+def test_subclasses_of_a_message_type_keep_their_own_constructor():
+    Point = define_message("demo/msg/Point2", {"x": "float64", "y": "float64"})
+
+    class Labelled(Point):  # a program's own subclass, with an __init__ of its own
+        __slots__ = ("label",)
+
+        def __init__(self, label: str, **fields: float) -> None:
+            super().__init__(**fields)
+            object.__setattr__(self, "label", label)
+
+    class Plain(Point):
+        __slots__ = ()
+
+    p = Labelled("here", x=1.0)
+    assert (p.label, p.x, p.y) == ("here", 1.0, 0.0) and "__init__" not in vars(Plain)
+    assert Plain(y=2.0).y == 2.0 and type(Plain()) is Plain and Point(x=3.0).x == 3.0
+    assert "__init__" in vars(Labelled) and "__init__" in vars(Point)
+
+
+def test_defaults_from_interface_text_reach_the_generated_constructor():
+    from graphsim.msgs.idl import _apply_defaults, define_service_from_text
+
+    srv = define_service_from_text("demo/srv/Gain", 'float64 k 2.5\nstring name "left"\n---\nbool ok')
+    assert (srv.Request().k, srv.Request().name) == (2.5, "left")
+    _apply_defaults(srv.Request, {"k": 4.0})  # defaults changed after a first construction: generated again
+    assert (srv.Request().k, srv.Request().name) == (4.0, "left")
+
+
+def test_a_message_type_with_its_own_constructor_is_checked_by_the_generic_one():
+    from graphsim.msgs import Message
+
+    class Hand(Message):  # declared by hand, not by define_message: its own __init__ calls Message's
+        __slots__ = ("n",)
+        _type = "demo/msg/Hand"
+        _fields_and_field_types: ClassVar = {"n": "int32"}
+        _checks: ClassVar = {"n": int}
+        _defaults: ClassVar = {"n": lambda: 7}
+
+        def __init__(self, **fields: int) -> None:
+            super().__init__(**fields)
+
+    assert Hand().n == 7 and Hand(n=3).n == 3 and vars(Hand)["__init__"].__qualname__.endswith("Hand.__init__")
+    with pytest.raises(TypeError, match="demo/msg/Hand has no field 'm'"):
+        Hand(m=1)

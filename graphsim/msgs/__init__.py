@@ -112,12 +112,20 @@ class Message:
     _unset: int = 0
     _src: Any = None
 
-    def __init__(self, **kwargs: Any) -> None:
+    def __init__(self, /, **kwargs: Any) -> None:  # positional-only: a field may be named `self`
+        cls = _message_type(type(self))
+        if "__init__" not in cls.__dict__:  # the first of its type: generate its own, then use that
+            compile_init(cls)
+            cls.__init__(self, **kwargs)
+            return
+        self._init_generic(kwargs)
+
+    def _init_generic(self, kwargs: dict[str, Any]) -> None:
+        """__init__ for a type that defines its own (and calls this one): every field checked or defaulted."""
         checks = self._checks
-        for name in kwargs:
-            if name not in checks:
-                fields = ", ".join(self._fields_and_field_types) or "none"
-                raise InvalidArgumentTypeError(f"{self._type} has no field {name!r}; its fields are: {fields}")
+        unknown = {name: value for name, value in kwargs.items() if name not in checks}
+        if unknown:
+            _unknown_fields(self, unknown)
         put = object.__setattr__  # the checks run here, so skip __setattr__'s second lookup
         for name, make in self._defaults.items():
             put(self, name, checks[name](kwargs[name]) if name in kwargs else make())
@@ -331,11 +339,54 @@ def _mutable_fields(type_name: str, fields: dict[str, str]) -> dict[str, tuple[i
     return {name: (1 << i, _view_copier(ros)) for i, (name, ros) in enumerate(mutable)}
 
 
+def _message_type(cls: type[Message]) -> type[Message]:
+    """The message type itself for a user's subclass of it (the class that declares the fields)."""
+    return next(k for k in cls.__mro__ if "_fields_and_field_types" in k.__dict__)
+
+
+def _immutable_default(make: Callable[[], Any]) -> tuple[bool, Any]:
+    """(True, the value) when a default factory gives one shared immutable value (a number, a string)."""
+    value = make()
+    return (type(value) in (bool, int, float, str, bytes) and make() is value), value
+
+
+def compile_init(cls: type[Message]) -> None:
+    """Give a message type its own __init__ (on its first construction): a keyword parameter per field,
+    each one checked if given, else its default (a constant, when immutable); no loop over fields and no
+    lookups by name. Unknown keywords are refused as the generic one refuses them, before any field is set."""
+    namespace: dict[str, Any] = {"__put": object.__setattr__, "__M": _MISSING, "__unknown_fields": _unknown_fields}
+    params, body = [], []
+    for i, (name, make) in enumerate(cls._defaults.items()):
+        namespace[f"__c{i}"] = cls._checks[name]
+        constant, value = _immutable_default(make)
+        namespace[f"__d{i}"] = value if constant else make
+        default = f"__d{i}" if constant else f"__d{i}()"
+        params.append(f"{name}=__M")
+        body.append(f"    __put(__self, {name!r}, {default} if {name} is __M else __c{i}({name}))\n")
+    if cls._lazy:
+        body.append("    __put(__self, '_unset', 0)\n")
+    signature = ", ".join(["__self", *(["*", *params] if params else []), "**__more"])
+    source = (f"def __init__({signature}):\n"
+              "    if __more:\n        __unknown_fields(__self, __more)\n" + "".join(body))
+    exec(compile(source, f"<graphsim __init__ of {cls._type}>", "exec"), namespace)
+    init = namespace["__init__"]
+    init.__qualname__ = f"{cls.__qualname__}.__init__"
+    cls.__init__ = init  # type: ignore[method-assign]
+
+
+_MISSING: Any = type("Missing", (), {"__repr__": lambda self: "<not given>"})()
+
+
+def _unknown_fields(msg: Message, names: dict[str, Any]) -> None:
+    fields = ", ".join(msg._fields_and_field_types) or "none"
+    raise InvalidArgumentTypeError(f"{msg._type} has no field {next(iter(names))!r}; its fields are: {fields}")
+
+
 def compile_copies(cls: type[Message]) -> type[Message]:
     """Give cls its generated _copy and _view (once; on first use, so importing a package of types
     compiles nothing): one statement per field, no loop and no lookups by name at run time. For a
     user's subclass, its message type's: a copy is of the topic's type, as rclpy deserializes one."""
-    cls = next(k for k in cls.__mro__ if "_fields_and_field_types" in k.__dict__)
+    cls = _message_type(cls)
     if "_copy" in cls.__dict__:
         return cls
     lazy = cls._lazy

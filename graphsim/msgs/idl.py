@@ -141,6 +141,8 @@ def _apply_defaults(cls: type[Message], defaults: dict[str, Any]) -> None:
     for name, value in defaults.items():
         ros = cls._fields_and_field_types[name]
         cls._defaults[name] = constant_factory(cls._checks[name](_as_declared(ros, value)))
+    if "__init__" in vars(cls):  # generated from the old defaults: generate it again on first use
+        delattr(cls, "__init__")
 
 
 def define_package(package: str, *, msg: dict[str, str] | None = None, srv: dict[str, str] | None = None,
