@@ -7,6 +7,7 @@ Speed itself is never asserted here (a timed unit test measures the machine);
 from __future__ import annotations
 
 import json
+import os
 
 import pytest
 from hypothesis import given
@@ -272,3 +273,25 @@ def test_the_bench_names_the_build_it_measures():
     name = build()
     assert name.startswith("compiled with mypyc (") if compiled else name == "pure Python"
     assert ("kernel" in name) == compiled
+
+
+def test_start_up_is_measured_with_and_without_graphsims_bytecode_cached(monkeypatch):
+    calls = []
+    real_child = bench._child
+
+    def child(args, env=None):
+        prefix = env["PYTHONPYCACHEPREFIX"]
+        calls.append((args, prefix, os.path.isdir(os.path.join(prefix, bench.PACKAGE_DIR.lstrip(os.sep)))))
+        assert "PYTHONDONTWRITEBYTECODE" not in env
+        return real_child(args, env)
+
+    monkeypatch.setattr(bench, "_child", child)
+    report = bench.bench_startup(repetitions=1)
+    assert report["import_s"] == report["import_s_spread"]["median"] > 0
+    assert report["import_uncached_s"]["min"] > 0 and report["list_s"] > 0
+    assert calls[0][0] == ["-c", "import graphsim.tools.cli"]  # fills the private cache first
+    warm = [call for call in calls[1:] if "-B" not in call[0]]
+    cold = [call for call in calls if "-B" in call[0]]
+    assert warm and all(has_graphsim for _, _, has_graphsim in warm)  # graphsim's bytecode is cached
+    assert cold and not any(has_graphsim for _, _, has_graphsim in cold)  # ... and here it is not
+    assert len({prefix for _, prefix, _ in warm}) == len({prefix for _, prefix, _ in cold}) == 1

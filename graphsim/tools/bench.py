@@ -26,6 +26,7 @@ import gc
 import json
 import os
 import platform
+import shutil
 import statistics
 import subprocess
 import sys
@@ -826,18 +827,35 @@ def bench_rtf(humanoid_s: float = 60.0) -> dict[str, Any]:
 
 # -- 6. start-up ------------------------------------------------------------------------------------
 def bench_startup(repetitions: int = 5) -> dict[str, Any]:
+    """`import graphsim` and `graphsim list` in fresh processes, with the modules' bytecode cached as an
+    installed package has it (pip writes it at install; here in a private cache, PYTHONPYCACHEPREFIX, so
+    nothing is written beside the sources and PYTHONDONTWRITEBYTECODE is honoured there); and the import
+    again with graphsim's own modules compiled from source (the rest cached), as a first import pays."""
     code = "import time; t0 = time.perf_counter(); import graphsim; print(time.perf_counter() - t0)"
-    imports = [float(_child(["-c", code])) for _ in range(repetitions)]
-    lists = []
-    for _ in range(3):
-        t0 = time.perf_counter()
-        _child(["-m", "graphsim", "list"])
-        lists.append(time.perf_counter() - t0)
-    return {"import_s": statistics.median(imports), "list_s": statistics.median(lists)}
+    with tempfile.TemporaryDirectory() as work:
+        cached, uncached = os.path.join(work, "cached"), os.path.join(work, "uncached")
+        env = {name: value for name, value in os.environ.items() if name != "PYTHONDONTWRITEBYTECODE"}
+        warm = {**env, "PYTHONPYCACHEPREFIX": cached}
+        _child(["-c", "import graphsim.tools.cli"], warm)  # fills the cache
+        shutil.copytree(cached, uncached)
+        shutil.rmtree(os.path.join(uncached, PACKAGE_DIR.lstrip(os.sep)), ignore_errors=True)
+        imports = [float(_child(["-c", code], warm)) for _ in range(repetitions)]
+        cold = [float(_child(["-B", "-c", code], {**env, "PYTHONPYCACHEPREFIX": uncached}))
+                for _ in range(repetitions)]
+        lists = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            _child(["-m", "graphsim", "list"], warm)
+            lists.append(time.perf_counter() - t0)
+    return {"import_s": statistics.median(imports), "import_s_spread": spread(imports),
+            "import_uncached_s": spread(cold), "list_s": statistics.median(lists)}
 
 
-def _child(args: list[str]) -> str:
-    done = subprocess.run([sys.executable, *args], capture_output=True, text=True, check=False)
+PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # graphsim's sources
+
+
+def _child(args: list[str], env: dict[str, str] | None = None) -> str:
+    done = subprocess.run([sys.executable, *args], capture_output=True, text=True, check=False, env=env)
     if done.returncode != 0:
         last = (done.stderr.strip().splitlines() or ["no output"])[-1]
         raise BenchError(f"bench child process {' '.join(args)[:60]!r} failed: {last}")
@@ -896,7 +914,8 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
         rtf_humanoid_copy_bound=rtf["humanoid_copy_bound"]["rtf_bound"], humanoid_copies=rtf["humanoid_copy_bound"],
         rtf_humanoid_baseline=rtf["humanoid"]["rtf_baseline"], ratio_humanoid=rtf["humanoid"]["ratio"]["median"],
         ratio_humanoid_spread=rtf["humanoid"]["ratio"], humanoid=rtf["humanoid"],
-        import_s=startup["import_s"], memory_growth_mb=growth["memory_growth_mb"],
+        import_s=startup["import_s"], import_s_spread=startup["import_s_spread"],
+        memory_growth_mb=growth["memory_growth_mb"],
         round_trips_per_s=services["round_trips_per_s"],
         goals_per_s=services["goals_per_s"],
         pipeline=pipeline, scale=scale, services=services, memory=memory, startup=startup, growth=growth,
@@ -974,8 +993,10 @@ def format_report(r: dict[str, Any]) -> str:
         f"{r['humanoid_copies']['copy_s'] * 1000:.1f} ms, "
         f"rtf_humanoid_copy_bound {r['rtf_humanoid_copy_bound']:.0f}",
         "",
-        f"start-up: import graphsim {st['import_s']:.3f} s   {mark('import_s')};   graphsim list "
-        f"{st['list_s']:.3f} s (whole process)",
+        "start-up, in fresh processes, the bytecode cached (as installed):",
+        f"  import graphsim (s)  {three(st['import_s_spread'], '6.3f')}   {mark('import_s')}",
+        f"  graphsim's modules compiled from source (s) {three(st['import_uncached_s'], '6.3f')}",
+        f"  graphsim list {st['list_s']:.3f} s (the whole process)",
     ]
     return "\n".join(lines)
 
