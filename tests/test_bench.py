@@ -184,7 +184,7 @@ def test_bench_humanoid_reports_both_sides_and_refuses_disagreeing_models(monkey
 
     def disagreeing(detector_cost_s: float, balance_cost_s: float) -> bench.HandWrittenNodes:
         model = original(detector_cost_s, balance_cost_s)
-        model.timer("imu", 0.5, "/imu")  # a second IMU timer: the model publishes more than graphsim
+        model.published["/imu"] += 1  # one IMU sample more than graphsim publishes
         return model
 
     monkeypatch.setattr(bench, "baseline_humanoid", disagreeing)

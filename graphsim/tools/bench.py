@@ -584,13 +584,15 @@ class HandWrittenNodes:
     A node waits on one event when nothing is ready (a publish or a timer coming due succeeds it); each wait
     cycle runs what was ready when it began, timers first, then subscriptions in creation order, as rclpy's
     executor does. A callback takes its sample, lets its cost elapse, then publishes (graphsim's order). A
-    timer keeps its phase (next deadline = last deadline + period). Samples are ints and nothing is traced.
+    timer keeps its phase (next deadline = last deadline + period). A node whose one callback is a timer that
+    costs nothing is never busy when it comes due, so it is written as a loop that publishes (as HandWritten's
+    publishers are). Samples are ints and nothing is traced.
     """
 
     def __init__(self) -> None:
         self.env = simpy.Environment()
         self.wake: dict[str, simpy.Event | None] = {}
-        self.timers: dict[str, list[list[Any]]] = {}  # node -> [[due, cost, out topic]]
+        self.timers: dict[str, list[list[Any]]] = {}  # node -> [[ready, cost, out topic, period]]
         self.subs: dict[str, list[tuple[deque[int], str, int, str | None]]] = {}  # node -> (queue, topic, cost, out)
         self.readers: dict[str, list[tuple[str, deque[int], int]]] = {}  # topic -> (node, queue, depth)
         self.published: dict[str, int] = {}
@@ -601,10 +603,8 @@ class HandWrittenNodes:
         self.wake[name], self.timers[name], self.subs[name] = None, [], []
 
     def timer(self, node: str, period_s: float, out: str, cost_s: float = 0.0) -> None:
-        state = [False, round(cost_s * NS), out]
-        self.timers[node].append(state)
+        self.timers[node].append([False, round(cost_s * NS), out, round(period_s * NS)])
         self.published.setdefault(out, 0)
-        self.env.process(self._tick(node, round(period_s * NS), state))
 
     def subscription(self, node: str, topic: str, depth: int, cost_s: float, out: str | None = None) -> None:
         queue: deque[int] = deque()
@@ -615,6 +615,12 @@ class HandWrittenNodes:
 
     def start(self) -> None:
         for name in self.wake:
+            timers = self.timers[name]
+            if not self.subs[name] and len(timers) == 1 and not timers[0][1]:
+                self.env.process(self._publish_every(timers[0][3], timers[0][2]))
+                continue
+            for state in timers:
+                self.env.process(self._tick(name, state))
             self.env.process(self._spin(name))
 
     def counts(self) -> dict[str, Counts]:
@@ -634,12 +640,16 @@ class HandWrittenNodes:
                 wake[node] = None
                 event.succeed()
 
-    def _tick(self, node: str, period: int, state: list[Any]) -> Generator[simpy.Event, None, None]:
-        env, wake = self.env, self.wake
-        due = 0
+    def _publish_every(self, period: int, topic: str) -> Generator[simpy.Event, None, None]:
+        timeout = self.env.timeout
         while True:
-            due += period
-            yield env.timeout(due - env.now)
+            yield timeout(period)
+            self._publish(topic)
+
+    def _tick(self, node: str, state: list[Any]) -> Generator[simpy.Event, None, None]:
+        env, wake, period = self.env, self.wake, state[3]
+        while True:
+            yield env.timeout(period)
             state[0] = True
             event = wake[node]
             if event is not None:
