@@ -110,6 +110,9 @@ def test_each_type_gets_its_own_constructor_on_first_use_and_it_checks_as_before
         Odd(self="1")
     with pytest.raises(TypeError, match="positional"):
         Odd(1)  # type: ignore[misc]
+    for name in ("__self", "__more", "self_"):  # the generated signature's own names are not fields either
+        with pytest.raises(TypeError, match=f"has no field '{name}'"):
+            Odd(**{name: 1})
     Empty = define_message("demo/msg/NoFields", {})
     assert Empty() == Empty() and repr(Empty()) == "demo.msg.NoFields()"
     with pytest.raises(TypeError, match="has no field 'x'; its fields are: none"):

@@ -365,7 +365,7 @@ def compile_init(cls: type[Message]) -> None:
         body.append(f"    __put(__self, {name!r}, {default} if {name} is __M else __c{i}({name}))\n")
     if cls._lazy:
         body.append("    __put(__self, '_unset', 0)\n")
-    signature = ", ".join(["__self", *(["*", *params] if params else []), "**__more"])
+    signature = ", ".join(["__self", "/", *(["*", *params] if params else []), "**__more"])
     source = (f"def __init__({signature}):\n"
               "    if __more:\n        __unknown_fields(__self, __more)\n" + "".join(body))
     exec(compile(source, f"<graphsim __init__ of {cls._type}>", "exec"), namespace)

@@ -847,7 +847,10 @@ def bench_startup(repetitions: int = 5) -> dict[str, Any]:
         env = {name: value for name, value in os.environ.items() if name != "PYTHONDONTWRITEBYTECODE"}
         warm = {**env, "PYTHONPYCACHEPREFIX": cached}
         _child(["-c", "import graphsim.tools.cli"], warm)  # fills the cache
-        shutil.copytree(cached, uncached)
+        if os.path.isdir(cached):
+            shutil.copytree(cached, uncached)
+        else:  # the interpreter cached nothing (it may not be allowed to): both measures are uncached
+            os.makedirs(uncached)
         shutil.rmtree(os.path.join(uncached, PACKAGE_DIR.lstrip(os.sep)), ignore_errors=True)
         imports = [float(_child(["-c", code], warm)) for _ in range(repetitions)]
         cold = [float(_child(["-B", "-c", code], {**env, "PYTHONPYCACHEPREFIX": uncached}))
