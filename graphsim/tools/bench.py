@@ -16,8 +16,10 @@ with like on whatever machine runs it (absolute seconds do not travel):
    to the largest graph, and that growth divided by the hand-written model's.
 3. services and actions: round trips and goals per wall second.
 4. memory: peak RSS of a child process that streams a 10-million-event trace.
-5. real-time factor of the seed's graphs and of a humanoid-like graph.
-6. start-up: `import graphsim` and `graphsim list`, in fresh processes.
+5. real-time factor of the seed's graphs and of a humanoid-like graph, the latter against the same graph
+   hand-written on SimPy (`HandWrittenNodes`), interleaved and agreeing on every topic's counts.
+6. start-up: `import graphsim` and `graphsim list`, in fresh processes, with graphsim's bytecode cached (as
+   installed) and, for the import, compiled from source.
 """
 
 from __future__ import annotations
