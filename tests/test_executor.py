@@ -506,3 +506,29 @@ def test_everything_an_executor_runs_is_a_dispatchable():
     assert isinstance(task, Dispatchable)
     assert isinstance(pub, Dispatchable) and not pub.is_ready(0) and pub.take() is None
     assert pub.runs == 0 and pub.busy_ns == 0
+
+
+def test_pausing_a_node_keeps_the_round_robin_of_the_others():  # ROS2-BEHAVIOUR C1
+    # A node of a shared executor paused while it idles: the other node's wait cycles are built and
+    # served as before (once, the cycle under way went to a deque its worker no longer read, so a
+    # reader with two samples ran twice before the others ran once).
+    world = World()
+    ex = SingleThreadedExecutor(world)
+    x = world.create_node("x", executor=ex)
+    y = world.create_node("y", executor=ex)
+    y.create_timer(10.0, lambda: None)
+    order = []
+    pubs = {}
+    for name in "ABC":
+        pubs[name] = x.create_publisher(Int32, name, 10)
+        x.create_subscription(Int32, name, lambda m, name=name: order.append(f"{name}{m.data}"), 10, cost=0.001)
+
+    def fill():
+        for i in (1, 2):
+            for pub in pubs.values():
+                pub.publish(Int32(data=i))
+
+    world.call_at(0.2, y.pause)
+    world.call_at(0.5, fill)
+    world.run(until=1.0)
+    assert order == ["A1", "B1", "C1", "A2", "B2", "C2"]

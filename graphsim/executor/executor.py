@@ -452,8 +452,12 @@ class Executor(Notifiable):
         self._scan = None
 
     def _forget_cycle_of(self, node: ExecutableNode) -> None:
-        """A paused node's entities leave the wait cycle under way too."""
-        self._cycle = deque(e for e in self._cycle if e.owner is not node)
+        """A paused node's entities leave the wait cycle under way too (in place: a worker's steps hold
+        this deque, and a new one would leave them building cycles no pick reads)."""
+        cycle = self._cycle
+        kept = [e for e in cycle if e.owner is not node]
+        cycle.clear()
+        cycle.extend(kept)
 
     def get_nodes(self) -> list[ExecutableNode]:
         return list(self._nodes)
