@@ -139,8 +139,9 @@ def test_humanoid_graph_has_seven_nodes_and_runs():
     assert topics["/plan"].published == 9 and topics["/cmd_vel"].published == 199
 
 
-def humanoid_counts(detector_cost_s: float, balance_cost_s: float, until_s: float) -> tuple[dict, dict]:
-    """(graphsim's, the hand-written model's) counts per topic for the humanoid with its visualizer."""
+def humanoid_counts(detector_cost_s: float, balance_cost_s: float, until_s: float) -> tuple[dict, dict, dict]:
+    """(graphsim's, the hand-written model's, graphsim's engine world's) counts per topic for the humanoid with
+    its visualizer."""
     scenario = load_scenario("humanoid")
     world = World()
     scenario.build(world, **scenario.resolve_params(
@@ -148,7 +149,9 @@ def humanoid_counts(detector_cost_s: float, balance_cost_s: float, until_s: floa
     world.run(until=until_s)
     model = bench.baseline_humanoid(detector_cost_s, balance_cost_s)
     model.env.run(until=round(until_s * bench.NS))
-    return bench.topic_counts(world), model.counts()
+    engine = bench.humanoid_engine_world(detector_cost_s, balance_cost_s)
+    engine.run(until=until_s)
+    return bench.topic_counts(world), model.counts(), bench.topic_counts(engine)
 
 
 @given(
@@ -160,24 +163,27 @@ def test_graphsim_matches_the_hand_written_humanoid(detector_cost_s, balance_cos
     # A differential check of executors running several callbacks per node (rclpy's wait-set order: timers,
     # then subscriptions; one take per ready entity per cycle), and what `graphsim bench` relies on when it
     # compares the humanoid's speed with the model's.
-    ours, model = humanoid_counts(detector_cost_s, balance_cost_s, until_s)
+    # The engine world (the same graph with Empty messages) is held to the model too: the bench times it.
+    ours, model, engine = humanoid_counts(detector_cost_s, balance_cost_s, until_s)
     replay = (f"python -c 'from tests.test_bench import humanoid_counts as h; "
               f"print(*h({detector_cost_s}, {balance_cost_s}, {until_s}), sep=chr(10))'")
-    assert ours == model, f"replay: {replay}"
+    assert ours == model == engine, f"replay: {replay}"
 
 
 def test_the_hand_written_humanoid_drops_when_a_callback_outlasts_its_period():  # ROS2-BEHAVIOUR A4
     # A 100 ms detector against a 30 Hz camera (sensor data QoS: KEEP_LAST 5): it takes one frame in three or
     # so and the oldest are dropped; a 6 ms balance loop falls behind the 200 Hz IMU, and the joint states
     # sharing its executor wait behind it. Both sides count the same.
-    ours, model = humanoid_counts(0.1, 0.006, 2.0)
-    assert ours == model
+    ours, model, engine = humanoid_counts(0.1, 0.006, 2.0)
+    assert ours == model == engine
     assert model["/camera/image_raw"].dropped > 0 and model["/imu"].dropped > 0
 
 
 def test_bench_humanoid_reports_both_sides_and_refuses_disagreeing_models(monkeypatch):
     report = bench.bench_humanoid(0.5, repetitions=2)
     assert report["rtf"] > 0 and report["rtf_baseline"] > 0 and report["ratio"]["min"] > 0
+    assert report["rtf_engine"] > 0 and report["ratio_engine"]["min"] > 0
+    assert set(report["wall_s"]) == {"baseline", "graphsim", "engine"}
     assert report["counts"]["/imu"] == {"published": 99, "taken": 198, "dropped": 0}
 
     original = bench.baseline_humanoid
@@ -230,8 +236,8 @@ def test_cli_bench_quick_json(capsys):
     report = json.loads(out)
     for key in ("ratio_stats", "ratio_full_trace", "ratio_stats_spread", "scale_growth_vs_baseline", "rtf",
                 "rtf_humanoid", "rtf_humanoid_copy_bound", "rtf_humanoid_baseline", "ratio_humanoid",
-                "ratio_humanoid_spread", "trace_stream_us_per_event", "peak_rss_mb", "import_s",
-                "memory_growth_mb"):
+                "ratio_humanoid_spread", "rtf_humanoid_engine", "ratio_humanoid_engine", "trace_stream_us_per_event",
+                "peak_rss_mb", "import_s", "memory_growth_mb"):
         assert key in report, key
     assert set(report["rtf"]) == {"greeting", "fibonacci", "humanoid"} and report["quick"] is True
     assert set(report["meets_targets"]) == set(bench.TARGETS)

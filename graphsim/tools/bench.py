@@ -38,7 +38,7 @@ from collections import deque
 from collections.abc import Callable, Generator, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import simpy
 
@@ -683,25 +683,80 @@ class HandWrittenNodes:
                         self._publish(out)
 
 
+class TimerPlan(NamedTuple):
+    node: str
+    period_s: float
+    out: str  # the topic it publishes on
+    out_depth: int  # its publisher's KEEP_LAST depth; 5 is sensor data QoS
+    cost_s: float = 0.0
+
+
+class SubscriptionPlan(NamedTuple):
+    node: str
+    topic: str
+    depth: int  # KEEP_LAST; 5 is sensor data QoS
+    cost_s: float
+    out: str | None = None  # the topic it publishes on, if any
+    out_depth: int = 10
+
+
+def humanoid_plan(detector_cost_s: float, balance_cost_s: float) -> list[TimerPlan | SubscriptionPlan]:
+    """The humanoid scenario with its visualizer (scenarios/humanoid.py) as its callbacks, node by node in
+    creation order: what baseline_humanoid and humanoid_engine_world build (the differential property test
+    holds the model built from it to the scenario itself)."""
+    viz = [SubscriptionPlan("visualizer", topic, 5, 0.001)
+           for topic in ("/imu", "/joint_states", HUMANOID_IMAGE_TOPIC, "/detections", "/plan", "/cmd_vel")]
+    return [
+        TimerPlan("imu", 1 / 200, "/imu", 5),
+        TimerPlan("joint_state_publisher", 1 / 100, "/joint_states", 5),
+        TimerPlan("camera", 1 / 30, HUMANOID_IMAGE_TOPIC, 5),
+        SubscriptionPlan("detector", HUMANOID_IMAGE_TOPIC, 5, detector_cost_s, "/detections"),
+        SubscriptionPlan("planner", "/detections", 1, 0.0),
+        TimerPlan("planner", 0.1, "/plan", 10, 0.02),
+        SubscriptionPlan("balance_controller", "/imu", 5, balance_cost_s, "/cmd_vel"),
+        SubscriptionPlan("balance_controller", "/joint_states", 5, 0.0002),
+        *viz,
+    ]
+
+
 def baseline_humanoid(detector_cost_s: float, balance_cost_s: float) -> HandWrittenNodes:
-    """The humanoid scenario with its visualizer (scenarios/humanoid.py) hand-written on SimPy, built, not
-    yet run: the same nodes, rates, depths and costs (sensor data QoS keeps 5)."""
+    """The humanoid (humanoid_plan) hand-written on SimPy, built, not yet run."""
     model = HandWrittenNodes()
-    for name, period, topic in (("imu", 1 / 200, "/imu"), ("joint_state_publisher", 1 / 100, "/joint_states"),
-                                ("camera", 1 / 30, HUMANOID_IMAGE_TOPIC)):
-        model.node(name)
-        model.timer(name, period, topic)
-    for name in ("detector", "planner", "balance_controller", "visualizer"):
-        model.node(name)
-    model.subscription("detector", HUMANOID_IMAGE_TOPIC, 5, detector_cost_s, out="/detections")
-    model.timer("planner", 0.1, "/plan", cost_s=0.02)
-    model.subscription("planner", "/detections", 1, 0.0)
-    model.subscription("balance_controller", "/imu", 5, balance_cost_s, out="/cmd_vel")
-    model.subscription("balance_controller", "/joint_states", 5, 0.0002)
-    for topic in ("/imu", "/joint_states", HUMANOID_IMAGE_TOPIC, "/detections", "/plan", "/cmd_vel"):
-        model.subscription("visualizer", topic, 5, 0.001)
+    for step in humanoid_plan(detector_cost_s, balance_cost_s):
+        if step.node not in model.wake:
+            model.node(step.node)
+        if isinstance(step, TimerPlan):
+            model.timer(step.node, step.period_s, step.out, step.cost_s)
+        else:
+            model.subscription(step.node, step.topic, step.depth, step.cost_s, step.out)
     model.start()
     return model
+
+
+def humanoid_engine_world(detector_cost_s: float, balance_cost_s: float) -> Any:
+    """The humanoid's graph (humanoid_plan) in graphsim with std_msgs/Empty for every message and no trace:
+    graphsim's engine alone, doing what the hand-written model does (an Empty has no fields to copy)."""
+    from graphsim.msgs.std_msgs import Empty
+    from graphsim.qos import qos_profile_sensor_data
+    from graphsim.world import World
+
+    world = World()
+    nodes: dict[str, Any] = {}
+    msg = Empty()
+
+    def publish_on(node: Any, topic: str, depth: int) -> Callable[..., None]:
+        pub = node.create_publisher(Empty, topic, qos_profile_sensor_data if depth == 5 else depth)
+        return lambda *_: pub.publish(msg)
+
+    for step in humanoid_plan(detector_cost_s, balance_cost_s):
+        node = nodes.get(step.node) or nodes.setdefault(step.node, world.create_node(step.node))
+        if isinstance(step, TimerPlan):
+            node.create_timer(step.period_s, publish_on(node, step.out, step.out_depth), cost=step.cost_s)
+        else:
+            callback = publish_on(node, step.out, step.out_depth) if step.out else (lambda _: None)
+            qos = qos_profile_sensor_data if step.depth == 5 else step.depth
+            node.create_subscription(Empty, step.topic, callback, qos, cost=step.cost_s)
+    return world
 
 
 def _humanoid_params() -> dict[str, Any]:
@@ -728,29 +783,31 @@ def topic_counts(world: Any) -> dict[str, Counts]:
 
 def bench_humanoid(sim_s: float, repetitions: int = 3) -> dict[str, Any]:
     """The humanoid's real-time factor with its full trace, against the same graph hand-written on SimPy
-    (baseline_humanoid), interleaved as the pipeline is; both must agree on every topic's counts."""
+    (baseline_humanoid), and graphsim's engine alone on that graph (humanoid_engine_world), interleaved as
+    the pipeline is; all three must agree on every topic's counts."""
     params = _humanoid_params()
+    costs = params["detector_cost_s"], params["balance_cost_s"]
     until = round(sim_s * NS)
-    walls: dict[str, list[float]] = {"baseline": [], "graphsim": []}
-    ratios = []
+    walls: dict[str, list[float]] = {"baseline": [], "graphsim": [], "engine": []}
     for _ in range(repetitions):
-        model = baseline_humanoid(params["detector_cost_s"], params["balance_cost_s"])
-        base = timed(model.env.run, until=until)
-        world = humanoid_world()
-        wall = timed(world.run, until=sim_s)
-        counts = topic_counts(world)
-        world.close()
-        if counts != model.counts():
-            raise BenchError(f"graphsim and the SimPy baseline disagree on the humanoid: baseline {model.counts()}, "
-                             f"graphsim {counts}")
-        walls["baseline"].append(base)
-        walls["graphsim"].append(wall)
-        ratios.append(wall / base)
-    return {"sim_s": sim_s, "repetitions": repetitions, "counts": {name: vars(c) for name, c in counts.items()},
+        model = baseline_humanoid(*costs)
+        walls["baseline"].append(timed(model.env.run, until=until))
+        expected = model.counts()
+        for side, world in (("graphsim", humanoid_world()), ("engine", humanoid_engine_world(*costs))):
+            walls[side].append(timed(world.run, until=sim_s))
+            counts = topic_counts(world)
+            world.close()
+            if counts != expected:
+                raise BenchError(f"graphsim and the SimPy baseline disagree on the humanoid ({side} run): "
+                                 f"baseline {expected}, graphsim {counts}")
+    base = walls["baseline"]
+    return {"sim_s": sim_s, "repetitions": repetitions, "counts": {name: vars(c) for name, c in expected.items()},
             "wall_s": {name: spread(w) for name, w in walls.items()},
             "rtf": sim_s / statistics.median(walls["graphsim"]),
-            "rtf_baseline": sim_s / statistics.median(walls["baseline"]),
-            "ratio": spread(ratios)}
+            "rtf_baseline": sim_s / statistics.median(base),
+            "rtf_engine": sim_s / statistics.median(walls["engine"]),
+            "ratio": spread([w / b for w, b in zip(walls["graphsim"], base, strict=True)]),
+            "ratio_engine": spread([w / b for w, b in zip(walls["engine"], base, strict=True)])}
 
 
 def _scenario_world(name: str) -> Callable[[], Any]:
@@ -929,6 +986,9 @@ def run_bench(*, quick: bool = False, progress: Callable[[str], None] | None = N
         rtf_humanoid_copy_bound=rtf["humanoid_copy_bound"]["rtf_bound"], humanoid_copies=rtf["humanoid_copy_bound"],
         rtf_humanoid_baseline=rtf["humanoid"]["rtf_baseline"], ratio_humanoid=rtf["humanoid"]["ratio"]["median"],
         ratio_humanoid_spread=rtf["humanoid"]["ratio"], humanoid=rtf["humanoid"],
+        rtf_humanoid_engine=rtf["humanoid"]["rtf_engine"],
+        ratio_humanoid_engine=rtf["humanoid"]["ratio_engine"]["median"],
+        ratio_humanoid_engine_spread=rtf["humanoid"]["ratio_engine"],
         import_s=startup["import_s"], import_s_spread=startup["import_s_spread"],
         memory_growth_mb=growth["memory_growth_mb"],
         round_trips_per_s=services["round_trips_per_s"],
@@ -1003,6 +1063,8 @@ def format_report(r: dict[str, Any]) -> str:
         f"rtf_humanoid_baseline {r['rtf_humanoid_baseline']:.0f}",
         f"  ratio_humanoid (graphsim / the model, {r['humanoid']['repetitions']} interleaved repetitions) "
         f"{three(r['ratio_humanoid_spread'])}",
+        f"  graphsim's engine alone on that graph (Empty messages, no trace): rtf_humanoid_engine "
+        f"{r['rtf_humanoid_engine']:.0f}, ratio_humanoid_engine {three(r['ratio_humanoid_engine_spread'])}",
         f"  its bound: {r['humanoid_copies']['image_copies']} copies of a {r['humanoid_copies']['image_bytes']:,}-byte "
         "frame (one per publish, one per reader that reads its pixels) alone take "
         f"{r['humanoid_copies']['copy_s'] * 1000:.1f} ms, "
@@ -1023,6 +1085,8 @@ __all__ = [
     "HandWritten",
     "HandWrittenNodes",
     "PipelineSpec",
+    "SubscriptionPlan",
+    "TimerPlan",
     "baseline_humanoid",
     "baseline_model",
     "baseline_pipeline",
@@ -1038,6 +1102,8 @@ __all__ = [
     "format_report",
     "graphsim_pipeline",
     "humanoid_copy_bound",
+    "humanoid_engine_world",
+    "humanoid_plan",
     "humanoid_world",
     "peak_rss_mb",
     "run_bench",
