@@ -139,16 +139,17 @@ def test_subclasses_of_a_message_type_keep_their_own_constructor():
 
 
 def test_defaults_from_interface_text_reach_the_generated_constructor():
-    from graphsim.msgs.idl import _apply_defaults, define_service_from_text
+    from graphsim.msgs import set_defaults
+    from graphsim.msgs.idl import define_service_from_text
 
     srv = define_service_from_text("demo/srv/Gain", 'float64 k 2.5\nstring name "left"\n---\nbool ok')
     assert (srv.Request().k, srv.Request().name) == (2.5, "left")
-    _apply_defaults(srv.Request, {"k": 4.0})  # defaults changed after a first construction: generated again
+    set_defaults(srv.Request, {"k": 4.0})  # defaults changed after a first construction: generated again
     assert (srv.Request().k, srv.Request().name) == (4.0, "left")
 
 
 def test_a_message_type_with_its_own_constructor_is_checked_by_the_generic_one():
-    from graphsim.msgs import Message
+    from graphsim.msgs import Message, set_defaults
 
     class Hand(Message):  # declared by hand, not by define_message: its own __init__ calls Message's
         __slots__ = ("n",)
@@ -163,3 +164,6 @@ def test_a_message_type_with_its_own_constructor_is_checked_by_the_generic_one()
     assert Hand().n == 7 and Hand(n=3).n == 3 and vars(Hand)["__init__"].__qualname__.endswith("Hand.__init__")
     with pytest.raises(TypeError, match="demo/msg/Hand has no field 'm'"):
         Hand(m=1)
+    own = vars(Hand)["__init__"]
+    set_defaults(Hand, {"n": 9})  # new defaults never drop a type's own constructor
+    assert vars(Hand)["__init__"] is own and Hand().n == 9

@@ -232,6 +232,17 @@ def _as_declared(ros: str, value: Any) -> Any:
     return value
 
 
+def set_defaults(cls: type[Message], defaults: dict[str, Any]) -> None:
+    """Give fields of a defined type defaults other than zero/empty (as interface text declares them for a
+    service's or an action's messages), checked as values are; a constructor generated from the old ones
+    is dropped, to be generated again on the next construction."""
+    for name, value in defaults.items():
+        ros = cls._fields_and_field_types[name]
+        cls._defaults[name] = constant_factory(cls._checks[name](_as_declared(ros, value)))
+    if getattr(vars(cls).get("__init__"), "_generated", False):
+        delattr(cls, "__init__")
+
+
 def constant_factory(value: Any) -> Callable[[], Any]:
     """A default-value factory; sequences are copied so instances never share them."""
     if isinstance(value, (list, array)):
@@ -371,6 +382,7 @@ def compile_init(cls: type[Message]) -> None:
     exec(compile(source, f"<graphsim __init__ of {cls._type}>", "exec"), namespace)
     init = namespace["__init__"]
     init.__qualname__ = f"{cls.__qualname__}.__init__"
+    init._generated = True  # what set_defaults may drop (never a type's own __init__)
     cls.__init__ = init  # type: ignore[method-assign]
 
 

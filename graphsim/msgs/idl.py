@@ -15,12 +15,11 @@ from graphsim.msgs import (
     ActionType,
     Message,
     ServiceType,
-    _as_declared,
-    constant_factory,
     define_action,
     define_message,
     define_service,
     lookup_type,
+    set_defaults,
 )
 
 _PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32", "uint32",
@@ -122,7 +121,7 @@ def define_service_from_text(type_name: str, text: str) -> type[ServiceType]:
     req, res = (parse_fields(p, pkg) for p in _parts(text, 2, ".srv"))
     srv = define_service(type_name, req[0], res[0], request_constants=req[2], response_constants=res[2])
     for cls, spec in ((srv.Request, req), (srv.Response, res)):
-        _apply_defaults(cls, spec[1])
+        set_defaults(cls, spec[1])
     return srv
 
 
@@ -131,18 +130,10 @@ def define_action_from_text(type_name: str, text: str) -> type[ActionType]:
     goal, result, feedback = (parse_fields(p, pkg) for p in _parts(text, 3, ".action"))
     action = define_action(type_name, goal[0], result[0], feedback[0])
     for cls, spec in ((action.Goal, goal), (action.Result, result), (action.Feedback, feedback)):
-        _apply_defaults(cls, spec[1])
+        set_defaults(cls, spec[1])
         for k, v in spec[2].items():
             setattr(cls, k, v)
     return action
-
-
-def _apply_defaults(cls: type[Message], defaults: dict[str, Any]) -> None:
-    for name, value in defaults.items():
-        ros = cls._fields_and_field_types[name]
-        cls._defaults[name] = constant_factory(cls._checks[name](_as_declared(ros, value)))
-    if "__init__" in vars(cls):  # generated from the old defaults: generate it again on first use
-        delattr(cls, "__init__")
 
 
 def define_package(package: str, *, msg: dict[str, str] | None = None, srv: dict[str, str] | None = None,
