@@ -84,3 +84,26 @@ def test_destroy_timer_and_bad_period():
     assert (st.node, st.period_ns, st.calls) == ("/n", 500_000_000, 2)
     with pytest.raises(ValueError, match="timer period must be a finite number of seconds"):
         node.create_timer(-1, lambda: None)
+
+
+def test_time_since_last_call_counts_from_creation_then_from_each_call():  # ROS2-BEHAVIOUR D1, D2 (as rcl)
+    world = World()
+    node = world.create_node("n")
+    seen = []
+    timer = node.create_timer(1.0, lambda: seen.append(("call", world.now, timer.time_since_last_call())))
+    for at in (0.4, 1.5, 2.25):
+        world.call_at(at, lambda: seen.append(("probe", world.now, timer.time_since_last_call())))
+    world.call_at(2.5, timer.reset)  # reset moves the next call, not the last one
+    world.call_at(2.75, lambda: seen.append(("after reset", world.now, timer.time_since_last_call())))
+    world.run(until=3.6)
+    assert seen == [("probe", 0.4, 400_000_000), ("call", 1.0, 0), ("probe", 1.5, 500_000_000),
+                    ("call", 2.0, 0), ("probe", 2.25, 250_000_000), ("after reset", 2.75, 750_000_000),
+                    ("call", 3.5, 0)]
+
+
+def test_destroy_rate_destroys_its_timer_and_timers_keep_their_clock():  # ROS2-BEHAVIOUR D4
+    world = World()
+    node = world.create_node("n")
+    rate = node.create_rate(10)
+    assert rate.timer in node.timers and node.timers[0].clock is node.get_clock()
+    assert node.destroy_rate(rate) and node.timers == []

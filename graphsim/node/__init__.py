@@ -303,7 +303,7 @@ class Node(NodeParameters, NodeGraphQueries):
         compiled = self._cost_model(cost, entity_id)
         timer = Timer(self._kernel, self, period, callback, entity_id,
                       callback_group=callback_group or self.default_callback_group,
-                      autostart=autostart, cost=compiled)
+                      autostart=autostart, cost=compiled, clock=clock if clock is not None else self.get_clock())
         self._adopt(self._timers, timer)
         if self._kernel.tracing:
             kinds.CREATE_TIMER.emit(self._kernel, self._fqn, entity_id, "timer", period)
@@ -396,8 +396,9 @@ class Node(NodeParameters, NodeGraphQueries):
         return Rate(self._kernel, self.create_timer(1.0 / frequency, lambda: None))
 
     def destroy_rate(self, rate: Rate) -> bool:
+        """Stop the rate (a sleep() in progress raises) and destroy its timer, as rclpy does."""
         rate.destroy()
-        return True
+        return self.destroy_timer(rate.timer)
 
     def destroy_publisher(self, publisher: Publisher) -> bool:
         if publisher not in self._publishers:

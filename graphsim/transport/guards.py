@@ -67,6 +67,11 @@ class Rate:
         self._destroyed = False
         timer.callback = self._tick
 
+    @property
+    def timer(self) -> Any:
+        """The timer it ticks on (one of its node's timers until destroy_rate)."""
+        return self._timer
+
     def _tick(self) -> None:
         self._fired = True
         for ev in self._waiters:

@@ -54,8 +54,8 @@ def _wants_info(callback: Callable[..., Any]) -> bool:
 @mypyc_attr(allow_interpreted_subclasses=True)
 class Timer(NodeEntity):
     _destroy_with = "destroy_timer"
-    __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_info", "_kernel", "_next", "_period", "_waker",
-                 "callback", "calls")
+    __slots__ = ("_armed", "_cancelled", "_cost", "_destroyed", "_info", "_kernel", "_last", "_next", "_period",
+                 "_waker", "callback", "calls", "clock")
 
     def __init__(
         self,
@@ -68,6 +68,7 @@ class Timer(NodeEntity):
         callback_group: Any,
         autostart: bool = True,
         cost: int | Callable[[Any], int] = 0,
+        clock: Any = None,
     ) -> None:
         # What the hot path reads first (compiled, attributes are laid out in the order they are first assigned).
         self.owner = owner
@@ -82,11 +83,13 @@ class Timer(NodeEntity):
         self._kernel = kernel
         self._next = kernel.now + period_ns
         self._period = period_ns
+        self._last = kernel.now  # rcl counts from creation until the first call
         self.calls = 0
         self._cost = cost
         self._info = _wants_info(callback)  # rclpy hands such a callback a TimerInfo
         self.callback = callback
         self._destroyed = False
+        self.clock = clock  # the rclpy Clock it was made on (every clock reads simulated time here)
         if autostart:
             self._arm()
 
@@ -129,6 +132,11 @@ class Timer(NodeEntity):
             return None
         return self._next - self._kernel.now
 
+    def time_since_last_call(self) -> int:
+        """Nanoseconds since the last call was taken, or since creation before the first (as rcl;
+        reset() does not restart it)."""
+        return self._kernel.now - self._last
+
     @property
     def next_call_ns(self) -> int:
         return self._next
@@ -155,6 +163,7 @@ class Timer(NodeEntity):
         elif not period:
             nxt = now
         self._next = nxt
+        self._last = now
         self.calls += 1
         self._arm()
         cost = self._cost

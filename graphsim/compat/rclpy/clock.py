@@ -86,16 +86,16 @@ class JumpHandle:
 class Clock(_SimClock):
     """Clock(clock_type=...) as user code makes it: the program's simulated clock."""
 
-    def __new__(cls, *, clock_type: ClockType = ClockType.SYSTEM_TIME) -> Clock:
+    def __new__(cls, *, clock_type: ClockType = ClockType.SYSTEM_TIME, _kernel: Any = None) -> Clock:
         # As rclpy's: Clock(clock_type=ROS_TIME) is a ROSClock.
         if clock_type == ClockType.ROS_TIME and cls is Clock:
             return super().__new__(ROSClock)
         return super().__new__(cls)
 
-    def __init__(self, *, clock_type: ClockType = ClockType.SYSTEM_TIME) -> None:
+    def __init__(self, *, clock_type: ClockType = ClockType.SYSTEM_TIME, _kernel: Any = None) -> None:
         if not isinstance(clock_type, ClockType):
             raise TypeError(f"clock_type must be a ClockType, got {clock_type!r}")
-        super().__init__(current_program().world.kernel, int(clock_type))
+        super().__init__(_kernel or current_program().world.kernel, int(clock_type))
         self._jump_handles: list[JumpHandle] = []
         self._sleepers: list[Any] = []  # simulated events woken when the time jumps or ROS time toggles
         self._toggles = 0  # times ROS time was switched on or off: a sleep across one returns False
@@ -175,10 +175,10 @@ class Clock(_SimClock):
 class ROSClock(Clock):
     """The ROS-time clock: the simulated clock, or, with ROS time active, the time last set from /clock."""
 
-    def __init__(self, *, clock_type: ClockType = ClockType.ROS_TIME) -> None:
+    def __init__(self, *, clock_type: ClockType = ClockType.ROS_TIME, _kernel: Any = None) -> None:
         if clock_type != ClockType.ROS_TIME:
             raise ValueError(f"a ROSClock's clock type is ROS_TIME, got {clock_type!r}")
-        super().__init__(clock_type=ClockType.ROS_TIME)
+        super().__init__(clock_type=ClockType.ROS_TIME, _kernel=_kernel)
         self._active = False
         self._override = 0
 

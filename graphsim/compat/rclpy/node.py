@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from graphsim.compat.program import Context, current_context
+from graphsim.compat.rclpy.clock import ROSClock
 from graphsim.compat.rosargs import parse_ros_args
 from graphsim.errors import GraphsimError
 from graphsim.logs import Logger, LoggingSeverity
@@ -43,6 +44,9 @@ class Node(_CoreNode):
         ns = (local.namespace if local and local.namespace else None) or args.namespace or namespace or ""
         remaps = [*(local.remaps_for(name) if local else []), *args.remaps_for(name)]
         super().__init__(ctx.world, name, ns, on_exception="raise", remappings=remaps)
+        # rclpy's node clock is a ROSClock (jump callbacks, sleeps that end at shutdown); it reads simulated
+        # time, and follows /clock only if a TimeSource the program makes is attached to it (D3).
+        self._clock = ROSClock(_kernel=ctx.world.kernel)
         self._context = ctx
         self._last_executor: Any = None  # the executor it was last removed from (see the executor property)
         ctx.world._register_node(self, allow_duplicate=True)
