@@ -976,3 +976,83 @@ def test_with_handle_holds_and_never_destroys():
         with pytest.raises(InvalidHandle), node.handle:
             pass
         rclpy.shutdown()
+
+
+def test_a_nodes_clock_is_a_ros_clock_on_simulated_time():  # ROS2-BEHAVIOUR D3
+    with activate() as sim:
+        import rclpy
+        from rclpy.clock import JumpThreshold, ROSClock
+        from rclpy.duration import Duration
+        from rclpy.time_source import TimeSource
+
+        seen: dict[str, object] = {}
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("n")
+            clock = node.get_clock()
+            seen["ros clock"] = isinstance(clock, ROSClock) and not clock.ros_time_is_active
+            jumps = []
+            clock.create_jump_callback(JumpThreshold(min_forward=None, min_backward=None, on_clock_change=True),
+                                       post_callback=lambda jump: jumps.append(jump.clock_change))
+            seen["slept"] = (clock.sleep_for(Duration(seconds=0.5)), clock.now().nanoseconds)
+            TimeSource().attach_clock(clock)  # attaching is allowed; ROS time stays off without use_sim_time
+            seen["jumps"] = jumps
+
+        sim.program(main)
+        sim.run(until=1.0)
+        assert seen == {"ros clock": True, "slept": (True, 500_000_000), "jumps": []}
+
+
+def test_rosidl_runtime_py_converts_and_fills_messages_as_ros2_topic_does():
+    with activate():
+        from geometry_msgs.msg import PoseStamped, Twist
+        from rosidl_runtime_py import message_to_csv, message_to_ordereddict, message_to_yaml, set_message_fields
+        from rosidl_runtime_py.utilities import get_interface, get_message, get_service
+        from sensor_msgs.msg import Imu, JointState
+        from std_msgs.msg import String
+        from visualization_msgs.msg import MarkerArray
+
+        twist = Twist()
+        twist.linear.x = 1.5
+        assert message_to_ordereddict(twist) == {"linear": {"x": 1.5, "y": 0.0, "z": 0.0},
+                                                 "angular": {"x": 0.0, "y": 0.0, "z": 0.0}}
+        assert message_to_yaml(twist).splitlines()[:2] == ["linear:", "  x: 1.5"]
+        assert message_to_csv(twist) == "1.5,0.0,0.0,0.0,0.0,0.0"
+        joints = JointState(name=["a", "b", "c"], position=[1.0, 2.0, 3.0])
+        assert message_to_ordereddict(joints, truncate_length=2)["position"] == [1.0, 2.0, "..."]
+        assert message_to_ordereddict(Imu(), no_arr=True)["orientation_covariance"] == "<array type: double[9]>"
+        assert message_to_ordereddict(String(data="hello"), no_str=True) == {"data": "<string length: <5>>"}
+
+        filled = Twist()
+        assert set_message_fields(filled, {"angular": {"z": 1}, "linear": {"x": "2.5"}}) == []
+        assert (filled.angular.z, filled.linear.x) == (1.0, 2.5)
+        pose = PoseStamped()
+        assert set_message_fields(pose, {"header": "auto"}, expand_header_auto=True) == [pose.header]
+        markers = MarkerArray()
+        set_message_fields(markers, {"markers": [{"id": 1, "text": "hi"}, {"id": 2}]})
+        assert [(m.id, m.text) for m in markers.markers] == [(1, "hi"), (2, "")]
+        with pytest.raises(AttributeError):
+            set_message_fields(Twist(), {"linear": {"w": 1.0}})
+        with pytest.raises(TypeError, match="expected a dictionary"):
+            set_message_fields(Twist(), {"linear": 5})
+
+        assert get_message("std_msgs/msg/String") is String is get_message("std_msgs/String")
+        assert get_service("example_interfaces/srv/AddTwoInts").__name__ == "AddTwoInts"
+        assert get_interface("example_interfaces/action/Fibonacci").__name__ == "Fibonacci"
+        for bad in ("nope", "std_msgs/msg/Nope", "no_such_pkg/msg/X"):
+            with pytest.raises(ValueError):
+                get_message(bad)
+
+
+def test_serialize_message_takes_service_and_action_parts_too():
+    with activate():
+        from example_interfaces.action import Fibonacci
+        from example_interfaces.srv import AddTwoInts
+        from rclpy.serialization import deserialize_message, serialize_message
+
+        request = AddTwoInts.Request(a=1, b=2)
+        assert serialize_message(request) == b"\x00\x01\x00\x00" + (1).to_bytes(8, "little") + (2).to_bytes(8, "little")
+        assert deserialize_message(serialize_message(request), AddTwoInts.Request) == request
+        goal = Fibonacci.Goal(order=5)
+        assert deserialize_message(serialize_message(goal), Fibonacci.Goal) == goal

@@ -175,3 +175,49 @@ def test_a_message_type_with_its_own_constructor_is_checked_by_the_generic_one()
     own = vars(Hand)["__init__"]
     set_defaults(Hand, {"n": 9})  # new defaults never drop a type's own constructor
     assert vars(Hand)["__init__"] is own and Hand().n == 9
+
+
+def test_field_types_are_spelled_as_rclpys_generated_code_spells_them():
+    from graphsim.msgs import field_types
+    from graphsim.msgs.sensor_msgs import Imu, PointCloud2
+    from graphsim.msgs.std_msgs import Bool, ByteMultiArray, Char
+
+    assert Imu.get_fields_and_field_types() == {
+        "header": "std_msgs/Header", "orientation": "geometry_msgs/Quaternion",
+        "orientation_covariance": "double[9]", "angular_velocity": "geometry_msgs/Vector3",
+        "angular_velocity_covariance": "double[9]", "linear_acceleration": "geometry_msgs/Vector3",
+        "linear_acceleration_covariance": "double[9]"}
+    assert PointCloud2.get_fields_and_field_types()["fields"] == "sequence<sensor_msgs/PointField>"
+    assert PointCloud2.get_fields_and_field_types()["is_dense"] == "boolean"
+    assert (Bool.get_fields_and_field_types(), Char.get_fields_and_field_types()) == ({"data": "boolean"},
+                                                                                       {"data": "uint8"})
+    assert ByteMultiArray.get_fields_and_field_types()["data"] == "sequence<octet>"
+    assert field_types(Imu)["orientation_covariance"] == "float64[9]"  # graphsim's own words stay
+
+
+def test_byte_constants_and_defaults_are_bytes_as_in_rclpy():
+    from graphsim.msgs.diagnostic_msgs import DiagnosticStatus
+    from graphsim.msgs.idl import define_from_text
+
+    assert (DiagnosticStatus.OK, DiagnosticStatus.STALE) == (b"\x00", b"\x03")
+    assert DiagnosticStatus(level=DiagnosticStatus.WARN).level == b"\x01"
+    Flag = define_from_text("demo_bytes/msg/Flag", "byte SET=7\nbyte value 2")
+    assert (Flag.SET, Flag().value) == (b"\x07", b"\x02")
+
+
+def test_the_added_interface_packages_round_trip_through_cdr():
+    from graphsim.msgs.cdr import deserialize, serialize
+    from graphsim.msgs.diagnostic_msgs import DiagnosticArray, DiagnosticStatus, KeyValue
+    from graphsim.msgs.tf2_msgs import TFMessage
+    from graphsim.msgs.trajectory_msgs import JointTrajectory, JointTrajectoryPoint
+    from graphsim.msgs.turtlesim import Pose, Spawn
+    from graphsim.msgs.visualization_msgs import Marker, MarkerArray
+
+    marker = Marker(type=Marker.SPHERE, id=3, text="hi")
+    marker.points.append(marker.pose.position)
+    samples = [MarkerArray(markers=[marker]), TFMessage(), Pose(x=5.5),
+               DiagnosticArray(status=[DiagnosticStatus(level=DiagnosticStatus.ERROR, values=[KeyValue(key="k")])]),
+               JointTrajectory(joint_names=["j"], points=[JointTrajectoryPoint(positions=[0.5])]),
+               Spawn.Request(x=1.0, name="t2")]
+    for msg in samples:
+        assert deserialize(serialize(msg), type(msg)) == msg

@@ -43,6 +43,14 @@ INTERFACES: dict[str, str] = {
     "lifecycle_msgs.msg": "graphsim.msgs.lifecycle_msgs",
     "lifecycle_msgs.srv": "graphsim.msgs.lifecycle_msgs",
     "service_msgs.msg": "graphsim.msgs.service_msgs",
+    "visualization_msgs.msg": "graphsim.msgs.visualization_msgs",
+    "diagnostic_msgs.msg": "graphsim.msgs.diagnostic_msgs",
+    "diagnostic_msgs.srv": "graphsim.msgs.diagnostic_msgs",
+    "trajectory_msgs.msg": "graphsim.msgs.trajectory_msgs",
+    "tf2_msgs.msg": "graphsim.msgs.tf2_msgs",
+    "turtlesim.msg": "graphsim.msgs.turtlesim",
+    "turtlesim.srv": "graphsim.msgs.turtlesim",
+    "turtlesim.action": "graphsim.msgs.turtlesim",
 }
 _ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
 _KINDS = ("msg", "srv", "action")
@@ -91,7 +99,7 @@ def _discover(fullname: str) -> bool:
 
 
 def _target(fullname: str) -> str | None:
-    if fullname == "rclpy" or fullname.startswith("rclpy."):
+    if fullname.split(".")[0] in ("rclpy", "rosidl_runtime_py"):
         return "graphsim.compat." + fullname
     if fullname in INTERFACES:
         return INTERFACES[fullname]
@@ -121,8 +129,8 @@ class _AliasLoader(importlib.abc.Loader):
 
 # ROS packages a program may import that graphsim does not simulate: a clear word instead of a bare ImportError.
 UNSUPPORTED = ("tf2_ros", "tf2_py", "tf2_geometry_msgs", "cv_bridge", "message_filters", "launch", "launch_ros",
-               "ament_index_python", "rosbag2_py", "rclpy_components", "image_transport", "visualization_msgs",
-               "trajectory_msgs", "diagnostic_msgs", "shape_msgs", "stereo_msgs", "tf2_msgs")
+               "ament_index_python", "rosbag2_py", "rclpy_components", "image_transport", "shape_msgs",
+               "stereo_msgs")
 
 
 class _MirrorFinder(importlib.abc.MetaPathFinder):

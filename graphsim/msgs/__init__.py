@@ -96,6 +96,26 @@ def lookup_type(name: str) -> type[Message]:
     return found
 
 
+_IDL_WORDS = {"bool": "boolean", "byte": "octet", "char": "uint8", "float32": "float", "float64": "double"}
+_TYPE_WORD = re.compile(r"[A-Za-z_][\w/]*")
+
+
+def _idl_spelling(type_text: str) -> str:
+    """One field type as rosidl's generated Python names it: primitives in IDL words, messages without /msg/."""
+    def word(m: re.Match[str]) -> str:
+        w = m.group(0)
+        if w == "sequence":
+            return w
+        return _IDL_WORDS.get(w, w.replace("/msg/", "/"))
+
+    return _TYPE_WORD.sub(word, type_text)
+
+
+def field_types(msg_type: type[Message]) -> dict[str, str]:
+    """Field name -> type in graphsim's (the .msg file's) words: 'float64[9]', 'geometry_msgs/msg/Vector3'."""
+    return dict(msg_type._fields_and_field_types)
+
+
 class Message:
     """Base of every message type. Subclasses come from define_message()."""
 
@@ -165,7 +185,9 @@ class Message:
 
     @classmethod
     def get_fields_and_field_types(cls) -> dict[str, str]:
-        return dict(cls._fields_and_field_types)
+        """Field name -> type as rclpy spells it, in IDL words ('double[9]', 'geometry_msgs/Vector3',
+        'sequence<octet>'); graphsim's own spelling is field_types(cls)."""
+        return {name: _idl_spelling(text) for name, text in cls._fields_and_field_types.items()}
 
     def __eq__(self, other: object) -> bool:
         if type(other) is not type(self):

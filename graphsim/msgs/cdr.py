@@ -14,6 +14,8 @@ from graphsim.msgs import _ARRAY, _SEQ, Message, lookup_type
 
 _STORE: Any = None
 _REGISTERED: set[str] = set()
+_KEYS: dict[str, str] = {}  # graphsim's type name -> rosbags' name for it, where they differ
+_NAMES: dict[str, str] = {}  # and back
 
 
 def _store() -> Any:
@@ -44,6 +46,16 @@ def _nested(ros: str) -> str | None:
     return inner if "/" in inner else None
 
 
+def _key(type_name: str) -> str:
+    """rosbags' name for a registered type: it files a service's types under a msg folder of their own
+    ('pkg/srv/AddTwoInts_Request' is 'pkg/srv/msg/AddTwoInts_Request' there)."""
+    return _KEYS.get(type_name, type_name)
+
+
+def _type_of(key: str) -> str:
+    return _NAMES.get(key, key)
+
+
 def _register(cls: type[Message]) -> None:
     if cls._type in _REGISTERED:
         return
@@ -54,14 +66,18 @@ def _register(cls: type[Message]) -> None:
         if inner is not None:
             _register(lookup_type(inner if inner.count("/") == 2 else inner.replace("/", "/msg/", 1)))
     text = "\n".join(f"{_msg_field(ros)} {name}" for name, ros in cls._fields_and_field_types.items())
-    _store().register(get_types_from_msg(text, cls._type))
+    types = get_types_from_msg(text, cls._type)
+    (key,) = types
+    if key != cls._type:
+        _KEYS[cls._type], _NAMES[key] = key, cls._type
+    _store().register(types)
     _REGISTERED.add(cls._type)
 
 
 def _to_rosbags(value: Any, ros: str) -> Any:
     if isinstance(value, Message):
         fields = value._fields_and_field_types
-        return _store().types[value._type](**{f: _to_rosbags(getattr(value, f), t) for f, t in fields.items()})
+        return _store().types[_key(value._type)](**{f: _to_rosbags(getattr(value, f), t) for f, t in fields.items()})
     if ros == "byte":
         return value[0] - 256 if value[0] > 127 else value[0]  # rosbags holds a byte as int8
     seq = _SEQ.match(ros) or _ARRAY.match(ros)
@@ -79,7 +95,7 @@ def _to_rosbags(value: Any, ros: str) -> Any:
 
 def _from_rosbags(value: Any, ros: str) -> Any:
     if hasattr(value, "__msgtype__"):
-        cls = lookup_type(value.__msgtype__)
+        cls = lookup_type(_type_of(value.__msgtype__))
         return cls(**{f: _from_rosbags(getattr(value, f), t) for f, t in cls._fields_and_field_types.items()})
     if ros == "byte":
         return bytes([value & 0xFF])  # rosbags reads a byte as int8
@@ -105,7 +121,7 @@ def serialize(msg: Message) -> bytes:
     if not isinstance(msg, Message):
         raise GraphsimError(f"serialize needs a message, got {type(msg).__name__} {msg!r}")
     _register(type(msg))
-    return bytes(_store().serialize_cdr(_to_rosbags(msg, ""), msg._type))
+    return bytes(_store().serialize_cdr(_to_rosbags(msg, ""), _key(msg._type)))
 
 
 def deserialize(data: bytes | bytearray | memoryview, msg_type: type[Message]) -> Message:
@@ -114,7 +130,7 @@ def deserialize(data: bytes | bytearray | memoryview, msg_type: type[Message]) -
         raise GraphsimError(f"deserialize needs bytes, got {type(data).__name__}")
     _register(msg_type)
     try:
-        decoded = _store().deserialize_cdr(bytes(data), msg_type._type)
+        decoded = _store().deserialize_cdr(bytes(data), _key(msg_type._type))
     except Exception as exc:
         raise GraphsimError(f"these {len(data)} bytes are not a CDR {msg_type._type}: {exc}") from None
     result: Message = _from_rosbags(decoded, "")

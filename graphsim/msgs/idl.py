@@ -73,6 +73,14 @@ def _value(text: str) -> Any:
         return text
 
 
+def _as_field(ftype: str, value: Any) -> Any:
+    """A written value as the field holds it: a byte's number as one byte (rclpy's DiagnosticStatus.OK is
+    b'\\x00')."""
+    if ftype == "byte" and isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= 255:
+        return bytes([value])
+    return value
+
+
 def parse_fields(text: str, package: str) -> tuple[dict[str, str], dict[str, Any], dict[str, Any]]:
     """(fields name -> type, defaults, constants) of one .msg body."""
     fields: dict[str, str] = {}
@@ -96,11 +104,11 @@ def parse_fields(text: str, package: str) -> tuple[dict[str, str], dict[str, Any
                     f"line {number}: unknown type {m['type']!r} (read as {inner}); define it first, or spell it "
                     "pkg/Type") from None
         if m["const"] is not None:
-            constants[m["name"]] = _value(m["const"])
+            constants[m["name"]] = _as_field(ftype, _value(m["const"]))
             continue
         fields[m["name"]] = ftype
         if m["default"] is not None:
-            defaults[m["name"]] = _value(m["default"])
+            defaults[m["name"]] = _as_field(ftype, _value(m["default"]))
     return fields, defaults, constants
 
 

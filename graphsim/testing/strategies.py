@@ -24,7 +24,7 @@ from graphsim.executor.costs import Exponential, Uniform
 from graphsim.faults import Fault
 from graphsim.kernel import MAX_SECONDS
 from graphsim.kernel_errors import InvalidArgumentError
-from graphsim.msgs import Message, lookup_type
+from graphsim.msgs import Message, field_types, lookup_type
 from graphsim.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from graphsim.testing.specs import graph_specs
 
@@ -91,7 +91,7 @@ def messages(msg_type: type[Message], *, max_size: int = 5) -> st.SearchStrategy
     if not (isinstance(msg_type, type) and issubclass(msg_type, Message)):
         raise InvalidArgumentError(f"messages() needs a message class (e.g. std_msgs.msg.String), got {msg_type!r}")
     _positive("max_size", max_size, integer=True, zero=True)
-    fields = {name: _field(text, max_size) for name, text in msg_type.get_fields_and_field_types().items()}
+    fields = {name: _field(text, max_size) for name, text in field_types(msg_type).items()}
     return st.fixed_dictionaries(fields).map(lambda values: msg_type(**values))
 
 
