@@ -1056,3 +1056,44 @@ def test_serialize_message_takes_service_and_action_parts_too():
         assert deserialize_message(serialize_message(request), AddTwoInts.Request) == request
         goal = Fibonacci.Goal(order=5)
         assert deserialize_message(serialize_message(goal), Fibonacci.Goal) == goal
+
+
+def test_a_spin_ended_by_an_outside_shutdown_raises_external_shutdown():  # ROS2-BEHAVIOUR C2, C3
+    with activate() as sim:
+        import threading
+
+        import rclpy
+        from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+        from rclpy.task import Future
+
+        seen: list[tuple[str, float]] = []
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("n")
+            threading.Timer(0.5, rclpy.shutdown).start()
+            try:
+                rclpy.spin(node)
+                seen.append(("spin returned", node.get_clock().now().nanoseconds / 1e9))
+            except ExternalShutdownException:
+                seen.append(("spin raised", node.get_clock().now().nanoseconds / 1e9))
+            try:
+                rclpy.spin_once(node, timeout_sec=0.1)
+            except ExternalShutdownException:
+                seen.append(("spin_once raised", node.get_clock().now().nanoseconds / 1e9))
+            rclpy.init()  # C3: spin_until_future_complete returns at shutdown and raises nothing
+            node = rclpy.create_node("m")
+            threading.Timer(0.5, rclpy.shutdown).start()
+            rclpy.spin_until_future_complete(node, Future())
+            seen.append(("spin_until_future_complete returned", node.get_clock().now().nanoseconds / 1e9))
+            rclpy.init()  # the executor's own shutdown() ends a spin quietly
+            executor = SingleThreadedExecutor()
+            executor.add_node(rclpy.create_node("k"))
+            threading.Timer(0.5, executor.shutdown).start()
+            executor.spin()
+            seen.append(("executor spin returned", node.get_clock().now().nanoseconds / 1e9))
+
+        sim.program(main)
+        sim.run(until=3.0)
+        assert seen == [("spin raised", 0.5), ("spin_once raised", 0.5),
+                        ("spin_until_future_complete returned", 1.0), ("executor spin returned", 1.5)]

@@ -337,3 +337,24 @@ def test_each_program_imports_its_own_copy_of_its_modules(tmp_path):
     assert [(name, text) for _, name, text in logs] == [
         ("a", "1"), ("b", "1"), ("a", "2"), ("b", "2"), ("a", "3"), ("b", "3")], out  # two states, not one
     assert "counter" not in sys.modules  # the launch leaves none of them behind
+
+
+SWALLOWS_THE_END = """
+import rclpy
+rclpy.init()
+node = rclpy.create_node("stubborn")
+node.create_timer(0.5, lambda: node.get_logger().info("tick"))
+while True:
+    try:
+        rclpy.spin_once(node, timeout_sec=0.1)
+    except Exception:
+        pass  # after the launch's end every spin_once raises at once: a loop that never waits
+"""
+
+
+def test_a_program_that_loops_without_waiting_after_the_launchs_end_is_stopped(tmp_path):
+    result, logs, _ = run_programs(tmp_path, {"stubborn.py": SWALLOWS_THE_END}, ["stubborn.py"], until=1.2,
+                                   wall_timeout=0.3)
+    assert [t for t, _, text in logs if text == "tick"] == [0.5, 1.0]
+    assert result.exit_code == 124 and result.programs[0].status == "stuck"
+    assert (result.stuck or "").startswith("program stubborn.py kept simulated time from moving")

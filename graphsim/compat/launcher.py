@@ -518,15 +518,18 @@ def launch_processes(
                 for fault in faults:
                     faults_schedule.add(fault)
             stuck = None
+            names = [(spec.name, spec.path) for spec in every]
+            dog = None if wall_timeout is None else Watchdog(world.kernel, wall_timeout, names, hard_exit=hard_exit)
             try:
-                if wall_timeout is None:
+                # The watchdog also covers the wind-down: a program that loops without waiting after the
+                # launch's end (catching every exception, say) would otherwise hang the launch.
+                with dog or contextlib.nullcontext():
                     world.run(until=until)
-                else:
-                    names = [(spec.name, spec.path) for spec in every]
-                    with Watchdog(world.kernel, wall_timeout, names, hard_exit=hard_exit) as dog:
-                        world.run(until=until)
+                    state["ending"] = True
+                    statistics, story = _account(world, recorder)  # the graph as it ran, before programs end
+                    _end_programs(world, programs, err)
             except LaunchStuck:
-                stuck = dog.report or "a program kept simulated time from moving"
+                stuck = (dog.report if dog is not None else None) or "a program kept simulated time from moving"
                 for prog in programs:
                     if prog.status == "running":
                         prog.status, prog.exit_code = "stuck", EXIT_STUCK
@@ -534,9 +537,6 @@ def launch_processes(
                 return LaunchResult(programs, list(world.logs), recorder, float(until), seed, world.now,
                                     [p.name for p in programs if p.status == "failed"], stuck=stuck,
                                     commands=commands, sources=hashes)
-            state["ending"] = True
-            statistics, story = _account(world, recorder)  # the graph as it ran, before the programs end
-            _end_programs(world, programs, err)
             ended_at = world.now
             world.close()
     finally:

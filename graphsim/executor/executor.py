@@ -644,14 +644,16 @@ class Executor(Notifiable):
         self._caller("spin_once")
         self._spin_once(spin_timeout_ns(timeout_sec))
 
-    def _spin_once(self, timeout: int | None, until: Callable[[], bool] | None = None) -> None:
-        """One wait (at most `timeout` ns, or until `until()` holds) and the callback it finds, on this thread."""
+    def _spin_once(self, timeout: int | None, until: Callable[[], bool] | None = None) -> Dispatchable | None:
+        """One wait (at most `timeout` ns, or until `until()` holds) and the callback it finds, on this thread;
+        the entity it ran, None if none."""
         thread = current_thread()
         assert thread is not None
         deadline = None if timeout is None else self._kernel.now + timeout
-        if self._carry(thread, self._steps(raw=True, once=True, deadline=deadline, until=until), deadline) is None:
-            if timeout == 0:
-                thread.busy_poll()
+        ran = self._carry(thread, self._steps(raw=True, once=True, deadline=deadline, until=until), deadline)
+        if ran is None and timeout == 0:
+            thread.busy_poll()
+        return ran
 
     def spin(self) -> None:
         """spin_once while ok(); a multi-threaded executor runs its workers meanwhile."""

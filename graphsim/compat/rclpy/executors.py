@@ -40,6 +40,19 @@ class Executor(_CoreExecutor):
     def context(self) -> Context:
         return self._context
 
+    def _spin_once(self, timeout: int | None, until: Any = None) -> Any:
+        ran = super()._spin_once(timeout, until)
+        self._check_context(ran, until)
+        return ran
+
+    def _check_context(self, ran: Any, until: Any) -> None:
+        """A wait that ends, with no callback run, because the context was shut down raises, as rclpy's wait
+        does: so spin() and spin_once() raise ExternalShutdownException when another thread (or a signal)
+        shuts the context down, and a spin_once() after shutdown does too. The executor's own shutdown()
+        ends them quietly, and so does shutdown for spin_until_future_complete() (`until`: C3)."""
+        if ran is None and until is None and not self._is_shutdown and not self._context.ok():
+            raise ExternalShutdownException()
+
     def remove_node(self, node: Any) -> None:
         was_here = node in self._nodes
         super().remove_node(node)
@@ -90,19 +103,21 @@ class MultiThreadedExecutor(Executor):
         super().__init__(context=context, num_threads=num_threads or DEFAULT_NUM_THREADS)
         self._pool: _Pool | None = None
 
-    def _spin_once(self, timeout: int | None, until: Any = None) -> None:
+    def _spin_once(self, timeout: int | None, until: Any = None) -> Any:
         entity = self._next_ready(timeout, until)
         if entity is None:
             if timeout == 0:
                 thread = current_thread()
                 assert thread is not None
                 thread.busy_poll()
-            return
+            self._check_context(None, until)
+            return None
         job = self._begin(entity)  # taken, and its group entered, now; the body runs on a pool thread
         if job is not None:
             if self._pool is None:
                 self._pool = _Pool(self)
             self._pool.submit(entity, job, self._kernel.now)
+        return entity
 
     def shutdown(self, timeout_sec: float | None = None) -> bool:
         done = super().shutdown(timeout_sec)
