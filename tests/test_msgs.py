@@ -221,3 +221,18 @@ def test_the_added_interface_packages_round_trip_through_cdr():
                Spawn.Request(x=1.0, name="t2")]
     for msg in samples:
         assert deserialize(serialize(msg), type(msg)) == msg
+
+
+def test_bounded_strings_are_checked_spelled_and_encoded_as_strings():
+    from graphsim.msgs.cdr import deserialize, serialize
+    from graphsim.msgs.idl import define_from_text
+
+    Tag = define_from_text("demo_bounded/msg/Tag", 'string<=4 label "none"\nstring<=2[] names')
+    assert Tag.get_fields_and_field_types() == {"label": "string<4>", "names": "sequence<string>"}
+    assert Tag().label == "none"
+    with pytest.raises(MessageFieldError, match=r"at most 4 characters \(string<=4\), got str 'abcde' of 5"):
+        Tag(label="abcde")
+    tag = Tag(label="abcd", names=["longer than two"])  # inside arrays the bound is not kept
+    assert deserialize(serialize(tag), Tag) == tag and len(serialize(tag)) == tag.serialized_size()
+    with pytest.raises(MessageFieldError, match=r"got str 'x{59}\.\.\. of 1000 characters"):
+        Tag(label="x" * 1000)  # a huge value is shown by its start

@@ -101,7 +101,12 @@ _TYPE_WORD = re.compile(r"[A-Za-z_][\w/]*")
 
 
 def _idl_spelling(type_text: str) -> str:
-    """One field type as rosidl's generated Python names it: primitives in IDL words, messages without /msg/."""
+    """One field type as rosidl's generated Python names it: primitives in IDL words, messages without /msg/,
+    a bounded string as string<N>."""
+    bounded = re.fullmatch(r"(w?string)<=(\d+)", type_text)
+    if bounded:
+        return f"{bounded[1]}<{bounded[2]}>"
+
     def word(m: re.Match[str]) -> str:
         w = m.group(0)
         if w == "sequence":
@@ -286,7 +291,7 @@ def _size_value(value: Any, ros: str, offset: int) -> int:
     if ros in _SIZES:
         n = _SIZES[ros]
         return _align(offset, n) + n
-    if ros in ("string", "wstring") or ros.startswith("string<"):
+    if ros in ("string", "wstring") or ros.startswith(("string<", "wstring<")):
         return _align(offset, 4) + 4 + len(str(value).encode()) + 1
     seq = _SEQ.match(ros)
     arr = _ARRAY.match(ros)
@@ -484,8 +489,11 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
     """(validate-and-normalise, default factory) for one field."""
 
     def fail(expected: str, value: Any, fix: str = "") -> MessageFieldError:
+        shown = repr(value)
+        if len(shown) > 80:  # a huge value: its start says enough
+            shown = shown[:60] + "..."
         return MessageFieldError(
-            f"The '{field}' field of {msg_type} must be {expected}, got {type(value).__name__} {value!r}{fix}"
+            f"The '{field}' field of {msg_type} must be {expected}, got {type(value).__name__} {shown}{fix}"
         )
 
     if ros == "bool":
@@ -520,10 +528,15 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
                 raise fail("of type 'float'", v, fix)
             return v
         return check_float, lambda: 0.0
-    if ros in ("string", "wstring") or ros.startswith("string<"):
+    if ros in ("string", "wstring") or ros.startswith(("string<", "wstring<")):
+        bound = int(ros.partition("<=")[2]) if "<=" in ros else None
+
         def check_str(v: Any) -> str:
             if not isinstance(v, str):
                 raise fail("of type 'str'", v)
+            if bound is not None and len(v) > bound:
+                raise fail(f"a str of at most {bound} characters ({ros})", v,
+                           f" of {len(v)} characters; shorten it")
             return v
         return check_str, lambda: ""
     seq = _SEQ.match(ros)

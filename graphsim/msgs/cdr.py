@@ -36,7 +36,7 @@ def _msg_field(ros: str) -> str:
     if seq:
         bound = ros[len("sequence<"):-1].partition(",")[2].strip()
         return f"{seq.group(1)}[<={bound}]" if bound else f"{seq.group(1)}[]"
-    return ros
+    return ros.partition("<=")[0]  # a bounded string's bytes are a string's
 
 
 def _nested(ros: str) -> str | None:

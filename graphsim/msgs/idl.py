@@ -34,7 +34,10 @@ class InterfaceSyntaxError(ValueError):
 
 def _field_type(ros: str, package: str) -> str:
     base, _, array = ros.partition("[")
-    base = re.sub(r"<=\d+$", "", base)  # bounded strings are strings here
+    if array:
+        base = re.sub(r"<=\d+$", "", base)  # in arrays, bounded strings are strings here
+    elif re.fullmatch(r"w?string<=\d+", base):
+        return base  # a bounded string: its length is checked
     if base not in _PRIMITIVES:
         if base == "Header":
             base = "std_msgs/msg/Header"
@@ -96,7 +99,7 @@ def parse_fields(text: str, package: str) -> tuple[dict[str, str], dict[str, Any
                                        "or 'TYPE NAME=VALUE'")
         ftype = _field_type(m["type"], package)
         inner = re.sub(r"^sequence<(.+?)(?:, ?\d+)?>$|\[\d+\]$", r"\1", ftype)
-        if inner not in _PRIMITIVES:
+        if inner not in _PRIMITIVES and not re.fullmatch(r"w?string<=\d+", inner):
             try:
                 lookup_type(inner)
             except LookupError:
