@@ -1056,6 +1056,10 @@ def test_serialize_message_takes_service_and_action_parts_too():
         assert deserialize_message(serialize_message(request), AddTwoInts.Request) == request
         goal = Fibonacci.Goal(order=5)
         assert deserialize_message(serialize_message(goal), Fibonacci.Goal) == goal
+        from rclpy._rclpy_pybind11 import RCLError
+
+        with pytest.raises(RCLError, match="Failed to deserialize ROS message"):
+            deserialize_message(b"\x00\x01", Fibonacci.Goal)
 
 
 def test_a_spin_ended_by_an_outside_shutdown_raises_external_shutdown():  # ROS2-BEHAVIOUR C2, C3
@@ -1097,3 +1101,30 @@ def test_a_spin_ended_by_an_outside_shutdown_raises_external_shutdown():  # ROS2
         sim.run(until=3.0)
         assert seen == [("spin raised", 0.5), ("spin_once raised", 0.5),
                         ("spin_until_future_complete returned", 1.0), ("executor spin returned", 1.5)]
+
+
+def test_adding_a_node_to_another_executor_moves_it_as_in_rclpy():
+    with activate() as sim:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+
+        seen: dict[str, object] = {}
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("n")
+            first, second = SingleThreadedExecutor(), SingleThreadedExecutor()
+            first.add_node(node)
+            seen["moved"] = second.add_node(node) is not False and node.executor is second
+            seen["left the first"] = node not in first.get_nodes() and node in second.get_nodes()
+            ran: list[str] = []
+            spinning = ["first"]
+            node.create_timer(0.1, lambda: ran.append(spinning[0]))
+            first.spin_once(timeout_sec=0.2)
+            spinning[0] = "second"
+            second.spin_once(timeout_sec=0.2)
+            seen["ran on"] = ran
+
+        sim.program(main)
+        sim.run(until=1.0)
+        assert seen == {"moved": True, "left the first": True, "ran on": ["second"]}

@@ -489,7 +489,7 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
     """(validate-and-normalise, default factory) for one field."""
 
     def fail(expected: str, value: Any, fix: str = "") -> MessageFieldError:
-        shown = repr(value)
+        shown = " ".join(repr(value).split())  # one line, even for a numpy array
         if len(shown) > 80:  # a huge value: its start says enough
             shown = shown[:60] + "..."
         return MessageFieldError(

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from graphsim.errors import GraphsimError
+from graphsim.errors import GraphsimError, RclError
 from graphsim.msgs import _ARRAY, _SEQ, Message, lookup_type
 
 _STORE: Any = None
@@ -125,13 +125,14 @@ def serialize(msg: Message) -> bytes:
 
 
 def deserialize(data: bytes | bytearray | memoryview, msg_type: type[Message]) -> Message:
-    """A message of `msg_type` from CDR bytes; malformed bytes raise GraphsimError."""
+    """A message of `msg_type` from CDR bytes; malformed bytes raise RclError (rclpy's RCLError)."""
     if not isinstance(data, (bytes, bytearray, memoryview)):
         raise GraphsimError(f"deserialize needs bytes, got {type(data).__name__}")
     _register(msg_type)
     try:
         decoded = _store().deserialize_cdr(bytes(data), _key(msg_type._type))
     except Exception as exc:
-        raise GraphsimError(f"these {len(data)} bytes are not a CDR {msg_type._type}: {exc}") from None
+        raise RclError(f"Failed to deserialize ROS message: these {len(data)} bytes are not a CDR "
+                       f"{msg_type._type} ({exc})") from None
     result: Message = _from_rosbags(decoded, "")
     return result

@@ -183,6 +183,15 @@ class Node(_CoreNode):
             new_executor.add_node(self)
             self._executor = new_executor  # graphsim's executors attach themselves; any other kind is kept too
 
+    def _attach_executor(self, executor: Any) -> None:
+        # As rclpy's node.executor setter: joining an executor leaves the one that has the node now (the
+        # core World API refuses that instead, to catch a graph built wrong).
+        current = self._executor
+        if executor is not None and current is not None and current is not executor \
+                and current is not self._private_executor:
+            current.remove_node(self)
+        super()._attach_executor(executor)
+
     @property
     def handle(self) -> EntityHandle:
         return EntityHandle(self, lambda: self._destroyed)
