@@ -101,7 +101,8 @@ class InterfaceTypeError(GraphsimError, TypeError, RuntimeError):
 
 
 class InvalidHandleError(DestroyedEntityError):
-    """rclpy's InvalidHandle: `with entity.handle:` on an entity (or node) that was destroyed."""
+    """rclpy's InvalidHandle: using an entity (or node) that was destroyed: publishing on it, resetting it,
+    creating entities on it, or `with entity.handle:`."""
 
 
 __all__ = [

@@ -1128,3 +1128,34 @@ def test_adding_a_node_to_another_executor_moves_it_as_in_rclpy():
         sim.program(main)
         sim.run(until=1.0)
         assert seen == {"moved": True, "left the first": True, "ran on": ["second"]}
+
+
+def test_using_a_destroyed_entity_raises_invalid_handle():
+    with activate() as sim:
+        import rclpy
+        from rclpy.exceptions import InvalidHandle
+        from std_msgs.msg import Int32
+
+        seen: list[str] = []
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("n")
+            pub = node.create_publisher(Int32, "t", 10)
+            timer = node.create_timer(1.0, lambda: None)
+            node.destroy_publisher(pub)
+            node.destroy_timer(timer)
+            for what, use in (("publish", lambda: pub.publish(Int32())), ("reset", timer.reset)):
+                try:
+                    use()
+                except InvalidHandle:
+                    seen.append(what)
+            node.destroy_node()
+            try:
+                node.create_timer(1.0, lambda: None)
+            except InvalidHandle:
+                seen.append("create_timer")
+
+        sim.program(main)
+        sim.run(until=1.0)
+        assert seen == ["publish", "reset", "create_timer"]

@@ -13,7 +13,7 @@ from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
 from graphsim import eventkinds as kinds
-from graphsim.errors import DestroyedEntityError, GraphsimError
+from graphsim.errors import GraphsimError, InvalidHandleError
 from graphsim.executor.costs import CostSpec, compile_cost
 from graphsim.executor.executor import Executor, WaitSet
 from graphsim.executor.groups import CallbackGroup, MutuallyExclusiveCallbackGroup
@@ -651,7 +651,7 @@ class Node(NodeParameters, NodeGraphQueries):
 
     def _check_alive(self) -> None:
         if self._destroyed:
-            raise DestroyedEntityError(f"node {self._fqn} was destroyed; create a new node")
+            raise InvalidHandleError(f"node {self._fqn} was destroyed; create a new node")
 
     def _entity_id(self, kind: str, name: str) -> str:
         base = f"{kind}:{name}"

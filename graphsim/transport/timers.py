@@ -14,7 +14,7 @@ from typing import Any
 
 from mypy_extensions import mypyc_attr
 
-from graphsim.errors import DestroyedEntityError
+from graphsim.errors import InvalidHandleError
 from graphsim.kernel import Kernel, Wakeup
 from graphsim.kernel_errors import InvalidArgumentError
 from graphsim.stats import TimerStatistics
@@ -116,7 +116,7 @@ class Timer(NodeEntity):
 
     def reset(self) -> None:
         if self._destroyed:
-            raise DestroyedEntityError(f"{self.entity_id} was destroyed; create a new timer")
+            raise InvalidHandleError(f"{self.entity_id} was destroyed; create a new timer")
         self._cancelled = False
         self._next = self._kernel.now + self._period
         self._arm()

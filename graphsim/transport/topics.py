@@ -35,7 +35,7 @@ from typing import Any, ClassVar, Protocol
 from mypy_extensions import mypyc_attr
 
 from graphsim import eventkinds as kinds
-from graphsim.errors import CallbackSignatureError, DestroyedEntityError, GraphsimError, PublishError
+from graphsim.errors import CallbackSignatureError, GraphsimError, InvalidHandleError, PublishError
 from graphsim.kernel import Kernel, Signal, current_thread, flat_fields
 from graphsim.kernel_errors import InvalidArgumentTypeError
 from graphsim.msgs import to_plain, type_name_of
@@ -660,7 +660,7 @@ class Publisher(NodeEntity):
     def publish(self, msg: Any) -> None:
         if self._blocked:
             if self._destroyed:
-                raise DestroyedEntityError(f"publisher on {self.topic_name} was destroyed; create a new one")
+                raise InvalidHandleError(f"publisher on {self.topic_name} was destroyed; create a new one")
             self.published += 1  # a crashed node's code may still be unwinding: nothing leaves it
             self._count_drop("node_crashed", self.published, None)
             return
