@@ -156,3 +156,18 @@ def test_a_scenario_at_an_instant_is_cut_there(capsys):  # ROS2-BEHAVIOUR H4: no
         "no new messages on /chatter: fewer than two were published"]
     assert lines(capsys, "slow-subscriber", "topic", "hz", "/chatter", "--at", "1")[1].endswith("window: 8")
     assert lines(capsys, "slow-subscriber", "node", "list", "--at", "0") == ["/listener", "/talker"]
+
+
+def test_interface_show_loads_a_package_no_one_imported_yet():
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "graphsim", "ros2", "greeting", "interface", "show",
+                           "turtlesim/action/RotateAbsolute"], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines() == ["float32 theta", "---", "float32 delta", "---", "float32 remaining"]
+    shown = subprocess.run(
+        [sys.executable, "-m", "graphsim", "ros2", "greeting", "interface", "show",
+         "diagnostic_msgs/msg/DiagnosticStatus"], capture_output=True, text=True, timeout=60).stdout.splitlines()
+    assert shown[:5] == ["byte ERROR=2", "byte OK=0", "byte STALE=3", "byte WARN=1", "byte level"]
+    assert shown[-1] == "diagnostic_msgs/msg/KeyValue[] values"

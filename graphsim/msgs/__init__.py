@@ -77,19 +77,24 @@ def to_plain(value: Any) -> Any:
     return repr(value)
 
 
+def import_package_of(type_name: str) -> None:
+    """Define the types of `type_name`'s package if it is one of graphsim's own (they load on demand)."""
+    import importlib
+
+    package = type_name.split("/")[0]
+    if package.isidentifier():
+        try:
+            importlib.import_module(f"graphsim.msgs.{package}")
+        except ImportError:
+            pass  # not one of graphsim's: it must have been defined in this process
+
+
 def lookup_type(name: str) -> type[Message]:
     """A registered message type by its full name, e.g. 'std_msgs/msg/String' (graphsim's own interface
     packages are imported on demand)."""
     found = _REGISTRY.get(name)
     if found is None and isinstance(name, str) and name.count("/") == 2:
-        import importlib
-
-        package = name.split("/")[0]
-        if package.isidentifier():
-            try:
-                importlib.import_module(f"graphsim.msgs.{package}")
-            except ImportError:
-                pass  # not one of graphsim's: it must have been defined in this process
+        import_package_of(name)
         found = _REGISTRY.get(name)
     if found is None:
         raise NotFoundError(f"unknown message type {name!r}; define it with define_message() first")

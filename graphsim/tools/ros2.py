@@ -110,13 +110,17 @@ def action_info(g: Any, action: str, show_types: bool = False) -> list[str]:
 
 def interface_show(type_name: str) -> list[str]:
     """A message, service or action type's fields, as its interface file lists them."""
-    from graphsim.msgs import _REGISTRY, Message
+    from graphsim.msgs import _REGISTRY, Message, import_package_of
+
+    import_package_of(type_name)
 
     def fields(cls: type[Message]) -> list[str]:
         lines = []
         for name in dir(cls):
             value = getattr(cls, name)
-            if name.isupper() and isinstance(value, (int, float, str, bool)):
+            if name.isupper() and isinstance(value, bytes) and len(value) == 1:
+                lines.append(f"byte {name}={value[0]}")
+            elif name.isupper() and isinstance(value, (int, float, str, bool)):
                 lines.append(f"{type(value).__name__} {name}={value!r}")
         lines += [f"{_ros(t)} {n}" for n, t in cls._fields_and_field_types.items()]
         return lines
