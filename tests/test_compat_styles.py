@@ -782,6 +782,40 @@ def test_asyncio_waits_in_simulated_time(tmp_path):
                     (1.25, "aio", "timed out")]
 
 
+def test_each_simulated_thread_has_its_own_asyncio_running_loop(tmp_path):
+    # asyncio's running loop is per OS thread and simulated threads share one: two programs running loops at
+    # once, or one launched from code under a running loop (a notebook's kernel), refused asyncio.run()
+    import asyncio
+
+    other = ASYNCIO_PROGRAM.replace("'aio'", "'aio2'")
+
+    async def under_a_running_loop():  # as a notebook cell runs
+        return run_programs(tmp_path, {"a.py": ASYNCIO_PROGRAM, "b.py": other}, ["a.py", "b.py"], until=5)
+
+    try:
+        result, logs, out = asyncio.run(under_a_running_loop())
+    finally:
+        asyncio.set_event_loop_policy(None)
+    assert result.exit_code == 0, out
+    assert [(t, text) for t, name, text in logs if name == "aio2"] == [(t, text) for t, name, text in logs
+                                                                        if name == "aio"]
+    assert len(logs) == 8
+
+
+def test_thread_pools_share_no_real_lock_between_simulated_threads():
+    # ThreadPoolExecutor.submit() holds concurrent.futures' module lock while a worker starts (a simulated
+    # wait): a real lock there blocked the whole process when a second program submitted meanwhile
+    import concurrent.futures.thread as pools
+
+    from graphsim.compat import activate
+    from graphsim.compat.threads import SimLock
+
+    real = pools._global_shutdown_lock
+    with activate():
+        assert isinstance(pools._global_shutdown_lock, SimLock)
+    assert pools._global_shutdown_lock is real
+
+
 @pytest.mark.parametrize("hashseed", ["1", "4242"])
 def test_launch_trace_is_independent_of_pythonhashseed_and_replays(tmp_path, hashseed):
     import os

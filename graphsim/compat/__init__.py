@@ -179,6 +179,7 @@ _PATCHES = {"sleep": _sim_sleep, "time": _sim_clock("time", False), "monotonic":
             "perf_counter": _sim_clock("perf_counter", False), "time_ns": _sim_clock("time_ns", True),
             "monotonic_ns": _sim_clock("monotonic_ns", True)}
 _depth = [0]
+_previous_trace: list[Any] = [None]  # greenlet's switch hook before mirror() installed its own
 
 
 @contextmanager
@@ -188,24 +189,37 @@ def mirror() -> Iterator[None]:
     sys.meta_path.insert(0, finder)
     _depth[0] += 1
     if _depth[0] == 1:
+        import greenlet
+
         from graphsim.compat import threads
 
         for name, fn in _PATCHES.items():
             setattr(_time, name, fn)
-        for (module, name), obj in threads.PATCHES.items():
+        for (module, name), obj in threads.session_patches().items():
             setattr(module, name, obj)
+        previous = _previous_trace[0] = greenlet.gettrace()
+
+        def on_switch(event: str, args: Any) -> None:  # each simulated thread its own asyncio running loop
+            threads.swap_running_loop(event, args)
+            if previous is not None:
+                previous(event, args)
+
+        greenlet.settrace(on_switch)
     try:
         yield
     finally:
         sys.meta_path.remove(finder)
         _depth[0] -= 1
         if _depth[0] == 0:
+            import greenlet
+
             from graphsim.compat import threads
 
             for name, fn in _REAL.items():
                 setattr(_time, name, fn)
             for (module, name), obj in threads.REAL.items():
                 setattr(module, name, obj)
+            greenlet.settrace(_previous_trace[0])
             for name in list(sys.modules):
                 if _target(name) is not None:
                     del sys.modules[name]

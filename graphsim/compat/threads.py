@@ -20,6 +20,8 @@ simulated thread gets a SimSelector: its waits are simulated seconds too.
 
 from __future__ import annotations
 
+import asyncio
+import concurrent.futures.thread as _futures_thread
 import queue
 import selectors
 import sys
@@ -50,6 +52,9 @@ _REAL_ENUMERATE = threading.enumerate
 _REAL_ACTIVE_COUNT = threading.active_count
 _REAL_THREADING_TIME = threading._time  # type: ignore[attr-defined]
 _REAL_QUEUE_TIME = queue.time  # type: ignore[attr-defined]
+# Every ThreadPoolExecutor.submit() holds this module-level lock while it starts a worker, which waits in
+# simulated time: a real lock there would block the process when another program's thread submits meanwhile.
+_REAL_POOLS_LOCK = _futures_thread._global_shutdown_lock  # type: ignore[attr-defined]
 
 
 def _wait(ev: Any, timeout: float | None) -> bool:
@@ -432,6 +437,24 @@ def make_selector() -> Any:
     return SimSelector() if current_thread() is not None else _REAL_DEFAULT_SELECTOR()
 
 
+# asyncio keeps one running loop per OS thread, and simulated threads share the caller's: without a slot of
+# their own, a program's asyncio.run() in a notebook (whose kernel's loop is running) would refuse to start,
+# and a loop running in one simulated thread would be "running" in all of them. The slot is an attribute of
+# the greenlet (a switch is frequent: no weak dictionary).
+_get_running_loop = asyncio._get_running_loop
+_set_running_loop = asyncio._set_running_loop
+
+
+def swap_running_loop(event: str, args: Any) -> None:
+    """greenlet's switch hook: keep the leaving greenlet's running loop, give the arriving one its own."""
+    if event == "switch" or event == "throw":
+        origin, target = args
+        running = _get_running_loop()
+        if running is not None or getattr(origin, "_asyncio_running_loop", None) is not None:
+            origin._asyncio_running_loop = running
+        _set_running_loop(getattr(target, "_asyncio_running_loop", None))
+
+
 # (module, attribute) -> simulated / real. threading's Semaphore, BoundedSemaphore and Barrier build on its
 # Condition, Lock and _time; queue's classes on threading's Lock and Condition and queue.time.
 PATCHES: dict[tuple[Any, str], Any] = {
@@ -450,4 +473,11 @@ REAL: dict[tuple[Any, str], Any] = {
     (queue, "SimpleQueue"): _REAL_SIMPLE_QUEUE, (threading, "current_thread"): _REAL_CURRENT_THREAD,
     (threading, "enumerate"): _REAL_ENUMERATE, (threading, "active_count"): _REAL_ACTIVE_COUNT,
     (selectors, "DefaultSelector"): _REAL_DEFAULT_SELECTOR,
+    (_futures_thread, "_global_shutdown_lock"): _REAL_POOLS_LOCK,
 }
+
+
+def session_patches() -> dict[tuple[Any, str], Any]:
+    """PATCHES, and what each mirror session needs new: the pools' lock, which no earlier launch can have
+    left held by a thread that is gone."""
+    return {**PATCHES, (_futures_thread, "_global_shutdown_lock"): SimLock()}
