@@ -218,6 +218,28 @@ def test_a_bad_params_file_is_one_clear_error(tmp_path):
                                   ["camera.py --ros-args --params-file evil.yaml"], until=1)
     assert result.exit_code == 1 and "--params-file evil.yaml: the parameters of 'camera' (line 3) are not " \
         "plain YAML values" in out
+    # rcl types an array by its first item: a mixed one is refused where the file is read, naming the fix
+    (tmp_path / "mixed.yaml").write_text("camera:\n  ros__parameters:\n    gains: [1, 0.5]\n")
+    result, _, out = run_programs(tmp_path, {"camera.py": PARAMS_PROGRAM},
+                                  ["camera.py --ros-args --params-file mixed.yaml"], until=1)
+    assert result.exit_code == 1 and "parameter 'gains' of 'camera' mixes types in [1, 0.5]; an array " \
+        "parameter holds one type: write e.g. [1.0, 0.5]" in out
+
+
+def test_an_integer_past_int64_reads_as_a_double_as_rcl_reads_it(tmp_path):
+    from tests.compat_helpers import run_programs
+
+    program = ("import rclpy\nfrom rclpy.node import Node\nrclpy.init()\n"
+               "node = Node('camera', automatically_declare_parameters_from_overrides=True)\n"
+               "for name in ('big', 'small'):\n"
+               "    p = node.get_parameter(name)\n"
+               "    node.get_logger().info(f'{name} {p.type_.name} {p.value!r}')\n")
+    (tmp_path / "p.yaml").write_text("camera:\n  ros__parameters:\n    big: 123456789012345678901234567890\n")
+    result, logs, out = run_programs(tmp_path, {"camera.py": program},
+                                     ["camera.py --ros-args --params-file p.yaml -p small:=-99999999999999999999"],
+                                     until=1)
+    assert result.exit_code == 0, out
+    assert [text for _, _, text in logs] == ["big DOUBLE 1.2345678901234568e+29", "small DOUBLE -1e+20"]
 
 
 def test_parameter_dict_from_yaml_file(tmp_path):

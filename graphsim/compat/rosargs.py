@@ -61,6 +61,19 @@ class RosArgs:
         return out
 
 
+_INT64 = (-(2**63), 2**63 - 1)
+
+
+def _as_rcl_reads(value: Any) -> Any:
+    """A YAML value as rcl's parser takes it: an integer past int64 does not parse as one, so rcl reads it
+    as a double (strtoll fails, strtod does not)."""
+    if isinstance(value, int) and not isinstance(value, bool) and not _INT64[0] <= value <= _INT64[1]:
+        return float(value)
+    if isinstance(value, list):
+        return [_as_rcl_reads(v) for v in value]
+    return value
+
+
 def parse_value(text: str) -> Any:
     """A parameter value as rcl reads it from the command line: YAML (a mapping stays the text)."""
     import yaml
@@ -71,7 +84,7 @@ def parse_value(text: str) -> Any:
         return text
     if value is None or isinstance(value, dict):
         return text
-    return value
+    return _as_rcl_reads(value)
 
 
 def node_pattern(key: str) -> re.Pattern[str]:
@@ -93,7 +106,7 @@ def _flatten(params: dict[str, Any], prefix: str) -> list[tuple[str, Any]]:
         if isinstance(value, dict):
             out += _flatten(value, name + ".")
         else:
-            out.append((name, value))
+            out.append((name, _as_rcl_reads(value)))
     return out
 
 
@@ -138,7 +151,14 @@ def read_params_file(path: str) -> list[tuple[re.Pattern[str], str, Any]]:
                                    f"values: {getattr(exc, 'problem', None) or exc}; write numbers, strings, "
                                    "booleans or lists of them") from None
             pattern = node_pattern("/" + "/".join(k.strip("/") for k in keys))
-            out.extend((pattern, name, value) for name, value in _flatten(params, ""))
+            for name, value in _flatten(params, ""):
+                if isinstance(value, list) and len({type(v) for v in value}) > 1:
+                    # rcl types an array by its first item and refuses the file at any other
+                    numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+                    fix = [float(v) for v in value] if numbers else [str(v) for v in value]
+                    raise RosArgsError(f"--params-file {path}: parameter {name!r} of {where!r} mixes types in "
+                                       f"{value!r}; an array parameter holds one type: write e.g. {fix!r}")
+                out.append((pattern, name, value))
 
     walk(root, [])
     return out
