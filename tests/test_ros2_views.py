@@ -113,6 +113,26 @@ def test_echo_bw_and_delay_from_a_trace_with_messages(tmp_path, monkeypatch, cap
     assert bw[0].endswith("/s from 4 messages") and "Message size mean: " in bw[1]
 
 
+def test_echo_keeps_field_order_inside_arrays_of_messages(tmp_path, capsys):  # ROS2-BEHAVIOUR H4
+    from graphsim import World
+    from graphsim.msgs.diagnostic_msgs import DiagnosticArray, DiagnosticStatus, KeyValue
+    from graphsim.observe.trace import Recorder
+
+    recorder = Recorder()
+    world = World(instruments=[recorder], trace_messages=True)
+    node = world.create_node("monitor")
+    pub = node.create_publisher(DiagnosticArray, "diagnostics", 10)
+    status = DiagnosticStatus(name="battery", message="low", values=[KeyValue(key="v", value="11.1")])
+    node.create_timer(0.5, lambda: pub.publish(DiagnosticArray(status=[status])))
+    world.run(until=0.6)
+    path = tmp_path / "d.jsonl"
+    recorder.write_jsonl(path, {"format": 3, "graphsim": "test", "scenario": None, "params": {}, "seed": 0,
+                                "until": 0.6})
+    echo = lines(capsys, str(path), "topic", "echo", "/diagnostics", "--once", "--field", "status")
+    assert [line.split(":")[0].strip("- ") for line in echo[:-1]] == [
+        "level", "name", "message", "hardware_id", "values", "key", "value"]  # the .msg order, not sorted
+
+
 def _header(world):
     from graphsim.msgs.std_msgs import Header
 

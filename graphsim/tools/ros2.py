@@ -272,13 +272,18 @@ def _in_field_order(value: Any, cls: Any) -> Any:
     for name, ros in cls._fields_and_field_types.items():
         if name not in value:
             continue
+        element = re.match(r"^sequence<([^,>]+)(?:, ?\d+)?>$|^(.+)\[\d+\]$", ros)
+        type_name = (element.group(1) or element.group(2)) if element else ros
         inner = None
-        if "/" in ros and "<" not in ros and "[" not in ros:
+        if "/" in type_name:
             try:
-                inner = lookup_type(ros if ros.count("/") == 2 else ros.replace("/", "/msg/", 1))
+                inner = lookup_type(type_name if type_name.count("/") == 2 else type_name.replace("/", "/msg/", 1))
             except NotFoundError:
                 inner = None
-        out[name] = _in_field_order(value[name], inner)
+        if element and isinstance(value[name], list):  # an array of messages: each item in its own order
+            out[name] = [_in_field_order(item, inner) for item in value[name]]
+        else:
+            out[name] = _in_field_order(value[name], inner)
     return out
 
 
