@@ -802,6 +802,24 @@ def test_each_simulated_thread_has_its_own_asyncio_running_loop(tmp_path):
     assert len(logs) == 8
 
 
+def test_a_launch_inside_activate_keeps_the_running_loop_per_thread(tmp_path):
+    # the launch's own switch hook hands on to activate()'s, which keeps each thread's asyncio loop
+    import asyncio
+
+    from graphsim.compat import activate
+
+    async def cell():
+        with activate():
+            return run_programs(tmp_path, {"a.py": ASYNCIO_PROGRAM}, ["a.py"], until=5)
+
+    try:
+        result, logs, out = asyncio.run(cell())
+    finally:
+        asyncio.set_event_loop_policy(None)
+    assert result.exit_code == 0, out
+    assert len(logs) == 4
+
+
 def test_thread_pools_share_no_real_lock_between_simulated_threads():
     # ThreadPoolExecutor.submit() holds concurrent.futures' module lock while a worker starts (a simulated
     # wait): a real lock there blocked the whole process when a second program submitted meanwhile

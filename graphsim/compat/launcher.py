@@ -483,6 +483,8 @@ def launch_processes(
             prog = getattr(args[1], "program", None)
             sys.argv = prog.argv if prog is not None else saved_argv
             own_modules.switch(prog)
+        if previous_trace is not None:  # e.g. an activate() around this launch: its hook keeps working
+            previous_trace(event, args)
 
     from graphsim.faults import Fault, RandomFaults, parse_faults
 
