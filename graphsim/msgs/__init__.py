@@ -105,7 +105,7 @@ _IDL_WORDS = {"bool": "boolean", "byte": "octet", "char": "uint8", "float32": "f
 _TYPE_WORD = re.compile(r"[A-Za-z_][\w/]*")
 
 
-def _idl_spelling(type_text: str) -> str:
+def idl_spelling(type_text: str) -> str:
     """One field type as rosidl's generated Python names it: primitives in IDL words, messages without /msg/,
     a bounded string as string<N>."""
     bounded = re.fullmatch(r"(w?string)<=(\d+)", type_text)
@@ -119,6 +119,18 @@ def _idl_spelling(type_text: str) -> str:
         return _IDL_WORDS.get(w, w.replace("/msg/", "/"))
 
     return _TYPE_WORD.sub(word, type_text)
+
+
+def element_type(ros: str) -> str | None:
+    """The item type of a sequence or array field type ('sequence<pkg/msg/T, 3>' -> 'pkg/msg/T'), None for a
+    single value."""
+    m = _SEQ.match(ros) or _ARRAY.match(ros)
+    return m.group(1) if m else None
+
+
+def is_string_type(ros: str) -> bool:
+    """string or wstring, bounded (string<=N) or not."""
+    return ros in ("string", "wstring") or ros.startswith(("string<", "wstring<"))
 
 
 def field_types(msg_type: type[Message]) -> dict[str, str]:
@@ -197,7 +209,7 @@ class Message:
     def get_fields_and_field_types(cls) -> dict[str, str]:
         """Field name -> type as rclpy spells it, in IDL words ('double[9]', 'geometry_msgs/Vector3',
         'sequence<octet>'); graphsim's own spelling is field_types(cls)."""
-        return {name: _idl_spelling(text) for name, text in cls._fields_and_field_types.items()}
+        return {name: idl_spelling(text) for name, text in cls._fields_and_field_types.items()}
 
     def __eq__(self, other: object) -> bool:
         if type(other) is not type(self):
@@ -296,7 +308,7 @@ def _size_value(value: Any, ros: str, offset: int) -> int:
     if ros in _SIZES:
         n = _SIZES[ros]
         return _align(offset, n) + n
-    if ros in ("string", "wstring") or ros.startswith(("string<", "wstring<")):
+    if is_string_type(ros):
         return _align(offset, 4) + 4 + len(str(value).encode()) + 1
     seq = _SEQ.match(ros)
     arr = _ARRAY.match(ros)
@@ -365,7 +377,7 @@ def _view_copier(ros: str) -> Callable[[Any], Any]:
 
 
 def _is_primitive(ros: str) -> bool:
-    return ros in _SIZES or ros in ("string", "wstring") or ros.startswith(("string<", "wstring<"))
+    return ros in _SIZES or is_string_type(ros)
 
 
 def _mutable_fields(type_name: str, fields: dict[str, str]) -> dict[str, tuple[int, Callable[[Any], Any]]]:
@@ -533,7 +545,7 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
                 raise fail("of type 'float'", v, fix)
             return v
         return check_float, lambda: 0.0
-    if ros in ("string", "wstring") or ros.startswith(("string<", "wstring<")):
+    if is_string_type(ros):
         bound = int(ros.partition("<=")[2]) if "<=" in ros else None
 
         def check_str(v: Any) -> str:

@@ -28,6 +28,9 @@ _LINE = re.compile(r"^(?P<type>[A-Za-z_][\w/]*(?:<=\d+)?(?:\[[^\]]*\])?)\s+(?P<n
                    r"(?:\s*=\s*(?P<const>.+)|\s+(?P<default>.+))?$")
 
 
+_BOUNDED_STRING = re.compile(r"w?string<=\d+")
+
+
 class InterfaceSyntaxError(ValueError):
     pass
 
@@ -36,7 +39,7 @@ def _field_type(ros: str, package: str) -> str:
     base, _, array = ros.partition("[")
     if array:
         base = re.sub(r"<=\d+$", "", base)  # in arrays, bounded strings are strings here
-    elif re.fullmatch(r"w?string<=\d+", base):
+    elif _BOUNDED_STRING.fullmatch(base):
         return base  # a bounded string: its length is checked
     if base not in _PRIMITIVES:
         if base == "Header":
@@ -99,7 +102,7 @@ def parse_fields(text: str, package: str) -> tuple[dict[str, str], dict[str, Any
                                        "or 'TYPE NAME=VALUE'")
         ftype = _field_type(m["type"], package)
         inner = re.sub(r"^sequence<(.+?)(?:, ?\d+)?>$|\[\d+\]$", r"\1", ftype)
-        if inner not in _PRIMITIVES and not re.fullmatch(r"w?string<=\d+", inner):
+        if inner not in _PRIMITIVES and not _BOUNDED_STRING.fullmatch(inner):
             try:
                 lookup_type(inner)
             except LookupError:

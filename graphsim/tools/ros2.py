@@ -266,21 +266,21 @@ def _in_field_order(value: Any, cls: Any) -> Any:
     if not isinstance(value, dict) or cls is None or not hasattr(cls, "_fields_and_field_types"):
         return value
     from graphsim.kernel_errors import NotFoundError
-    from graphsim.msgs import lookup_type
+    from graphsim.msgs import element_type, lookup_type
 
     out = {}
     for name, ros in cls._fields_and_field_types.items():
         if name not in value:
             continue
-        element = re.match(r"^sequence<([^,>]+)(?:, ?\d+)?>$|^(.+)\[\d+\]$", ros)
-        type_name = (element.group(1) or element.group(2)) if element else ros
+        element = element_type(ros)
+        type_name = element or ros
         inner = None
         if "/" in type_name:
             try:
                 inner = lookup_type(type_name if type_name.count("/") == 2 else type_name.replace("/", "/msg/", 1))
             except NotFoundError:
                 inner = None
-        if element and isinstance(value[name], list):  # an array of messages: each item in its own order
+        if element is not None and isinstance(value[name], list):  # an array of messages: each item in its own order
             out[name] = [_in_field_order(item, inner) for item in value[name]]
         else:
             out[name] = _in_field_order(value[name], inner)

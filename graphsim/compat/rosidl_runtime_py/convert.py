@@ -7,7 +7,7 @@ import sys
 from collections import OrderedDict
 from typing import Any
 
-from graphsim.msgs import Message, field_types
+from graphsim.msgs import Message, field_types, idl_spelling
 
 _ELLIPSIS = "..."
 
@@ -18,9 +18,7 @@ def _is_sequence(value: Any) -> bool:
 
 def _abbreviated(value: Any, ros_type: str) -> str:
     """What no_arr shows instead of the items: the element type and how many (fixed arrays as T[N])."""
-    from graphsim.msgs import _idl_spelling
-
-    spelled = _idl_spelling(ros_type)
+    spelled = idl_spelling(ros_type)
     if spelled.startswith("sequence<"):
         element = spelled[len("sequence<"):-1].split(",")[0]
         return f"<sequence type: {element}, length: {len(value)}>"
@@ -46,9 +44,8 @@ def _convert(value: Any, ros_type: str, truncate_length: int | None, no_arr: boo
         items = value.tolist() if hasattr(value, "tolist") else list(value)
         if no_arr and items:
             return _abbreviated(items, ros_type)
-        element = ros_type
         cut = truncate_length is not None and len(items) > truncate_length
-        converted = [_convert(v, element, truncate_length, no_arr, no_str) for v in
+        converted = [_convert(v, ros_type, truncate_length, no_arr, no_str) for v in
                      (items[:truncate_length] if cut else items)]
         if cut:
             converted.append(_ELLIPSIS)

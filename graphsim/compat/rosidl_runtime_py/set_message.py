@@ -3,21 +3,15 @@ as `ros2 topic pub` and `ros2 service call` read their YAML argument."""
 
 from __future__ import annotations
 
-import re
 from typing import Any
 
-from graphsim.msgs import Message, field_types, lookup_type
-
-_ELEMENT = re.compile(r"^sequence<(?P<seq>[^,>]+)(?:, ?\d+)?>$|^(?P<arr>.+)\[\d+\]$")
+from graphsim.msgs import Message, element_type, field_types, lookup_type
 
 
 def _element_type(ros_type: str) -> type[Message] | None:
-    """The message type of an array field's elements, None for arrays of primitives and for scalars."""
-    m = _ELEMENT.match(ros_type)
-    if m is None:
-        return None
-    element = m["seq"] or m["arr"]
-    return lookup_type(element) if "/" in element else None
+    """The message type of an array field's items, None for arrays of primitives and for single values."""
+    element = element_type(ros_type)
+    return lookup_type(element) if element is not None and "/" in element else None
 
 
 def set_message_fields(msg: Any, values: Any, expand_header_auto: bool = False,
