@@ -244,6 +244,19 @@ def test_client_handles_feedback_routing_and_deterministic_ids():  # ROS2-BEHAVI
     assert handle.accepted and handle.status == am.STATUS_SUCCEEDED
 
 
+def test_client_handles_the_goal_response_before_feedback_taken_with_it():  # ROS2-BEHAVIOUR F8
+    # rclpy's ActionClient takes and executes its parts in one order: goal, cancel and result responses,
+    # then feedback, then status. A goal that publishes feedback as it starts has its response and that
+    # feedback ready in the same wait, so the goal's done callback runs before the feedback callback.
+    world = World()
+    _, client, _ = make(world, counting(steps=1), threads=2)
+    seen: list[str] = []
+    box = send(world, client, feedback=lambda m: seen.append("feedback"))
+    world.call_at(0.0, lambda: box["future"].add_done_callback(lambda f: seen.append("accepted")))
+    world.run(until=3.0)
+    assert seen == ["accepted", "feedback"]
+
+
 def test_several_goals_at_once_on_a_multi_threaded_server():  # F / C4
     world = World()
     server, client, _ = make(world, counting(steps=2, step_s=1.0), threads=3)

@@ -28,7 +28,7 @@ GOLDEN = {
     "sync-call-deadlock": "fa603664aa5b16c868c34a4986e0d191969a8d5ec871d2320417955098ac016a",
     "parameter-tuning": "d8f90248f35f8aabf10e14609d7da06de1f3c3bf3507ff26742baabe309e7b46",
     "service-vs-action": "31da742727742556a5137da9e035b44e395294cdc7193e747b7352ff4cbd086e",
-    "action-anatomy": "5f73b3847a55f7fb533e33182afbd9c99371e7f6fd64f2bffb43263c532545e2",
+    "action-anatomy": "25ea05f86927e55bd9de9b1bc85e9b8f198473fe8a2e043d68685aa7d899eec5",
     "sensor-data-loss": "3f8bcdce29ac24b8f86325675443f64e23ea5999a7e56895fe09d63a73555863",
     "emergency-stop": "f860a47934ed0daeca1910f823a6e6c5586315d30baaf2edb9d3d49316f61545",
     "humanoid": "4d37affe73be12d91ff3fdf5f64f0e84523ce172e52b9d5df472f5231ffeefa5",

@@ -544,9 +544,9 @@ class ActionClient(Dispatchable):
             kinds.CREATE_TYPED.emit(self._kernel, node.fqn, self.entity_id, "action_client", action_type._type)
         node._add_waitable(self)
 
-    # -- the waitable (rclpy's order: feedback, status, goal, cancel, result) --------------------
+    # -- the waitable (rclpy's take_data and execute order: goal, cancel, result, feedback, status) -------
     def _parts(self) -> tuple[Any, ...]:
-        return (self._feedback_sub, self._status_sub, self._goal_client, self._cancel_client, self._result_client)
+        return (self._goal_client, self._cancel_client, self._result_client, self._feedback_sub, self._status_sub)
 
     def is_ready(self, now: int) -> bool:
         return any(p.is_ready(now) for p in self._parts())
