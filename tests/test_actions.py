@@ -257,6 +257,26 @@ def test_client_handles_the_goal_response_before_feedback_taken_with_it():  # RO
     assert seen == ["accepted", "feedback"]
 
 
+def test_a_goals_last_feedback_reaches_the_client_before_its_result():  # ROS2-BEHAVIOUR F8
+    # The server publishes a last feedback and succeeds at one instant, so the client takes both together.
+    # Feedback runs before the result, as the server sent them: the result forgets the feedback callback.
+    world = World()
+
+    def execute(gh):
+        sleep(1.0)
+        gh.publish_feedback(Fibonacci.Feedback(sequence=[9]))
+        gh.succeed()
+        return Fibonacci.Result(sequence=[9])
+
+    _, client, _ = make(world, execute, threads=2)
+    seen: list[object] = []
+    box = send(world, client, feedback=lambda m: seen.append(list(m.feedback.sequence)))
+    world.call_at(0.5, lambda: box["handle"].get_result_async().add_done_callback(
+        lambda f: seen.append(f.result().status)))
+    world.run(until=3.0)
+    assert seen == [[9], am.STATUS_SUCCEEDED]
+
+
 def test_several_goals_at_once_on_a_multi_threaded_server():  # F / C4
     world = World()
     server, client, _ = make(world, counting(steps=2, step_s=1.0), threads=3)

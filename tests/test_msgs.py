@@ -1,3 +1,4 @@
+from array import array
 from typing import ClassVar
 
 import pytest
@@ -27,10 +28,10 @@ def test_assignment_is_checked():
         m.other = 1
     from graphsim.msgs.geometry_msgs import Point
 
-    with pytest.raises(MessageFieldError, match=r"must be of type 'float', got int 1; write 1\.0$"):
-        Point(x=1)  # rclpy's checks refuse it too; the error says the fix
     with pytest.raises(MessageFieldError, match=r"got str 'x'$"):
         Point().y = "x"
+    with pytest.raises(MessageFieldError, match=r"must be of type 'int', got float 3\.0; write 3$"):
+        m.data = 3.0  # Jazzy's publish refuses it too (no __index__); the error says the fix
 
 
 def test_equality_repr_and_size():
@@ -53,12 +54,34 @@ def test_user_types_with_sequences_and_nesting():
         define_message("demo/msg/Bad", {"_src": "int32", "items": "sequence<int32>"})  # a view's own slot
 
 
-def test_float_fields_are_strict_like_rclpy():
-    from graphsim.msgs.geometry_msgs import Point, Quaternion
+def test_numeric_fields_take_what_jazzy_converts_and_refuse_the_rest():
+    # Jazzy's setters check nothing unless ROS_PYTHON_CHECK_FIELDS=1 and publish converts in C: an int or
+    # a numpy number goes into a float field, a numpy integer into an integer field, a numpy array into a
+    # sequence. What that conversion refuses, or would get silently wrong, is refused where it is made.
+    import numpy as np
 
-    with pytest.raises(MessageFieldError, match="'x' field of geometry_msgs/msg/Point must be of type 'float'"):
-        Point(x=1)
+    from graphsim.msgs.geometry_msgs import Point, Quaternion
+    from graphsim.msgs.sensor_msgs import Imu
+    from graphsim.msgs.std_msgs import Float32MultiArray, Int64MultiArray, UInt8MultiArray
+
+    p = Point(x=1, y=np.float32(2.5), z=np.int64(-3))
+    assert (p.x, p.y, p.z) == (1.0, 2.5, -3.0) and all(type(v) is float for v in (p.x, p.y, p.z))
     assert Quaternion().w == 1.0 and isinstance(Quaternion().w, float)
+    assert Int32(data=np.int32(7)).data == 7 and type(Int32(data=np.int32(7)).data) is int
+    assert Float32MultiArray(data=np.array([1.0, 2.5], dtype=np.float32)).data == array("f", [1.0, 2.5])
+    assert Float32MultiArray(data=[1, 2]).data == array("f", [1.0, 2.0])
+    assert Int64MultiArray(data=np.arange(3, dtype=np.int8)).data == array("q", [0, 1, 2])
+    imu = Imu(orientation_covariance=np.ones(9, dtype=np.float32))
+    assert imu.orientation_covariance.dtype == np.float64 and imu.orientation_covariance.sum() == 9.0
+    for make, error in [(lambda: Point(x=True), "of type 'float', got bool True"),
+                        (lambda: Point(x="1"), "of type 'float', got str '1'"),
+                        (lambda: Point(x=10**400), "a number a float can hold"),
+                        (lambda: Int32(data=1.5), "of type 'int', got float 1.5"),
+                        (lambda: Int32(data=np.int64(2**40)), r"an integer in \[-2147483648, 2147483647\]"),
+                        (lambda: UInt8MultiArray(data=np.array([300])), r"an integer in \[0, 255\]"),
+                        (lambda: Int64MultiArray(data=np.array([[1, 2]])), "of type 'int', got ndarray")]:
+        with pytest.raises(MessageFieldError, match=error):
+            make()
 
 
 def test_numeric_sequences_are_arrays():

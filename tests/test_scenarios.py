@@ -9,10 +9,10 @@ from graphsim.tools.scenario import ScenarioError, load_scenario, run_scenario, 
 # Default parameters, seed 0. A change here must be explained in the commit (trace format or behaviour).
 GOLDEN = {
     "add-two-ints": "33899fb7f656243d574ffc0aacc7e028455e86ef41a8dcc1461320a4a1bf7ec8",
-    "cancel-rejected": "1d69b35a61c1aa0f343d69225ff6334d86c58310e1c85cac3710dfbe3bf6b439",
-    "fibonacci": "c833ce8e334787a38cf25c05e3086509f7ae5b53e71278c81d66ae4053e912d4",
-    "goal-preempt": "415af25b97b68a9c0f21d217838e62c6a0d294522a5a359f8e392c575e49a9a9",
-    "mid-goal-cancel": "17b32672577887a6b1669d7324c880a07018c9e92bf5d5131a814fb61245caf7",
+    "cancel-rejected": "b9d1d9cc57714de90658d61943ad3dcb2ea58cab94e95e46bb1bac675b1d28b8",
+    "fibonacci": "43d15cd3fb4a6010dbc26cdcae5d83182f4e5b2d5980a72449e27128bf5fd6c5",
+    "goal-preempt": "18c2a245edb4aa75ba8012bc716ee5527ee541de2aec492c2493e7c69ac732cd",
+    "mid-goal-cancel": "0feedd33e31dd365b037b05a0939d3572189a286db94cf9db45d004319adacbb",
     "server-gone": "5a7a03c97573da1c902d2dcc95d4931f19a2d79b7afe8c12c81013a504c0452d",
     "greeting": "d13ad6c36ec1568937fff04e35267a45233ebc7ce32dd841ba3b31168f3aed50",
     "slow-subscriber": "a2abdce48dbd9a997a596ef3ccd71e1fb6137d2e06970bbf135d184ac04b1436",
@@ -27,12 +27,12 @@ GOLDEN = {
     "many-to-one": "9a2d8e2b855cfbac979e4f2492cb0081fc9d503e92821ca75f91cfe972acb441",
     "sync-call-deadlock": "fa603664aa5b16c868c34a4986e0d191969a8d5ec871d2320417955098ac016a",
     "parameter-tuning": "d8f90248f35f8aabf10e14609d7da06de1f3c3bf3507ff26742baabe309e7b46",
-    "service-vs-action": "31da742727742556a5137da9e035b44e395294cdc7193e747b7352ff4cbd086e",
+    "service-vs-action": "a57f27064a031e0a62c6b77aff98731c49c84966c9b1810a43fae8c795a8bca7",
     "action-anatomy": "25ea05f86927e55bd9de9b1bc85e9b8f198473fe8a2e043d68685aa7d899eec5",
     "sensor-data-loss": "3f8bcdce29ac24b8f86325675443f64e23ea5999a7e56895fe09d63a73555863",
     "emergency-stop": "f860a47934ed0daeca1910f823a6e6c5586315d30baaf2edb9d3d49316f61545",
     "humanoid": "4d37affe73be12d91ff3fdf5f64f0e84523ce172e52b9d5df472f5231ffeefa5",
-    "navigate": "5a0f98f407ec749358e72cc6bc1c14352edab3fd8f00a2a777caa6c01a0bee38",
+    "navigate": "3faf1ef8c78e47e303594ef47f5ba195336111f86e58f2e834d52e7b93587c69",
     "node-crash": "89dc2c9e44b127ac1703608b89beff905448934c505b6c1610079d5e0ba7fcc2",
     "server-restart": "5a62799216e2290b6fda5e943cea3b9d8212a66179c3b636fcb33d8a60b4306b",
     "partition-heal": "78759362c8cb825722b468d162df6e91cae1c04d2742c754033985ee5940ccf2",
@@ -40,7 +40,7 @@ GOLDEN = {
     "lossy-best-effort": "2445ddeba9c5df847eb33b4b1d8cc2aa755b9779b5f46dcbe24c973514994764",
     "network-degradation": "869d52bc66c7ee3e5344012909a09326ac1b833d4ac3ff6cf695ef0915e4e75e",
     "shared-state-race": "074b10d2fc28991a0a401093cac6d5a9ce20a667f398a60e1844a5e82d06d15b",
-    "action-server-restart": "4652c53e9d838a4e7d98ffbb475334a790ac03eaf32b9208c1dd7d7e5317d945",
+    "action-server-restart": "6ccf780c35d5ff4f0bc3ee730bd3108c36ec52373582706344c615a846e011c0",
 }
 
 

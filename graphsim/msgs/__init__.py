@@ -484,8 +484,10 @@ def _fixed_numeric_array(inner: str, size: int, item_check: Callable[[Any], Any]
         import numpy
 
         if isinstance(v, numpy.ndarray):
-            if v.dtype != numpy.dtype(dtype) or v.shape != (size,):
+            if v.shape != (size,):
                 raise fail(f"a numpy array of {size} {dtype}", v)
+            if v.dtype != numpy.dtype(dtype):  # Jazzy's setter converts it; each item as the field takes it
+                return numpy.array([item_check(x) for x in v.tolist()], dtype=dtype)
             return v
         if isinstance(v, str) or not hasattr(v, "__iter__"):
             raise fail(f"a sequence of exactly {size} {inner}", v)
@@ -500,6 +502,32 @@ def _fixed_numeric_array(inner: str, size: int, item_check: Callable[[Any], Any]
         return numpy.zeros(size, dtype=dtype)
 
     return check_fixed, zeros
+
+
+# What Jazzy's messages take in a numeric field. Its generated setters check nothing unless
+# ROS_PYTHON_CHECK_FIELDS=1, and publish converts each value in C: an int or a numpy number goes into a float
+# field, a numpy integer into an integer field. graphsim takes those too, as the field's own Python type (what a
+# subscriber receives), and refuses, where the mistake is made, what that conversion would refuse (a float in an
+# integer field, a string) or get silently wrong (True in a float field, 2**40 in an int32: see check_int).
+def _as_int(v: Any, fail: Callable[..., MessageFieldError]) -> int:
+    if isinstance(v, bool) or not hasattr(type(v), "__index__"):
+        fix = f"; write {int(v)!r}" if isinstance(v, float) and v.is_integer() else ""
+        raise fail("of type 'int'", v, fix)
+    try:
+        return int(v.__index__())
+    except TypeError:  # a numpy array of more than one item has __index__ too
+        raise fail("of type 'int'", v) from None
+
+
+def _as_float(v: Any, fail: Callable[..., MessageFieldError]) -> float:
+    if isinstance(v, float):
+        return v
+    if isinstance(v, (bool, str, bytes, bytearray)) or not hasattr(type(v), "__float__"):
+        raise fail("of type 'float'", v)
+    try:
+        return float(v)
+    except (OverflowError, ValueError, TypeError):
+        raise fail("a number a float can hold", v) from None
 
 
 def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any], Callable[[], Any]]:
@@ -529,21 +557,15 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
         lo, hi = _INT_RANGES[ros]
 
         def check_int(v: Any) -> int:
-            if isinstance(v, bool) or not isinstance(v, int):
-                raise fail("of type 'int'", v)
-            if not lo <= v <= hi:
+            if type(v) is not int:
+                v = _as_int(v, fail)
+            if not lo <= v <= hi:  # rclpy's C conversion would wrap it round silently
                 raise fail(f"an integer in [{lo}, {hi}] ({ros})", v)
             return v
         return check_int, lambda: 0
     if ros in ("float32", "float64"):
         def check_float(v: Any) -> float:
-            # rclpy's field checks reject an int here too (Humble's always, Jazzy's under
-            # ROS_PYTHON_CHECK_FIELDS=1); graphsim always checks, so a mistake says so where it is made
-            if not isinstance(v, float):
-                fix = (f"; write {float(v)!r}" if type(v) is int else
-                       "; convert it with float()" if hasattr(v, "__float__") and not isinstance(v, str) else "")
-                raise fail("of type 'float'", v, fix)
-            return v
+            return v if type(v) is float else _as_float(v, fail)
         return check_float, lambda: 0.0
     if is_string_type(ros):
         bound = int(ros.partition("<=")[2]) if "<=" in ros else None
@@ -566,11 +588,19 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
             return _fixed_numeric_array(inner, size, item_check, fail)
         code = _TYPECODES.get(inner) if size is None else None
         if code is not None:
+            kind = "f" if inner.startswith("float") else "u" if inner.startswith("uint") else "i"
             def check_array(v: Any) -> array[Any]:
                 if code == "B" and isinstance(v, (bytes, bytearray)):
                     return array(code, v)  # uint8[] takes bytes, as in rclpy
                 if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
                     raise fail(f"a sequence of {inner}", v)
+                dt = getattr(v, "dtype", None)
+                if dt is not None and getattr(v, "ndim", 0) == 1:  # a numpy array: its bytes, when they fit
+                    out = array(code)
+                    if dt.kind == kind and dt.itemsize == out.itemsize and dt.isnative:
+                        out.frombytes(v.tobytes())
+                        return out
+                    v = v.tolist()
                 return array(code, [item_check(x) for x in v])
             return check_array, lambda: array(code)
 

@@ -544,9 +544,13 @@ class ActionClient(Dispatchable):
             kinds.CREATE_TYPED.emit(self._kernel, node.fqn, self.entity_id, "action_client", action_type._type)
         node._add_waitable(self)
 
-    # -- the waitable (rclpy's take_data and execute order: goal, cancel, result, feedback, status) -------
+    # -- the waitable ------------------------------------------------------------------------------------
+    # Everything ready is taken at once and run in the order a server sends it: the goal and cancel
+    # responses, feedback, status, then the result. rclpy runs the result before feedback; with no latency
+    # a goal's last feedback and its result arrive at one instant, and that order would lose the feedback
+    # (the result forgets the goal's feedback callback), which on a network happens only to a busy client.
     def _parts(self) -> tuple[Any, ...]:
-        return (self._goal_client, self._cancel_client, self._result_client, self._feedback_sub, self._status_sub)
+        return (self._goal_client, self._cancel_client, self._feedback_sub, self._status_sub, self._result_client)
 
     def is_ready(self, now: int) -> bool:
         return any(p.is_ready(now) for p in self._parts())
