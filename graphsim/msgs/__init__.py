@@ -557,11 +557,10 @@ def _checker(msg_type: str, field: str, ros: str) -> tuple[Callable[[Any], Any],
         lo, hi = _INT_RANGES[ros]
 
         def check_int(v: Any) -> int:
-            if type(v) is not int:
-                v = _as_int(v, fail)
-            if not lo <= v <= hi:  # rclpy's C conversion would wrap it round silently
-                raise fail(f"an integer in [{lo}, {hi}] ({ros})", v)
-            return v
+            i: int = v if type(v) is int else _as_int(v, fail)
+            if not lo <= i <= hi:  # rclpy's C conversion would wrap it round silently
+                raise fail(f"an integer in [{lo}, {hi}] ({ros})", i)
+            return i
         return check_int, lambda: 0
     if ros in ("float32", "float64"):
         def check_float(v: Any) -> float:
