@@ -21,6 +21,13 @@ class ClockType(IntEnum):
     SYSTEM_TIME = 2
     STEADY_TIME = 3
 
+    # rclpy's is a pybind11 enum, printed by name ("ClockType.ROS_TIME"); an IntEnum prints its number
+    def __str__(self) -> str:
+        return f"ClockType.{self.name}"
+
+    def __format__(self, spec: str) -> str:
+        return format(str(self), spec)
+
 
 class TimeRangeError(InvalidArgumentError, OverflowError):
     """A Time or Duration past int64 nanoseconds (rclpy raises OverflowError there)."""

@@ -52,6 +52,8 @@ def test_duration_infinite_constants_and_event_types():
         from rclpy.utilities import get_rmw_implementation_identifier
 
         assert Infinite.nanoseconds == 2**63 - 1 and S_TO_NS == 10**9 and ClockType.ROS_TIME == 1
+        assert str(ClockType.ROS_TIME) == "ClockType.ROS_TIME"  # a pybind11 enum, printed by name
+        assert f"{ClockType.STEADY_TIME}" == "ClockType.STEADY_TIME"
         assert QoSSubscriptionEventType.RCL_SUBSCRIPTION_MESSAGE_LOST == 3
         assert QoSPublisherEventType.RCL_PUBLISHER_LIVELINESS_LOST == 1
         assert issubclass(UnsupportedEventTypeError, Exception) and issubclass(InvalidQoSProfileException, ValueError)
