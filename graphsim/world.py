@@ -39,6 +39,8 @@ from graphsim.transport.link import Link, LinkRule
 from graphsim.transport.services import ServiceChannels
 from graphsim.transport.topics import Publisher, Subscription, TopicGraph
 
+STUCK_LOOK_EVENTS = 10_000  # once an instant's budget runs out, this many more show what keeps running
+
 
 class World:
     """Owns the kernel (and through it the simpy.Environment), the nodes and the topics.
@@ -270,7 +272,7 @@ class World:
         kernel = self.kernel
         if self._stuck_runs is None:
             self._stuck_runs = self._entity_runs()
-            kernel.grant_events(min(kernel.budget, 10_000))  # a short look at what keeps running
+            kernel.grant_events(min(kernel.budget, STUCK_LOOK_EVENTS))  # a short look at what keeps running
             return
         before, self._stuck_runs = self._stuck_runs, None
         after = self._entity_runs()
@@ -285,8 +287,9 @@ class World:
         hint = ("a timer of period 0 is always ready (D1): give it a period > 0" if entity.startswith("timer")
                 else "a callback keeps making itself ready at the same instant (a publish or a task each call)")
         raise InstantLoopError(
-            f"simulated time is stuck {where}: {entity} of node {node} ran {count} times at this one instant "
-            f"(more than {kernel.budget} events there); {hint}, or raise World(max_events_per_instant=...) if "
+            f"simulated time is stuck {where}: {entity} of node {node} ran {count} times in the last "
+            f"{min(kernel.budget, STUCK_LOOK_EVENTS)} events at this one instant (more than {kernel.budget} events "
+            f"there); {hint}, or raise World(max_events_per_instant=...) if "
             "this instant really is that busy")
 
     def close(self) -> None:

@@ -302,3 +302,10 @@ def test_a_kinds_emitter_takes_exactly_its_fields():
     with pytest.raises(TypeError):
         DELIVER.emit(kernel, "/n", "sub:/t", 3)
     assert EventKind.of("deliver", ("pub", "n")) is DELIVER
+
+
+def test_events_of_some_kinds_are_those_events_decoded_alone():
+    trace = run_scenario("fibonacci").trace
+    every = trace.events()
+    assert trace.events("goal", "take") == [e for e in every if e["kind"] in ("goal", "take")]
+    assert trace.events("goal") and trace.events("no such kind") == []

@@ -119,9 +119,15 @@ class Recorder:
         for seq, i in enumerate(self._starts()):
             yield flat[i + 1].line(seq, flat, i)
 
-    def events(self) -> list[dict[str, Any]]:
-        """Every event as a dict (the parsed form of its line)."""
-        return [json.loads(line) for line in self.lines()]
+    def events(self, *kinds: str) -> list[dict[str, Any]]:
+        """Every event as a dict (the parsed form of its line); given kinds, only the events of those kinds
+        (the others are not decoded at all: a long run's end-of-run account reads goals among millions)."""
+        if not kinds:
+            return [json.loads(line) for line in self.lines()]
+        self._require_kept()
+        flat = self._flat
+        return [json.loads(flat[i + 1].line(seq, flat, i)) for seq, i in enumerate(self._starts())
+                if flat[i + 1].name in kinds]
 
     def to_dataframe(self) -> Any:
         """Its events as a pandas DataFrame (graphsim.observe.frames.events_frame)."""

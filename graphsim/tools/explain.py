@@ -180,10 +180,9 @@ def explain_actions(world: World, trace: Recorder | None = None) -> list[str]:
     out: list[str] = []
     if trace is not None:
         timelines: dict[tuple[str, str], list[str]] = {}
-        for event in trace.events():
-            if event["kind"] == "goal":
-                action = event["entity"].split(":", 1)[1]
-                timelines.setdefault((action, event["goal"]), []).append(f"{event['to']} {event['t'] / 1e9:.3f} s")
+        for event in trace.events("goal"):
+            action = event["entity"].split(":", 1)[1]
+            timelines.setdefault((action, event["goal"]), []).append(f"{event['to']} {event['t'] / 1e9:.3f} s")
         return [f"goal {goal[:8]} on {action}: {' -> '.join(steps)}" for (action, goal), steps in timelines.items()]
     for node in world.nodes:
         for waitable in node.actions:
