@@ -48,11 +48,14 @@ INTERFACES: dict[str, str] = {
     "diagnostic_msgs.srv": "graphsim.msgs.diagnostic_msgs",
     "trajectory_msgs.msg": "graphsim.msgs.trajectory_msgs",
     "tf2_msgs.msg": "graphsim.msgs.tf2_msgs",
+    "tf2_msgs.srv": "graphsim.msgs.tf2_msgs",
     "turtlesim.msg": "graphsim.msgs.turtlesim",
     "turtlesim.srv": "graphsim.msgs.turtlesim",
     "turtlesim.action": "graphsim.msgs.turtlesim",
 }
 _ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
+# Python packages of ROS that graphsim mirrors as packages of its own (graphsim.compat.<name>).
+MIRRORED = ("rclpy", "rosidl_runtime_py", "tf2_ros", "tf2_py", "tf2_geometry_msgs")
 _KINDS = ("msg", "srv", "action")
 _USER: dict[str, types.ModuleType] = {}  # 'pkg.msg' -> module of user-defined types
 
@@ -99,7 +102,7 @@ def _discover(fullname: str) -> bool:
 
 
 def _target(fullname: str) -> str | None:
-    if fullname.split(".")[0] in ("rclpy", "rosidl_runtime_py"):
+    if fullname.split(".")[0] in MIRRORED:
         return "graphsim.compat." + fullname
     if fullname in INTERFACES:
         return INTERFACES[fullname]
@@ -128,7 +131,7 @@ class _AliasLoader(importlib.abc.Loader):
 
 
 # ROS packages a program may import that graphsim does not simulate: a clear word instead of a bare ImportError.
-UNSUPPORTED = ("tf2_ros", "tf2_py", "tf2_geometry_msgs", "cv_bridge", "message_filters", "launch", "launch_ros",
+UNSUPPORTED = ("cv_bridge", "message_filters", "launch", "launch_ros",
                "ament_index_python", "rosbag2_py", "rclpy_components", "image_transport", "shape_msgs",
                "stereo_msgs")
 
