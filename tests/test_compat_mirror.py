@@ -976,16 +976,18 @@ def test_a_parameter_event_handler_calls_back_on_another_nodes_changes(tmp_path)
 
 def test_with_handle_holds_and_never_destroys():
     # `with x.handle:` holds rclpy's C handle for the block: it must not destroy x (a node, a timer, a guard
-    # condition, a publisher, a subscription), and raises InvalidHandle once x is gone
+    # condition, a publisher, a subscription, a service, a client), and raises InvalidHandle once x is gone
     with activate():
         import rclpy
         from rclpy.exceptions import InvalidHandle
         from std_msgs.msg import Int32
+        from std_srvs.srv import Empty
 
         rclpy.init()
         node = rclpy.create_node("holder")
         entities = [node.create_timer(1.0, lambda: None), node.create_guard_condition(lambda: None),
-                    node.create_publisher(Int32, "n", 1), node.create_subscription(Int32, "n", lambda m: None, 1)]
+                    node.create_publisher(Int32, "n", 1), node.create_subscription(Int32, "n", lambda m: None, 1),
+                    node.create_service(Empty, "s", lambda rq, rs: rs), node.create_client(Empty, "s")]
         for x in (node, *entities):
             with x.handle:
                 pass
@@ -1000,6 +1002,29 @@ def test_with_handle_holds_and_never_destroys():
         with pytest.raises(InvalidHandle), node.handle:
             pass
         rclpy.shutdown()
+
+
+def test_a_timer_may_be_made_without_a_callback_and_fails_when_it_fires():
+    # rclpy's create_timer takes None (its own tests make such timers to count and destroy them)
+    seen = {}
+    with activate() as sim:
+        import rclpy
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("no_callback")
+            timer = node.create_timer(0.1, None)
+            seen["timers"] = node.timers == [timer]
+            try:
+                rclpy.spin_once(node, timeout_sec=1.0)
+            except TypeError as exc:
+                seen["raised"] = (node.get_clock().now().nanoseconds, str(exc))
+            seen["destroyed"] = node.destroy_timer(timer) and node.timers == []
+
+        sim.program(main)
+        sim.run(until=2.0)
+    assert seen == {"timers": True, "raised": (100_000_000, "this timer was created with callback None, which is "
+                                                            "not callable"), "destroyed": True}
 
 
 def test_a_nodes_clock_is_a_ros_clock_on_simulated_time():  # ROS2-BEHAVIOUR D3

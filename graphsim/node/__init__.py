@@ -288,7 +288,7 @@ class Node(NodeParameters, NodeGraphQueries):
     def create_timer(
         self,
         timer_period_sec: float,
-        callback: Callable[[], Any],
+        callback: Callable[..., Any] | None,
         callback_group: CallbackGroup | None = None,
         clock: Any = None,
         *,
@@ -296,8 +296,8 @@ class Node(NodeParameters, NodeGraphQueries):
         cost: CostSpec = None,
     ) -> Timer:
         self._check_alive()
-        if not callable(callback):
-            raise InvalidArgumentTypeError(f"timer callback must be callable, got {callback!r}")
+        if callback is not None and not callable(callback):  # rclpy takes None: its calls then raise TypeError
+            raise InvalidArgumentTypeError(f"timer callback must be callable or None, got {callback!r}")
         period = seconds_to_ns(timer_period_sec, what="timer period")
         entity_id = self._entity_id("timer", str(len(self._timers)))
         compiled = self._cost_model(cost, entity_id)

@@ -21,7 +21,7 @@ from graphsim.kernel_errors import InvalidArgumentError, InvalidArgumentTypeErro
 from graphsim.msgs import Message, ServiceType, type_name_of
 from graphsim.qos import QoSProfile
 from graphsim.stats import ClientStatistics, LatencySketch, ServiceStatistics, merge_counts
-from graphsim.transport.entity import Job, NodeEntity
+from graphsim.transport.entity import EntityHandle, Job, NodeEntity
 from graphsim.transport.futures import Future
 from graphsim.transport.topics import EndpointOwner, Publisher, Subscription, TopicGraph
 
@@ -102,6 +102,10 @@ class _ServiceEndpoint:
         self.runs = 0
         self.busy_ns = 0
         self._introspection: tuple[Any, int, Any] | None = None  # (event publisher, state, clock)
+
+    @property
+    def handle(self) -> EntityHandle:
+        return EntityHandle(self, lambda: self._destroyed)
 
     def configure_introspection(self, clock: Any, service_event_pub_qos_profile: QoSProfile,
                                 introspection_state: int) -> None:

@@ -51,6 +51,11 @@ def _wants_info(callback: Callable[..., Any]) -> bool:
     return any(p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) and p.default is p.empty for p in parameters)
 
 
+def _no_callback() -> None:
+    """A timer made with callback None (rclpy takes one): each of its calls fails, as rclpy's executor does."""
+    raise TypeError("this timer was created with callback None, which is not callable")
+
+
 @mypyc_attr(allow_interpreted_subclasses=True)
 class Timer(NodeEntity):
     _destroy_with = "destroy_timer"
@@ -62,7 +67,7 @@ class Timer(NodeEntity):
         kernel: Kernel,
         owner: Any,
         period_ns: int,
-        callback: Callable[[], Any],
+        callback: Callable[..., Any] | None,
         entity_id: str,
         *,
         callback_group: Any,
@@ -86,8 +91,8 @@ class Timer(NodeEntity):
         self._last = kernel.now  # rcl counts from creation until the first call
         self.calls = 0
         self._cost = cost
-        self._info = _wants_info(callback)  # rclpy hands such a callback a TimerInfo
-        self.callback = callback
+        self._info = callback is not None and _wants_info(callback)  # rclpy hands such a callback a TimerInfo
+        self.callback: Callable[..., Any] = callback if callback is not None else _no_callback
         self._destroyed = False
         self.clock = clock  # the rclpy Clock it was made on (every clock reads simulated time here)
         if autostart:
