@@ -176,6 +176,11 @@ class World:
     def nodes(self) -> list[Node]:
         return list(self._nodes)
 
+    @property
+    def executors(self) -> list[Executor]:
+        """Every executor a node of this world was ever added to, in order."""
+        return list(self._executors)
+
     def node(self, fqn: str) -> Node:
         """The node named fqn: the live one when a crashed one (since restarted) had the name too."""
         found = [n for n in self._nodes if n.fqn == fqn]
@@ -261,7 +266,7 @@ class World:
         for node in self._nodes:
             for e in itertools.chain.from_iterable(node.wait_set()):
                 runs[(node.fqn, e.entity_id)] = e.runs
-        for ex in self._executors:
+        for ex in self.executors:
             for task in ex.tasks:
                 runs[(task.owner.fqn, task.entity_id)] = task.runs
         return runs

@@ -263,3 +263,44 @@ def test_a_blocking_call_with_a_timeout_gives_up_and_returns_none():  # rclpy's 
     world.run(until=5.0)
     assert got == [(None, 0.6), (3, 2.1)]  # the second waits for the slow server's queue: 1.0 s each
     assert client.statistics().pending == 0
+
+
+def test_the_account_says_why_a_call_is_still_pending():  # ROS2-BEHAVIOUR E3, C7
+    from graphsim.tools.explain import explain_services
+
+    def pending_reason(world):
+        (line,) = [t for t in explain_services(world) if "called" in t]
+        return line.split("still pending at the end: ", 1)[1]
+
+    # an async callback awaits a client of its own MutuallyExclusive group: the response waits, untaken
+    world = World()
+    adder(world)
+    node = world.create_node("caller")
+    client = node.create_client(AddTwoInts, "add_two_ints")
+
+    async def tick():
+        timer.cancel()
+        await client.call_async(AddTwoInts.Request(a=1, b=2))
+
+    timer = node.create_timer(1.0, tick)
+    world.run(until=3.0)
+    assert pending_reason(world) == (
+        "1 response(s) came and were never taken: the async callback of timer:0 awaited them while it held the "
+        "callback group the client needs to take them (C7); put the client in another callback group (e.g. a "
+        "ReentrantCallbackGroup)")
+    # the server crashed with the request in hand; its endpoint lingers, so the client still sees a server
+    world = World()
+    server, _ = adder(world, cost=1.0)
+    client = world.create_node("c").create_client(AddTwoInts, "add_two_ints")
+    client.call_async(AddTwoInts.Request(a=1, b=1))
+    world.call_at(0.5, lambda: server.crash())
+    world.run(until=3.0)
+    assert client.service_is_ready() and pending_reason(world) == (
+        "its server is gone, and ROS never tells a client that (E3)")
+    # a slow server, still working at the end
+    world = World()
+    adder(world, cost=5.0)
+    client = world.create_node("c").create_client(AddTwoInts, "add_two_ints")
+    client.call_async(AddTwoInts.Request(a=1, b=1))
+    world.run(until=3.0)
+    assert pending_reason(world) == "the server had not answered them yet"

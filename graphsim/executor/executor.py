@@ -103,6 +103,11 @@ class Task(Future, Dispatchable):
     def executing(self) -> bool:
         return self._started and not self._done
 
+    @property
+    def holds(self) -> tuple[Any, Any] | None:
+        """(callback group, entity) it holds while unfinished: a plain task holds none."""
+        return None
+
     def is_ready(self, now: int) -> bool:
         return not self._started and not getattr(self.owner, "crashed", False)
 
@@ -150,6 +155,11 @@ class CoroutineTask(Task):
         self._held_group = group
         self._held_entity = entity
         self._ready = False
+
+    @property
+    def holds(self) -> tuple[Any, Any] | None:
+        """(callback group, entity) this unfinished async callback holds; None once it has ended."""
+        return None if self._done else (self._held_group, self._held_entity)
 
     def is_ready(self, now: int) -> bool:
         return self._ready and not self._done and not getattr(self.owner, "crashed", False)

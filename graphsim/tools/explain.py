@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from graphsim.observe.trace import Recorder
 from graphsim.qos import HistoryPolicy, check_compatibility
 from graphsim.transport.actions import STATE_NAMES, ActionServer
@@ -135,6 +137,23 @@ def explain_state_topics(world: World) -> list[str]:
     return out
 
 
+def _why_pending(client: Any) -> str:
+    """Why a client's calls were still unanswered at the end, in the words that point at the fix."""
+    waiting = client.responses_waiting
+    if waiting:
+        holds = [h for future in client.pending_futures for task in future.awaited_by
+                 if (h := getattr(task, "holds", None)) is not None and h[0] is client.callback_group]
+        if holds and not client.callback_group.can_execute(client):
+            holder = holds[0][1]
+            return (f"{waiting} response(s) came and were never taken: the async callback of {holder.entity_id} "
+                    "awaited them while it held the callback group the client needs to take them (C7); put the "
+                    "client in another callback group (e.g. a ReentrantCallbackGroup)")
+        return f"{waiting} response(s) came and were never taken (the client's node did not run it after that)"
+    if not any(server.alive for server in client.servers):
+        return "its server is gone, and ROS never tells a client that (E3)"
+    return "the server had not answered them yet"
+
+
 def explain_services(world: World) -> list[str]:
     """One sentence per service client that called: answers, round trips, what is still pending."""
     out: list[str] = []
@@ -149,8 +168,7 @@ def explain_services(world: World) -> list[str]:
             if st.timed_out:
                 text += f"; {st.timed_out} gave up at graphsim's deadline (timeout_sec)"
             if st.pending:
-                text += (f"; {st.pending} still pending at the end: ROS never tells a client that its server is "
-                         "gone (E3)")
+                text += f"; {st.pending} still pending at the end: {_why_pending(client)}"
             late = client.responses_dropped.get("unmatched_response", 0)
             if late:
                 text += (f"; {late} response(s) came after their request was given up (timeout_sec or "

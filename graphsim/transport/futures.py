@@ -73,6 +73,11 @@ class Future:
         else:
             callback(self)
 
+    @property
+    def awaited_by(self) -> list[Any]:
+        """What waits for it to be done (an async callback awaiting it: its task), for explanations."""
+        return [getattr(waker, "__self__", None) for waker in self._wakers]
+
     def _wake_when_done(self, waker: Callable[[Future], Any]) -> None:
         """Tell `waker` the moment this completes (an awaiting coroutine task resumes in the same spin)."""
         if self._done:

@@ -107,6 +107,11 @@ class _ServiceEndpoint:
     def handle(self) -> EntityHandle:
         return EntityHandle(self, lambda: self._destroyed)
 
+    @property
+    def alive(self) -> bool:
+        """Neither destroyed nor on a crashed node (whose endpoints linger until their lease ends)."""
+        return not self._destroyed and not getattr(self.owner, "crashed", False)
+
     def configure_introspection(self, clock: Any, service_event_pub_qos_profile: QoSProfile,
                                 introspection_state: int) -> None:
         """rclpy's service introspection: OFF (0), METADATA (1: events without the messages) or CONTENTS
@@ -269,6 +274,21 @@ class Client(_ServiceEndpoint, NodeEntity):
         self._pending: dict[int, tuple[Future, int]] = {}  # seq -> (future, sent at)
         self.latencies = LatencySketch()  # request -> response round trips, streamed
         self.timed_out = 0
+
+    @property
+    def servers(self) -> list[Service]:
+        """The servers of its service name now, live or not (a crashed one lingers, see alive)."""
+        return self._channels.servers(self.srv_name)
+
+    @property
+    def pending_futures(self) -> list[Future]:
+        """The futures of its calls not answered yet, oldest first."""
+        return [future for future, _ in self._pending.values()]
+
+    @property
+    def responses_waiting(self) -> int:
+        """Responses that came and wait in its queue, not taken yet (its node has not run it since)."""
+        return self._replies.queued
 
     @property
     def responses_dropped(self) -> dict[str, int]:

@@ -1002,6 +1002,11 @@ class Subscription(NodeEntity):
 
     # -- what observers read (lints, explanations, checks) ---------------------------
     @property
+    def queued(self) -> int:
+        """Samples in its history now, not taken yet."""
+        return len(self._history)
+
+    @property
     def keep_last(self) -> bool:
         """Its history is KEEP_LAST (the oldest sample makes room), not KEEP_ALL."""
         return bool(self._keep_last)
