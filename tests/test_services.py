@@ -304,3 +304,17 @@ def test_the_account_says_why_a_call_is_still_pending():  # ROS2-BEHAVIOUR E3, C
     client.call_async(AddTwoInts.Request(a=1, b=1))
     world.run(until=3.0)
     assert pending_reason(world) == "the server had not answered them yet"
+
+
+def test_the_account_of_a_crashed_server_says_a_live_one_answered_too():  # ROS2-BEHAVIOUR E3, I1
+    from graphsim.tools.explain import explain_services
+    from graphsim.tools.scenario import run_scenario
+
+    def crash_lines(name):
+        return [t for t in explain_services(run_scenario(name).world) if "crashed with requests in hand" in t]
+
+    (restarted,) = crash_lines("server-restart")
+    assert restarted.endswith("their clients not told; the ones sent while a live server of the name was up "
+                              "(/adder, restarted or another) reached that one too, which answered them")
+    (gone,) = crash_lines("server-gone")
+    assert gone.endswith("were dropped (node_crashed), their clients not told")

@@ -180,10 +180,19 @@ def explain_services(world: World) -> list[str]:
                 if reason == "queue_full":
                     out.append(f"{sst.node}'s request queue for {sst.service} overflowed: {n} requests dropped "
                                "(oldest first); services_default keeps 10")
-                elif reason in ("node_crashed", "destroyed"):
-                    what = "crashed" if reason == "node_crashed" else "destroyed its service"
-                    out.append(f"{sst.node} {what} with requests in hand: {n} requests or responses on "
-                               f"{sst.service} were dropped ({reason}) and their clients were not told")
+                elif reason == "node_crashed":
+                    text = (f"{sst.node} crashed with requests in hand: {n} requests or responses on {sst.service} "
+                            "reached it (a dead node's endpoint lingers until its lease would end) and were dropped "
+                            "(node_crashed), their clients not told")
+                    live = sorted({s.owner_fqn for n2 in world.nodes for s in n2.services
+                                   if s is not srv and s.srv_name == srv.srv_name and s.alive})
+                    if live:
+                        text += (f"; the ones sent while a live server of the name was up ({', '.join(live)}, "
+                                 "restarted or another) reached that one too, which answered them")
+                    out.append(text)
+                elif reason == "destroyed":
+                    out.append(f"{sst.node} destroyed its service with requests in hand: {n} requests or responses "
+                               f"on {sst.service} were dropped (destroyed) and their clients were not told")
                 else:
                     out.append(f"{n} requests or responses on {sst.service} were dropped ({reason})")
     return out
