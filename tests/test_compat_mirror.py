@@ -3,6 +3,7 @@
 import pytest
 
 from graphsim.compat import activate
+from graphsim.errors import GraphsimError
 
 
 def test_names_validate_and_expand_with_rcls_words():  # ROS2-BEHAVIOUR H8
@@ -1001,6 +1002,34 @@ def test_with_handle_holds_and_never_destroys():
         node.destroy_node()
         with pytest.raises(InvalidHandle), node.handle:
             pass
+        rclpy.shutdown()
+
+
+def test_waitables_guards_and_the_waitable_module():
+    with activate():
+        import rclpy
+        from rclpy.action import ActionServer
+        from rclpy.callback_groups import ReentrantCallbackGroup
+        from rclpy.node import Node
+        from rclpy.waitable import NumberOfEntities, Waitable
+
+        from graphsim.msgs.example_interfaces import Fibonacci
+
+        assert NumberOfEntities(1, 2) + NumberOfEntities(num_timers=3) == NumberOfEntities(1, 2, 3)
+        assert Node.PARAM_REL_TOL == 1e-6
+        rclpy.init()
+        node = rclpy.create_node("waiter")
+        guard = node.create_guard_condition(lambda: None)
+        server = ActionServer(node, Fibonacci, "fib", lambda gh: Fibonacci.Result())
+        assert node.guards == [guard] and node.waitables == [server]
+        node.add_waitable(server)  # already the node's: nothing to do
+
+        class Mine(Waitable):
+            def __init__(self):
+                super().__init__(ReentrantCallbackGroup())
+
+        with pytest.raises(GraphsimError, match=r"add_waitable\(Mine\) needs rcl's wait set .* guard condition"):
+            node.add_waitable(Mine())
         rclpy.shutdown()
 
 

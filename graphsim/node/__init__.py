@@ -492,6 +492,15 @@ class Node(NodeParameters, NodeGraphQueries):
         """Its action servers and clients (graphsim.transport.actions), in creation order."""
         return list(self._action_waitables)
 
+    @property
+    def guards(self) -> list[GuardCondition]:
+        return list(self._guards)
+
+    @property
+    def waitables(self) -> list[Any]:
+        """rclpy's: its action servers and clients, then its QoS event handlers."""
+        return [*self._action_waitables, *self._event_queues]
+
     # -- what the transport and the executor call ------------------------------------------
     def _endpoint_warning(self, text: str) -> None:
         self._logger.warn(text)

@@ -180,6 +180,9 @@ def _result(ok: bool, reason: str = "") -> Message:
     return result
 
 
+PARAM_REL_TOL = 1e-6  # rclpy's Node.PARAM_REL_TOL: a double on a range's end or step, within this
+
+
 class ParameterStore:
     """One node's declared parameters, descriptors, callbacks and events, with rclpy's rules.
 
@@ -436,10 +439,10 @@ class ParameterStore:
                     return ""
                 ok = lo < p.value < hi and (step == 0 or (p.value - lo) % step == 0)
             else:
-                if math.isclose(p.value, lo, rel_tol=1e-6) or math.isclose(p.value, hi, rel_tol=1e-6):
+                if math.isclose(p.value, lo, rel_tol=PARAM_REL_TOL) or math.isclose(p.value, hi, rel_tol=PARAM_REL_TOL):
                     return ""
                 ok = lo < p.value < hi and (step == 0 or math.isclose(
-                    lo + round((p.value - lo) / step) * step, p.value, rel_tol=1e-6))
+                    lo + round((p.value - lo) / step) * step, p.value, rel_tol=PARAM_REL_TOL))
             if not ok:
                 return (f"Parameter {p.name!r} value {p.value!r} is outside its range [{lo}, {hi}]"
                         + (f" with step {step}" if step else ""))

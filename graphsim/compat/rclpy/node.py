@@ -11,12 +11,15 @@ from graphsim.errors import GraphsimError
 from graphsim.logs import Logger, LoggingSeverity
 from graphsim.node import Node as _CoreNode
 from graphsim.transport.entity import EntityHandle
+from graphsim.transport.parameters import PARAM_REL_TOL
 
 _LEVELS = {"debug": LoggingSeverity.DEBUG, "info": LoggingSeverity.INFO, "warn": LoggingSeverity.WARN,
            "warning": LoggingSeverity.WARN, "error": LoggingSeverity.ERROR, "fatal": LoggingSeverity.FATAL}
 
 
 class Node(_CoreNode):
+    PARAM_REL_TOL = PARAM_REL_TOL  # rclpy's tolerance for a double parameter on a range's end or step
+
     def __init__(
         self,
         node_name: str,
@@ -159,6 +162,19 @@ class Node(_CoreNode):
     @property
     def _post_set_parameters_callbacks(self) -> list[Any]:
         return self._parameters.post_set_callbacks
+
+    def add_waitable(self, waitable: Any) -> None:
+        """graphsim's own waitables are the node's already; a Waitable of your own is refused (see
+        rclpy.waitable): it needs rcl's wait set, which graphsim does not model."""
+        if waitable in self._action_waitables or waitable in self._event_queues:
+            return
+        raise GraphsimError(
+            f"node {self.fqn}: add_waitable({type(waitable).__name__}) needs rcl's wait set (add_to_wait_set, "
+            "is_ready(wait_set)), which graphsim does not simulate; wake the executor with a guard condition "
+            "(node.create_guard_condition) or a timer instead")
+
+    def remove_waitable(self, waitable: Any) -> None:
+        self._remove_waitable(waitable)
 
     def destroy_node(self) -> None:
         super().destroy_node()
