@@ -11,8 +11,7 @@ cache) is ignored with tf2's error on the `tf2` logger, as tf2 does; a lookup ra
 from __future__ import annotations
 
 import math
-from bisect import bisect_left
-from collections import deque
+from bisect import bisect_left, bisect_right
 from itertools import takewhile
 from typing import Any
 
@@ -122,6 +121,10 @@ def _secs(ns: int) -> str:
     return f"{ns / 1e9:.9f}"
 
 
+def _stamp(entry: tuple[int, str, Pose]) -> int:
+    return entry[0]
+
+
 class _Link:
     """One child frame's transforms to its parent: (stamp ns, parent, pose), oldest first."""
 
@@ -129,7 +132,7 @@ class _Link:
 
     def __init__(self, static: bool) -> None:
         self.static = static
-        self.entries: deque[tuple[int, str, Pose]] = deque()
+        self.entries: list[tuple[int, str, Pose]] = []
 
     def latest(self) -> int:
         return 0 if self.static else self.entries[-1][0]
@@ -151,7 +154,7 @@ class _Link:
         if t < oldest:
             return (f"Lookup would require extrapolation into the past.  Requested time {_secs(t)} but the "
                     f"earliest data is at time {_secs(oldest)}")
-        i = bisect_left([e[0] for e in entries], t)
+        i = bisect_left(entries, t, key=_stamp)
         after = entries[i]
         if after[0] == t:
             return after[1], after[2]
@@ -221,15 +224,14 @@ class BufferCore:
                     f"to authority {authority}\nPossible reasons are listed at "
                     "http://wiki.ros.org/tf/Errors%20explained")
                 return False
-            i = len(entries)
-            while i and entries[i - 1][0] > stamp:
-                i -= 1
+            i = bisect_right(entries, stamp, key=_stamp)
             if i and entries[i - 1][0] == stamp:
                 entries[i - 1] = (stamp, parent, pose)  # the same stamp again: the newer data wins
             else:
                 entries.insert(i, (stamp, parent, pose))
-            while entries[0][0] < entries[-1][0] - self._cache_ns:  # bounded: cache_time behind the newest
-                entries.popleft()
+            oldest_kept = bisect_left(entries, entries[-1][0] - self._cache_ns, key=_stamp)
+            if oldest_kept:  # bounded: cache_time behind the newest
+                del entries[:oldest_kept]
         self._frames.setdefault(parent)
         self._frames.setdefault(child)
         return True
