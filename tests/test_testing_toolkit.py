@@ -220,6 +220,38 @@ def test_launch_file_from_the_cli(capsys):
     assert is_launch_file(str(LAUNCH / "robot.launch.py"))
 
 
+def test_standard_packages_programs_run_from_a_launch_file(tmp_path):
+    # tf2_ros's static_transform_publisher (new and old argument styles) and the demo talker and listener,
+    # which launch files start by package and name; a tf2 listener program sees the latched transforms
+    (tmp_path / "std_launch.py").write_text(
+        "from launch import LaunchDescription\nfrom launch_ros.actions import Node\n"
+        "def generate_launch_description():\n    return LaunchDescription([\n"
+        "        Node(package='demo_nodes_cpp', executable='talker'),\n"
+        "        Node(package='demo_nodes_py', executable='listener'),\n"
+        "        Node(package='tf2_ros', executable='static_transform_publisher', arguments=['--x', '0.1', "
+        "'--yaw', '1.5707963267948966', '--frame-id', 'base_link', '--child-frame-id', 'laser']),\n"
+        "        Node(package='tf2_ros', executable='static_transform_publisher', "
+        "arguments=['0', '0', '1', '0', '0', '0', 'world', 'base_link']),\n"
+        "        Node(package='tf2_ros', executable='static_transform_publisher', arguments=['--qx', '1', "
+        "'--roll', '1', '--frame-id', 'a', '--child-frame-id', 'b']),\n"
+        "        Node(package='me', executable='look')])\n")
+    (tmp_path / "me").mkdir()
+    (tmp_path / "me" / "look.py").write_text(
+        "import rclpy\nfrom rclpy.time import Time\nfrom tf2_ros import Buffer, TransformListener\n"
+        "rclpy.init()\nnode = rclpy.create_node('look')\nbuf = Buffer()\nlistener = TransformListener(buf, node)\n"
+        "def look():\n    t = buf.lookup_transform('world', 'laser', Time()).transform.translation\n"
+        "    node.get_logger().info(f'laser at {t.x:.3f} {t.y:.3f} {t.z:.3f}')\n"
+        "node.create_timer(0.5, look)\nrclpy.spin(node)\n")
+    result = launch_file(str(tmp_path / "std_launch.py"), [], until=1.2, echo=False)
+    said = [line.split("]: ", 1)[1] for line in result.lines()]
+    assert "Publishing: 'Hello World: 1'" in said and "I heard: [Hello World: 1]" in said
+    assert said.count("laser at 0.100 0.000 1.000") == 2
+    assert "Old-style arguments are deprecated; see --help for new-style arguments" in said
+    assert "error parsing command line arguments: Cannot specify both quaternion and Euler rotations" in said
+    assert [(p.status, p.exit_code) for p in result.programs if "static_transform" in p.name] == [
+        ("exited", 0), ("exited", 0), ("exited", 1)]
+
+
 def test_launch_with_a_fault_kills_and_restarts_the_program(capsys):
     assert main(["launch", str(LAUNCH / "talk_listen_launch.py"), "--until", "3", "--quiet", "--fault",
                  "crash node=/talker at=0.7 restart=0.5"]) == 1  # a killed program fails the launch (-9)

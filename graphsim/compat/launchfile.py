@@ -297,8 +297,20 @@ class _Planner:
                               f"--package {package}=DIR")
 
     def program(self, package: str, executable: str, scope: _Scope) -> tuple[str, Any, str]:
-        """(the file it runs, its code, the folder for its imports)."""
-        folder = self.package_dir(package, scope)
+        """(the file it runs, its code, the folder for its imports): the package's own program, or, for a
+        standard package that is not beside the launch file, the one graphsim ships (compat.executables)."""
+        try:
+            folder = self.package_dir(package, scope)
+        except LaunchFileError:
+            from graphsim.compat.executables import builtin_program, builtin_programs
+
+            builtin = builtin_program(package, executable)
+            if builtin is None:
+                raise LaunchFileError(
+                    f"{scope.file}: package {package!r} not found beside the launch file; pass --package "
+                    f"{package}=DIR (graphsim ships these standard programs: {', '.join(builtin_programs())})"
+                ) from None
+            return str(builtin), compile_program(str(builtin))[0], str(builtin.parent)
         setup = os.path.join(folder, "setup.py")
         if os.path.isfile(setup):
             with open(setup, encoding="utf-8", errors="replace") as f:

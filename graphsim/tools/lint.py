@@ -43,8 +43,10 @@ def lint_graph(g: Any, node_creates: Iterable[str] = ()) -> list[Lint]:
         if kind == "topic":
             pubs, subs = [a for a, _ in ins], [b for b, _ in outs]
             if pubs and not subs:
-                out.append(Lint("no-subscriber", name, f"{name} has {_names(pubs)} publishing and no subscriber: "
-                                                       "what it publishes goes nowhere"))
+                latched = all("TRANSIENT_LOCAL" in e.get("qos", "").split() for _, e in ins)
+                out.append(Lint("no-subscriber", name, f"{name} has {_names(pubs)} publishing and no subscriber: " + (
+                    "its TRANSIENT_LOCAL samples wait for a late-joining TRANSIENT_LOCAL subscription, if one comes"
+                    if latched else "what it publishes goes nowhere")))
             if subs and not pubs:
                 out.append(Lint("no-publisher", name, f"{name} has {_names(subs)} subscribed and no publisher: "
                                                       "its callback will never run"))
