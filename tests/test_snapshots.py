@@ -369,3 +369,23 @@ def test_a_subclass_of_a_message_type_is_snapshotted_as_its_type():  # ROS2-BEHA
     world.run(until=0.1)
     assert [type(m) for m in got] == [Base, Base]  # the topic's type, as rclpy deserializes it
     assert [(m.tag, list(m.values)) for m in got] == [("x", [1, 2])] * 2
+
+
+def test_a_float32_field_arrives_as_the_nearest_float32():  # ROS2-BEHAVIOUR A5 (what crosses the wire)
+    import copy
+
+    from graphsim.msgs.sensor_msgs import Range
+    from graphsim.msgs.std_msgs import Float32
+
+    world = World()
+    pub = world.create_node("p").create_publisher(Float32, "f", 10)
+    got: list[float] = []
+    world.create_node("s").create_subscription(Float32, "f", lambda m: got.append(m.data), 10)
+    ranges: list[float] = []
+    rpub = world.create_node("r").create_publisher(Range, "range", 10)
+    world.create_node("rs").create_subscription(Range, "range", lambda m: ranges.append(m.range), 10)
+    mine = Float32(data=0.1)
+    world.call_at(0.0, lambda: (pub.publish(mine), pub.publish(Float32(data=1e300)), rpub.publish(Range(range=1.3))))
+    world.run(until=1.0)
+    assert got == [0.10000000149011612, float("inf")] and ranges == [1.2999999523162842]
+    assert mine.data == 0.1 and copy.deepcopy(mine).data == 0.1 == copy.copy(mine).data  # the sender's own: a double

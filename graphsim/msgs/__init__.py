@@ -21,6 +21,7 @@ from __future__ import annotations
 import keyword
 import math
 import re
+import struct
 from array import array
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, ClassVar
@@ -258,10 +259,10 @@ class Message:
         return compile_copies(cls)._view(self)
 
     def __copy__(self) -> Any:
-        return self._copy()
+        return compile_copies(type(self))._exact_copy(self)  # type: ignore[attr-defined]
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Any:
-        return self._copy()
+        return compile_copies(type(self))._exact_copy(self)  # type: ignore[attr-defined]
 
 
 def _as_declared(ros: str, value: Any) -> Any:
@@ -441,37 +442,64 @@ def _unknown_fields(msg: Message, names: dict[str, Any]) -> None:
 def compile_copies(cls: type[Message]) -> type[Message]:
     """Give cls its generated _copy and _view (once; on first use, so importing a package of types
     compiles nothing): one statement per field, no loop and no lookups by name at run time. For a
-    user's subclass, its message type's: a copy is of the topic's type, as rclpy deserializes one."""
+    user's subclass, its message type's: a copy is of the topic's type, as rclpy deserializes one.
+
+    _copy and _view make samples, which cross the wire: a float32 field arrives as the nearest float32, as
+    rclpy deserializes it. _exact_copy (copy.copy, copy.deepcopy) keeps the double a message holds, as in
+    rclpy."""
     cls = _message_type(cls)
     if "_copy" in cls.__dict__:
         return cls
     lazy = cls._lazy
+    fields = cls._fields_and_field_types
     # A copy is filled in as an instance of a twin class with the same slots and no checking
     # __setattr__ (plain stores, which the interpreter specialises), then made a cls: twice as fast
     # as a call to each slot's descriptor, from two fields on.
     twin = type(cls.__name__, (Message,), {"__slots__": cls.__slots__, "__setattr__": object.__setattr__})
-    copy_body, view_body = [], []
-    for name, ros in cls._fields_and_field_types.items():
-        if name in lazy:  # what a view has not copied yet stays the snapshot's to copy
-            copy_body.append(f"    if not unset & {lazy[name][0]}:\n        new.{name} = {_copy_expr(name, ros)}\n")
-        else:
-            copy_body.append(f"    new.{name} = self.{name}\n")
-            view_body.append(f"    new.{name} = self.{name}\n")
-    namespace: dict[str, Any] = {"make": object.__new__, "cls": cls, "twin": twin}
+
+    def copier(fn: str, wire: bool) -> str:
+        body = []
+        for name, ros in fields.items():
+            if name in lazy:  # what a view has not copied yet stays the snapshot's to copy
+                body.append(f"    if not unset & {lazy[name][0]}:\n        new.{name} = {_copy_expr(name, ros)}\n")
+            else:
+                body.append(f"    new.{name} = {_wire_value(name, ros) if wire else f'self.{name}'}\n")
+        head = f"def {fn}(self):\n    new = make(twin)\n" + ("    unset = self._unset\n" if lazy else "")
+        tail = "    new._unset = unset\n    if unset:\n        new._src = self._src\n" if lazy else ""
+        return head + "".join(body) + tail + "    new.__class__ = cls\n    return new\n"
+
+    source = copier("_copy", wire=True)
+    exact = any(ros == "float32" for name, ros in fields.items() if name not in lazy)
+    if exact:
+        source += copier("_exact_copy", wire=False)
     if lazy:
-        source = ("def _copy(self):\n    new = make(twin)\n    unset = self._unset\n" + "".join(copy_body)
-                  + "    new._unset = unset\n    if unset:\n        new._src = self._src\n"
-                  + "    new.__class__ = cls\n    return new\n"
-                  + "def _view(self):\n    new = make(twin)\n" + "".join(view_body)
-                  + f"    new._unset = {sum(bit for bit, _ in lazy.values())}\n    new._src = self\n"
-                  + "    new.__class__ = cls\n    return new\n")
-    else:
-        source = ("def _copy(self):\n    new = make(twin)\n" + "".join(copy_body)
-                  + "    new.__class__ = cls\n    return new\n")
+        view_body = "".join(f"    new.{name} = {_wire_value(name, ros)}\n" for name, ros in fields.items()
+                            if name not in lazy)
+        source += ("def _view(self):\n    new = make(twin)\n" + view_body
+                   + f"    new._unset = {sum(bit for bit, _ in lazy.values())}\n    new._src = self\n"
+                   + "    new.__class__ = cls\n    return new\n")
+    namespace: dict[str, Any] = {"make": object.__new__, "cls": cls, "twin": twin, "f32": nearest_float32}
     exec(compile(source, f"<graphsim copies of {cls._type}>", "exec"), namespace)
     cls._copy = namespace["_copy"]  # type: ignore[method-assign]
     cls._view = namespace.get("_view", namespace["_copy"])  # type: ignore[method-assign]
+    cls._exact_copy = namespace.get("_exact_copy", namespace["_copy"])  # type: ignore[attr-defined]
     return cls
+
+
+_FLOAT32 = struct.Struct("<f")
+
+
+def nearest_float32(value: float) -> float:
+    """The float32 nearest value (what a float32 field carries across the wire); past its range, infinity."""
+    try:
+        result: float = _FLOAT32.unpack(_FLOAT32.pack(value))[0]
+    except OverflowError:
+        return math.copysign(math.inf, value)
+    return result
+
+
+def _wire_value(name: str, ros: str) -> str:
+    return f"f32(self.{name})" if ros == "float32" else f"self.{name}"
 
 
 def _fixed_numeric_array(inner: str, size: int, item_check: Callable[[Any], Any],
