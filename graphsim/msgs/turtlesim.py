@@ -1,4 +1,4 @@
-"""turtlesim's interfaces, for tutorial programs that talk to a turtle (graphsim runs no turtlesim_node)."""
+"""turtlesim's interfaces (graphsim.compat.executables has a turtlesim_node that launch files start by name)."""
 
 from graphsim.msgs.idl import define_action_from_text as _a
 from graphsim.msgs.idl import define_from_text as _d

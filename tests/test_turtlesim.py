@@ -1,0 +1,42 @@
+"""turtlesim_node and mimic, run by name from launch files as the ROS 2 tutorials do (no window)."""
+
+from pathlib import Path
+
+from graphsim.compat.launchfile import launch_file
+
+LAUNCH = Path(__file__).parent / "programs" / "turtles" / "launch"
+
+
+def said(result, name):
+    return [(r.t_ns / 1e9, r.text) for r in result.logs if r.name == name]
+
+
+def test_a_turtle_drives_hits_the_wall_spawns_and_rotates():
+    result = launch_file(str(LAUNCH / "drive_launch.py"), [], until=6.1, echo=False)
+    assert said(result, "turtlesim")[:2] == [
+        (0.0, "Starting turtlesim with node name /turtlesim"),
+        (0.0, "Spawning turtle [turtle1] at x=[5.544444], y=[5.544444], theta=[0.000000]")]
+    driver = said(result, "driver")
+    texts = [text for _, text in driver]
+    # 2 m/s from 0.5 s; one 16 ms step per update, and a stop once the command is a second old
+    assert [text for t, text in said(result, "driver") if t in (1.0, 1.5, 2.0) and ":" in text[:3]] == [
+        "2: x=6.536 y=5.544 theta=0.000 v=2.0", "3: x=7.528 y=5.544 theta=0.000 v=2.0",
+        "4: x=7.528 y=5.544 theta=0.000 v=0.0"]
+    assert "spawned turtle2" in texts and "spawned again: ''" in texts
+    errors = [text for _, text in said(result, "turtlesim") if "kill" in text or "already" in text]
+    assert errors == ["Tried to kill turtle [nobody], which does not exist", "A turtle named [turtle1] already exists"]
+    walls = [text for _, text in said(result, "turtlesim") if text.startswith("Oh no! I hit the wall!")]
+    assert walls[:2] == ["Oh no! I hit the wall! (Clamping from [x=11.096000, y=10.088889])",  # screen y: down
+                         "Oh no! I hit the wall! (Clamping from [x=11.104889, y=10.088889])"]
+    assert driver[-1] == (6.0, "12: x=11.089 y=1.000 theta=1.552 v=0.0")  # rotated to within 0.02 rad of pi/2
+    assert [text for text in texts if text.startswith("rotated")] == ["rotated: status 4, delta -1.552"]
+
+
+def test_the_launch_tutorials_mimic_follows_the_first_turtle():
+    result = launch_file(str(LAUNCH / "mimic_driven_launch.py"), [], until=6.1, echo=False)
+    rows = [text for _, text in said(result, "circle")]
+    assert len(rows) == 3
+    for row in rows:
+        (x1, y1, _), (x2, y2, _) = (tuple(map(float, part.split(": ")[1].split(","))) for part in row.split(" | "))
+        assert abs(x1 - x2) < 0.1 and abs(y1 - y2) < 0.1  # one pose behind, no more
+    assert rows[0] != rows[1]  # and both move
