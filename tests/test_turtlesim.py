@@ -40,3 +40,14 @@ def test_the_launch_tutorials_mimic_follows_the_first_turtle():
         (x1, y1, _), (x2, y2, _) = (tuple(map(float, part.split(": ")[1].split(","))) for part in row.split(" | "))
         assert abs(x1 - x2) < 0.1 and abs(y1 - y2) < 0.1  # one pose behind, no more
     assert rows[0] != rows[1]  # and both move
+
+
+def test_the_tf2_tutorials_turtle_chases_the_other():
+    # the Jazzy tf2 tutorials' broadcaster and listener (the listener logs its distance too), with their
+    # launch file: turtle2 is spawned and steered along the world -> turtle transforms towards turtle1
+    demo = LAUNCH.parent / "turtle_tf2_py" / "launch" / "turtle_tf2_demo_launch.py"
+    result = launch_file(str(demo), [], until=9.5, echo=False)
+    lines = said(result, "listener")
+    assert lines[0] == (2.0, "Successfully spawned turtle2")
+    distances = [float(text.rsplit(" ", 1)[1]) for _, text in lines[1:]]
+    assert distances == sorted(distances, reverse=True) and distances[0] > 3.5 and distances[-1] < 0.1
