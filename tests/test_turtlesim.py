@@ -51,3 +51,16 @@ def test_the_tf2_tutorials_turtle_chases_the_other():
     assert lines[0] == (2.0, "Successfully spawned turtle2")
     distances = [float(text.rsplit(" ", 1)[1]) for _, text in lines[1:]]
     assert distances == sorted(distances, reverse=True) and distances[0] > 3.5 and distances[-1] < 0.1
+
+
+def test_a_standard_program_runs_from_the_command_line_as_package_slash_executable(tmp_path, capsys):
+    from graphsim.tools.cli import main
+
+    (tmp_path / "go.py").write_text(
+        "import rclpy\nfrom geometry_msgs.msg import Twist\nrclpy.init()\nnode = rclpy.create_node('go')\n"
+        "pub = node.create_publisher(Twist, '/turtle1/cmd_vel', 1)\ntwist = Twist()\ntwist.angular.z = 1.0\n"
+        "node.create_timer(0.5, lambda: pub.publish(twist))\nrclpy.spin(node)\n")
+    assert main(["launch", "turtlesim/turtlesim_node", str(tmp_path / "go.py"), "--until", "1", "--quiet"]) == 0
+    assert "[INFO] [0.000000000] [turtlesim]: Starting turtlesim with node name /turtlesim" in capsys.readouterr().out
+    assert main(["launch", "turtlesim/turtle_teleop_key"]) == 2
+    assert "or a standard program as PACKAGE/EXECUTABLE (demo_nodes_cpp/listener" in capsys.readouterr().err

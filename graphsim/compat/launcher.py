@@ -272,7 +272,14 @@ def parse_command(command: str, cwd: str) -> tuple[str, list[str]]:
         raise LaunchError("an empty program; pass e.g. \"talker.py --ros-args -p rate:=2\"")
     path = os.path.abspath(os.path.join(cwd, words[0]))
     if not os.path.isfile(path):
-        raise LaunchError(f"program {words[0]!r} not found (looked at {path}); pass a path to a Python file")
+        from graphsim.compat.executables import builtin_program, builtin_programs
+
+        package, _, executable = words[0].partition("/")
+        builtin = builtin_program(package, executable) if executable else None
+        if builtin is None:
+            raise LaunchError(f"program {words[0]!r} not found (looked at {path}); pass a path to a Python file, "
+                              f"or a standard program as PACKAGE/EXECUTABLE ({', '.join(builtin_programs())})")
+        return str(builtin), [str(builtin), *words[1:]]  # as `ros2 run PACKAGE EXECUTABLE` would run it
     return path, words
 
 
