@@ -189,7 +189,7 @@ def test_an_opaque_function_makes_nodes_from_the_launch_configurations(tmp_path)
 
 
 @pytest.mark.parametrize("body, message", [
-    ("from launch.actions import ExecuteProcess", "launch.actions.ExecuteProcess is not mirrored"),
+    ("from launch.actions import Shutdown", "launch.actions.Shutdown is not mirrored"),
     ("from launch.actions import OpaqueFunction\n    return LaunchDescription([OpaqueFunction(function=lambda c: 3)])",
      "an OpaqueFunction's function must return a list of actions"),
     ("return LaunchDescription([object()])", "unknown launch action builtins.object"),

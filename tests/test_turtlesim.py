@@ -64,3 +64,56 @@ def test_a_standard_program_runs_from_the_command_line_as_package_slash_executab
     assert "[INFO] [0.000000000] [turtlesim]: Starting turtlesim with node name /turtlesim" in capsys.readouterr().out
     assert main(["launch", "turtlesim/turtle_teleop_key"]) == 2
     assert "or a standard program as PACKAGE/EXECUTABLE (demo_nodes_cpp/listener" in capsys.readouterr().err
+
+
+SUBSTITUTIONS = LAUNCH.parent / "substitutions" / "example_substitutions_launch.py"
+
+
+def test_the_substitutions_tutorial_runs_its_ros2_commands(capsys):
+    # ExecuteProcess of `ros2 service call` and `ros2 param set` (FindExecutable, shell=True), and one under
+    # an IfCondition of a PythonExpression over launch arguments, as the Jazzy tutorial has them
+    from graphsim.tools.cli import main
+
+    assert main(["launch", str(SUBSTITUTIONS), "--until", "3", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "requester: making request: turtlesim.srv.Spawn_Request(x=2.0, y=2.0, theta=0.2, name='')" in out
+    assert "response:\nturtlesim.srv.Spawn_Response(name='turtle2')" in out
+    assert out.count("Set parameter successful") == 1 and "Integer value is: 120" in out
+    assert main(["launch", str(SUBSTITUTIONS), "use_provided_red:=True", "--until", "3", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("Set parameter successful") == 2 and "Integer value is: 200" in out
+
+
+def test_ros2_commands_drive_a_turtle_from_the_command_line(capsys):
+    from graphsim.tools.cli import main
+
+    twist = "'{linear: {x: 2.0}, angular: {z: 1.8}}'"
+    assert main(["launch", "turtlesim/turtlesim_node", f"ros2 topic pub -t 3 /turtle1/cmd_vel "
+                 f"geometry_msgs/msg/Twist {twist}", "ros2 param get /turtlesim holonomic", "--until", "4",
+                 "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("publishing #") == 3 and "publisher: beginning loop" in out
+    assert "publishing #1: geometry_msgs.msg.Twist(linear=geometry_msgs.msg.Vector3(x=2.0, y=0.0, z=0.0), " \
+           "angular=geometry_msgs.msg.Vector3(x=0.0, y=0.0, z=1.8))" in out
+    assert "Boolean value is: False" in out
+    assert main(["launch", "ros2 topic echo /chatter"]) == 2
+    assert "graphsim runs these ros2 commands: ros2 run PACKAGE EXECUTABLE" in capsys.readouterr().err
+
+
+def test_launch_conditions_and_expressions_refuse_what_launch_would_not_run(tmp_path):
+    import pytest
+
+    from graphsim.compat.launchfile import LaunchFileError, plan_launch_file
+
+    for body, message in [
+        ("ExecuteProcess(cmd=['ls', '-l'])", "graphsim runs the ros2 commands"),
+        ("LogInfo(msg='x', condition=IfCondition('maybe'))", "must be true, false, 1 or 0, got 'maybe'"),
+        ("LogInfo(msg=PythonExpression(['().__class__']))", "without '__' names"),
+        ("LogInfo(msg=PythonExpression(['1 +']))", r"PythonExpression '1 \+' failed: SyntaxError"),
+    ]:
+        path = tmp_path / "bad_launch.py"
+        path.write_text("from launch import LaunchDescription\nfrom launch.actions import ExecuteProcess, LogInfo\n"
+                        "from launch.conditions import IfCondition\nfrom launch.substitutions import PythonExpression\n"
+                        f"def generate_launch_description():\n    return LaunchDescription([{body}])\n")
+        with pytest.raises(LaunchFileError, match=message):
+            plan_launch_file(str(path))

@@ -272,8 +272,15 @@ def parse_command(command: str, cwd: str) -> tuple[str, list[str]]:
         raise LaunchError("an empty program; pass e.g. \"talker.py --ros-args -p rate:=2\"")
     path = os.path.abspath(os.path.join(cwd, words[0]))
     if not os.path.isfile(path):
-        from graphsim.compat.executables import builtin_program, builtin_programs
+        from graphsim.compat.executables import builtin_program, builtin_programs, ros2_command
 
+        if words[0] == "ros2":
+            found = ros2_command(words)
+            if found is None:
+                raise LaunchError(f"graphsim runs these ros2 commands: ros2 run PACKAGE EXECUTABLE (for "
+                                  f"{', '.join(builtin_programs())}), ros2 topic pub, ros2 service call, ros2 param "
+                                  f"set and ros2 param get; got {command!r}")
+            return str(found[0]), [str(found[0]), *found[1]]
         package, _, executable = words[0].partition("/")
         builtin = builtin_program(package, executable) if executable else None
         if builtin is None:

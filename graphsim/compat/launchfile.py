@@ -9,9 +9,11 @@ it), and launches them. Mirrored:
 
 - launch: LaunchDescription, LaunchContext; actions DeclareLaunchArgument, IncludeLaunchDescription,
   TimerAction, GroupAction, LogInfo, RegisterEventHandler, OpaqueFunction (run when the file is planned,
-  where it stands); substitutions LaunchConfiguration, TextSubstitution, PathJoinSubstitution,
-  ThisLaunchFileDir (each with perform(context)); PythonLaunchDescriptionSource; event handlers
-  OnProcessStart, OnProcessExit;
+  where it stands), ExecuteProcess of ros2 commands (graphsim.compat.executables.ros2_command);
+  substitutions LaunchConfiguration, TextSubstitution, PathJoinSubstitution, ThisLaunchFileDir,
+  FindExecutable, PythonExpression (math's names, no builtins, no '__' names; each with perform(context));
+  conditions IfCondition, UnlessCondition (condition= on an action); PythonLaunchDescriptionSource; event
+  handlers OnProcessStart, OnProcessExit;
 - launch_ros: actions Node (package, executable, name, namespace, parameters as dicts and YAML files,
   remappings, arguments, ros_arguments, respawn, respawn_delay), PushRosNamespace, SetParameter;
   substitutions FindPackageShare; ament_index_python's get_package_share_directory.
@@ -23,8 +25,10 @@ console_scripts (read as text, never run), or NAME/EXECUTABLE.py, EXECUTABLE.py,
 
 from __future__ import annotations
 
+import math
 import os
 import re
+import shlex
 import sys
 import types
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -142,26 +146,26 @@ class DeclareLaunchArgument(Action):
 
 class IncludeLaunchDescription(Action):
     def __init__(self, launch_description_source: Any, *, launch_arguments: Iterable[tuple[Any, Any]] | None = None,
-                 **_: Any) -> None:
-        self.source = launch_description_source
+                 condition: Any = None, **_: Any) -> None:
+        self.source, self.condition = launch_description_source, condition
         self.launch_arguments = list(launch_arguments or [])
 
 
 class TimerAction(Action):
-    def __init__(self, *, period: Any, actions: Iterable[Any], **_: Any) -> None:
-        self.period, self.actions = period, list(actions)
+    def __init__(self, *, period: Any, actions: Iterable[Any], condition: Any = None, **_: Any) -> None:
+        self.period, self.actions, self.condition = period, list(actions), condition
 
 
 class GroupAction(Action):
     def __init__(self, actions: Iterable[Any], *, scoped: bool = True, forwarding: bool = True,
-                 launch_configurations: Mapping[Any, Any] | None = None, **_: Any) -> None:
-        self.actions, self.scoped = list(actions), scoped
+                 launch_configurations: Mapping[Any, Any] | None = None, condition: Any = None, **_: Any) -> None:
+        self.actions, self.scoped, self.condition = list(actions), scoped, condition
         self.launch_configurations = dict(launch_configurations or {})
 
 
 class LogInfo(Action):
-    def __init__(self, *, msg: Any, **_: Any) -> None:
-        self.msg = msg
+    def __init__(self, *, msg: Any, condition: Any = None, **_: Any) -> None:
+        self.msg, self.condition = msg, condition
 
 
 class OnProcessStart:
@@ -184,7 +188,7 @@ class Node(Action):
                  parameters: Sequence[Any] | None = None, remappings: Sequence[tuple[Any, Any]] | None = None,
                  arguments: Sequence[Any] | None = None, ros_arguments: Sequence[Any] | None = None,
                  respawn: Any = False, respawn_delay: float | None = None, output: Any = None,
-                 exec_name: Any = None, emulate_tty: Any = None, **unknown: Any) -> None:
+                 exec_name: Any = None, emulate_tty: Any = None, condition: Any = None, **unknown: Any) -> None:
         if unknown:
             raise LaunchFileError(f"launch_ros.actions.Node: graphsim does not mirror the argument(s) "
                                   f"{', '.join(sorted(unknown))}")
@@ -194,6 +198,41 @@ class Node(Action):
         self.arguments = list(arguments or [])
         self.ros_arguments = list(ros_arguments or [])
         self.respawn, self.respawn_delay = respawn, respawn_delay or 0.0
+        self.condition = condition
+
+
+class ExecuteProcess(Action):
+    """launch's ExecuteProcess: graphsim runs the ros2 commands of it (see executables.ros2_command)."""
+
+    def __init__(self, *, cmd: Sequence[Any], shell: bool = False, name: Any = None, output: Any = None,
+                 condition: Any = None, **unknown: Any) -> None:
+        if unknown:
+            raise LaunchFileError(f"launch.actions.ExecuteProcess: graphsim does not mirror the argument(s) "
+                                  f"{', '.join(sorted(unknown))}")
+        self.cmd, self.shell, self.name, self.condition = list(cmd), shell, name, condition
+
+
+class FindExecutable(Substitution):
+    def __init__(self, *, name: Any) -> None:
+        self.name = name
+
+
+class PythonExpression(Substitution):
+    """Its text is the value of a Python expression (math's names only, no builtins), as launch's is."""
+
+    def __init__(self, expression: Sequence[Any]) -> None:
+        self.expression = list(expression) if isinstance(expression, (list, tuple)) else [expression]
+
+
+class IfCondition:
+    def __init__(self, predicate_expression: Any) -> None:
+        self.predicate, self.negate = predicate_expression, False
+
+
+class UnlessCondition(IfCondition):
+    def __init__(self, predicate_expression: Any) -> None:
+        super().__init__(predicate_expression)
+        self.negate = True
 
 
 class PushRosNamespace(Action):
@@ -209,9 +248,11 @@ class SetParameter(Action):
 _MODULES: dict[str, dict[str, Any]] = {
     "launch": {"LaunchDescription": LaunchDescription, "LaunchContext": LaunchContext},
     "launch.actions": {c.__name__: c for c in (DeclareLaunchArgument, IncludeLaunchDescription, TimerAction,
-                                               GroupAction, LogInfo, RegisterEventHandler, OpaqueFunction)},
+                                               GroupAction, LogInfo, RegisterEventHandler, OpaqueFunction,
+                                               ExecuteProcess)},
     "launch.substitutions": {c.__name__: c for c in (LaunchConfiguration, TextSubstitution, PathJoinSubstitution,
-                                                     ThisLaunchFileDir)},
+                                                     ThisLaunchFileDir, FindExecutable, PythonExpression)},
+    "launch.conditions": {"IfCondition": IfCondition, "UnlessCondition": UnlessCondition},
     "launch.launch_description_sources": {"PythonLaunchDescriptionSource": PythonLaunchDescriptionSource},
     "launch.event_handlers": {"OnProcessStart": OnProcessStart, "OnProcessExit": OnProcessExit},
     "launch_ros": {},
@@ -280,9 +321,34 @@ class _Planner:
             return os.path.dirname(scope.file)
         if isinstance(value, FindPackageShare):
             return self.package_dir(self.text(value.package, scope), scope)
+        if isinstance(value, FindExecutable):
+            return self.text(value.name, scope)
+        if isinstance(value, PythonExpression):
+            expression = "".join(self.text(v, scope) for v in value.expression)
+            if "__" in expression:  # no way out of the names given: no dunders, no builtins
+                raise LaunchFileError(f"{scope.file}: PythonExpression {expression!r}: graphsim evaluates "
+                                      "expressions of launch values and math's names, without '__' names")
+            try:  # launch evaluates it with math's names
+                return str(eval(expression, {"__builtins__": {}}, dict(vars(math))))
+            except Exception as exc:
+                raise LaunchFileError(f"{scope.file}: PythonExpression {expression!r} failed: "
+                                      f"{type(exc).__name__}: {exc}") from None
         if isinstance(value, (list, tuple)):
             return "".join(self.text(v, scope) for v in value)
         raise LaunchFileError(f"{scope.file}: {type(value).__name__} is not a substitution graphsim mirrors")
+
+    def holds(self, condition: Any, scope: _Scope) -> bool:
+        """An action's condition (IfCondition, UnlessCondition): launch's rule, true/false or 1/0."""
+        if condition is None:
+            return True
+        if not isinstance(condition, IfCondition):
+            raise LaunchFileError(f"{scope.file}: condition {type(condition).__name__} is not mirrored (graphsim "
+                                  "has IfCondition and UnlessCondition)")
+        word = self.text(condition.predicate, scope).strip().lower()
+        if word not in ("true", "false", "1", "0"):
+            raise LaunchFileError(f"{scope.file}: a condition's expression must be true, false, 1 or 0, got "
+                                  f"{word!r}")
+        return (word in ("true", "1")) != condition.negate
 
     def package_dir(self, package: str, scope: _Scope) -> str:
         if package in self.packages:
@@ -377,6 +443,8 @@ class _Planner:
         """The actions' processes and log lines (ProcessSpecs and callables), each with its delay."""
         out: list[Any] = []
         for action in actions:
+            if not self.holds(getattr(action, "condition", None), scope):
+                continue
             if isinstance(action, DeclareLaunchArgument):
                 if action.name not in scope.configs:
                     if action.default_value is None:
@@ -388,6 +456,8 @@ class _Planner:
                                           f"is not one of {', '.join(action.choices)}")
             elif isinstance(action, Node):
                 out.append(self.node(action, scope, delay))
+            elif isinstance(action, ExecuteProcess):
+                out.append(self.process(action, scope, delay))
             elif isinstance(action, TimerAction):
                 out += self.visit(action.actions, scope, delay + float(self.text(action.period, scope)))
             elif isinstance(action, GroupAction):
@@ -437,6 +507,24 @@ class _Planner:
                                       f"{type(action).__name__}; graphsim mirrors LaunchDescription's common actions "
                                       "(see graphsim.compat.launchfile)")
         return out
+
+    def process(self, action: ExecuteProcess, scope: _Scope, delay: float) -> ProcessSpec:
+        """An ExecuteProcess of a ros2 command: the program graphsim has for it (as a shell would split it)."""
+        from graphsim.compat.executables import ros2_command
+
+        parts = [self.text(part, scope) for part in action.cmd]
+        words = shlex.split(" ".join(parts)) if action.shell else parts
+        found = ros2_command(words)
+        if found is None:
+            raise LaunchFileError(f"{scope.file}: ExecuteProcess {' '.join(words)!r}: graphsim runs the ros2 commands "
+                                  "ros2 run (of its standard programs), ros2 topic pub, ros2 service call, ros2 param "
+                                  "set and ros2 param get; it runs no other process")
+        path, args = found
+        name = self.text(action.name, scope) if action.name is not None else " ".join(words[:3])
+        spec = ProcessSpec(" ".join(words), str(path), [str(path), *args], compile_program(str(path))[0], name,
+                           delay=delay, folder=str(path.parent))
+        self.by_action[id(action)] = spec
+        return spec
 
     def node(self, action: Node, scope: _Scope, delay: float) -> ProcessSpec:
         package = self.text(action.package, scope)
