@@ -125,24 +125,25 @@ def parameter_value(text):
     return value
 
 
-def parameter_client(n, node_name, srv_type, verb):
+def call_parameter_service(node_name, srv_type, verb, request):
+    """The response of NODE's parameter service VERB to the request; None (said) if there is no such node."""
+    n = node()
     client = n.create_client(srv_type, f"{node_name.rstrip('/')}/{verb}")
     if not client.wait_for_service(timeout_sec=1.0):
+        print("Node not found", file=sys.stderr)
         return None
-    return client
+    future = client.call_async(request)
+    rclpy.spin_until_future_complete(n, future)
+    return future.result()
 
 
 def param_set(args):
-    n = node()
-    client = parameter_client(n, args.node_name, SetParameters, "set_parameters")
-    if client is None:
-        print("Node not found", file=sys.stderr)
-        return 1
     request = SetParameters.Request(parameters=[ParameterMsg(name=args.parameter_name,
                                                              value=parameter_value(args.value))])
-    future = client.call_async(request)
-    rclpy.spin_until_future_complete(n, future)
-    result = future.result().results[0]
+    response = call_parameter_service(args.node_name, SetParameters, "set_parameters", request)
+    if response is None:
+        return 1
+    result = response.results[0]
     if result.successful:
         print("Set parameter successful" + (f": {result.reason}" if result.reason else ""))
         return 0
@@ -162,14 +163,11 @@ NAMES = {ParameterType.PARAMETER_BOOL: ("Boolean", "bool_value"),
 
 
 def param_get(args):
-    n = node()
-    client = parameter_client(n, args.node_name, GetParameters, "get_parameters")
-    if client is None:
-        print("Node not found", file=sys.stderr)
+    response = call_parameter_service(args.node_name, GetParameters, "get_parameters",
+                                      GetParameters.Request(names=[args.parameter_name]))
+    if response is None:
         return 1
-    future = client.call_async(GetParameters.Request(names=[args.parameter_name]))
-    rclpy.spin_until_future_complete(n, future)
-    values = future.result().values
+    values = response.values
     if not values or values[0].type == ParameterType.PARAMETER_NOT_SET:
         print("Parameter not set.")
         return 0
