@@ -389,3 +389,10 @@ def test_a_float32_field_arrives_as_the_nearest_float32():  # ROS2-BEHAVIOUR A5 
     world.run(until=1.0)
     assert got == [0.10000000149011612, float("inf")] and ranges == [1.2999999523162842]
     assert mine.data == 0.1 and copy.deepcopy(mine).data == 0.1 == copy.copy(mine).data  # the sender's own: a double
+    from graphsim.msgs import define_message
+    from graphsim.msgs.turtlesim import Pose
+
+    Nest = define_message("demo/msg/Nest", {"p": "turtlesim/msg/Pose", "ps": "sequence<turtlesim/msg/Pose>"})
+    nest = Nest(p=Pose(x=0.1), ps=[Pose(x=0.1)])
+    assert (copy.deepcopy(nest).p.x, copy.deepcopy(nest).ps[0].x) == (0.1, 0.1)  # nested ones too
+    assert (nest._copy().p.x, nest._copy().ps[0].x) == (0.10000000149011612, 0.10000000149011612)

@@ -248,6 +248,13 @@ class Message:
             return self  # a message type without fields has nothing to copy
         return compile_copies(cls)._copy(self)
 
+    def _exact_copy(self) -> Any:
+        """copy.copy and copy.deepcopy: a copy keeping every value as it is (see compile_copies)."""
+        cls = type(self)
+        if not cls._fields_and_field_types:
+            return self
+        return compile_copies(cls)._exact_copy(self)
+
     def _view(self) -> Any:
         """What a taker of this snapshot receives: a message of its own whose immutable fields are the
         snapshot's and whose mutable ones are copied from the snapshot when first read (or never, for a
@@ -259,10 +266,10 @@ class Message:
         return compile_copies(cls)._view(self)
 
     def __copy__(self) -> Any:
-        return compile_copies(type(self))._exact_copy(self)  # type: ignore[attr-defined]
+        return self._exact_copy()
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Any:
-        return compile_copies(type(self))._exact_copy(self)  # type: ignore[attr-defined]
+        return self._exact_copy()
 
 
 def _as_declared(ros: str, value: Any) -> Any:
@@ -330,8 +337,9 @@ def _size_items(items: Any, ros: str, offset: int) -> int:
     return offset
 
 
-def _copy_expr(field: str, ros: str) -> str:
-    """How the generated _copy() copies one field: immutable values are shared, containers copied."""
+def _copy_expr(field: str, ros: str, method: str = "_copy") -> str:
+    """How the generated _copy() (or _exact_copy()) copies one field: immutable values are shared, containers
+    copied, messages by the same method."""
     get = f"self.{field}"
     seq = _SEQ.match(ros)
     arr = _ARRAY.match(ros)
@@ -341,10 +349,10 @@ def _copy_expr(field: str, ros: str) -> str:
             return f"{get}.copy()"  # a numpy array (a slice would be a view of the same memory)
         if _is_primitive(inner):
             return f"{get}[:]"  # a list or an array.array of immutable items: a slice copies it
-        return f"[x._copy() for x in {get}]"
+        return f"[x.{method}() for x in {get}]"
     if _is_primitive(ros):
         return get
-    return f"{get}._copy()"
+    return f"{get}.{method}()"
 
 
 def _first_read(self: Message, name: str) -> Any:
@@ -461,7 +469,8 @@ def compile_copies(cls: type[Message]) -> type[Message]:
         body = []
         for name, ros in fields.items():
             if name in lazy:  # what a view has not copied yet stays the snapshot's to copy
-                body.append(f"    if not unset & {lazy[name][0]}:\n        new.{name} = {_copy_expr(name, ros)}\n")
+                value = _copy_expr(name, ros, "_copy" if wire else "_exact_copy")
+                body.append(f"    if not unset & {lazy[name][0]}:\n        new.{name} = {value}\n")
             else:
                 body.append(f"    new.{name} = {_wire_value(name, ros) if wire else f'self.{name}'}\n")
         head = f"def {fn}(self):\n    new = make(twin)\n" + ("    unset = self._unset\n" if lazy else "")
@@ -469,8 +478,7 @@ def compile_copies(cls: type[Message]) -> type[Message]:
         return head + "".join(body) + tail + "    new.__class__ = cls\n    return new\n"
 
     source = copier("_copy", wire=True)
-    exact = any(ros == "float32" for name, ros in fields.items() if name not in lazy)
-    if exact:
+    if lazy or "float32" in fields.values():  # else an exact copy is the same as a sample's
         source += copier("_exact_copy", wire=False)
     if lazy:
         view_body = "".join(f"    new.{name} = {_wire_value(name, ros)}\n" for name, ros in fields.items()
@@ -482,7 +490,7 @@ def compile_copies(cls: type[Message]) -> type[Message]:
     exec(compile(source, f"<graphsim copies of {cls._type}>", "exec"), namespace)
     cls._copy = namespace["_copy"]  # type: ignore[method-assign]
     cls._view = namespace.get("_view", namespace["_copy"])  # type: ignore[method-assign]
-    cls._exact_copy = namespace.get("_exact_copy", namespace["_copy"])  # type: ignore[attr-defined]
+    cls._exact_copy = namespace.get("_exact_copy", namespace["_copy"])  # type: ignore[method-assign]
     return cls
 
 
