@@ -117,3 +117,15 @@ def test_launch_conditions_and_expressions_refuse_what_launch_would_not_run(tmp_
                         f"def generate_launch_description():\n    return LaunchDescription([{body}])\n")
         with pytest.raises(LaunchFileError, match=message):
             plan_launch_file(str(path))
+
+
+def test_ros2_action_send_goal_as_in_the_actions_tutorial(capsys):
+    # the Jazzy actions tutorial's command and its output, float32 digits included
+    from graphsim.tools.cli import main
+
+    goal = "ros2 action send_goal /turtle1/rotate_absolute turtlesim/action/RotateAbsolute '{theta: 1.57}' --feedback"
+    assert main(["launch", "turtlesim/turtlesim_node", goal, "--until", "3", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "Waiting for an action server to become available...\nSending goal:\n     theta: 1.57\n\n" in out
+    assert "Feedback:\n    remaining: 1.5700000524520874\n\nFeedback:\n    remaining: 1.5540000200271606\n" in out
+    assert out.endswith("Result:\n    delta: -1.5520000457763672\n\nGoal finished with status: SUCCEEDED\n")

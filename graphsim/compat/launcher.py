@@ -278,8 +278,8 @@ def parse_command(command: str, cwd: str) -> tuple[str, list[str]]:
             found = ros2_command(words)
             if found is None:
                 raise LaunchError(f"graphsim runs these ros2 commands: ros2 run PACKAGE EXECUTABLE (for "
-                                  f"{', '.join(builtin_programs())}), ros2 topic pub, ros2 service call, ros2 param "
-                                  f"set and ros2 param get; got {command!r}")
+                                  f"{', '.join(builtin_programs())}), ros2 topic pub, ros2 service call, ros2 action "
+                                  f"send_goal, ros2 param set and ros2 param get; got {command!r}")
             return str(found[0]), [str(found[0]), *found[1]]
         package, _, executable = words[0].partition("/")
         builtin = builtin_program(package, executable) if executable else None

@@ -517,8 +517,8 @@ class _Planner:
         found = ros2_command(words)
         if found is None:
             raise LaunchFileError(f"{scope.file}: ExecuteProcess {' '.join(words)!r}: graphsim runs the ros2 commands "
-                                  "ros2 run (of its standard programs), ros2 topic pub, ros2 service call, ros2 param "
-                                  "set and ros2 param get; it runs no other process")
+                                  "ros2 run (of its standard programs), ros2 topic pub, ros2 service call, ros2 action "
+                                  "send_goal, ros2 param set and ros2 param get; it runs no other process")
         path, args = found
         name = self.text(action.name, scope) if action.name is not None else " ".join(words[:3])
         spec = ProcessSpec(" ".join(words), str(path), [str(path), *args], compile_program(str(path))[0], name,

@@ -25,14 +25,15 @@ def builtin_programs() -> list[str]:
 
 def ros2_command(words: list[str]) -> tuple[Path, list[str]] | None:
     """(program, its arguments) for a `ros2 ...` command line: `ros2 run PACKAGE EXECUTABLE ARGS` runs a
-    standard program, `ros2 topic pub`, `service call`, `param set` and `param get` run ros2cli's live verbs;
+    standard program, `ros2 topic pub`, `service call`, `action send_goal`, `param set` and `param get` run
+    ros2cli's live verbs;
     None for anything else."""
     if not words or words[0].rsplit("/", 1)[-1] != "ros2":
         return None
     if len(words) >= 4 and words[1] == "run":
         program = builtin_program(words[2], words[3])
         return (program, words[4:]) if program is not None else None
-    if len(words) >= 3 and (words[1], words[2]) in (("topic", "pub"), ("service", "call"), ("param", "set"),
-                                                      ("param", "get")):
+    if len(words) >= 3 and (words[1], words[2]) in (("topic", "pub"), ("service", "call"), ("action", "send_goal"),
+                                                      ("param", "set"), ("param", "get")):
         return HERE / "ros2cli" / "ros2.py", words[1:]
     return None

@@ -1,5 +1,5 @@
 """The ros2 command line's live verbs, as a program: `ros2 topic pub`, `ros2 service call`,
-`ros2 param set` and `ros2 param get`, with ros2cli's arguments, defaults and output.
+`ros2 action send_goal`, `ros2 param set` and `ros2 param get`, with ros2cli's arguments, defaults and output.
 
 Its node is hidden (_ros2cli_ and a seeded number). `topic pub` publishes at once and then every 1/RATE s
 (-r, default 1), -t N times or for ever, --once once; with --once or -t it first waits for -w matching
@@ -16,9 +16,13 @@ import yaml
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.msg import ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
+from rclpy.action import ActionClient
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosidl_runtime_py.convert import message_to_yaml
 from rosidl_runtime_py.set_message import set_message_fields
-from rosidl_runtime_py.utilities import get_message, get_service
+from rosidl_runtime_py.utilities import get_action, get_message, get_service
+
+STATUS = {1: "ACCEPTED", 2: "EXECUTING", 3: "CANCELING", 4: "SUCCEEDED", 5: "CANCELED", 6: "ABORTED"}
 
 
 def filled(message_type, text):
@@ -94,6 +98,29 @@ def service_call(args):
         end = n.get_clock().now().nanoseconds + int(1e9 / args.rate)
         while n.get_clock().now().nanoseconds < end:
             rclpy.spin_once(n, timeout_sec=(end - n.get_clock().now().nanoseconds) / 1e9)
+
+
+def action_send_goal(args):
+    action_type = get_action(args.action_type)
+    goal = filled(action_type.Goal, args.goal)
+    n = node()
+    client = ActionClient(n, action_type, args.action_name)
+    print("Waiting for an action server to become available...")
+    client.wait_for_server()
+    print(f"Sending goal:\n     {message_to_yaml(goal)}")
+    feedback = (lambda m: print(f"Feedback:\n    {message_to_yaml(m.feedback)}")) if args.feedback else None
+    future = client.send_goal_async(goal, feedback_callback=feedback)
+    rclpy.spin_until_future_complete(n, future)
+    handle = future.result()
+    if not handle.accepted:
+        print("Goal was rejected.")
+        return 1
+    print(f"Goal accepted with ID: {bytes(handle.goal_id.uuid).hex()}\n")
+    result = handle.get_result_async()
+    rclpy.spin_until_future_complete(n, result)
+    print(f"Result:\n    {message_to_yaml(result.result().result)}")
+    print(f"Goal finished with status: {STATUS.get(result.result().status, 'UNKNOWN')}")
+    return 0
 
 
 def parameter_value(text):
@@ -203,6 +230,12 @@ def parser():
     call.add_argument("service_type")
     call.add_argument("values", nargs="?", default="{}")
     call.add_argument("-r", "--rate", type=float, default=None)
+    action = verbs.add_parser("action").add_subparsers(dest="verb", required=True)
+    send = action.add_parser("send_goal")
+    send.add_argument("action_name")
+    send.add_argument("action_type")
+    send.add_argument("goal")
+    send.add_argument("-f", "--feedback", action="store_true")
     param = verbs.add_parser("param").add_subparsers(dest="verb", required=True)
     set_ = param.add_parser("set")
     set_.add_argument("node_name")
@@ -219,8 +252,8 @@ def main():
 
     args = parser().parse_args(remove_ros_args(sys.argv)[1:])
     rclpy.init()
-    verb = {("topic", "pub"): topic_pub, ("service", "call"): service_call, ("param", "set"): param_set,
-            ("param", "get"): param_get}[(args.command, args.verb)]
+    verb = {("topic", "pub"): topic_pub, ("service", "call"): service_call, ("action", "send_goal"): action_send_goal,
+            ("param", "set"): param_set, ("param", "get"): param_get}[(args.command, args.verb)]
     try:
         return verb(args)
     except (ValueError, AttributeError) as exc:  # ros2cli's words for a bad type or value
