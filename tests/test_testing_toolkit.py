@@ -140,7 +140,7 @@ def test_always_and_sometimes_count_across_runs():
 def test_launch_file_arguments_timers_and_yaml_parameters():
     result = launch_file(str(LAUNCH / "talk_listen_launch.py"), ["rate_hz:=4.0"], until=2.0, echo=False)
     lines = result.lines()
-    assert lines[0] == "[INFO] [0.000000000] [launch]: starting with rate 4.0"
+    assert lines[0] == "[INFO] [0.000000000] [launch.user]: starting with rate 4.0"
     assert "[INFO] [0.250000000] [talker]: Publishing: hello 1" in lines
     heard = [line for line in lines if "I heard" in line]
     assert heard[0].startswith("[INFO] [1.000000000]")  # the listener starts at 1 s (TimerAction)
@@ -153,7 +153,7 @@ def test_launch_file_groups_includes_set_parameter_and_events():
                      ("listener", 0)]
     lines = result.lines()
     assert "[INFO] [0.250000000] [robot1.talker]: Publishing: hi from yaml 1" in lines  # YAML file, then rate 4
-    assert "[INFO] [0.000000000] [launch]: starting with rate 1.0" in lines  # the include's argument
+    assert "[INFO] [0.000000000] [launch.user]: starting with rate 1.0" in lines  # the include's argument
 
 
 def test_respawn(tmp_path):
@@ -189,7 +189,8 @@ def test_an_opaque_function_makes_nodes_from_the_launch_configurations(tmp_path)
 
 
 @pytest.mark.parametrize("body, message", [
-    ("from launch.actions import Shutdown", "launch.actions.Shutdown is not mirrored"),
+    ("from launch.actions import ResetLaunchConfigurations",
+     "launch.actions.ResetLaunchConfigurations is not mirrored"),
     ("from launch.actions import OpaqueFunction\n    return LaunchDescription([OpaqueFunction(function=lambda c: 3)])",
      "an OpaqueFunction's function must return a list of actions"),
     ("return LaunchDescription([object()])", "unknown launch action builtins.object"),

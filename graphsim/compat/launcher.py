@@ -24,12 +24,13 @@ import traceback
 import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import IO, Any, NoReturn
+from typing import IO, Any, NoReturn, cast
 
 import greenlet
 
 from graphsim.compat import mirror
 from graphsim.compat.modules import ProgramModules
+from graphsim.compat.process_events import STDERR, STDOUT, LaunchEvent, PipedStream, Pipes, launch_speaks
 from graphsim.compat.program import Program
 from graphsim.compat.rclpy.executors import ExternalShutdownException
 from graphsim.compat.watchdog import EXIT_STUCK, LaunchStuck, Watchdog
@@ -179,8 +180,9 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
         except KeyboardInterrupt as exc:  # the program's own: Python dies of it (SIGINT, shell status 130)
             prog.status, prog.exit_code = "failed", EXIT_INTERRUPTED
             prog.error = _user_traceback(exc)
-            print(f"[ERROR] [{stamp()}] [launch]: program {name} was interrupted (KeyboardInterrupt escaped it): "
-                  f"exit code {EXIT_INTERRUPTED}; the other programs run on", file=err)
+            with launch_speaks():
+                print(f"[ERROR] [{stamp()}] [launch]: program {name} was interrupted (KeyboardInterrupt escaped it): "
+                      f"exit code {EXIT_INTERRUPTED}; the other programs run on", file=err)
             print(prog.error, file=err, end="")
         except ProgramExit as exc:  # os._exit(n): this program ends now, the others run on
             prog.status, prog.exit_code = "exited", exc.code
@@ -193,15 +195,17 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
             t = world.now_ns
             prog.error = _user_traceback(exc)
             sec, nsec = divmod(t, 1_000_000_000)
-            print(f"[ERROR] [{sec}.{nsec:09d}] [launch]: program {name} raised {type(exc).__name__}: {exc} "
-                  f"at t={t / 1e9:.9f} s; the other programs run on", file=err)
+            with launch_speaks():
+                print(f"[ERROR] [{sec}.{nsec:09d}] [launch]: program {name} raised {type(exc).__name__}: {exc} "
+                      f"at t={t / 1e9:.9f} s; the other programs run on", file=err)
             print(prog.error, file=err, end="")
             for node in prog.nodes:
                 node.crash(f"its program {name} raised {type(exc).__name__}")
         finally:
             prog.ended_at = world.now
             if prog.exit_code and prog.status not in ("failed", "killed"):  # those have said so already
-                print(f"[ERROR] [{stamp()}] [launch]: program {name} exited with code {prog.exit_code}", file=err)
+                with launch_speaks():
+                    print(f"[ERROR] [{stamp()}] [launch]: program {name} exited with code {prog.exit_code}", file=err)
             for other in world.kernel.threads:  # the process ends, and its threads with it
                 if other.program is prog and other is not prog.thread:
                     other.killed = True
@@ -302,9 +306,21 @@ class ProcessSpec:
     delay: float = 0.0  # seconds after whatever starts it (the launch, a TimerAction, an event)
     respawn: bool = False  # launch_ros: start it again whenever it exits, respawn_delay later
     respawn_delay: float = 0.0
-    on_start: list[Any] = field(default_factory=list)  # ProcessSpecs (or callables of the World) it triggers
-    on_exit: list[Any] = field(default_factory=list)
     folder: str = ""  # put on sys.path for its imports
+    action: Any = None  # the launch file's action it comes from (what its event handlers name as target)
+    exec_name: str = ""  # launch's name for it, before its count: the executable's, or the action's name=
+
+
+@dataclass
+class LaunchShutdown:
+    """A launch file's EmitEvent(Shutdown(reason=...)): the launch shuts down, `delay` s after what asked."""
+
+    reason: str
+    delay: float = 0.0
+
+
+# How many Shutdown events one launch handles: OnShutdown handlers that emit Shutdown would go on for ever.
+MAX_SHUTDOWN_EVENTS = 100
 
 
 def compile_program(path: str) -> tuple[Any, str]:
@@ -413,10 +429,13 @@ def launch_processes(
     trace_messages: bool = False,
     faults: Sequence[Any] = (),
     on_world: Callable[[World], None] | None = None,
+    on_event: Callable[[LaunchEvent], Sequence[Any]] | None = None,
 ) -> LaunchResult:
-    """launch(), for processes planned beforehand (a launch file's): each starts after its delay, respawns
-    if asked, and starts what its start and exit events name; the launch ends at `until`, or once no
-    program runs and none is due to start."""
+    """launch(), for processes planned beforehand (a launch file's): each starts after its delay and
+    respawns if asked; the launch ends at `until` (its Ctrl-C), once no program runs and none is due to
+    start (idle), or when a step asks (LaunchShutdown). `on_event` (a launch file's handlers) is told each
+    LaunchEvent, each program's output through its pipe included, and answers with more steps:
+    ProcessSpecs, LaunchShutdowns, or callables of the World with a `delay`."""
     if isinstance(until, bool) or not isinstance(until, (int, float)) or not until > 0:
         raise LaunchError(f"until must be seconds > 0, got {until!r}")
     if wall_timeout is not None and (isinstance(wall_timeout, bool) or not isinstance(wall_timeout, (int, float))
@@ -424,37 +443,109 @@ def launch_processes(
         raise LaunchError(f"wall_timeout must be seconds > 0 or None, got {wall_timeout!r}")
     if not specs:
         raise LaunchError("no programs to launch; pass at least one \"prog.py args\"")
-    every = _every_spec(specs)
     digests: dict[str, str] = {}
-    for spec in every:
+    commands: list[str] = []  # one per process the launch can start (each spec once, its respawns not)
+    hashes: list[tuple[str, str]] = []
+    names: list[tuple[str, str]] = []  # for the watchdog
+    listed: dict[int, ProcessSpec] = {}  # id of each spec's action (or of the spec): listed once
+
+    def list_spec(spec: ProcessSpec) -> None:
+        key = id(spec.action) if spec.action is not None else id(spec)
+        if key in listed:
+            return
+        listed[key] = spec  # kept alive, so its id stays its own
         if spec.path not in digests:
             digests[spec.path] = compile_program(spec.path)[1]
-    hashes = [(spec.path, digests[spec.path]) for spec in every]  # one per process, as `commands`
+        commands.append(spec.command)
+        hashes.append((spec.path, digests[spec.path]))
+        names.append((spec.name, spec.path))
+        if dog is not None:
+            dog.programs.append((spec.name, spec.path))
+        if spec.folder and spec.folder not in sys.path:
+            sys.path.insert(0, spec.folder)
+
+    dog: Watchdog | None = None
     if recorder is None:
         recorder = Recorder()
     out = stdout or sys.stdout
     err = stderr or sys.stderr
+    piped = Pipes(lambda prog, fd, text: tell(LaunchEvent("stdout" if fd == STDOUT else "stderr", *process[id(prog)],
+                                                          text=text))) if on_event is not None else None
+    # Log lines are rcutils' stderr: with handlers, they reach the pipe even when not echoed.
+    log_out = ((out if echo else None) if piped is None
+               else cast(IO[str], PipedStream(out if echo else None, STDERR, piped)))
     # The result has every log line unless told otherwise (a replay keeps none: it only compares).
-    world = World(seed=seed, instruments=[recorder], log_stream=out if echo else None,
+    world = World(seed=seed, instruments=[recorder], log_stream=log_out,
                   log_history=None if keep_logs else 0, trace_messages=trace_messages)
     programs: list[Program] = []
-    state = {"running": 0, "pending": 0, "ending": False}
+    process: dict[int, tuple[ProcessSpec, str, int]] = {}  # id(program): its spec, launch's name, its pid
+    state = {"running": 0, "pending": 0, "ending": False, "started": 0, "shutdowns": 0}
 
     def maybe_done() -> None:
-        if state["running"] == 0 and state["pending"] == 0:
-            world.kernel.stop_soon()
+        if state["running"] == 0 and state["pending"] == 0 and not state["ending"]:
+            shutdown("idle")  # launch's own reason when nothing is left to run
 
     def schedule(item: Any, delay: float) -> None:
+        at = world.now_ns + round((delay + item.delay) * 1e9)
         if isinstance(item, ProcessSpec):
+            if state["ending"]:
+                return  # launch starts nothing once it shuts down
             state["pending"] += 1
-            world.kernel.call_at(world.now_ns + round((delay + item.delay) * 1e9), lambda _: start(item))
+            world.kernel.call_at(at, lambda _: start(item))
+        elif isinstance(item, LaunchShutdown):
+            if state["ending"]:
+                shutdown(item.reason)
+            else:  # an event: it waits behind the events already due, as in launch's queue
+                world.kernel.call_at(at, lambda _: shutdown(item.reason))
         else:
-            world.kernel.call_at(world.now_ns + round(delay * 1e9), lambda _: item(world))
+            world.kernel.call_at(at, lambda _: item(world))
+
+    def answer(event: LaunchEvent) -> None:
+        """The handlers' answer to an event: what is due now runs now (as launch runs a handler's actions
+        while it handles the event), the rest is scheduled."""
+        assert on_event is not None
+        for item in on_event(event):
+            if not isinstance(item, (ProcessSpec, LaunchShutdown)) and item.delay == 0:
+                item(world)
+            else:
+                schedule(item, 0.0)
+
+    def tell(event: LaunchEvent) -> None:
+        """Hand an event to the launch file's handlers: at once while the launch shuts down (ros2 launch
+        handles those events then too), else at this instant, after the events already due."""
+        if on_event is None:
+            return
+        if state["ending"]:
+            answer(event)
+            return
+
+        def handle(_: object) -> None:
+            state["pending"] -= 1
+            answer(event)
+            maybe_done()
+
+        state["pending"] += 1  # the launch is not idle while its handlers have an event to answer
+        world.kernel.call_at(world.now_ns, handle)
+
+    def shutdown(reason: str, due_to_sigint: bool = False, *, stop: bool = True) -> None:
+        """launch's Shutdown event: its handlers answer it, no process starts from now on, the run ends
+        (`stop`: the run in progress ends after what is due now)."""
+        state["shutdowns"] += 1
+        if state["shutdowns"] > MAX_SHUTDOWN_EVENTS:
+            raise LaunchError(f"the launch handled {MAX_SHUTDOWN_EVENTS} Shutdown events: an OnShutdown handler "
+                              "emits Shutdown again each time; emit it from another event")
+        first = not state["ending"]
+        state["ending"] = True
+        tell(LaunchEvent("shutdown", reason=reason, due_to_sigint=due_to_sigint))
+        if first and stop:
+            world.kernel.stop_soon()
 
     def start(spec: ProcessSpec) -> None:
         state["pending"] -= 1
         if state["ending"]:
             return
+        list_spec(spec)
+
         def run_module(code: Any = spec.code, path: str = spec.path) -> None:
             if isinstance(code, SyntaxError):
                 raise code
@@ -464,31 +555,36 @@ def launch_processes(
 
         def finished(prog: Program, spec: ProcessSpec = spec) -> None:
             state["running"] -= 1
-            if not state["ending"]:
-                for item in spec.on_exit:
-                    schedule(item, 0.0)
-                if spec.respawn and not getattr(prog, "killed_by_fault", False):
-                    schedule(dataclasses.replace(spec, delay=spec.respawn_delay, on_start=[]), 0.0)
+            if piped is not None:
+                piped.close(prog)
+            respawns = spec.respawn and not getattr(prog, "killed_by_fault", False) and not state["ending"]
+            tell(LaunchEvent("exit", *process[id(prog)], returncode=prog.exit_code))
+            if not respawns:
+                tell(LaunchEvent("complete", *process[id(prog)], returncode=prog.exit_code))
+            if respawns:
+                schedule(dataclasses.replace(spec, delay=spec.respawn_delay), 0.0)
             maybe_done()
 
         state["running"] += 1
+        state["started"] += 1
         prog = start_program(world, spec.name, list(spec.argv), run_module, on_done=finished, stderr=stderr)
+        # launch's name and a pid: counted in the order processes start, so a run repeats
+        process[id(prog)] = (spec, f"{spec.exec_name or os.path.basename(spec.argv[0])}-{state['started']}",
+                             1000 + state["started"])
         programs.append(prog)
         if faults_schedule is not None:
             def restart(spec: ProcessSpec = spec) -> None:
-                schedule(dataclasses.replace(spec, delay=0.0, on_start=[]), 0.0)
+                schedule(dataclasses.replace(spec, delay=0.0), 0.0)
 
             def this(prog: Program = prog) -> Program | None:
                 return prog
 
             faults_schedule.register(_ProgramProcess(spec.name, this, restart))
-        for item in spec.on_start:
-            schedule(item, 0.0)
+        tell(LaunchEvent("start", *process[id(prog)]))
 
     saved_argv, saved_path = sys.argv, list(sys.path)
-    for spec in every:
-        if spec.folder and spec.folder not in sys.path:
-            sys.path.insert(0, spec.folder)
+    for spec in specs:
+        list_spec(spec)
 
     own_modules = ProgramModules()
 
@@ -512,7 +608,8 @@ def launch_processes(
         faults_schedule = Faults.of(world)
     previous_trace = greenlet.settrace(swap_argv)
     saved_streams = sys.stdout, sys.stderr
-    sys.stdout = out  # programs' print() goes where the log lines go
+    # programs' print() goes where the log lines go (through its pipe to the launch file's handlers)
+    sys.stdout = out if piped is None else PipedStream(out, STDOUT, piped)
     saved_stdin = sys.stdin
     sys.stdin = io.StringIO(stdin)
     # Programs' randomness from the seed: the global random module and uuid4 (goal ids), restored after.
@@ -521,8 +618,7 @@ def launch_processes(
     uuids = world.rng("launch: uuid4")
     uuid.uuid4 = lambda: uuid.UUID(bytes=uuids.randbytes(16), version=4)
     os._exit = sim_os_exit  # ends only the program that calls it
-    sys.stderr = err
-    commands = [spec.command for spec in every]
+    sys.stderr = err if piped is None else PipedStream(err, STDERR, piped)
     try:
         with mirror():
             sys.meta_path.insert(1, own_modules)  # after the mirror's finder: rclpy and interfaces are shared
@@ -534,15 +630,15 @@ def launch_processes(
                 for fault in faults:
                     faults_schedule.add(fault)
             stuck = None
-            names = [(spec.name, spec.path) for spec in every]
             dog = None if wall_timeout is None else Watchdog(world.kernel, wall_timeout, names, hard_exit=hard_exit)
             try:
                 # The watchdog also covers the wind-down: a program that loops without waiting after the
                 # launch's end (catching every exception, say) would otherwise hang the launch.
                 with dog or contextlib.nullcontext():
                     world.run(until=until)
-                    state["ending"] = True
                     statistics, story = _account(world, recorder)  # the graph as it ran, before programs end
+                    if not state["ending"]:
+                        shutdown("ctrl-c (SIGINT)", due_to_sigint=True, stop=False)  # the launch's end is its Ctrl-C
                     _end_programs(world, programs, err)
             except LaunchStuck:
                 stuck = (dog.report if dog is not None else None) or "a program kept simulated time from moving"
@@ -570,19 +666,6 @@ def launch_processes(
     return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,
                         [p.name for p in programs if p.status == "failed"], commands=commands, sources=hashes,
                         statistics=statistics, story=story, faults=given_faults)
-
-
-def _every_spec(specs: Sequence[ProcessSpec]) -> list[ProcessSpec]:
-    """The specs and every spec their events may start, in order, each once."""
-    out: list[ProcessSpec] = []
-    todo = list(specs)
-    while todo:
-        spec = todo.pop(0)
-        if any(spec is s for s in out):
-            continue
-        out.append(spec)
-        todo += [x for x in (*spec.on_start, *spec.on_exit) if isinstance(x, ProcessSpec)]
-    return out
 
 
 def _account(world: World, recorder: Any) -> tuple[Any, list[str]]:

@@ -13,7 +13,10 @@ it), and launches them. Mirrored:
   substitutions LaunchConfiguration, TextSubstitution, PathJoinSubstitution, ThisLaunchFileDir,
   FindExecutable, PythonExpression (math's names, no builtins, no '__' names; each with perform(context));
   conditions IfCondition, UnlessCondition (condition= on an action); PythonLaunchDescriptionSource; event
-  handlers OnProcessStart, OnProcessExit;
+  handlers OnProcessStart, OnProcessExit, OnExecutionComplete, OnProcessIO (each chunk a pipe would carry)
+  and OnShutdown, with actions or a function of the event, run when the event comes; EmitEvent of
+  launch.events.Shutdown and launch.actions.Shutdown; LocalSubstitution ('event.reason' in a handler's
+  actions) and EnvironmentVariable;
 - launch_ros: actions Node (package, executable, name, namespace, parameters as dicts and YAML files,
   remappings, arguments, ros_arguments, respawn, respawn_delay), PushRosNamespace, SetParameter;
   substitutions FindPackageShare; ament_index_python's get_package_share_directory.
@@ -35,7 +38,15 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from graphsim.compat.launcher import LaunchError, LaunchResult, ProcessSpec, compile_program, launch_processes
+from graphsim.compat.launcher import (
+    LaunchError,
+    LaunchResult,
+    LaunchShutdown,
+    ProcessSpec,
+    compile_program,
+    launch_processes,
+)
+from graphsim.compat.process_events import LaunchEvent
 
 LAUNCH_SUFFIXES = (".launch.py", "_launch.py")
 
@@ -168,19 +179,115 @@ class LogInfo(Action):
         self.msg, self.condition = msg, condition
 
 
-class OnProcessStart:
-    def __init__(self, *, target_action: Any, on_start: Any, **_: Any) -> None:
-        self.target, self.then, self.event = target_action, on_start, "start"
+class EventHandler:
+    """What launch's event handlers are to graphsim: for each kind of LaunchEvent
+    (graphsim.compat.process_events) it answers, what it does then. That is actions, or a function of the
+    event (and, but for OnProcessIO's, the launch context) that returns actions (or None)."""
+
+    def __init__(self, target_action: Any, then: Mapping[str, Any]) -> None:
+        self.target = target_action  # an action, a predicate of actions, or None: every process
+        self.then = {kind: what for kind, what in then.items() if what is not None}
 
 
-class OnProcessExit:
-    def __init__(self, *, target_action: Any, on_exit: Any, **_: Any) -> None:
-        self.target, self.then, self.event = target_action, on_exit, "exit"
+class OnProcessStart(EventHandler):
+    def __init__(self, *, target_action: Any = None, on_start: Any, **_: Any) -> None:
+        super().__init__(target_action, {"start": on_start})
+
+
+class OnProcessExit(EventHandler):
+    def __init__(self, *, target_action: Any = None, on_exit: Any, **_: Any) -> None:
+        super().__init__(target_action, {"exit": on_exit})
+
+
+class OnExecutionComplete(EventHandler):
+    """Its target's execution is complete when its process has exited for good (no respawn follows)."""
+
+    def __init__(self, *, target_action: Any = None, on_completion: Any, **_: Any) -> None:
+        super().__init__(target_action, {"complete": on_completion})
+
+
+class OnProcessIO(EventHandler):
+    """on_stdout(event) and on_stderr(event), with each chunk of output as event.text (bytes); nothing is
+    written to a process's stdin, so on_stdin is never called."""
+
+    def __init__(self, *, target_action: Any = None, on_stdin: Any = None, on_stdout: Any = None,
+                 on_stderr: Any = None, **_: Any) -> None:
+        super().__init__(target_action, {"stdout": on_stdout, "stderr": on_stderr})
+
+
+class OnShutdown(EventHandler):
+    def __init__(self, *, on_shutdown: Any, **_: Any) -> None:
+        super().__init__(None, {"shutdown": on_shutdown})
 
 
 class RegisterEventHandler(Action):
     def __init__(self, event_handler: Any, **_: Any) -> None:
         self.handler = event_handler
+
+
+# launch's events, as its handlers' functions and LocalSubstitution('event.…') see them
+class Event:
+    pass
+
+
+class Shutdown(Event):
+    def __init__(self, *, reason: str = "reason not given", due_to_sigint: bool = False) -> None:
+        self.reason, self.due_to_sigint = reason, due_to_sigint
+
+
+class RunningProcessEvent(Event):
+    def __init__(self, event: LaunchEvent) -> None:
+        spec = event.spec
+        self.action = spec.action
+        self.name = event.name
+        self.cmd = list(spec.argv)
+        self.cwd = spec.folder or None
+        self.env = None
+        self.pid = event.pid
+
+
+class ProcessStarted(RunningProcessEvent):
+    pass
+
+
+class ProcessExited(RunningProcessEvent):
+    def __init__(self, event: LaunchEvent) -> None:
+        super().__init__(event)
+        self.returncode = event.returncode
+
+
+class ProcessIO(RunningProcessEvent):
+    def __init__(self, event: LaunchEvent) -> None:
+        super().__init__(event)
+        self.text = event.text
+        self.fd = 1 if event.kind == "stdout" else 2
+        self.from_stdin, self.from_stdout, self.from_stderr = False, self.fd == 1, self.fd == 2
+
+
+class EmitEvent(Action):
+    """EmitEvent(event=Shutdown(...)): the one event graphsim's launch files emit."""
+
+    def __init__(self, *, event: Any, condition: Any = None, **_: Any) -> None:
+        self.event, self.condition = event, condition
+
+
+class ShutdownAction(EmitEvent):
+    """launch.actions.Shutdown(reason=...): EmitEvent(event=Shutdown(reason=...))."""
+
+    def __init__(self, *, reason: Any = "reason not given", condition: Any = None, **_: Any) -> None:
+        super().__init__(event=Shutdown(reason=reason), condition=condition)
+
+
+class LocalSubstitution(Substitution):
+    """The text of a local of an event handler's actions: 'event.reason', 'event.returncode'…"""
+
+    def __init__(self, expression: str, description: str | None = None) -> None:
+        self.expression = expression
+
+
+class EnvironmentVariable(Substitution):
+    def __init__(self, name: Any, *, default_value: Any = None) -> None:
+        self.name, self.default_value = name, default_value
 
 
 class Node(Action):
@@ -245,16 +352,25 @@ class SetParameter(Action):
         self.name, self.value = name, value
 
 
+_EVENTS: dict[str, Callable[[LaunchEvent], Event]] = {
+    "start": ProcessStarted, "exit": ProcessExited, "complete": ProcessExited, "stdout": ProcessIO,
+    "stderr": ProcessIO, "shutdown": lambda event: Shutdown(reason=event.reason, due_to_sigint=event.due_to_sigint),
+}
+
 _MODULES: dict[str, dict[str, Any]] = {
     "launch": {"LaunchDescription": LaunchDescription, "LaunchContext": LaunchContext},
     "launch.actions": {c.__name__: c for c in (DeclareLaunchArgument, IncludeLaunchDescription, TimerAction,
                                                GroupAction, LogInfo, RegisterEventHandler, OpaqueFunction,
-                                               ExecuteProcess)},
+                                               ExecuteProcess, EmitEvent)} | {"Shutdown": ShutdownAction},
     "launch.substitutions": {c.__name__: c for c in (LaunchConfiguration, TextSubstitution, PathJoinSubstitution,
-                                                     ThisLaunchFileDir, FindExecutable, PythonExpression)},
+                                                     ThisLaunchFileDir, FindExecutable, PythonExpression,
+                                                     LocalSubstitution, EnvironmentVariable)},
     "launch.conditions": {"IfCondition": IfCondition, "UnlessCondition": UnlessCondition},
     "launch.launch_description_sources": {"PythonLaunchDescriptionSource": PythonLaunchDescriptionSource},
-    "launch.event_handlers": {"OnProcessStart": OnProcessStart, "OnProcessExit": OnProcessExit},
+    "launch.event_handlers": {c.__name__: c for c in (OnProcessStart, OnProcessExit, OnExecutionComplete, OnProcessIO,
+                                                      OnShutdown)},
+    "launch.events": {"Shutdown": Shutdown},
+    "launch.events.process": {c.__name__: c for c in (ProcessStarted, ProcessExited, ProcessIO)},
     "launch_ros": {},
     "launch_ros.actions": {"Node": Node, "PushRosNamespace": PushRosNamespace, "SetParameter": SetParameter},
     "launch_ros.substitutions": {"FindPackageShare": FindPackageShare},
@@ -286,16 +402,17 @@ class _Scope:
     configs: dict[str, str]
     namespace: str = ""
     params: list[tuple[str, Any]] = field(default_factory=list)
+    locals: dict[str, Any] = field(default_factory=dict)  # an event handler's: {"event": the event}
 
     def child(self, file: str | None = None) -> _Scope:
-        return _Scope(file or self.file, dict(self.configs), self.namespace, list(self.params))
+        return _Scope(file or self.file, dict(self.configs), self.namespace, list(self.params), dict(self.locals))
 
 
 class _Planner:
     def __init__(self, packages: Mapping[str, str]) -> None:
         self.packages = dict(packages)
         self.top: list[Any] = []  # what the launch starts: ProcessSpecs and callables, with their delays
-        self.by_action: dict[int, ProcessSpec] = {}
+        self.reactions: list[tuple[EventHandler, _Scope]] = []  # every registered handler, in order
         self.depth = 0
 
     def text(self, value: Any, scope: _Scope) -> str:
@@ -333,9 +450,69 @@ class _Planner:
             except Exception as exc:
                 raise LaunchFileError(f"{scope.file}: PythonExpression {expression!r} failed: "
                                       f"{type(exc).__name__}: {exc}") from None
+        if isinstance(value, LocalSubstitution):
+            return self.local(value.expression, scope)
+        if isinstance(value, EnvironmentVariable):
+            name = self.text(value.name, scope)
+            found = os.environ.get(name)
+            if found is None:
+                if value.default_value is None:
+                    raise LaunchFileError(f"{scope.file}: environment variable {name!r} does not exist; set it, or "
+                                          "give EnvironmentVariable a default_value")
+                return self.text(value.default_value, scope)
+            return found
         if isinstance(value, (list, tuple)):
             return "".join(self.text(v, scope) for v in value)
         raise LaunchFileError(f"{scope.file}: {type(value).__name__} is not a substitution graphsim mirrors")
+
+    def local(self, expression: str, scope: _Scope) -> str:
+        """LocalSubstitution: a local of an event handler's actions, and attributes of it ('event.reason')."""
+        name, *attributes = expression.split(".")
+        if name not in scope.locals:
+            where = "of this event handler's actions" if scope.locals else "outside an event handler's actions"
+            raise LaunchFileError(f"{scope.file}: LocalSubstitution({expression!r}): there is no local {name!r} "
+                                  f"{where} (an event handler's actions have 'event')")
+        value = scope.locals[name]
+        for attribute in attributes:
+            if attribute.startswith("_") or not hasattr(value, attribute):
+                raise LaunchFileError(f"{scope.file}: LocalSubstitution({expression!r}): "
+                                      f"{type(value).__name__} has no attribute {attribute!r}")
+            value = getattr(value, attribute)
+        return str(value)
+
+    def on_event(self, event: LaunchEvent) -> list[Any]:
+        """What the registered handlers answer to a launch event, in the order they were registered: the
+        steps of their actions (a handler's function is called with the event)."""
+        steps: list[Any] = []
+        for handler, scope in list(self.reactions):  # a handler may register more: they see later events
+            then = handler.then.get(event.kind)
+            if then is None or not self._targets(handler, event):
+                continue
+            launch_event = _EVENTS[event.kind](event)
+            inner = scope.child()
+            inner.locals["event"] = launch_event
+            if callable(then) and not isinstance(then, Action):
+                kind = type(handler).__name__
+                try:
+                    then = then(launch_event) if isinstance(handler, OnProcessIO) else then(
+                        launch_event, LaunchContext(self, inner))
+                except LaunchFileError:
+                    raise
+                except Exception as exc:
+                    raise LaunchFileError(f"{scope.file}: the {kind} handler's function raised "
+                                          f"{type(exc).__name__}: {exc}") from exc
+            actions = [] if then is None else list(then) if isinstance(then, (list, tuple)) else [then]
+            steps += self.visit(actions, inner, 0.0)
+        return steps
+
+    @staticmethod
+    def _targets(handler: EventHandler, event: LaunchEvent) -> bool:
+        target = handler.target
+        if event.spec is None or target is None:
+            return True
+        if isinstance(target, Action):
+            return event.spec.action is target
+        return bool(target(event.spec.action))  # launch also takes a predicate of the action
 
     def holds(self, condition: Any, scope: _Scope) -> bool:
         """An action's condition (IfCondition, UnlessCondition): launch's rule, true/false or 1/0."""
@@ -492,16 +669,20 @@ class _Planner:
                 out += self.visit(more or [], scope, delay)
             elif isinstance(action, RegisterEventHandler):
                 handler = action.handler
-                if not isinstance(handler, (OnProcessStart, OnProcessExit)):
+                if not isinstance(handler, EventHandler):
                     raise LaunchFileError(f"{scope.file}: event handler {type(handler).__name__} is not mirrored "
-                                          "(graphsim has OnProcessStart and OnProcessExit)")
-                spec = self.by_action.get(id(handler.target))
-                if spec is None:
-                    raise LaunchFileError(f"{scope.file}: {type(handler).__name__}'s target_action is not a Node "
-                                          "launched before it in this file")
-                then = handler.then if isinstance(handler.then, (list, tuple)) else [handler.then]
-                steps = self.visit(then, scope.child(), 0.0)
-                (spec.on_start if handler.event == "start" else spec.on_exit).extend(steps)
+                                          "(graphsim has OnProcessStart, OnProcessExit, OnExecutionComplete, "
+                                          "OnProcessIO and OnShutdown)")
+                if isinstance(handler.target, Action) and not isinstance(handler.target, (Node, ExecuteProcess)):
+                    raise LaunchFileError(f"{scope.file}: {type(handler).__name__}'s target_action is a "
+                                          f"{type(handler.target).__name__}; graphsim's event handlers watch "
+                                          "processes (a Node or an ExecuteProcess)")
+                self.reactions.append((handler, scope.child()))
+            elif isinstance(action, EmitEvent):
+                if not isinstance(action.event, Shutdown):
+                    raise LaunchFileError(f"{scope.file}: EmitEvent of {type(action.event).__name__}: graphsim's "
+                                          "launch files emit launch.events.Shutdown only")
+                out.append(LaunchShutdown(self.text(action.event.reason, scope), delay))
             else:
                 raise LaunchFileError(f"{scope.file}: unknown launch action {type(action).__module__}."
                                       f"{type(action).__name__}; graphsim mirrors LaunchDescription's common actions "
@@ -521,10 +702,9 @@ class _Planner:
                                   "send_goal, ros2 param set and ros2 param get; it runs no other process")
         path, args = found
         name = self.text(action.name, scope) if action.name is not None else " ".join(words[:3])
-        spec = ProcessSpec(" ".join(words), str(path), [str(path), *args], compile_program(str(path))[0], name,
-                           delay=delay, folder=str(path.parent))
-        self.by_action[id(action)] = spec
-        return spec
+        exec_name = self.text(action.name, scope) if action.name is not None else os.path.basename(words[0])
+        return ProcessSpec(" ".join(words), str(path), [str(path), *args], compile_program(str(path))[0], name,
+                           delay=delay, folder=str(path.parent), action=action, exec_name=exec_name)
 
     def node(self, action: Node, scope: _Scope, delay: float) -> ProcessSpec:
         package = self.text(action.package, scope)
@@ -556,10 +736,9 @@ class _Planner:
         argv += [self.text(a, scope) for a in action.ros_arguments]
         respawn = self.text(action.respawn, scope).lower() in ("true", "1", "yes")
         label = name or executable
-        spec = ProcessSpec(f"{package}/{executable}", path, argv, code, label, delay=delay, respawn=respawn,
-                           respawn_delay=float(action.respawn_delay), folder=folder)
-        self.by_action[id(action)] = spec
-        return spec
+        return ProcessSpec(f"{package}/{executable}", path, argv, code, label, delay=delay, respawn=respawn,
+                           respawn_delay=float(action.respawn_delay), folder=folder, action=action,
+                           exec_name=executable)
 
 
 def _flatten(values: Mapping[Any, Any], scope: _Scope, planner: _Planner, prefix: str = "") -> list[tuple[str, Any]]:
@@ -597,33 +776,35 @@ class _LogStep:
     def __call__(self, world: Any) -> None:
         from graphsim.logs import LoggingSeverity
 
-        world.log(LoggingSeverity.INFO, "launch", self.text)
+        world.log(LoggingSeverity.INFO, "launch.user", self.text)  # launch's logger for LogInfo
 
 
 def _delayed(item: Any, delay: float) -> Any:
-    if isinstance(item, ProcessSpec):
-        item.delay += delay
-    else:
-        item.delay += delay
+    item.delay += delay
     return item
 
 
 def plan_launch_file(path: str, arguments: Sequence[str] = (), *,
                      packages: Mapping[str, str] | None = None) -> list[Any]:
     """The processes (and log steps) a launch file describes, given `name:=value` arguments."""
+    return _plan(path, arguments, packages)[1]
+
+
+def _plan(path: str, arguments: Sequence[str], packages: Mapping[str, str] | None) -> tuple[_Planner, list[Any]]:
     configs: dict[str, str] = {}
     for arg in arguments:
         name, sep, value = arg.partition(":=")
         if not sep or not name:
             raise LaunchFileError(f"launch argument {arg!r} must be name:=value")
         configs[name] = value
-    return _Planner(packages or {}).evaluate(path, configs)
+    planner = _Planner(packages or {})
+    return planner, planner.evaluate(path, configs)
 
 
 def launch_file(path: str, arguments: Sequence[str] = (), *, packages: Mapping[str, str] | None = None,
                 **options: Any) -> LaunchResult:
     """Run a Python launch file in simulated time (options as graphsim.compat.launcher.launch's)."""
-    steps = plan_launch_file(path, arguments, packages=packages)
+    planner, steps = _plan(path, arguments, packages)
     specs = [s for s in steps if isinstance(s, ProcessSpec)]
     logs = [s for s in steps if not isinstance(s, ProcessSpec)]
     if not specs:
@@ -633,7 +814,7 @@ def launch_file(path: str, arguments: Sequence[str] = (), *, packages: Mapping[s
         for step in logs:
             world.kernel.call_at(round(step.delay * 1e9), lambda _, step=step: step(world))
 
-    result = launch_processes(specs, on_world=at_start, **options)
+    result = launch_processes(specs, on_world=at_start, on_event=planner.on_event, **options)
     result.launch_file = {"path": os.path.abspath(path), "sha256": compile_program(path)[1],
                           "arguments": list(arguments), "packages": dict(packages or {})}
     return result
