@@ -110,7 +110,8 @@ def test_a_respawned_node_starts_again_and_completes_only_at_the_end(tmp_path):
         "    brief = Node(package='pkg', executable='brief', respawn=True, respawn_delay=0.5)\n"
         "    return LaunchDescription([brief,\n"
         "        RegisterEventHandler(OnProcessStart(target_action=brief, on_start=[LogInfo(msg='up')])),\n"
-        "        RegisterEventHandler(OnExecutionComplete(target_action=brief, on_completion=[LogInfo(msg='done')]))])\n")
+        "        RegisterEventHandler(OnExecutionComplete(target_action=brief,\n"
+        "                                                 on_completion=[LogInfo(msg='done')]))])\n")
     result = launch_file(str(path), packages={"pkg": str(tmp_path)}, until=4.0, echo=False)
     stamps = [line.split("]")[1].strip(" [") for line in user_lines(result) if line.endswith(": up")]
     assert stamps == ["0.000000000", "1.500000000", "3.000000000"]

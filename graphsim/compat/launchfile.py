@@ -38,6 +38,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from graphsim.compat.launch_frontend import FrontendError, build_actions, is_frontend_file, read_entities
 from graphsim.compat.launcher import (
     LaunchError,
     LaunchResult,
@@ -56,10 +57,19 @@ class LaunchFileError(LaunchError):
 
 
 def is_launch_file(command: str) -> bool:
-    """A Python launch file (by its name, or a .py file defining generate_launch_description)."""
+    """A launch file: Python (by its name, or a .py file defining generate_launch_description), XML or
+    YAML (by its name, or an .xml/.yaml file whose root is launch)."""
     path = command.split()[0] if command.strip() else command
-    if path.endswith(LAUNCH_SUFFIXES):
+    if path.endswith(LAUNCH_SUFFIXES) or is_frontend_file(path):
         return True
+    if path.endswith((".xml", ".yaml", ".yml")) and os.path.isfile(path):
+        try:
+            with open(path, encoding="utf-8", errors="replace") as f:
+                head = f.read(4096)
+        except OSError:
+            return False
+        return re.search(r"^\s*(<\?xml[^>]*>\s*)?(<!--.*?-->\s*)*<launch[\s>/]", head, re.S) is not None or \
+            re.search(r"^launch:", head, re.M) is not None
     if path.endswith(".py") and os.path.isfile(path):
         try:
             with open(path, encoding="utf-8", errors="replace") as f:
@@ -147,6 +157,27 @@ class OpaqueFunction(Action):
 class PythonLaunchDescriptionSource:
     def __init__(self, launch_file_path: Any) -> None:
         self.launch_file_path = launch_file_path
+
+
+class AnyLaunchDescriptionSource(PythonLaunchDescriptionSource):
+    """A launch file of any format, told by its name (Python, XML or YAML)."""
+
+
+class FrontendLaunchDescriptionSource(AnyLaunchDescriptionSource):
+    pass
+
+
+class XMLLaunchDescriptionSource(AnyLaunchDescriptionSource):
+    pass
+
+
+class YAMLLaunchDescriptionSource(AnyLaunchDescriptionSource):
+    pass
+
+
+class SetLaunchConfiguration(Action):
+    def __init__(self, name: Any, value: Any, *, condition: Any = None, **_: Any) -> None:
+        self.name, self.value, self.condition = name, value, condition
 
 
 class DeclareLaunchArgument(Action):
@@ -361,12 +392,19 @@ _MODULES: dict[str, dict[str, Any]] = {
     "launch": {"LaunchDescription": LaunchDescription, "LaunchContext": LaunchContext},
     "launch.actions": {c.__name__: c for c in (DeclareLaunchArgument, IncludeLaunchDescription, TimerAction,
                                                GroupAction, LogInfo, RegisterEventHandler, OpaqueFunction,
-                                               ExecuteProcess, EmitEvent)} | {"Shutdown": ShutdownAction},
+                                               ExecuteProcess, EmitEvent, SetLaunchConfiguration)}
+                      | {"Shutdown": ShutdownAction},
     "launch.substitutions": {c.__name__: c for c in (LaunchConfiguration, TextSubstitution, PathJoinSubstitution,
                                                      ThisLaunchFileDir, FindExecutable, PythonExpression,
                                                      LocalSubstitution, EnvironmentVariable)},
     "launch.conditions": {"IfCondition": IfCondition, "UnlessCondition": UnlessCondition},
-    "launch.launch_description_sources": {"PythonLaunchDescriptionSource": PythonLaunchDescriptionSource},
+    "launch.launch_description_sources": {c.__name__: c for c in (PythonLaunchDescriptionSource,
+                                                                   AnyLaunchDescriptionSource,
+                                                                   FrontendLaunchDescriptionSource)},
+    "launch_xml": {},
+    "launch_xml.launch_description_sources": {"XMLLaunchDescriptionSource": XMLLaunchDescriptionSource},
+    "launch_yaml": {},
+    "launch_yaml.launch_description_sources": {"YAMLLaunchDescriptionSource": YAMLLaunchDescriptionSource},
     "launch.event_handlers": {c.__name__: c for c in (OnProcessStart, OnProcessExit, OnExecutionComplete, OnProcessIO,
                                                       OnShutdown)},
     "launch.events": {"Shutdown": Shutdown},
@@ -583,6 +621,26 @@ class _Planner:
         path = os.path.abspath(path)
         if not os.path.isfile(path):
             raise LaunchFileError(f"launch file {path} not found")
+        if path.endswith((".xml", ".yaml", ".yml")):
+            description = self.read_frontend(path)
+        else:
+            description = self.run_python(path)
+        inner = scope.child(path) if scope is not None else _Scope(path, dict(configs))
+        inner.configs.update(configs)
+        out = self.visit(description.entities, inner, 0.0)
+        self.depth -= 1
+        return out
+
+    @staticmethod
+    def read_frontend(path: str) -> LaunchDescription:
+        """An XML or YAML launch file's description: read as data, nothing in it runs."""
+        try:
+            return LaunchDescription(build_actions(read_entities(path), sys.modules[__name__]))
+        except FrontendError as exc:
+            raise LaunchFileError(str(exc)) from None
+
+    def run_python(self, path: str) -> LaunchDescription:
+        """A Python launch file's description: generate_launch_description(), the mirror's modules in place."""
         with open(path, "rb") as f:
             code = compile(f.read(), path, "exec")
         saved = {name: sys.modules.get(name) for name in _MODULES}
@@ -610,11 +668,7 @@ class _Planner:
         if not isinstance(description, LaunchDescription):
             raise LaunchFileError(f"{path}: generate_launch_description() returned {type(description).__name__}, "
                                   "not a LaunchDescription")
-        inner = scope.child(path) if scope is not None else _Scope(path, dict(configs))
-        inner.configs.update(configs)
-        out = self.visit(description.entities, inner, 0.0)
-        self.depth -= 1
-        return out
+        return description
 
     def visit(self, actions: Iterable[Any], scope: _Scope, delay: float) -> list[Any]:
         """The actions' processes and log lines (ProcessSpecs and callables), each with its delay."""
@@ -645,13 +699,16 @@ class _Planner:
             elif isinstance(action, PushRosNamespace):
                 ns = self.text(action.namespace, scope).strip("/")
                 scope.namespace = ("/" + ns) if not scope.namespace else f"{scope.namespace}/{ns}"
+            elif isinstance(action, SetLaunchConfiguration):
+                scope.configs[self.text(action.name, scope)] = self.text(action.value, scope)
             elif isinstance(action, SetParameter):
                 scope.params.append((self.text(action.name, scope), action.value))
             elif isinstance(action, IncludeLaunchDescription):
                 source = action.source
                 if not isinstance(source, PythonLaunchDescriptionSource):
                     raise LaunchFileError(f"{scope.file}: IncludeLaunchDescription of {type(source).__name__}; "
-                                          "graphsim includes Python launch files (PythonLaunchDescriptionSource)")
+                                          "graphsim includes launch files by path (PythonLaunchDescriptionSource, "
+                                          "AnyLaunchDescriptionSource, XML... and YAMLLaunchDescriptionSource)")
                 target = self.text(source.launch_file_path, scope)
                 if not os.path.isabs(target):
                     target = os.path.join(os.path.dirname(scope.file), target)
@@ -735,9 +792,10 @@ class _Planner:
             argv += ["-r", f"{self.text(src, scope)}:={self.text(dst, scope)}"]
         argv += [self.text(a, scope) for a in action.ros_arguments]
         respawn = self.text(action.respawn, scope).lower() in ("true", "1", "yes")
+        respawn_delay = float(self.text(action.respawn_delay, scope) or 0.0)
         label = name or executable
         return ProcessSpec(f"{package}/{executable}", path, argv, code, label, delay=delay, respawn=respawn,
-                           respawn_delay=float(action.respawn_delay), folder=folder, action=action,
+                           respawn_delay=respawn_delay, folder=folder, action=action,
                            exec_name=executable)
 
 
