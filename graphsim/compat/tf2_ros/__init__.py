@@ -19,8 +19,26 @@ from graphsim.compat.tf2_ros.static_transform_broadcaster import StaticTransform
 from graphsim.compat.tf2_ros.static_transform_listener import StaticTransformListener
 from graphsim.compat.tf2_ros.transform_broadcaster import TransformBroadcaster
 from graphsim.compat.tf2_ros.transform_listener import TransformListener
+from graphsim.msgs.geometry_msgs import TransformStamped
+from graphsim.msgs.tf2_msgs import TFMessage
 
-__all__ = ["Buffer", "BufferInterface", "ConnectivityException", "ExtrapolationException",
-           "InvalidArgumentException", "LookupException", "StaticTransformBroadcaster", "StaticTransformListener",
-           "TimeoutException", "TransformBroadcaster", "TransformException", "TransformListener",
-           "TransformRegistration", "TypeException"]
+# tf2_ros's __init__ star-imports its modules, so the message types they import are names of tf2_ros too;
+# the tf2 tutorials' `from tf2_ros import TransformBroadcaster, TransformStamped` relies on that.
+__all__ = [
+    "Buffer",
+    "BufferInterface",
+    "ConnectivityException",
+    "ExtrapolationException",
+    "InvalidArgumentException",
+    "LookupException",
+    "StaticTransformBroadcaster",
+    "StaticTransformListener",
+    "TFMessage",
+    "TimeoutException",
+    "TransformBroadcaster",
+    "TransformException",
+    "TransformListener",
+    "TransformRegistration",
+    "TransformStamped",
+    "TypeException",
+]
