@@ -5,7 +5,9 @@ Enum values are ROS 2's (ROS2-BEHAVIOUR A1); presets are A3; matching is A7.
 
 from __future__ import annotations
 
+import contextlib
 import warnings
+from collections.abc import Iterator
 from enum import IntEnum
 from typing import Any, NamedTuple
 
@@ -233,6 +235,26 @@ qos_profile_rosout_default = QoSProfile(depth=1000, durability=DurabilityPolicy.
 # rmw's "unknown" profile: what an endpoint info says before it is filled in (no endpoint may use it)
 qos_profile_unknown = QoSProfile(history=HistoryPolicy.UNKNOWN, depth=0, reliability=ReliabilityPolicy.UNKNOWN,
                                  durability=DurabilityPolicy.UNKNOWN, liveliness=LivelinessPolicy.UNKNOWN)
+
+
+PRESETS = (qos_profile_system_default, qos_profile_default, qos_profile_sensor_data, qos_profile_services_default,
+           qos_profile_parameters, qos_profile_parameter_events, qos_profile_action_status_default,
+           qos_profile_rosout_default, qos_profile_unknown)
+
+
+@contextlib.contextmanager
+def presets_kept() -> Iterator[None]:
+    """Put the presets back as they were afterwards. The programs of a launch share this Python process's
+    preset objects, as rclpy's module objects; one that changes a preset in place changes it for the others
+    of its launch, but must not change it for whatever runs next in this process (a run would then depend
+    on the runs before it)."""
+    saved = [[getattr(p, s) for s in QoSProfile.__slots__] for p in PRESETS]
+    try:
+        yield
+    finally:
+        for profile, values in zip(PRESETS, saved, strict=True):
+            for slot, value in zip(QoSProfile.__slots__, values, strict=True):
+                setattr(profile, slot, value)
 
 
 # -- resolution of SYSTEM_DEFAULT and BEST_AVAILABLE -------------------------

@@ -358,3 +358,21 @@ def test_a_program_that_loops_without_waiting_after_the_launchs_end_is_stopped(t
     assert [t for t, _, text in logs if text == "tick"] == [0.5, 1.0]
     assert result.exit_code == 124 and result.programs[0].status == "stuck"
     assert (result.stuck or "").startswith("program stubborn.py kept simulated time from moving")
+
+
+def test_a_program_that_changes_a_qos_preset_in_place_does_not_change_later_runs(tmp_path):
+    import io
+
+    # rclpy's presets are module objects a program can change in place (ros2cli's echo changes the one it
+    # gets); the launch's programs share them, but the next run in this process must not see the change
+    from graphsim import qos_profile_sensor_data
+    from graphsim.compat.launcher import launch
+    from graphsim.qos import ReliabilityPolicy
+
+    path = tmp_path / "meddler.py"
+    path.write_text("from rclpy.qos import qos_profile_sensor_data, ReliabilityPolicy\n"
+                    "qos_profile_sensor_data.depth = 1\n"
+                    "qos_profile_sensor_data.reliability = ReliabilityPolicy.RELIABLE\n")
+    assert launch([str(path)], until=1.0, stdout=io.StringIO()).exit_code == 0
+    assert qos_profile_sensor_data.depth == 5
+    assert qos_profile_sensor_data.reliability == ReliabilityPolicy.BEST_EFFORT

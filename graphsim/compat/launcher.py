@@ -37,6 +37,7 @@ from graphsim.compat.watchdog import EXIT_STUCK, LaunchStuck, Watchdog
 from graphsim.errors import GraphsimError
 from graphsim.logs import LogRecord
 from graphsim.observe.trace import Recorder, make_header
+from graphsim.qos import presets_kept
 from graphsim.world import World
 
 _GRAPHSIM_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -276,14 +277,13 @@ def parse_command(command: str, cwd: str) -> tuple[str, list[str]]:
         raise LaunchError("an empty program; pass e.g. \"talker.py --ros-args -p rate:=2\"")
     path = os.path.abspath(os.path.join(cwd, words[0]))
     if not os.path.isfile(path):
-        from graphsim.compat.executables import builtin_program, builtin_programs, ros2_command
+        from graphsim.compat.executables import builtin_program, builtin_programs, ros2_command, ros2_verbs
 
         if words[0] == "ros2":
             found = ros2_command(words)
             if found is None:
-                raise LaunchError(f"graphsim runs these ros2 commands: ros2 run PACKAGE EXECUTABLE (for "
-                                  f"{', '.join(builtin_programs())}), ros2 topic pub, ros2 service call, ros2 action "
-                                  f"send_goal, ros2 param set and ros2 param get; got {command!r}")
+                raise LaunchError(f"graphsim runs these ros2 commands: {ros2_verbs()} (ros2 run for "
+                                  f"{', '.join(builtin_programs())}); got {command!r}")
             return str(found[0]), [str(found[0]), *found[1]]
         package, _, executable = words[0].partition("/")
         builtin = builtin_program(package, executable) if executable else None
@@ -620,7 +620,7 @@ def launch_processes(
     os._exit = sim_os_exit  # ends only the program that calls it
     sys.stderr = err if piped is None else PipedStream(err, STDERR, piped)
     try:
-        with mirror():
+        with mirror(), presets_kept():
             sys.meta_path.insert(1, own_modules)  # after the mirror's finder: rclpy and interfaces are shared
             if on_world is not None:
                 on_world(world)

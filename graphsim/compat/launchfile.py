@@ -748,15 +748,14 @@ class _Planner:
 
     def process(self, action: ExecuteProcess, scope: _Scope, delay: float) -> ProcessSpec:
         """An ExecuteProcess of a ros2 command: the program graphsim has for it (as a shell would split it)."""
-        from graphsim.compat.executables import ros2_command
+        from graphsim.compat.executables import ros2_command, ros2_verbs
 
         parts = [self.text(part, scope) for part in action.cmd]
         words = shlex.split(" ".join(parts)) if action.shell else parts
         found = ros2_command(words)
         if found is None:
             raise LaunchFileError(f"{scope.file}: ExecuteProcess {' '.join(words)!r}: graphsim runs the ros2 commands "
-                                  "ros2 run (of its standard programs), ros2 topic pub, ros2 service call, ros2 action "
-                                  "send_goal, ros2 param set and ros2 param get; it runs no other process")
+                                  f"{ros2_verbs()} (ros2 run of its standard programs); it runs no other process")
         path, args = found
         name = self.text(action.name, scope) if action.name is not None else " ".join(words[:3])
         exec_name = self.text(action.name, scope) if action.name is not None else os.path.basename(words[0])

@@ -2,7 +2,8 @@
 
 A launch file's Node(package=..., executable=...) runs one of these when no package of that name is beside
 the launch file (or given with --package): tf2_ros's static_transform_publisher, turtlesim's turtlesim_node
-(without its window) and mimic, and the talker and listener of demo_nodes_py and demo_nodes_cpp. Each behaves
+(without its window) and mimic, the talker and listener of demo_nodes_py and demo_nodes_cpp, and
+robot_state_publisher and joint_state_publisher (over graphsim.compat.urdf). Each behaves
 as the original does on the graph: its node names, topics, services, actions, QoS, parameters and log lines.
 """
 
@@ -11,6 +12,19 @@ from __future__ import annotations
 from pathlib import Path
 
 HERE = Path(__file__).parent
+# The ros2 verbs the ros2cli program runs (ros2cli/ros2.py)
+LIVE_VERBS = (("topic", "pub"), ("topic", "echo"), ("topic", "hz"), ("topic", "list"), ("topic", "info"),
+              ("node", "list"), ("node", "info"), ("service", "call"), ("service", "list"), ("service", "type"),
+              ("action", "send_goal"), ("action", "list"), ("action", "info"), ("param", "set"), ("param", "get"),
+              ("param", "list"), ("param", "dump"), ("interface", "show"))
+
+
+def ros2_verbs() -> str:
+    """The ros2 commands graphsim runs, in words for an error message."""
+    by_command: dict[str, list[str]] = {}
+    for command, verb in LIVE_VERBS:
+        by_command.setdefault(command, []).append(verb)
+    return "ros2 run PACKAGE EXECUTABLE, " + ", ".join(f"ros2 {c} {'/'.join(v)}" for c, v in by_command.items())
 
 
 def builtin_program(package: str, executable: str) -> Path | None:
@@ -33,7 +47,6 @@ def ros2_command(words: list[str]) -> tuple[Path, list[str]] | None:
     if len(words) >= 4 and words[1] == "run":
         program = builtin_program(words[2], words[3])
         return (program, words[4:]) if program is not None else None
-    if len(words) >= 3 and (words[1], words[2]) in (("topic", "pub"), ("service", "call"), ("action", "send_goal"),
-                                                      ("param", "set"), ("param", "get")):
+    if len(words) >= 3 and (words[1], words[2]) in LIVE_VERBS:
         return HERE / "ros2cli" / "ros2.py", words[1:]
     return None

@@ -60,7 +60,10 @@ class QoSPresetProfiles(Enum):
 
     @classmethod
     def get_from_short_key(cls, name: str) -> QoSProfile:
-        return cls[name.upper()].value
+        # A copy, where rclpy hands out the preset itself: ros2cli's verbs change what they get in place,
+        # and here they share the process with every other program of the launch.
+        profile: QoSProfile = cls[name.upper()].value
+        return profile.copy()
 
 
 class QoSCompatibility(Enum):

@@ -1,15 +1,23 @@
-"""The ros2 command line's live verbs, as a program: `ros2 topic pub`, `ros2 service call`,
-`ros2 action send_goal`, `ros2 param set` and `ros2 param get`, with ros2cli's arguments, defaults and output.
+"""The ros2 command line's live verbs, as a program: `ros2 topic pub`, `echo` and `hz`, `ros2 service call`,
+`ros2 action send_goal`, `ros2 param set`, `get`, `list` and `dump`, and the graph's snapshots at the instant
+the command runs (`node list/info`, `topic list/info`, `service list/type`, `action list/info`,
+`interface show`), with ros2cli's arguments, defaults and output.
 
 Its node is hidden (_ros2cli_ and a seeded number). `topic pub` publishes at once and then every 1/RATE s
 (-r, default 1), -t N times or for ever, --once once; with --once or -t it first waits for -w matching
 subscriptions (default 1, else 0), then lingers --keep-alive s (0.1). `service call` waits for its service,
-then calls it (-r: again at that rate). Values are YAML, as ros2cli reads them.
+then calls it (-r: again at that rate). Values are YAML, as ros2cli reads them. `topic echo` subscribes with
+ros2cli's QoS (sensor_data, made RELIABLE or TRANSIENT_LOCAL when every publisher is) and prints each message
+as YAML and '---' (--once, --timeout, --field, --csv, --no-arr, --no-str, --truncate-length, --full-length,
+--flow-style); `topic hz` prints its figures each second a new message came, over the last --window
+messages (10000). The snapshots are `graphsim ros2`'s (graphsim.tools.ros2) of the graph at that instant.
 """
 
 import argparse
+import math
 import random
 import sys
+from collections import deque
 
 import rclpy
 import yaml
@@ -17,8 +25,9 @@ from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.msg import ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.action import ActionClient
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rosidl_runtime_py.convert import message_to_yaml
+from rclpy.qos import DurabilityPolicy, QoSPresetProfiles, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.task import Future
+from rosidl_runtime_py.convert import message_to_csv, message_to_yaml
 from rosidl_runtime_py.set_message import set_message_fields
 from rosidl_runtime_py.utilities import get_action, get_message, get_service
 
@@ -204,6 +213,214 @@ def param_get(args):
     return 0
 
 
+def topic_type(n, topic):
+    """The topic's one type from the graph (hidden topics too), or ros2cli's error."""
+    name = topic if topic.startswith("/") else "/" + topic
+    for found, types in n.get_topic_names_and_types():
+        if found == name:
+            if len(types) > 1:
+                raise RuntimeError(f"Cannot echo topic '{topic}', as it contains more than one type: "
+                                   f"[{', '.join(types)}]")
+            return get_message(types[0])
+    print(f"WARNING: topic [{name}] does not appear to be published yet")
+    raise RuntimeError("Could not determine the type for the passed topic")
+
+
+def echo_qos(n, args):
+    """ros2cli's choice: the profile asked for, else sensor_data matched to what every publisher offers."""
+    qos = QoSPresetProfiles.get_from_short_key(args.qos_profile)
+    if args.qos_reliability or args.qos_durability or args.qos_depth is not None:
+        if args.qos_reliability:
+            qos.reliability = ReliabilityPolicy[args.qos_reliability.upper()]
+        if args.qos_durability:
+            qos.durability = DurabilityPolicy[args.qos_durability.upper()]
+        if args.qos_depth is not None:
+            qos.depth = args.qos_depth
+        return qos
+    infos = n.get_publishers_info_by_topic(args.topic_name)
+    if not infos:
+        return qos
+    reliable = sum(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
+    latched = sum(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
+    if reliable == len(infos):
+        qos.reliability = ReliabilityPolicy.RELIABLE
+    else:
+        if reliable:
+            print("Some, but not all, publishers are offering QoSReliabilityPolicy.RELIABLE. Falling back to "
+                  "QoSReliabilityPolicy.BEST_EFFORT as it will connect to all publishers")
+        qos.reliability = ReliabilityPolicy.BEST_EFFORT
+    if latched == len(infos):
+        qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
+    else:
+        if latched:
+            print("Some, but not all, publishers are offering QoSDurabilityPolicy.TRANSIENT_LOCAL. Falling back "
+                  "to QoSDurabilityPolicy.VOLATILE as it will connect to all publishers")
+        qos.durability = DurabilityPolicy.VOLATILE
+    return qos
+
+
+def topic_echo(args):
+    fields = [f for f in (args.field or "").split(".") if f]
+    if args.field is not None and not fields:
+        raise RuntimeError(f"Invalid field value '{args.field}'")
+    n = node()
+    qos = echo_qos(n, args)
+    msg_type = get_message(args.message_type) if args.message_type else topic_type(n, args.topic_name)
+    truncate = None if args.full_length else args.truncate_length
+    done = Future() if (args.once or args.timeout) else None
+
+    def on_message(msg):
+        value = msg
+        for field in fields:
+            if not hasattr(value, "get_fields_and_field_types") or field not in value.get_fields_and_field_types():
+                raise RuntimeError(f"Invalid field '{'.'.join(fields)}': '{type(value).__name__}' object has no "
+                                   f"attribute '{field}'")
+            value = getattr(value, field)
+        if done is not None and args.once:
+            done.set_result(True)
+        if not hasattr(value, "get_fields_and_field_types"):
+            print(value, end="\n---\n")
+        elif args.csv:
+            print(message_to_csv(value, truncate_length=truncate, no_arr=args.no_arr, no_str=args.no_str))
+        else:
+            print(message_to_yaml(value, truncate_length=truncate, no_arr=args.no_arr, no_str=args.no_str,
+                                  flow_style=args.flow_style), end="---\n")
+
+    n.create_subscription(msg_type, args.topic_name, on_message, qos)
+    if args.timeout:
+        n.create_timer(args.timeout, lambda: done.done() or done.set_result(True))
+    if done is not None:
+        rclpy.spin_until_future_complete(n, done)
+    else:
+        rclpy.spin(n)
+    return 0
+
+
+def topic_hz(args):
+    n = node()
+    msg_type = get_message(args.message_type) if args.message_type else topic_type(n, args.topic_name)
+    clock = n.get_clock()
+    gaps = deque(maxlen=args.window)
+    state = {"last": None, "printed": 0}
+
+    def on_message(_):
+        now = clock.now().nanoseconds
+        if state["last"] is not None:
+            gaps.append(now - state["last"])
+        state["last"] = now
+
+    def show():  # each second, once a second has passed since the last figures
+        if not gaps:
+            return
+        if state["printed"] == 0:
+            state["printed"] = state["last"]
+            return
+        if state["last"] < state["printed"] + 1_000_000_000:
+            return
+        mean = sum(gaps) / len(gaps)
+        std = math.sqrt(sum((g - mean) ** 2 for g in gaps) / len(gaps))
+        state["printed"] = state["last"]
+        print(f"average rate: {1e9 / mean if mean else 0:.3f}\n\tmin: {min(gaps) / 1e9:.3f}s max: "
+              f"{max(gaps) / 1e9:.3f}s std dev: {std / 1e9:.5f}s window: {len(gaps)}")
+
+    n.create_subscription(msg_type, args.topic_name, on_message, qos_profile_sensor_data)
+    n.create_timer(1.0, show)
+    rclpy.spin(n)
+    return 0
+
+
+def snapshot(args):
+    """node/topic/service/action list and info, interface show: the graph as it is at this instant."""
+    from graphsim.compat.program import current_program
+    from graphsim.errors import GraphsimError
+    from graphsim.observe.graph import to_networkx
+    from graphsim.tools import ros2 as views
+
+    g = to_networkx(current_program().world, expand=True)  # as `graphsim ros2` reads a graph: ROS's own too
+    hidden = getattr(args, "include_hidden_topics", False) or getattr(args, "include_hidden_services", False)
+    show = {
+        ("node", "list"): lambda: views.node_list(g, args.all),
+        ("node", "info"): lambda: views.node_info(g, args.node_name, args.include_hidden),
+        ("topic", "list"): lambda: views.topic_list(g, args.show_types, hidden),
+        ("topic", "info"): lambda: views.topic_info(g, args.topic_name, args.verbose),
+        ("service", "list"): lambda: views.service_list(g, args.show_types, hidden),
+        ("service", "type"): lambda: views.service_type(g, args.service_name),
+        ("action", "list"): lambda: views.action_list(g, args.show_types),
+        ("action", "info"): lambda: views.action_info(g, args.action_name, args.show_types),
+        ("interface", "show"): lambda: views.interface_show(args.type_name),
+    }[(args.command, args.verb)]
+    try:
+        lines = show()
+    except GraphsimError as exc:
+        print(str(exc), file=sys.stderr)
+        return 1
+    for line in lines:
+        print(line)
+    return 0
+
+
+PARAMETER_FIELDS = {ParameterType.PARAMETER_BOOL: ("BOOL", "bool_value"),
+                    ParameterType.PARAMETER_INTEGER: ("INTEGER", "integer_value"),
+                    ParameterType.PARAMETER_DOUBLE: ("DOUBLE", "double_value"),
+                    ParameterType.PARAMETER_STRING: ("STRING", "string_value"),
+                    ParameterType.PARAMETER_BYTE_ARRAY: ("BYTE_ARRAY", "byte_array_value"),
+                    ParameterType.PARAMETER_BOOL_ARRAY: ("BOOL_ARRAY", "bool_array_value"),
+                    ParameterType.PARAMETER_INTEGER_ARRAY: ("INTEGER_ARRAY", "integer_array_value"),
+                    ParameterType.PARAMETER_DOUBLE_ARRAY: ("DOUBLE_ARRAY", "double_array_value"),
+                    ParameterType.PARAMETER_STRING_ARRAY: ("STRING_ARRAY", "string_array_value")}
+
+
+def node_parameters(fqn):
+    """{name: (type word, value)} of a node, through its list_parameters and get_parameters services; None
+    (said) if there is no such node."""
+    from rcl_interfaces.srv import ListParameters
+
+    listing = call_parameter_service(fqn, ListParameters, "list_parameters", ListParameters.Request())
+    if listing is None:
+        return None
+    names = sorted(listing.result.names)
+    got = call_parameter_service(fqn, GetParameters, "get_parameters", GetParameters.Request(names=names))
+    out = {}
+    for name, value in zip(names, got.values if got is not None else [], strict=False):
+        word, field = PARAMETER_FIELDS.get(value.type, ("NOT_SET", None))
+        found = getattr(value, field) if field else None
+        out[name] = (word, list(found) if field and field.endswith("array_value") else found)
+    return out
+
+
+def param_list(args):
+    from graphsim.tools import ros2 as views
+
+    n = node()
+    if args.node_name:
+        fqns = [args.node_name]
+    else:
+        fqns = sorted(f"{ns.rstrip('/')}/{name}" for name, ns in n.get_node_names_and_namespaces()
+                      if not name.startswith("_"))
+    params = {}
+    for fqn in fqns:
+        found = node_parameters(fqn)
+        if found is None:
+            if args.node_name:
+                return 1
+            continue
+        params[fqn] = found
+    for line in views.param_list(params, args.node_name):
+        print(line)
+    return 0
+
+
+def param_dump(args):
+    from graphsim.tools import ros2 as views
+
+    found = node_parameters(args.node_name)
+    if found is None:
+        return 1
+    for line in views.param_dump({args.node_name: found}, args.node_name):
+        print(line)
+    return 0
+
+
 def parser():
     p = argparse.ArgumentParser(prog="ros2")
     verbs = p.add_subparsers(dest="command", required=True)
@@ -236,7 +453,50 @@ def parser():
     send.add_argument("action_type")
     send.add_argument("goal")
     send.add_argument("-f", "--feedback", action="store_true")
+    echo = topic.add_parser("echo")
+    echo.add_argument("topic_name")
+    echo.add_argument("message_type", nargs="?")
+    echo.add_argument("--once", action="store_true")
+    echo.add_argument("--timeout", type=float, default=None)
+    echo.add_argument("--field", default=None)
+    echo.add_argument("--csv", action="store_true")
+    echo.add_argument("--full-length", "-f", action="store_true")
+    echo.add_argument("--truncate-length", "-l", type=int, default=128)
+    echo.add_argument("--no-arr", action="store_true")
+    echo.add_argument("--no-str", action="store_true")
+    echo.add_argument("--flow-style", action="store_true")
+    echo.add_argument("--no-lost-messages", action="store_true")
+    echo.add_argument("--qos-profile", default="sensor_data")
+    echo.add_argument("--qos-depth", type=int, default=None)
+    echo.add_argument("--qos-reliability")
+    echo.add_argument("--qos-durability")
+    hz = topic.add_parser("hz")
+    hz.add_argument("topic_name")
+    hz.add_argument("message_type", nargs="?")
+    hz.add_argument("--window", "-w", type=int, default=10000)
+    topic_list = topic.add_parser("list")
+    topic_list.add_argument("--show-types", "-t", action="store_true")
+    topic_list.add_argument("--include-hidden-topics", action="store_true")
+    topic_info = topic.add_parser("info")
+    topic_info.add_argument("topic_name")
+    topic_info.add_argument("--verbose", "-v", action="store_true")
+    nodes = verbs.add_parser("node").add_subparsers(dest="verb", required=True)
+    nodes.add_parser("list").add_argument("--all", "-a", action="store_true")
+    info = nodes.add_parser("info")
+    info.add_argument("node_name")
+    info.add_argument("--include-hidden", action="store_true")
+    listing = service.add_parser("list")
+    listing.add_argument("--show-types", "-t", action="store_true")
+    listing.add_argument("--include-hidden-services", action="store_true")
+    service.add_parser("type").add_argument("service_name")
+    action.add_parser("list").add_argument("--show-types", "-t", action="store_true")
+    action_info = action.add_parser("info")
+    action_info.add_argument("action_name")
+    action_info.add_argument("--show-types", "-t", action="store_true")
+    interface = verbs.add_parser("interface").add_subparsers(dest="verb", required=True)
+    interface.add_parser("show").add_argument("type_name")
     param = verbs.add_parser("param").add_subparsers(dest="verb", required=True)
+
     set_ = param.add_parser("set")
     set_.add_argument("node_name")
     set_.add_argument("parameter_name")
@@ -244,6 +504,8 @@ def parser():
     get = param.add_parser("get")
     get.add_argument("node_name")
     get.add_argument("parameter_name")
+    param.add_parser("list").add_argument("node_name", nargs="?")
+    param.add_parser("dump").add_argument("node_name")
     return p
 
 
@@ -252,12 +514,17 @@ def main():
 
     args = parser().parse_args(remove_ros_args(sys.argv)[1:])
     rclpy.init()
-    verb = {("topic", "pub"): topic_pub, ("service", "call"): service_call, ("action", "send_goal"): action_send_goal,
-            ("param", "set"): param_set, ("param", "get"): param_get}[(args.command, args.verb)]
+    verb = {("topic", "pub"): topic_pub, ("topic", "echo"): topic_echo, ("topic", "hz"): topic_hz,
+            ("service", "call"): service_call, ("action", "send_goal"): action_send_goal,
+            ("param", "set"): param_set, ("param", "get"): param_get, ("param", "list"): param_list,
+            ("param", "dump"): param_dump}.get((args.command, args.verb), snapshot)
     try:
         return verb(args)
     except (ValueError, AttributeError) as exc:  # ros2cli's words for a bad type or value
         print(f"Failed to populate field: {exc}" if isinstance(exc, AttributeError) else str(exc), file=sys.stderr)
+        return 1
+    except RuntimeError as exc:  # ros2cli prints a verb's RuntimeError and exits 1
+        print(str(exc), file=sys.stderr)
         return 1
     finally:
         rclpy.try_shutdown()

@@ -1,0 +1,106 @@
+"""ros2cli's verbs as live processes: topic echo and hz, and the graph's snapshots (ROS2-BEHAVIOUR H1-H7) at
+the instant the command runs, in ros2cli's formats."""
+
+from __future__ import annotations
+
+import io
+
+from graphsim.compat.launcher import launch
+
+
+def run(*commands: str, until: float = 2.0) -> tuple[str, str, list[int | None]]:
+    out, err = io.StringIO(), io.StringIO()
+    result = launch(list(commands), until=until, stdout=out, stderr=err)
+    return out.getvalue(), err.getvalue(), [p.exit_code for p in result.programs]
+
+
+def program(tmp_path, name: str, body: str) -> str:
+    path = tmp_path / f"{name}.py"
+    path.write_text("import rclpy\nfrom rclpy.qos import QoSProfile, DurabilityPolicy, ReliabilityPolicy\n"
+                    "from std_msgs.msg import String\nrclpy.init()\n" + body +
+                    "try:\n    rclpy.spin(node)\n"
+                    "except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):\n    pass\n")
+    return str(path)
+
+
+def test_topic_echo_once_prints_the_message_as_yaml_then_a_separator():
+    out, _, codes = run("turtlesim/turtlesim_node", "ros2 topic echo /turtle1/pose --once")
+    assert ("x: 5.544444561004639\ny: 5.544444561004639\ntheta: 0.0\nlinear_velocity: 0.0\nangular_velocity: 0.0\n"
+            "---\n") in out
+    assert codes == [0, 0]  # --once: it ends after its message
+    out, _, _ = run("turtlesim/turtlesim_node", "ros2 topic echo /turtle1/pose --once --field theta",
+                    "ros2 topic echo /turtle1/pose --once --csv")
+    assert "0.0\n---\n" in out and "5.544444561004639,5.544444561004639,0.0,0.0,0.0\n" in out
+
+
+def test_topic_echo_matches_what_every_publisher_offers(tmp_path):
+    # a latched (TRANSIENT_LOCAL, RELIABLE) publisher that published before echo started: echo asks for both,
+    # as ros2cli does, so it still gets the sample
+    latched = program(tmp_path, "latched",
+                      "node = rclpy.create_node('latched')\n"
+                      "pub = node.create_publisher(String, 'map', QoSProfile(depth=1, "
+                      "durability=DurabilityPolicy.TRANSIENT_LOCAL))\npub.publish(String(data='the map'))\n")
+    out, _, _ = run(latched, "ros2 topic echo /map --once")
+    assert "data: the map\n---\n" in out
+    mixed = program(tmp_path, "mixed",
+                    "node = rclpy.create_node('mixed')\n"
+                    "a = node.create_publisher(String, 'x', 10)\n"
+                    "b = node.create_publisher(String, 'x', QoSProfile(depth=10, "
+                    "reliability=ReliabilityPolicy.BEST_EFFORT))\n"
+                    "node.create_timer(0.5, lambda: a.publish(String(data='from a')))\n")
+    out, _, _ = run(mixed, "ros2 topic echo /x --once")
+    assert ("Some, but not all, publishers are offering QoSReliabilityPolicy.RELIABLE. Falling back to "
+            "QoSReliabilityPolicy.BEST_EFFORT as it will connect to all publishers") in out
+    assert "data: from a\n---\n" in out
+
+
+def test_topic_echo_of_an_unknown_topic_says_so_and_exits_1():
+    out, err, codes = run("ros2 topic echo /nothing")
+    assert "WARNING: topic [/nothing] does not appear to be published yet" in out
+    assert "Could not determine the type for the passed topic" in err and codes == [1]
+
+
+def test_topic_hz_prints_its_figures_once_a_second_of_messages_has_passed():
+    out, _, _ = run("turtlesim/turtlesim_node", "ros2 topic hz /turtle1/pose", until=4.0)
+    lines = out.splitlines()
+    # the tick at 1 s only starts the count; the next figures wait for a message a full second after the
+    # last counted one (at 0.992 s), so the tick at 2 s (last message 1.984 s) passes, as ros2cli's does
+    assert [line for line in lines if not line.startswith("[")] == [
+        "average rate: 62.500", "\tmin: 0.016s max: 0.016s std dev: 0.00000s window: 185"]
+
+
+def test_graph_snapshots_at_the_instant_the_command_runs():
+    out, _, _ = run("turtlesim/turtlesim_node", "ros2 topic list -t", "ros2 node list", "ros2 service list",
+                    "ros2 action list -t", "ros2 param list", "ros2 param dump /turtlesim",
+                    "ros2 node info /turtlesim", "ros2 topic info /turtle1/cmd_vel",
+                    "ros2 interface show turtlesim/srv/Spawn", until=1.0)
+    assert ("/parameter_events [rcl_interfaces/msg/ParameterEvent]\n/rosout [rcl_interfaces/msg/Log]\n"
+            "/turtle1/cmd_vel [geometry_msgs/msg/Twist]\n/turtle1/color_sensor [turtlesim/msg/Color]\n"
+            "/turtle1/pose [turtlesim/msg/Pose]\n") in out
+    assert "\n/turtlesim\n" in out and "_ros2cli" not in out.split("/turtle1/pose [turtlesim/msg/Pose]")[1][:40]
+    assert "/spawn\n/turtle1/set_pen\n" in out and "/turtlesim/set_parameters\n" in out
+    assert "/turtle1/rotate_absolute [turtlesim/action/RotateAbsolute]\n" in out
+    assert "/turtlesim:\n  background_b\n  background_g\n  background_r\n  holonomic\n" in out
+    assert "/turtlesim:\n  ros__parameters:\n    background_b: 255\n" in out
+    assert "  Subscribers:\n    /turtle1/cmd_vel: geometry_msgs/msg/Twist\n  Publishers:\n" in out
+    assert "Type: geometry_msgs/msg/Twist\nPublisher count: 0\nSubscription count: 1\n" in out
+    assert "float32 x\nfloat32 y\nfloat32 theta\nstring name\n---\nstring name\n" in out
+
+
+def test_a_launch_files_handler_reads_what_ros2_topic_echo_printed(tmp_path):
+    from graphsim.compat.launchfile import launch_file
+
+    path = tmp_path / "echo_launch.py"
+    path.write_text(
+        "from launch import LaunchDescription\n"
+        "from launch.actions import ExecuteProcess, LogInfo, RegisterEventHandler\n"
+        "from launch.event_handlers import OnProcessIO\n"
+        "from launch_ros.actions import Node\n"
+        "def generate_launch_description():\n"
+        "    echo = ExecuteProcess(cmd=['ros2', 'topic', 'echo', '/turtle1/pose', '--once', '--field', 'x'])\n"
+        "    return LaunchDescription([Node(package='turtlesim', executable='turtlesim_node'), echo,\n"
+        "        RegisterEventHandler(OnProcessIO(target_action=echo, on_stdout=lambda event: LogInfo(\n"
+        "            msg='x is ' + event.text.decode().split()[0])))])\n")
+    result = launch_file(str(path), until=1.0, echo=False)
+    # its stdout reaches the handler when it exits, after its one message (a pipe is block-buffered)
+    assert "[INFO] [0.032000000] [launch.user]: x is 5.544444561004639" in result.lines()
