@@ -1237,3 +1237,26 @@ def test_using_a_destroyed_entity_raises_invalid_handle():
         sim.program(main)
         sim.run(until=1.0)
         assert seen == ["publish", "reset", "create_timer"]
+
+
+def test_a_colcon_workspaces_interface_package_is_found_from_the_program_above_it(tmp_path, monkeypatch):
+    # ws/src/tutorial_interfaces (with its package.xml) beside ws/src/py_pubsub/py_pubsub/pub.py, run from ws/
+    import io
+
+    from graphsim.compat.launcher import launch
+
+    src = tmp_path / "ws" / "src"
+    (src / "tutorial_interfaces" / "msg").mkdir(parents=True)
+    (src / "tutorial_interfaces" / "msg" / "Num.msg").write_text("int64 num\n")
+    (src / "tutorial_interfaces" / "package.xml").write_text("<package format='3'><name>tutorial_interfaces</name>"
+                                                             "</package>\n")
+    (src / "loose_msgs" / "msg").mkdir(parents=True)  # no package.xml: not a ROS package, not found up here
+    (src / "loose_msgs" / "msg" / "Thing.msg").write_text("int64 x\n")
+    program = src / "py_pubsub" / "py_pubsub" / "pub.py"
+    program.parent.mkdir(parents=True)
+    program.write_text("from tutorial_interfaces.msg import Num\nprint(Num(num=3))\n"
+                       "try:\n    import loose_msgs.msg\nexcept ModuleNotFoundError:\n    print('no loose_msgs')\n")
+    monkeypatch.chdir(tmp_path / "ws")
+    out = io.StringIO()
+    assert launch(["src/py_pubsub/py_pubsub/pub.py"], until=1.0, stdout=out).exit_code == 0
+    assert "tutorial_interfaces.msg.Num(num=3)" in out.getvalue() and "no loose_msgs" in out.getvalue()

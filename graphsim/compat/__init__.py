@@ -73,16 +73,45 @@ def register_interfaces(package: str, *, msg: dict[str, str] | None = None, srv:
         setattr(module, name, cls)
 
 
+def _workspace_folders() -> list[str]:
+    """Where a colcon workspace keeps its packages, seen from the running program and the working directory:
+    the folders above them (three up) and the src/ in each."""
+    import os
+
+    starts = [os.getcwd()]
+    try:
+        from graphsim.compat.program import current_program
+
+        argv = current_program().argv
+        if argv:
+            starts.insert(0, os.path.dirname(os.path.abspath(argv[0])))
+    except Exception:  # no program runs (an import outside a launch): the working directory only
+        pass
+    found: list[str] = []
+    for start in starts:
+        folder = start
+        for _ in range(4):
+            for candidate in (folder, os.path.join(folder, "src")):
+                if candidate not in found:
+                    found.append(candidate)
+            folder = os.path.dirname(folder)
+    return found
+
+
 def _discover(fullname: str) -> bool:
-    """A ROS package folder on sys.path (pkg/msg/*.msg, pkg/srv/*.srv, pkg/action/*.action) defines pkg.*."""
+    """A ROS package folder (pkg/msg/*.msg, pkg/srv/*.srv, pkg/action/*.action) defines pkg.*: on sys.path,
+    or, with its package.xml, in the colcon workspace around the program (_workspace_folders)."""
     import os
 
     package, _, kind = fullname.partition(".")
     if kind and kind not in _KINDS:
         return False
-    for entry in sys.path:
+    roots = [(entry, False) for entry in sys.path] + [(folder, True) for folder in _workspace_folders()]
+    for entry, needs_manifest in roots:
         root = os.path.join(entry or ".", package)
         if not os.path.isdir(root) or os.path.isfile(os.path.join(root, "__init__.py")):
+            continue
+        if needs_manifest and not os.path.isfile(os.path.join(root, "package.xml")):
             continue
         texts: dict[str, dict[str, str]] = {k: {} for k in _KINDS}
         for k in _KINDS:
