@@ -104,3 +104,19 @@ def test_a_launch_files_handler_reads_what_ros2_topic_echo_printed(tmp_path):
     result = launch_file(str(path), until=1.0, echo=False)
     # its stdout reaches the handler when it exits, after its one message (a pipe is block-buffered)
     assert "[INFO] [0.032000000] [launch.user]: x is 5.544444561004639" in result.lines()
+
+
+def test_the_parameter_monitoring_tutorial_sees_its_own_and_the_blackboards_changes():
+    from pathlib import Path
+
+    from graphsim.msgs.rcl_interfaces import ListParameters
+
+    assert ListParameters.Request.DEPTH_RECURSIVE == 0
+    tutorial = str(Path(__file__).parent / "programs" / "params" / "parameter_event_handler.py")
+    out, _, codes = run(tutorial, "demo_nodes_cpp/parameter_blackboard --ros-args -p x:=1",
+                        "ros2 param set node_with_parameters an_int_param 43",
+                        "ros2 param set parameter_blackboard a_double_param 3.45", until=1.0)
+    assert ("[INFO] [0.000000000] [parameter_blackboard]: Parameter blackboard node named '/parameter_blackboard' "
+            "ready, and serving '3' parameters already!") in out  # x, use_sim_time, start_type_description_service
+    assert "Received an update to parameter: an_int_param: 43" in out
+    assert "Received an update to parameter: a_double_param: 3.45" in out and codes == [0, 0, 0, 0]

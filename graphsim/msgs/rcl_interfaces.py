@@ -45,7 +45,8 @@ GetParameterTypes = define_service("rcl_interfaces/srv/GetParameterTypes", {"nam
                                    {"types": "sequence<uint8>"})
 ListParameters = define_service("rcl_interfaces/srv/ListParameters", {"prefixes": "sequence<string>",
                                                                       "depth": "uint64"},
-                                {"result": "rcl_interfaces/msg/ListParametersResult"})
+                                {"result": "rcl_interfaces/msg/ListParametersResult"},
+                                request_constants={"DEPTH_RECURSIVE": 0})
 SetParameters = define_service("rcl_interfaces/srv/SetParameters",
                                {"parameters": "sequence<rcl_interfaces/msg/Parameter>"},
                                {"results": "sequence<rcl_interfaces/msg/SetParametersResult>"})

@@ -2,7 +2,8 @@
 
 A launch file's Node(package=..., executable=...) runs one of these when no package of that name is beside
 the launch file (or given with --package): tf2_ros's static_transform_publisher, turtlesim's turtlesim_node
-(without its window) and mimic, the talker and listener of demo_nodes_py and demo_nodes_cpp, and
+(without its window) and mimic, the talker and listener of demo_nodes_py and demo_nodes_cpp,
+demo_nodes_cpp's parameter_blackboard, and
 robot_state_publisher and joint_state_publisher (over graphsim.compat.urdf). Each behaves
 as the original does on the graph: its node names, topics, services, actions, QoS, parameters and log lines.
 """
