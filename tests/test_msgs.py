@@ -259,3 +259,14 @@ def test_bounded_strings_are_checked_spelled_and_encoded_as_strings():
     assert deserialize(serialize(tag), Tag) == tag and len(serialize(tag)) == tag.serialized_size()
     with pytest.raises(MessageFieldError, match=r"got str 'x{59}\.\.\. of 1000 characters"):
         Tag(label="x" * 1000)  # a huge value is shown by its start
+
+
+def test_sensor_msgs_constants_and_the_rarer_types_are_jazzys():
+    from graphsim.msgs.sensor_msgs import BatteryState, JoyFeedback, JoyFeedbackArray, MultiEchoLaserScan, TimeReference
+
+    assert (BatteryState.POWER_SUPPLY_STATUS_FULL, BatteryState.POWER_SUPPLY_HEALTH_SAFETY_TIMER_EXPIRE,
+            BatteryState.POWER_SUPPLY_TECHNOLOGY_TERNARY) == (4, 8, 7)
+    assert (JoyFeedback.TYPE_LED, JoyFeedback.TYPE_RUMBLE, JoyFeedback.TYPE_BUZZER) == (0, 1, 2)
+    assert JoyFeedbackArray(array=[JoyFeedback(type=1, intensity=0.5)]).array[0].intensity == 0.5
+    assert list(TimeReference.get_fields_and_field_types()) == ["header", "time_ref", "source"]
+    assert MultiEchoLaserScan.get_fields_and_field_types()["ranges"] == "sequence<sensor_msgs/LaserEcho>"

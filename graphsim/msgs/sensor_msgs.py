@@ -41,8 +41,32 @@ PointField = _d("sensor_msgs/msg/PointField", "uint8 INT8=1\nuint8 UINT8=2\nuint
                 "uint8 datatype\nuint32 count")
 PointCloud2 = _d("sensor_msgs/msg/PointCloud2", _H + "uint32 height\nuint32 width\nPointField[] fields\n"
                  "bool is_bigendian\nuint32 point_step\nuint32 row_step\nuint8[] data\nbool is_dense")
-BatteryState = _d("sensor_msgs/msg/BatteryState", _H + "float32 voltage\nfloat32 temperature\nfloat32 current\n"
-                  "float32 charge\nfloat32 capacity\nfloat32 design_capacity\nfloat32 percentage\n"
+
+
+def _numbered(prefix: str, names: str) -> str:
+    return "".join(f"uint8 {prefix}_{name}={n}\n" for n, name in enumerate(names.split()))
+
+
+# BatteryState's constants match linux's power_supply.h enums, numbered from 0
+_POWER_SUPPLY = (_numbered("POWER_SUPPLY_STATUS", "UNKNOWN CHARGING DISCHARGING NOT_CHARGING FULL")
+                 + _numbered("POWER_SUPPLY_HEALTH", "UNKNOWN GOOD OVERHEAT DEAD OVERVOLTAGE UNSPEC_FAILURE COLD "
+                             "WATCHDOG_TIMER_EXPIRE SAFETY_TIMER_EXPIRE")
+                 + _numbered("POWER_SUPPLY_TECHNOLOGY", "UNKNOWN NIMH LION LIPO LIFE NICD LIMN TERNARY"))
+BatteryState = _d("sensor_msgs/msg/BatteryState", _POWER_SUPPLY + _H + "float32 voltage\nfloat32 temperature\n"
+                  "float32 current\nfloat32 charge\nfloat32 capacity\nfloat32 design_capacity\nfloat32 percentage\n"
                   "uint8 power_supply_status\nuint8 power_supply_health\nuint8 power_supply_technology\n"
                   "bool present\nfloat32[] cell_voltage\nfloat32[] cell_temperature\nstring location\n"
                   "string serial_number")
+JoyFeedback = _d("sensor_msgs/msg/JoyFeedback", "uint8 TYPE_LED=0\nuint8 TYPE_RUMBLE=1\nuint8 TYPE_BUZZER=2\n"
+                 "uint8 type\nuint8 id\nfloat32 intensity")
+JoyFeedbackArray = _d("sensor_msgs/msg/JoyFeedbackArray", "JoyFeedback[] array")
+TimeReference = _d("sensor_msgs/msg/TimeReference", _H + "builtin_interfaces/Time time_ref\nstring source")
+ChannelFloat32 = _d("sensor_msgs/msg/ChannelFloat32", "string name\nfloat32[] values")
+PointCloud = _d("sensor_msgs/msg/PointCloud", _H + "geometry_msgs/Point32[] points\nChannelFloat32[] channels")
+LaserEcho = _d("sensor_msgs/msg/LaserEcho", "float32[] echoes")
+MultiEchoLaserScan = _d("sensor_msgs/msg/MultiEchoLaserScan", _H + "float32 angle_min\nfloat32 angle_max\n"
+                        "float32 angle_increment\nfloat32 time_increment\nfloat32 scan_time\nfloat32 range_min\n"
+                        "float32 range_max\nLaserEcho[] ranges\nLaserEcho[] intensities")
+MultiDOFJointState = _d("sensor_msgs/msg/MultiDOFJointState", _H + "string[] joint_names\n"
+                        "geometry_msgs/Transform[] transforms\ngeometry_msgs/Twist[] twist\n"
+                        "geometry_msgs/Wrench[] wrench")
