@@ -120,3 +120,23 @@ def test_the_parameter_monitoring_tutorial_sees_its_own_and_the_blackboards_chan
             "ready, and serving '3' parameters already!") in out  # x, use_sim_time, start_type_description_service
     assert "Received an update to parameter: an_int_param: 43" in out
     assert "Received an update to parameter: a_double_param: 3.45" in out and codes == [0, 0, 0, 0]
+
+
+def test_ros2_lifecycle_verbs_drive_a_managed_node_through_its_states(capsys):
+    from pathlib import Path
+
+    from graphsim.compat.launchfile import launch_file
+
+    here = Path(__file__).parent / "programs" / "lifecycle"
+    result = launch_file(str(here / "lc_launch.py"), until=6.0)
+    out, err = capsys.readouterr()
+    assert ("/lc_talker\nunconfigured [1]\n- configure [1]\n\tStart: unconfigured\n\tGoal: configuring\n"
+            "- shutdown [5]\n\tStart: unconfigured\n\tGoal: shuttingdown\n") in out
+    lines = result.lines()
+    assert "[INFO] [1.500000000] [lc_talker]: on_configure() is called." in lines
+    assert ("[INFO] [2.500000000] [lc_talker]: Lifecycle publisher is currently inactive. Messages are not "
+            "published.") in lines
+    assert "[INFO] [3.500000000] [lc_talker]: Lifecycle publisher is active. Publishing: [Lifecycle HelloWorld #2]" \
+        in lines
+    assert out.count("Transitioning successful") == 3
+    assert "Unknown transition requested, available ones are:" in err  # 'fly', from finalized: none are

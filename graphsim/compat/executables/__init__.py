@@ -17,7 +17,8 @@ HERE = Path(__file__).parent
 LIVE_VERBS = (("topic", "pub"), ("topic", "echo"), ("topic", "hz"), ("topic", "list"), ("topic", "info"),
               ("node", "list"), ("node", "info"), ("service", "call"), ("service", "list"), ("service", "type"),
               ("action", "send_goal"), ("action", "list"), ("action", "info"), ("param", "set"), ("param", "get"),
-              ("param", "list"), ("param", "dump"), ("interface", "show"))
+              ("param", "list"), ("param", "dump"), ("interface", "show"), ("lifecycle", "nodes"), ("lifecycle", "get"),
+              ("lifecycle", "list"), ("lifecycle", "set"))
 
 
 def ros2_verbs() -> str:

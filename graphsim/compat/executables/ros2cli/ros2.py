@@ -1,5 +1,6 @@
 """The ros2 command line's live verbs, as a program: `ros2 topic pub`, `echo` and `hz`, `ros2 service call`,
-`ros2 action send_goal`, `ros2 param set`, `get`, `list` and `dump`, and the graph's snapshots at the instant
+`ros2 action send_goal`, `ros2 param set`, `get`, `list` and `dump`, `ros2 lifecycle nodes`, `get`, `list` and
+`set`, and the graph's snapshots at the instant
 the command runs (`node list/info`, `topic list/info`, `service list/type`, `action list/info`,
 `interface show`), with ros2cli's arguments, defaults and output.
 
@@ -421,6 +422,67 @@ def param_dump(args):
     return 0
 
 
+def lifecycle_nodes(args):
+    n = node()
+    names = sorted(f"{ns.rstrip('/')}/{name}" for name, ns in n.get_node_names_and_namespaces()
+                   if args.all or not name.startswith("_"))
+    services = {name for name, types in n.get_service_names_and_types() if "lifecycle_msgs/srv/GetState" in types}
+    for fqn in names:
+        if f"{fqn}/get_state" in services:
+            print(fqn)
+    return 0
+
+
+def lifecycle_get(args):
+    from lifecycle_msgs.srv import GetState
+
+    got = call_parameter_service(args.node_name, GetState, "get_state", GetState.Request())
+    if got is None:
+        return 1
+    print(f"{got.current_state.label} [{got.current_state.id}]")
+    return 0
+
+
+def lifecycle_transitions(node_name, every):
+    from lifecycle_msgs.srv import GetAvailableTransitions
+
+    verb = "get_transition_graph" if every else "get_available_transitions"
+    got = call_parameter_service(node_name, GetAvailableTransitions, verb, GetAvailableTransitions.Request())
+    return None if got is None else list(got.available_transitions)
+
+
+def lifecycle_list(args):
+    transitions = lifecycle_transitions(args.node_name, args.all)
+    if transitions is None:
+        return 1
+    for t in transitions:
+        print(f"- {t.transition.label} [{t.transition.id}]\n\tStart: {t.start_state.label}\n\t"
+              f"Goal: {t.goal_state.label}")
+    return 0
+
+
+def lifecycle_set(args):
+    from lifecycle_msgs.srv import ChangeState
+
+    transitions = lifecycle_transitions(args.node_name, False)
+    if transitions is None:
+        return 1
+    chosen = next((t.transition for t in transitions if t.transition.label == args.transition), None) or next(
+        (t.transition for t in transitions if str(t.transition.id) == args.transition), None)
+    if chosen is None:
+        print("Unknown transition requested, available ones are:"
+              + "".join(f"\n- {t.transition.label} [{t.transition.id}]" for t in transitions), file=sys.stderr)
+        return 1
+    got = call_parameter_service(args.node_name, ChangeState, "change_state", ChangeState.Request(transition=chosen))
+    if got is None:
+        return 1
+    if got.success:
+        print("Transitioning successful")
+        return 0
+    print("Transitioning failed", file=sys.stderr)
+    return 1
+
+
 def parser():
     p = argparse.ArgumentParser(prog="ros2")
     verbs = p.add_subparsers(dest="command", required=True)
@@ -495,6 +557,15 @@ def parser():
     action_info.add_argument("--show-types", "-t", action="store_true")
     interface = verbs.add_parser("interface").add_subparsers(dest="verb", required=True)
     interface.add_parser("show").add_argument("type_name")
+    lifecycle = verbs.add_parser("lifecycle").add_subparsers(dest="verb", required=True)
+    lifecycle.add_parser("nodes").add_argument("--all", "-a", action="store_true")
+    lifecycle.add_parser("get").add_argument("node_name")
+    lifecycle_list = lifecycle.add_parser("list")
+    lifecycle_list.add_argument("node_name")
+    lifecycle_list.add_argument("--all", "-a", action="store_true")
+    lifecycle_set = lifecycle.add_parser("set")
+    lifecycle_set.add_argument("node_name")
+    lifecycle_set.add_argument("transition")
     param = verbs.add_parser("param").add_subparsers(dest="verb", required=True)
 
     set_ = param.add_parser("set")
@@ -517,7 +588,9 @@ def main():
     verb = {("topic", "pub"): topic_pub, ("topic", "echo"): topic_echo, ("topic", "hz"): topic_hz,
             ("service", "call"): service_call, ("action", "send_goal"): action_send_goal,
             ("param", "set"): param_set, ("param", "get"): param_get, ("param", "list"): param_list,
-            ("param", "dump"): param_dump}.get((args.command, args.verb), snapshot)
+            ("param", "dump"): param_dump, ("lifecycle", "nodes"): lifecycle_nodes, ("lifecycle", "get"): lifecycle_get,
+            ("lifecycle", "list"): lifecycle_list, ("lifecycle", "set"): lifecycle_set,
+            }.get((args.command, args.verb), snapshot)
     try:
         return verb(args)
     except (ValueError, AttributeError) as exc:  # ros2cli's words for a bad type or value
