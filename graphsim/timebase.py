@@ -167,6 +167,12 @@ class Time(_OrderedByNanoseconds):
 
     def __sub__(self, other: Any) -> Any:
         if isinstance(other, Duration):
+            if other.nanoseconds > self.nanoseconds:
+                raise InvalidArgumentError(
+                    f"subtraction leads to negative time: {self.nanoseconds / NS_PER_S:g} s - "
+                    f"{other.nanoseconds / NS_PER_S:g} s; graphsim's clocks start at 0, as ROS time from a "
+                    "simulator or a bag does, so 'now - D' is negative until D has passed: skip until then, or use "
+                    "Time() (0; for tf2, the latest transform)")
             return Time(nanoseconds=self.nanoseconds - other.nanoseconds, clock_type=self.clock_type)
         if isinstance(other, Time):
             return Duration(nanoseconds=self.nanoseconds - self._same_clock(other, "subtract"))

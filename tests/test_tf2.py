@@ -157,3 +157,14 @@ def test_a_lookup_with_a_timeout_waits_in_simulated_time(tmp_path, mode, expecte
     mine = [(t, text) for t, name, text in logs if name == f"waiter_{mode}"]
     assert mine[0] == (pytest.approx(expected[0]), expected[1])
     assert mine[1][1] == f"{mode}: async done 7.00"
+
+
+def test_now_minus_a_duration_before_it_has_passed_says_why_and_what_to_do():
+    # the tf2 time-travel tutorial's `now - 5 s`: on a robot's wall clock never negative, on graphsim's
+    # clock (from 0, as ROS time from a simulator is) negative for 5 s; rclpy raises ValueError there too
+    from graphsim.timebase import Duration, Time
+
+    with pytest.raises(ValueError, match=r"subtraction leads to negative time: 1 s - 5 s; graphsim's clocks start "
+                                         r"at 0.*use Time\(\) \(0; for tf2, the latest transform\)"):
+        Time(seconds=1) - Duration(seconds=5)
+    assert (Time(seconds=5) - Duration(seconds=5)).nanoseconds == 0
