@@ -173,3 +173,64 @@ def test_python_launch_files_include_xml_ones_and_an_xml_run_replays(tmp_path, c
     assert main(["launch", xml, "--until", "1", "--quiet", "--trace", str(trace)]) == 0
     assert main(["replay", str(trace), xml]) == 0
     assert "identical" in capsys.readouterr().out
+
+
+def test_python_launch_parameters_typed_as_launch_ros_types_them(tmp_path, capsys):
+    # lists keep their items' type (they were joined into one string); a list with a substitution in it is
+    # joined, then read as YAML; ParameterValue(value_type=str) is never read as YAML; ParameterFile with
+    # allow_substs performs the file's $(var ...) first
+    (tmp_path / "show.py").write_text(
+        "import rclpy\nfrom rcl_interfaces.msg import ParameterDescriptor\nrclpy.init()\n"
+        "n = rclpy.create_node('show')\n"
+        "for name in ('gains', 'names', 'mixed', 'text', 'yaml', 'from_file'):\n"
+        "    n.declare_parameter(name, descriptor=ParameterDescriptor(dynamic_typing=True))\n"
+        "    print(name, repr(n.get_parameter(name).value))\n")
+    (tmp_path / "params.yaml").write_text("/**:\n  ros__parameters:\n    from_file: [\"$(var n)\", b]\n")
+    path = tmp_path / "typed_launch.py"
+    path.write_text(
+        "from launch import LaunchDescription\n"
+        "from launch.actions import DeclareLaunchArgument\n"
+        "from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, ThisLaunchFileDir\n"
+        "from launch_ros.actions import Node\n"
+        "from launch_ros.parameter_descriptions import ParameterFile, ParameterValue\n"
+        "def generate_launch_description():\n"
+        "    n, g = LaunchConfiguration('n'), LaunchConfiguration('g')\n"
+        "    return LaunchDescription([DeclareLaunchArgument('n', default_value='joint'),\n"
+        "        DeclareLaunchArgument('g', default_value='[1, 2]'),\n"
+        "        Node(package='pkg', executable='show', parameters=[\n"
+        "            ParameterFile(PathJoinSubstitution([ThisLaunchFileDir(), 'params.yaml']), allow_substs=True),\n"
+        "            {'gains': [1, 2.5], 'names': ['a', 'b'], 'mixed': [n, '_1'],\n"
+        "             'text': ParameterValue(g, value_type=str), 'yaml': ParameterValue(g)}])])\n")
+    launch_file(str(path), packages={"pkg": str(tmp_path)}, until=1.0, echo=False)
+    out = capsys.readouterr().out
+    assert ("gains [1.0, 2.5]\nnames ['a', 'b']\nmixed 'joint_1'\ntext '[1, 2]'\nyaml [1, 2]\n"
+            "from_file ['joint', 'b']\n") in out
+
+
+def test_a_command_substitution_says_what_to_do_instead(tmp_path):
+    path = tmp_path / "xacro_launch.py"
+    path.write_text("from launch.substitutions import Command\ndef generate_launch_description():\n    pass\n")
+    with pytest.raises(LaunchFileError, match=r"a Command runs a process .* \(xacro robot.urdf.xacro > robot.urdf\)"):
+        launch_file(str(path), until=1.0, echo=False)
+
+
+def test_set_parameter_takes_substitutions_and_lists_in_python_and_xml(tmp_path, capsys):
+    (tmp_path / "show.py").write_text(
+        "import rclpy\nfrom rcl_interfaces.msg import ParameterDescriptor\nrclpy.init()\n"
+        "n = rclpy.create_node('show')\n"
+        "for name in ('flag', 'gains'):\n"
+        "    n.declare_parameter(name, descriptor=ParameterDescriptor(dynamic_typing=True))\n"
+        "    print(name, repr(n.get_parameter(name).value))\n")
+    (tmp_path / "set_launch.py").write_text(
+        "from launch import LaunchDescription\nfrom launch.actions import DeclareLaunchArgument, GroupAction\n"
+        "from launch.substitutions import LaunchConfiguration\nfrom launch_ros.actions import Node, SetParameter\n"
+        "def generate_launch_description():\n"
+        "    return LaunchDescription([DeclareLaunchArgument('sim', default_value='true'), GroupAction([\n"
+        "        SetParameter(name='flag', value=LaunchConfiguration('sim')),\n"
+        "        SetParameter(name='gains', value=[1.0, 2.0]), Node(package='pkg', executable='show')])])\n")
+    (tmp_path / "set_launch.xml").write_text("<launch><set_parameter name='flag' value='true'/>"
+                                             "<set_parameter name='gains' value='[1.0, 2.0]'/>"
+                                             "<node pkg='pkg' exec='show'/></launch>\n")
+    for name in ("set_launch.py", "set_launch.xml"):
+        launch_file(str(tmp_path / name), packages={"pkg": str(tmp_path)}, until=1.0, echo=False)
+        assert "flag True\ngains [1.0, 2.0]\n" in capsys.readouterr().out

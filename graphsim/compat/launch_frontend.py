@@ -308,7 +308,7 @@ def _action(e: Entity, lib: Any) -> Any:
     elif kind == "log":
         action = lib.LogInfo(msg=sub(e.need("message")))
     elif kind == "set_parameter":
-        action = lib.SetParameter(sub(e.need("name")), _value(e.need("value"), sub))
+        action = lib.SetParameter(sub(e.need("name")), _value(e.need("value"), sub, lib))
     else:
         raise FrontendError(f"{e.where}: <{kind}> is not mirrored by graphsim (it has arg, let, node, executable, "
                             "include, group, push_ros_namespace, timer, log and set_parameter)")
@@ -318,11 +318,14 @@ def _action(e: Entity, lib: Any) -> Any:
     return action
 
 
-def _value(value: Any, sub: Callable[[Any], Any]) -> Any:
+def _value(value: Any, sub: Callable[[Any], Any], lib: Any) -> Any:
     """A parameter's value: YAML's scalars as they are, text as rcl reads `-p name:=value` (YAML)."""
-    if isinstance(value, str):
-        return sub(value)
-    return value
+    if not isinstance(value, str):
+        return value
+    parts = sub(value)
+    if all(isinstance(p, str) for p in parts):
+        return lib.TextSubstitution(text="".join(parts))  # text, not a list of texts
+    return parts
 
 
 def _node(e: Entity, lib: Any, sub: Callable[[Any], Any]) -> Any:
@@ -331,7 +334,7 @@ def _node(e: Entity, lib: Any, sub: Callable[[Any], Any]) -> Any:
         for p in entities:
             name = p.need("name")
             nested = [c for c in p.children if c.type == "param"]
-            out[name] = params(nested) if nested else _value(p.need("value"), sub)
+            out[name] = params(nested) if nested else _value(p.need("value"), sub, lib)
             p.done()
         return out
 
@@ -340,7 +343,9 @@ def _node(e: Entity, lib: Any, sub: Callable[[Any], Any]) -> Any:
     remaps = []
     for child in e.children:
         if child.type == "param" and "from" in child.attrs:
-            parameters.append(sub(child.take("from")))
+            path = sub(child.take("from"))
+            allow = child.take("allow_substs")
+            parameters.append(lib.ParameterFile(path, allow_substs=sub(_truth(allow))) if allow is not None else path)
             child.done()
         elif child.type == "param":
             named.append(child)

@@ -388,6 +388,30 @@ _EVENTS: dict[str, Callable[[LaunchEvent], Event]] = {
     "stderr": ProcessIO, "shutdown": lambda event: Shutdown(reason=event.reason, due_to_sigint=event.due_to_sigint),
 }
 
+# What to do instead, for what users reach for most
+_HINTS = {
+    "launch.substitutions.Command": "a Command runs a process (xacro, say) while the launch is planned, and graphsim "
+    "runs none: read the description in the launch file (open(path).read()), or expand the xacro beforehand "
+    "(xacro robot.urdf.xacro > robot.urdf)",
+}
+
+
+class ParameterValue:
+    """launch_ros's ParameterValue(value, value_type=...): a substituted value read as that type (str: as it is,
+    never as YAML), or as YAML when no type is given."""
+
+    def __init__(self, value: Any, *, value_type: Any = None) -> None:
+        self.value, self.value_type = value, value_type
+
+
+class ParameterFile:
+    """launch_ros's ParameterFile(path, allow_substs=...): a parameters file, its $(...) substitutions performed
+    first when allowed."""
+
+    def __init__(self, param_file: Any, *, allow_substs: Any = False) -> None:
+        self.param_file, self.allow_substs = param_file, allow_substs
+
+
 _MODULES: dict[str, dict[str, Any]] = {
     "launch": {"LaunchDescription": LaunchDescription, "LaunchContext": LaunchContext},
     "launch.actions": {c.__name__: c for c in (DeclareLaunchArgument, IncludeLaunchDescription, TimerAction,
@@ -412,6 +436,7 @@ _MODULES: dict[str, dict[str, Any]] = {
     "launch_ros": {},
     "launch_ros.actions": {"Node": Node, "PushRosNamespace": PushRosNamespace, "SetParameter": SetParameter},
     "launch_ros.substitutions": {"FindPackageShare": FindPackageShare},
+    "launch_ros.parameter_descriptions": {"ParameterValue": ParameterValue, "ParameterFile": ParameterFile},
     "ament_index_python": {},
     "ament_index_python.packages": {},
 }
@@ -426,8 +451,8 @@ def _module(name: str, names: dict[str, Any]) -> types.ModuleType:
         if attr.startswith("__"):
             raise AttributeError(attr)
         have = ", ".join(sorted(names)) or "nothing of its own"
-        raise LaunchFileError(f"{name}.{attr} is not mirrored by graphsim's launch support (it has {have}); "
-                              "see graphsim.compat.launchfile")
+        hint = _HINTS.get(f"{name}.{attr}", "see graphsim.compat.launchfile")
+        raise LaunchFileError(f"{name}.{attr} is not mirrored by graphsim's launch support (it has {have}); {hint}")
 
     module.__getattr__ = missing  # type: ignore[method-assign]
     return module
@@ -551,6 +576,26 @@ class _Planner:
         if isinstance(target, Action):
             return event.spec.action is target
         return bool(target(event.spec.action))  # launch also takes a predicate of the action
+
+    def holds_text(self, value: Any, scope: _Scope) -> bool:
+        return value is True or self.text(value, scope).strip().lower() in ("true", "1")
+
+    def substituted_file(self, path: str, scope: _Scope) -> str:
+        """A copy of a parameters file with its $(...) substitutions performed (as launch_ros writes one)."""
+        import tempfile
+
+        from graphsim.compat.launch_frontend import FrontendError, parse_substitutions
+
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        try:
+            parts = parse_substitutions(text, sys.modules[__name__], path)
+        except FrontendError as exc:
+            raise LaunchFileError(str(exc)) from None
+        fd, out = tempfile.mkstemp(prefix="launch_params_", suffix=".yaml")
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(self.text(parts, scope))
+        return out
 
     def holds(self, condition: Any, scope: _Scope) -> bool:
         """An action's condition (IfCondition, UnlessCondition): launch's rule, true/false or 1/0."""
@@ -774,19 +819,20 @@ class _Planner:
         full_ns = ns if ns.startswith("/") else "/".join(x for x in (scope.namespace, ns.strip("/")) if x)
         if full_ns:
             argv += ["-r", f"__ns:={'/' + full_ns.lstrip('/')}"]
-        for key, value in scope.params:
+        for key, value in _flatten(dict(scope.params), scope, self):  # SetParameter's, typed as the node's own
             argv += ["-p", f"{key}:={_yaml(value)}"]
         for entry in action.parameters:
             if isinstance(entry, Mapping):
                 for key, value in _flatten(entry, scope, self):
                     argv += ["-p", f"{key}:={_yaml(value)}"]
             else:
-                file = self.text(entry, scope)
+                substituted = isinstance(entry, ParameterFile) and self.holds_text(entry.allow_substs, scope)
+                file = self.text(entry.param_file if isinstance(entry, ParameterFile) else entry, scope)
                 if not os.path.isabs(file):
                     file = os.path.join(os.path.dirname(scope.file), file)
                 if not os.path.isfile(file):
                     raise LaunchFileError(f"{scope.file}: parameter file {file} not found")
-                argv += ["--params-file", file]
+                argv += ["--params-file", self.substituted_file(file, scope) if substituted else file]
         for src, dst in action.remappings:
             argv += ["-r", f"{self.text(src, scope)}:={self.text(dst, scope)}"]
         argv += [self.text(a, scope) for a in action.ros_arguments]
@@ -804,12 +850,55 @@ def _flatten(values: Mapping[Any, Any], scope: _Scope, planner: _Planner, prefix
         name = prefix + planner.text(key, scope)
         if isinstance(value, Mapping):
             out += _flatten(value, scope, planner, name + ".")
-        elif isinstance(value, (LaunchConfiguration, TextSubstitution, PathJoinSubstitution, list)):
-            # launch_ros reads a substituted value as YAML text, as rcl reads -p name:=value
+        elif isinstance(value, ParameterValue):
+            out.append((name, _typed(value, scope, planner)))
+        elif isinstance(value, (list, tuple)) and not any(isinstance(v, Substitution) for v in value):
+            out.append((name, _array(value)))
+        elif isinstance(value, (Substitution, list, tuple)):
+            # launch_ros reads a substituted value (a list with a substitution in it: the items joined) as YAML
+            # text, as rcl reads -p name:=value
             out.append((name, _Raw(planner.text(value, scope))))
         else:
             out.append((name, value))
     return out
+
+
+def _typed(value: ParameterValue, scope: _Scope, planner: _Planner) -> Any:
+    """A ParameterValue's value, of its value_type."""
+    import typing
+
+    raw = value.value
+    if not isinstance(raw, (Substitution, list, tuple)):
+        return raw if value.value_type is None else value.value_type(raw)
+    text = planner.text(raw, scope)
+    kind = value.value_type
+    if kind is None:
+        return _Raw(text)
+    if kind is str:
+        return text  # passed quoted: never read as YAML (a URDF stays one string)
+    import yaml
+
+    try:
+        parsed = yaml.safe_load(text)
+        if typing.get_origin(kind) is list:
+            (item,) = typing.get_args(kind) or (str,)
+            return [item(v) for v in parsed]
+        return kind(parsed)
+    except (yaml.YAMLError, TypeError, ValueError):
+        raise LaunchFileError(f"{scope.file}: ParameterValue {text!r} is not a {getattr(kind, '__name__', kind)}") \
+            from None
+
+
+def _array(values: Sequence[Any]) -> list[Any]:
+    """A list parameter as launch_ros types it: floats if any item is one (ints with them), else ints, bools, or
+    strings (also when the kinds are mixed)."""
+    kinds = {bool if isinstance(v, bool) else float if isinstance(v, float) else int if isinstance(v, int) else str
+             for v in values}
+    if kinds <= {int, float} and kinds:
+        return [float(v) for v in values] if float in kinds else [int(v) for v in values]
+    if kinds == {bool}:
+        return [bool(v) for v in values]
+    return [str(v) for v in values]
 
 
 class _Raw(str):
