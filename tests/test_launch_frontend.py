@@ -234,3 +234,14 @@ def test_set_parameter_takes_substitutions_and_lists_in_python_and_xml(tmp_path,
     for name in ("set_launch.py", "set_launch.xml"):
         launch_file(str(tmp_path / name), packages={"pkg": str(tmp_path)}, until=1.0, echo=False)
         assert "flag True\ngains [1.0, 2.0]\n" in capsys.readouterr().out
+
+
+def test_launch_conditions_and_boolean_substitutions_and_python_processes():
+    # LaunchConfigurationEquals/NotEquals, Equals/And/Or/NotSubstitution, and ExecuteProcess of a Python file
+    # (relative to cwd=), all of launch's own
+    path = Path(__file__).parent / "programs" / "launch_conditions" / "cond_launch.py"
+    for args, expected in (([], ["sim mode", "not real", "rate is 10", "and/or/not"]),
+                           (["mode:=real", "rate:=10.5"], [])):
+        result = launch_file(str(path), args, until=1.0, echo=False)
+        assert [line.split("]: ", 1)[1] for line in result.lines() if "[launch.user]" in line] == expected
+        assert [p.name for p in result.programs] == ["hello.py"] and result.programs[0].exit_code == 0

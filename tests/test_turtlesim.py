@@ -129,3 +129,26 @@ def test_ros2_action_send_goal_as_in_the_actions_tutorial(capsys):
     assert "Waiting for an action server to become available...\nSending goal:\n     theta: 1.57\n\n" in out
     assert "Feedback:\n    remaining: 1.5700000524520874\n\nFeedback:\n    remaining: 1.5540000200271606\n" in out
     assert out.endswith("Result:\n    delta: -1.5520000457763672\n\nGoal finished with status: SUCCEEDED\n")
+
+
+def test_ros2_launch_runs_a_packages_launch_file_as_the_cli_tutorial_does(capsys, tmp_path, monkeypatch):
+    # `ros2 launch turtlesim multisim.launch.py` (the beginner tutorials' "Launching nodes"), and a package of
+    # one's own in the working directory
+    from graphsim.tools.cli import main
+
+    assert main(["launch", "ros2 launch turtlesim multisim.launch.py", "--until", "1", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "Starting turtlesim with node name /turtlesim1/turtlesim" in out
+    assert "Starting turtlesim with node name /turtlesim2/turtlesim" in out
+    (tmp_path / "mine" / "launch").mkdir(parents=True)
+    (tmp_path / "mine" / "launch" / "two_launch.py").write_text(
+        "from launch import LaunchDescription\nfrom launch.actions import DeclareLaunchArgument, LogInfo\n"
+        "from launch.substitutions import LaunchConfiguration\nfrom launch_ros.actions import Node\n"
+        "def generate_launch_description():\n    return LaunchDescription([DeclareLaunchArgument('who'),\n"
+        "        LogInfo(msg=['hi ', LaunchConfiguration('who')]),\n"
+        "        Node(package='turtlesim', executable='turtlesim_node')])\n")
+    monkeypatch.chdir(tmp_path)
+    assert main(["launch", "ros2", "launch", "mine", "two_launch.py", "who:=you", "--until", "1", "--quiet"]) == 0
+    assert "[launch.user]: hi you" in capsys.readouterr().out
+    assert main(["launch", "ros2 launch mine nothing.launch.py"]) == 2
+    assert "ros2 launch: no launch file 'nothing.launch.py' in package 'mine'" in capsys.readouterr().err

@@ -9,17 +9,21 @@ it), and launches them. Mirrored:
 
 - launch: LaunchDescription, LaunchContext; actions DeclareLaunchArgument, IncludeLaunchDescription,
   TimerAction, GroupAction, LogInfo, RegisterEventHandler, OpaqueFunction (run when the file is planned,
-  where it stands), ExecuteProcess of ros2 commands (graphsim.compat.executables.ros2_command);
+  where it stands), ExecuteProcess of ros2 commands (graphsim.compat.executables.ros2_command) and of
+  Python programs (python3 prog.py), SetLaunchConfiguration;
   substitutions LaunchConfiguration, TextSubstitution, PathJoinSubstitution, ThisLaunchFileDir,
   FindExecutable, PythonExpression (math's names, no builtins, no '__' names; each with perform(context));
-  conditions IfCondition, UnlessCondition (condition= on an action); PythonLaunchDescriptionSource; event
+  EqualsSubstitution, NotEqualsSubstitution, And/Or/Not/All/AnySubstitution;
+  conditions IfCondition, UnlessCondition, LaunchConfigurationEquals, LaunchConfigurationNotEquals
+  (condition= on an action); Python, Any, XML and YAML launch description sources; event
   handlers OnProcessStart, OnProcessExit, OnExecutionComplete, OnProcessIO (each chunk a pipe would carry)
   and OnShutdown, with actions or a function of the event, run when the event comes; EmitEvent of
   launch.events.Shutdown and launch.actions.Shutdown; LocalSubstitution ('event.reason' in a handler's
   actions) and EnvironmentVariable;
 - launch_ros: actions Node (package, executable, name, namespace, parameters as dicts and YAML files,
-  remappings, arguments, ros_arguments, respawn, respawn_delay), PushRosNamespace, SetParameter;
-  substitutions FindPackageShare; ament_index_python's get_package_share_directory.
+  remappings, arguments, ros_arguments, respawn, respawn_delay), LifecycleNode, PushRosNamespace,
+  SetParameter; substitutions FindPackageShare; parameter_descriptions ParameterValue, ParameterFile;
+  ament_index_python's get_package_share_directory.
 
 Anything else fails with one line naming it. A Node's program is found in its package's folder:
 `--package NAME=DIR`, or a folder NAME beside the launch file (or above it); in it a setup.py's
@@ -339,15 +343,25 @@ class Node(Action):
         self.condition = condition
 
 
+class LifecycleNode(Node):
+    """launch_ros's LifecycleNode: a Node whose name and namespace must be given (its program makes the managed
+    node; transitions come from `ros2 lifecycle set` or its own code)."""
+
+    def __init__(self, *, name: Any, namespace: Any, **kwargs: Any) -> None:
+        super().__init__(name=name, namespace=namespace, **kwargs)
+
+
 class ExecuteProcess(Action):
-    """launch's ExecuteProcess: graphsim runs the ros2 commands of it (see executables.ros2_command)."""
+    """launch's ExecuteProcess: graphsim runs the ros2 commands of it (see executables.ros2_command) and Python
+    programs (`python3 prog.py args`, relative to cwd=, else the working directory)."""
 
     def __init__(self, *, cmd: Sequence[Any], shell: bool = False, name: Any = None, output: Any = None,
-                 condition: Any = None, **unknown: Any) -> None:
+                 cwd: Any = None, emulate_tty: Any = None, condition: Any = None, **unknown: Any) -> None:
         if unknown:
             raise LaunchFileError(f"launch.actions.ExecuteProcess: graphsim does not mirror the argument(s) "
                                   f"{', '.join(sorted(unknown))}")
         self.cmd, self.shell, self.name, self.condition = list(cmd), shell, name, condition
+        self.cwd = cwd
 
 
 class FindExecutable(Substitution):
@@ -371,6 +385,57 @@ class UnlessCondition(IfCondition):
     def __init__(self, predicate_expression: Any) -> None:
         super().__init__(predicate_expression)
         self.negate = True
+
+
+class LaunchConfigurationEquals(IfCondition):
+    """True when the launch configuration's value is expected_value (None: when it is not set)."""
+
+    def __init__(self, launch_configuration_name: str, expected_value: Any) -> None:
+        super().__init__(None)
+        self.name, self.expected = launch_configuration_name, expected_value
+
+
+class LaunchConfigurationNotEquals(LaunchConfigurationEquals):
+    def __init__(self, launch_configuration_name: str, expected_value: Any) -> None:
+        super().__init__(launch_configuration_name, expected_value)
+        self.negate = True
+
+
+class EqualsSubstitution(Substitution):
+    """'true' when both sides are equal (as numbers, or as true/false, when both read as such), else 'false'."""
+
+    def __init__(self, left: Any, right: Any) -> None:
+        self.left, self.right = left, right
+
+
+class NotEqualsSubstitution(EqualsSubstitution):
+    pass
+
+
+class NotSubstitution(Substitution):
+    def __init__(self, value: Any) -> None:
+        self.value = value
+
+
+class AndSubstitution(Substitution):
+    def __init__(self, left: Any, right: Any) -> None:
+        self.values, self.every = [left, right], True
+
+
+class OrSubstitution(AndSubstitution):
+    def __init__(self, left: Any, right: Any) -> None:
+        super().__init__(left, right)
+        self.every = False
+
+
+class AllSubstitution(AndSubstitution):
+    def __init__(self, *args: Any) -> None:
+        self.values, self.every = list(args), True
+
+
+class AnySubstitution(AndSubstitution):
+    def __init__(self, *args: Any) -> None:
+        self.values, self.every = list(args), False
 
 
 class PushRosNamespace(Action):
@@ -420,8 +485,11 @@ _MODULES: dict[str, dict[str, Any]] = {
                       | {"Shutdown": ShutdownAction},
     "launch.substitutions": {c.__name__: c for c in (LaunchConfiguration, TextSubstitution, PathJoinSubstitution,
                                                      ThisLaunchFileDir, FindExecutable, PythonExpression,
-                                                     LocalSubstitution, EnvironmentVariable)},
-    "launch.conditions": {"IfCondition": IfCondition, "UnlessCondition": UnlessCondition},
+                                                     LocalSubstitution, EnvironmentVariable, EqualsSubstitution,
+                                                     NotEqualsSubstitution, NotSubstitution, AndSubstitution,
+                                                     OrSubstitution, AllSubstitution, AnySubstitution)},
+    "launch.conditions": {c.__name__: c for c in (IfCondition, UnlessCondition, LaunchConfigurationEquals,
+                                                  LaunchConfigurationNotEquals)},
     "launch.launch_description_sources": {c.__name__: c for c in (PythonLaunchDescriptionSource,
                                                                    AnyLaunchDescriptionSource,
                                                                    FrontendLaunchDescriptionSource)},
@@ -434,7 +502,7 @@ _MODULES: dict[str, dict[str, Any]] = {
     "launch.events": {"Shutdown": Shutdown},
     "launch.events.process": {c.__name__: c for c in (ProcessStarted, ProcessExited, ProcessIO)},
     "launch_ros": {},
-    "launch_ros.actions": {"Node": Node, "PushRosNamespace": PushRosNamespace, "SetParameter": SetParameter},
+    "launch_ros.actions": {c.__name__: c for c in (Node, LifecycleNode, PushRosNamespace, SetParameter)},
     "launch_ros.substitutions": {"FindPackageShare": FindPackageShare},
     "launch_ros.parameter_descriptions": {"ParameterValue": ParameterValue, "ParameterFile": ParameterFile},
     "ament_index_python": {},
@@ -515,6 +583,14 @@ class _Planner:
                                       f"{type(exc).__name__}: {exc}") from None
         if isinstance(value, LocalSubstitution):
             return self.local(value.expression, scope)
+        if isinstance(value, EqualsSubstitution):
+            same = self.equal(value.left, value.right, scope)
+            return str(same != isinstance(value, NotEqualsSubstitution)).lower()
+        if isinstance(value, NotSubstitution):
+            return str(not self.truth(value.value, scope)).lower()
+        if isinstance(value, AndSubstitution):
+            truths = [self.truth(v, scope) for v in value.values]
+            return str(all(truths) if value.every else any(truths)).lower()
         if isinstance(value, EnvironmentVariable):
             name = self.text(value.name, scope)
             found = os.environ.get(name)
@@ -598,17 +674,37 @@ class _Planner:
         return out
 
     def holds(self, condition: Any, scope: _Scope) -> bool:
-        """An action's condition (IfCondition, UnlessCondition): launch's rule, true/false or 1/0."""
+        """An action's condition (IfCondition, UnlessCondition, LaunchConfiguration[Not]Equals): launch's rule,
+        true/false or 1/0."""
         if condition is None:
             return True
+        if isinstance(condition, LaunchConfigurationEquals):
+            value = scope.configs.get(self.text(condition.name, scope))
+            expected = None if condition.expected is None else self.text(condition.expected, scope)
+            return (value == expected) != condition.negate
         if not isinstance(condition, IfCondition):
             raise LaunchFileError(f"{scope.file}: condition {type(condition).__name__} is not mirrored (graphsim "
-                                  "has IfCondition and UnlessCondition)")
-        word = self.text(condition.predicate, scope).strip().lower()
+                                  "has IfCondition, UnlessCondition, LaunchConfigurationEquals and "
+                                  "LaunchConfigurationNotEquals)")
+        return self.truth(condition.predicate, scope) != condition.negate
+
+    def truth(self, value: Any, scope: _Scope) -> bool:
+        """A value read as launch reads a condition: true/false or 1/0, any case."""
+        word = self.text(value, scope).strip().lower()
         if word not in ("true", "false", "1", "0"):
             raise LaunchFileError(f"{scope.file}: a condition's expression must be true, false, 1 or 0, got "
                                   f"{word!r}")
-        return (word in ("true", "1")) != condition.negate
+        return word in ("true", "1")
+
+    def equal(self, left: Any, right: Any, scope: _Scope) -> bool:
+        a, b = self.text(left, scope), self.text(right, scope)
+        words = {"true": True, "false": False}
+        if a.lower() in words and b.lower() in words:
+            return words[a.lower()] == words[b.lower()]
+        try:
+            return float(a) == float(b)
+        except ValueError:
+            return a == b
 
     def package_dir(self, package: str, scope: _Scope) -> str:
         if package in self.packages:
@@ -797,15 +893,30 @@ class _Planner:
 
         parts = [self.text(part, scope) for part in action.cmd]
         words = shlex.split(" ".join(parts)) if action.shell else parts
-        found = ros2_command(words)
+        found = ros2_command(words) or self.python_program(words, action, scope)
         if found is None:
             raise LaunchFileError(f"{scope.file}: ExecuteProcess {' '.join(words)!r}: graphsim runs the ros2 commands "
-                                  f"{ros2_verbs()} (ros2 run of its standard programs); it runs no other process")
+                                  f"{ros2_verbs()} (ros2 run of its standard programs) and Python programs (python3 "
+                                  "prog.py ...); it runs no other process")
         path, args = found
-        name = self.text(action.name, scope) if action.name is not None else " ".join(words[:3])
+        name = self.text(action.name, scope) if action.name is not None else (
+            path.name if path.suffix == ".py" and words[0] != "ros2" else " ".join(words[:3]))
         exec_name = self.text(action.name, scope) if action.name is not None else os.path.basename(words[0])
         return ProcessSpec(" ".join(words), str(path), [str(path), *args], compile_program(str(path))[0], name,
                            delay=delay, folder=str(path.parent), action=action, exec_name=exec_name)
+
+    def python_program(self, words: list[str], action: ExecuteProcess, scope: _Scope) -> tuple[Any, list[str]] | None:
+        """`python3 prog.py args` (python, or a path ending in python3): the program and its arguments."""
+        from pathlib import Path
+
+        if len(words) < 2 or not re.fullmatch(r"python(3(\.\d+)?)?", os.path.basename(words[0])) \
+                or not words[1].endswith(".py"):
+            return None
+        cwd = self.text(action.cwd, scope) if action.cwd is not None else os.getcwd()
+        path = Path(words[1]) if os.path.isabs(words[1]) else Path(cwd) / words[1]
+        if not path.is_file():
+            raise LaunchFileError(f"{scope.file}: ExecuteProcess {' '.join(words)!r}: {path} not found")
+        return path, words[2:]
 
     def node(self, action: Node, scope: _Scope, delay: float) -> ProcessSpec:
         package = self.text(action.package, scope)
@@ -928,6 +1039,29 @@ class _LogStep:
 def _delayed(item: Any, delay: float) -> Any:
     item.delay += delay
     return item
+
+
+def ros2_launch(words: Sequence[str], packages: Mapping[str, str] | None = None) -> list[str] | None:
+    """`ros2 launch PACKAGE FILE [name:=value ...]` as [the launch file's path, its arguments]; None if `words`
+    is not that command. The package is a --package folder, a folder of that name in the working directory
+    (or its src/), or a standard package graphsim ships a launch file for (turtlesim's multisim.launch.py)."""
+    if len(words) == 1 and " " in words[0]:
+        words = shlex.split(words[0])
+    if len(words) < 2 or os.path.basename(words[0]) != "ros2" or words[1] != "launch":
+        return None
+    if len(words) < 4:
+        raise LaunchFileError("ros2 launch needs a package and a launch file: ros2 launch PACKAGE FILE [name:=value]")
+    package, file, rest = words[2], words[3], list(words[4:])
+    from graphsim.compat.executables import HERE
+
+    folders = [d for d in ((packages or {}).get(package), os.path.join(os.getcwd(), package),
+                           os.path.join(os.getcwd(), "src", package), str(HERE / package)) if d]
+    for folder in folders:
+        for candidate in (os.path.join(folder, "launch", file), os.path.join(folder, file)):
+            if os.path.isfile(candidate):
+                return [candidate, *rest]
+    raise LaunchFileError(f"ros2 launch: no launch file {file!r} in package {package!r} (looked in "
+                          f"{', '.join(folders)}); pass --package {package}=DIR")
 
 
 def plan_launch_file(path: str, arguments: Sequence[str] = (), *,

@@ -888,8 +888,9 @@ def _graph(args: argparse.Namespace) -> int:
 
 def _launch(args: argparse.Namespace) -> int:
     from graphsim.compat.launcher import launch
-    from graphsim.compat.launchfile import is_launch_file, launch_file
+    from graphsim.compat.launchfile import is_launch_file, launch_file, ros2_launch
 
+    args.programs = ros2_launch(args.programs, dict(args.package)) or args.programs  # `ros2 launch PKG FILE`
     if args.trace is not None:
         from graphsim.observe.trace import check_trace_path
 
