@@ -14,6 +14,8 @@ import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
+from graphsim.compat.tf2_py import compose  # a pose then another, as tf2 composes transforms
+
 Vector = tuple[float, float, float]
 Quaternion = tuple[float, float, float, float]  # x, y, z, w
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -186,21 +188,3 @@ def quaternion_from_rpy(roll: float, pitch: float, yaw: float) -> Quaternion:
 def quaternion_about(axis: Vector, angle: float) -> Quaternion:
     s = math.sin(angle / 2)
     return axis[0] * s, axis[1] * s, axis[2] * s, math.cos(angle / 2)
-
-
-def multiply(a: Quaternion, b: Quaternion) -> Quaternion:
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
-
-
-def rotate(q: Quaternion, v: Vector) -> Vector:
-    x, y, z, _ = multiply(multiply(q, (v[0], v[1], v[2], 0.0)), (-q[0], -q[1], -q[2], q[3]))
-    return x, y, z
-
-
-def compose(a: tuple[Vector, Quaternion], b: tuple[Vector, Quaternion]) -> tuple[Vector, Quaternion]:
-    """a then b: b's pose expressed in a's parent frame."""
-    moved = rotate(a[1], b[0])
-    return (a[0][0] + moved[0], a[0][1] + moved[1], a[0][2] + moved[2]), multiply(a[1], b[1])

@@ -188,15 +188,16 @@ def param_set(args):
     return 1
 
 
-NAMES = {ParameterType.PARAMETER_BOOL: ("Boolean", "bool_value"),
-         ParameterType.PARAMETER_INTEGER: ("Integer", "integer_value"),
-         ParameterType.PARAMETER_DOUBLE: ("Double", "double_value"),
-         ParameterType.PARAMETER_STRING: ("String", "string_value"),
-         ParameterType.PARAMETER_BYTE_ARRAY: ("Byte array", "byte_array_value"),
-         ParameterType.PARAMETER_BOOL_ARRAY: ("Boolean array", "bool_array_value"),
-         ParameterType.PARAMETER_INTEGER_ARRAY: ("Integer array", "integer_array_value"),
-         ParameterType.PARAMETER_DOUBLE_ARRAY: ("Double array", "double_array_value"),
-         ParameterType.PARAMETER_STRING_ARRAY: ("String array", "string_array_value")}
+# each parameter type: ros2 param dump's word, ros2 param get's words, and its field in ParameterValue
+PARAMETER_FIELDS = {ParameterType.PARAMETER_BOOL: ("BOOL", "Boolean", "bool_value"),
+                    ParameterType.PARAMETER_INTEGER: ("INTEGER", "Integer", "integer_value"),
+                    ParameterType.PARAMETER_DOUBLE: ("DOUBLE", "Double", "double_value"),
+                    ParameterType.PARAMETER_STRING: ("STRING", "String", "string_value"),
+                    ParameterType.PARAMETER_BYTE_ARRAY: ("BYTE_ARRAY", "Byte array", "byte_array_value"),
+                    ParameterType.PARAMETER_BOOL_ARRAY: ("BOOL_ARRAY", "Boolean array", "bool_array_value"),
+                    ParameterType.PARAMETER_INTEGER_ARRAY: ("INTEGER_ARRAY", "Integer array", "integer_array_value"),
+                    ParameterType.PARAMETER_DOUBLE_ARRAY: ("DOUBLE_ARRAY", "Double array", "double_array_value"),
+                    ParameterType.PARAMETER_STRING_ARRAY: ("STRING_ARRAY", "String array", "string_array_value")}
 
 
 def param_get(args):
@@ -208,7 +209,7 @@ def param_get(args):
     if not values or values[0].type == ParameterType.PARAMETER_NOT_SET:
         print("Parameter not set.")
         return 0
-    label, field = NAMES[values[0].type]
+    _, label, field = PARAMETER_FIELDS[values[0].type]
     value = getattr(values[0], field)
     print(f"{label} value is: {list(value) if label.endswith('array') else value}")
     return 0
@@ -360,17 +361,6 @@ def snapshot(args):
     return 0
 
 
-PARAMETER_FIELDS = {ParameterType.PARAMETER_BOOL: ("BOOL", "bool_value"),
-                    ParameterType.PARAMETER_INTEGER: ("INTEGER", "integer_value"),
-                    ParameterType.PARAMETER_DOUBLE: ("DOUBLE", "double_value"),
-                    ParameterType.PARAMETER_STRING: ("STRING", "string_value"),
-                    ParameterType.PARAMETER_BYTE_ARRAY: ("BYTE_ARRAY", "byte_array_value"),
-                    ParameterType.PARAMETER_BOOL_ARRAY: ("BOOL_ARRAY", "bool_array_value"),
-                    ParameterType.PARAMETER_INTEGER_ARRAY: ("INTEGER_ARRAY", "integer_array_value"),
-                    ParameterType.PARAMETER_DOUBLE_ARRAY: ("DOUBLE_ARRAY", "double_array_value"),
-                    ParameterType.PARAMETER_STRING_ARRAY: ("STRING_ARRAY", "string_array_value")}
-
-
 def node_parameters(fqn):
     """{name: (type word, value)} of a node, through its list_parameters and get_parameters services; None
     (said) if there is no such node."""
@@ -383,7 +373,7 @@ def node_parameters(fqn):
     got = call_parameter_service(fqn, GetParameters, "get_parameters", GetParameters.Request(names=names))
     out = {}
     for name, value in zip(names, got.values if got is not None else [], strict=False):
-        word, field = PARAMETER_FIELDS.get(value.type, ("NOT_SET", None))
+        word, _, field = PARAMETER_FIELDS.get(value.type, ("NOT_SET", "", None))
         found = getattr(value, field) if field else None
         out[name] = (word, list(found) if field and field.endswith("array_value") else found)
     return out
