@@ -140,3 +140,15 @@ def test_ros2_lifecycle_verbs_drive_a_managed_node_through_its_states(capsys):
         in lines
     assert out.count("Transitioning successful") == 3
     assert "Unknown transition requested, available ones are:" in err  # 'fly', from finalized: none are
+
+
+def test_ros2_param_load_sets_a_dumped_file_one_parameter_at_a_time(tmp_path):
+    # the parameters tutorial: dump, then load (the node's own section, and /** unless --no-use-wildcard)
+    path = tmp_path / "turtlesim.yaml"
+    path.write_text("/turtlesim:\n  ros__parameters:\n    background_r: 150\n    start_type_description_service: "
+                    "true\n/**:\n  ros__parameters:\n    holonomic: true\n")
+    out, err, _ = run("turtlesim/turtlesim_node", f"ros2 param load /turtlesim {path}", until=1.0)
+    assert "Set parameter background_r successful\nSet parameter holonomic successful\n" in out
+    assert "Set parameter start_type_description_service failed: " in err  # read-only, as in Jazzy
+    out, _, _ = run("turtlesim/turtlesim_node", f"ros2 param load /turtlesim {path} --no-use-wildcard", until=1.0)
+    assert "Set parameter background_r successful" in out and "holonomic" not in out

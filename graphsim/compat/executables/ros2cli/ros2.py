@@ -17,6 +17,7 @@ messages (10000). The snapshots are `graphsim ros2`'s (graphsim.tools.ros2) of t
 import argparse
 import math
 import random
+import re
 import sys
 from collections import deque
 
@@ -135,11 +136,16 @@ def action_send_goal(args):
 
 def parameter_value(text):
     """ros2param's reading of a value: YAML's type, a homogeneous list as an array, else a string."""
-    value = ParameterValue()
     try:
         parsed = yaml.safe_load(text)
     except yaml.YAMLError:
         parsed = text
+    return typed_value(parsed, text)
+
+
+def typed_value(parsed, text):
+    """A ParameterValue of a YAML value (`text`: what to keep when it is none of rcl's types)."""
+    value = ParameterValue()
     kinds = [(bool, ParameterType.PARAMETER_BOOL, "bool_value"), (int, ParameterType.PARAMETER_INTEGER,
              "integer_value"), (float, ParameterType.PARAMETER_DOUBLE, "double_value")]
     for kind, type_id, field in kinds:
@@ -198,6 +204,33 @@ PARAMETER_FIELDS = {ParameterType.PARAMETER_BOOL: ("BOOL", "Boolean", "bool_valu
                     ParameterType.PARAMETER_INTEGER_ARRAY: ("INTEGER_ARRAY", "Integer array", "integer_array_value"),
                     ParameterType.PARAMETER_DOUBLE_ARRAY: ("DOUBLE_ARRAY", "Double array", "double_array_value"),
                     ParameterType.PARAMETER_STRING_ARRAY: ("STRING_ARRAY", "String array", "string_array_value")}
+
+
+def param_load(args):
+    """The node's parameters from an rcl parameter file (its node's section, and /** unless --no-use-wildcard),
+    set one by one as ros2param does."""
+    from graphsim.compat.rosargs import RosArgsError, read_params_file
+
+    fqn = args.node_name if args.node_name.startswith("/") else "/" + args.node_name
+    try:
+        entries = read_params_file(args.parameter_file)
+    except RosArgsError as exc:
+        print(str(exc).replace("--params-file", "ros2 param load"), file=sys.stderr)
+        return 1
+    chosen = {}
+    for pattern, name, value in entries:
+        if pattern.fullmatch(fqn) and (not args.no_use_wildcard or pattern.pattern == re.escape(fqn)):
+            chosen[name] = value  # later sections win, as rcl reads them
+    parameters = [ParameterMsg(name=name, value=typed_value(value, str(value))) for name, value in chosen.items()]
+    response = call_parameter_service(fqn, SetParameters, "set_parameters", SetParameters.Request(
+        parameters=parameters))
+    if response is None:
+        return 1
+    for parameter, result in zip(parameters, response.results, strict=False):
+        verdict = "successful" if result.successful else "failed"
+        print(f"Set parameter {parameter.name} {verdict}" + (f": {result.reason}" if result.reason else ""),
+              file=sys.stdout if result.successful else sys.stderr)
+    return 0
 
 
 def param_get(args):
@@ -567,6 +600,10 @@ def parser():
     get.add_argument("parameter_name")
     param.add_parser("list").add_argument("node_name", nargs="?")
     param.add_parser("dump").add_argument("node_name")
+    load = param.add_parser("load")
+    load.add_argument("node_name")
+    load.add_argument("parameter_file")
+    load.add_argument("--no-use-wildcard", action="store_true")
     return p
 
 
@@ -578,7 +615,8 @@ def main():
     verb = {("topic", "pub"): topic_pub, ("topic", "echo"): topic_echo, ("topic", "hz"): topic_hz,
             ("service", "call"): service_call, ("action", "send_goal"): action_send_goal,
             ("param", "set"): param_set, ("param", "get"): param_get, ("param", "list"): param_list,
-            ("param", "dump"): param_dump, ("lifecycle", "nodes"): lifecycle_nodes, ("lifecycle", "get"): lifecycle_get,
+            ("param", "dump"): param_dump, ("param", "load"): param_load,
+            ("lifecycle", "nodes"): lifecycle_nodes, ("lifecycle", "get"): lifecycle_get,
             ("lifecycle", "list"): lifecycle_list, ("lifecycle", "set"): lifecycle_set,
             }.get((args.command, args.verb), snapshot)
     try:
