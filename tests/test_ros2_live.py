@@ -152,3 +152,12 @@ def test_ros2_param_load_sets_a_dumped_file_one_parameter_at_a_time(tmp_path):
     assert "Set parameter start_type_description_service failed: " in err  # read-only, as in Jazzy
     out, _, _ = run("turtlesim/turtlesim_node", f"ros2 param load /turtlesim {path} --no-use-wildcard", until=1.0)
     assert "Set parameter background_r successful" in out and "holonomic" not in out
+
+
+def test_ros2_param_describe_prints_the_descriptor_as_ros2param_does():
+    out, _, _ = run("turtlesim/turtlesim_node",
+                    "ros2 param describe /turtlesim background_b start_type_description_service", until=1.0)
+    assert ("Parameter name: background_b\n  Type: integer\n  Description: Blue channel of the background color\n"
+            "  Constraints:\n    Min value: 0\n    Max value: 255\n    Step: 1\n"
+            "Parameter name: start_type_description_service\n  Type: boolean\n  Constraints:\n"
+            "    Read only: true\n") in out

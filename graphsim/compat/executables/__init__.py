@@ -17,7 +17,7 @@ HERE = Path(__file__).parent
 LIVE_VERBS = tuple(tuple(verb.split()) for verb in (
     "topic pub", "topic echo", "topic hz", "topic list", "topic info", "node list", "node info", "service call",
     "service list", "service type", "action send_goal", "action list", "action info", "param set", "param get",
-    "param list", "param dump", "param load", "interface show", "lifecycle nodes", "lifecycle get",
+    "param list", "param dump", "param load", "param describe", "interface show", "lifecycle nodes", "lifecycle get",
     "lifecycle list", "lifecycle set"))
 
 

@@ -233,6 +233,31 @@ def param_load(args):
     return 0
 
 
+def param_describe(args):
+    from rcl_interfaces.srv import DescribeParameters
+
+    got = call_parameter_service(args.node_name, DescribeParameters, "describe_parameters",
+                                 DescribeParameters.Request(names=args.parameter_names))
+    if got is None:
+        return 1
+    for d in got.descriptors:
+        word = PARAMETER_FIELDS[d.type][1].lower() if d.type in PARAMETER_FIELDS else "not set"
+        print(f"Parameter name: {d.name}\n  Type: {word}")
+        if d.description:
+            print(f"  Description: {d.description}")
+        print("  Constraints:")
+        if d.read_only:
+            print("    Read only: true")
+        ranges = [*d.floating_point_range, *d.integer_range]
+        if ranges:
+            print(f"    Min value: {ranges[0].from_value}\n    Max value: {ranges[0].to_value}")
+            if ranges[0].step:
+                print(f"    Step: {ranges[0].step}")
+        if d.additional_constraints:
+            print(f"    Additional constraints: {d.additional_constraints}")
+    return 0
+
+
 def param_get(args):
     response = call_parameter_service(args.node_name, GetParameters, "get_parameters",
                                       GetParameters.Request(names=[args.parameter_name]))
@@ -600,6 +625,9 @@ def parser():
     get.add_argument("parameter_name")
     param.add_parser("list").add_argument("node_name", nargs="?")
     param.add_parser("dump").add_argument("node_name")
+    describe = param.add_parser("describe")
+    describe.add_argument("node_name")
+    describe.add_argument("parameter_names", nargs="+")
     load = param.add_parser("load")
     load.add_argument("node_name")
     load.add_argument("parameter_file")
@@ -615,7 +643,7 @@ def main():
     verb = {("topic", "pub"): topic_pub, ("topic", "echo"): topic_echo, ("topic", "hz"): topic_hz,
             ("service", "call"): service_call, ("action", "send_goal"): action_send_goal,
             ("param", "set"): param_set, ("param", "get"): param_get, ("param", "list"): param_list,
-            ("param", "dump"): param_dump, ("param", "load"): param_load,
+            ("param", "dump"): param_dump, ("param", "load"): param_load, ("param", "describe"): param_describe,
             ("lifecycle", "nodes"): lifecycle_nodes, ("lifecycle", "get"): lifecycle_get,
             ("lifecycle", "list"): lifecycle_list, ("lifecycle", "set"): lifecycle_set,
             }.get((args.command, args.verb), snapshot)

@@ -158,9 +158,10 @@ class Turtle:
 class TurtleFrame(Node):
     def __init__(self):
         super().__init__("turtlesim")
-        byte = ParameterDescriptor(integer_range=[IntegerRange(from_value=0, to_value=255, step=1)])
-        for name, value in (("background_r", 69), ("background_g", 86), ("background_b", 255)):
-            self.declare_parameter(name, value, byte)
+        for channel, value in (("Red", 69), ("Green", 86), ("Blue", 255)):
+            self.declare_parameter(f"background_{channel[0].lower()}", value, ParameterDescriptor(
+                description=f"{channel} channel of the background color",
+                integer_range=[IntegerRange(from_value=0, to_value=255, step=1)]))
         self.declare_parameter("holonomic", False, ParameterDescriptor(
             description="If true, then turtles will be holonomic"))
         self.turtles = {}
