@@ -161,3 +161,11 @@ def test_ros2_param_describe_prints_the_descriptor_as_ros2param_does():
             "  Constraints:\n    Min value: 0\n    Max value: 255\n    Step: 1\n"
             "Parameter name: start_type_description_service\n  Type: boolean\n  Constraints:\n"
             "    Read only: true\n") in out
+
+
+def test_ros2_topic_type_and_find_and_service_find_as_the_beginner_tutorials_use_them():
+    out, _, codes = run("turtlesim/turtlesim_node", "ros2 topic type /turtle1/cmd_vel",
+                        "ros2 topic find geometry_msgs/msg/Twist", "ros2 service find std_srvs/srv/Empty",
+                        "ros2 topic type /nothing", until=1.0)
+    assert "geometry_msgs/msg/Twist\n/turtle1/cmd_vel\n/clear\n/reset\n" in out
+    assert codes == [0, 0, 0, 0, 1]

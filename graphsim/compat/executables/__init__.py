@@ -15,10 +15,11 @@ from pathlib import Path
 HERE = Path(__file__).parent
 # The ros2 verbs the ros2cli program runs (ros2cli/ros2.py)
 LIVE_VERBS = tuple(tuple(verb.split()) for verb in (
-    "topic pub", "topic echo", "topic hz", "topic list", "topic info", "node list", "node info", "service call",
-    "service list", "service type", "action send_goal", "action list", "action info", "param set", "param get",
-    "param list", "param dump", "param load", "param describe", "interface show", "lifecycle nodes", "lifecycle get",
-    "lifecycle list", "lifecycle set"))
+    "topic pub", "topic echo", "topic hz", "topic list", "topic info", "topic type", "topic find",
+    "node list", "node info", "service call", "service list", "service type", "service find",
+    "action send_goal", "action list", "action info", "param set", "param get", "param list", "param dump",
+    "param load", "param describe", "interface show", "lifecycle nodes", "lifecycle get", "lifecycle list",
+    "lifecycle set"))
 
 
 def ros2_verbs() -> str:

@@ -389,6 +389,27 @@ def topic_hz(args):
     return 0
 
 
+def names_and_types(args):
+    """topic type/find and service find, from the graph as rclpy reports it (hidden names too)."""
+    n = node()
+    if args.command == "topic":
+        found = n.get_topic_names_and_types()
+    else:
+        found = n.get_service_names_and_types()
+    if args.verb == "type":
+        name = args.topic_name if args.topic_name.startswith("/") else "/" + args.topic_name
+        types = next((t for found_name, t in found if found_name == name), None)
+        if types is None:
+            return 1  # as ros2topic: nothing printed
+        for t in types:
+            print(t)
+        return 0
+    for name, types in found:  # find: the names of that type, sorted as the graph lists them
+        if args.type_name in types:
+            print(name)
+    return 0
+
+
 def snapshot(args):
     """node/topic/service/action list and info, interface show: the graph as it is at this instant."""
     from graphsim.compat.program import current_program
@@ -587,6 +608,8 @@ def parser():
     topic_list = topic.add_parser("list")
     topic_list.add_argument("--show-types", "-t", action="store_true")
     topic_list.add_argument("--include-hidden-topics", action="store_true")
+    topic.add_parser("type").add_argument("topic_name")
+    topic.add_parser("find").add_argument("type_name")
     topic_info = topic.add_parser("info")
     topic_info.add_argument("topic_name")
     topic_info.add_argument("--verbose", "-v", action="store_true")
@@ -599,6 +622,7 @@ def parser():
     listing.add_argument("--show-types", "-t", action="store_true")
     listing.add_argument("--include-hidden-services", action="store_true")
     service.add_parser("type").add_argument("service_name")
+    service.add_parser("find").add_argument("type_name")
     action.add_parser("list").add_argument("--show-types", "-t", action="store_true")
     action_info = action.add_parser("info")
     action_info.add_argument("action_name")
@@ -641,6 +665,8 @@ def main():
     args = parser().parse_args(remove_ros_args(sys.argv)[1:])
     rclpy.init()
     verb = {("topic", "pub"): topic_pub, ("topic", "echo"): topic_echo, ("topic", "hz"): topic_hz,
+            ("topic", "type"): names_and_types, ("topic", "find"): names_and_types,
+            ("service", "find"): names_and_types,
             ("service", "call"): service_call, ("action", "send_goal"): action_send_goal,
             ("param", "set"): param_set, ("param", "get"): param_get, ("param", "list"): param_list,
             ("param", "dump"): param_dump, ("param", "load"): param_load, ("param", "describe"): param_describe,
