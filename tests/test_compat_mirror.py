@@ -1260,3 +1260,25 @@ def test_a_colcon_workspaces_interface_package_is_found_from_the_program_above_i
     out = io.StringIO()
     assert launch(["src/py_pubsub/py_pubsub/pub.py"], until=1.0, stdout=out).exit_code == 0
     assert "tutorial_interfaces.msg.Num(num=3)" in out.getvalue() and "no loose_msgs" in out.getvalue()
+
+
+def test_ros2_run_starts_a_workspace_packages_console_script(tmp_path, monkeypatch):
+    # the pub/sub tutorial after its build: `ros2 run py_pubsub talker` from the workspace, through setup.py's
+    # console_scripts (read as text), calling main() of a module that has no __main__ guard
+    import io
+
+    from graphsim.compat.launcher import launch
+
+    pkg = tmp_path / "ws" / "src" / "py_pubsub"
+    (pkg / "py_pubsub").mkdir(parents=True)
+    (pkg / "py_pubsub" / "__init__.py").write_text("")
+    (pkg / "setup.py").write_text("from setuptools import setup\nsetup(name='py_pubsub', entry_points={"
+                                  "'console_scripts': ['talker = py_pubsub.talk:main']})\n")
+    (pkg / "py_pubsub" / "talk.py").write_text(
+        "import sys\nimport rclpy\ndef main(args=None):\n    rclpy.init(args=args)\n"
+        "    rclpy.create_node('minimal_publisher').get_logger().info(f'args {sys.argv[1:]}')\n")
+    monkeypatch.chdir(tmp_path / "ws")
+    out = io.StringIO()
+    result = launch(["ros2 run py_pubsub talker x --ros-args -r __node:=renamed"], until=1.0, stdout=out)
+    assert result.exit_code == 0 and [p.name for p in result.programs] == ["talker"]
+    assert "[INFO] [0.000000000] [renamed]: args ['x', '--ros-args', '-r', '__node:=renamed']" in out.getvalue()

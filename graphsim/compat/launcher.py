@@ -366,6 +366,12 @@ def launch(
     cwd = os.getcwd()
     specs = []
     for command in commands:
+        from graphsim.compat.launchfile import ros2_run_package  # launch files' package rules (imports this)
+
+        own = ros2_run_package(shlex.split(command), cwd) if command.lstrip().startswith("ros2 run ") else None
+        if own is not None:
+            specs.append(own)
+            continue
         path, words = parse_command(command, cwd)
         code, _ = compile_program(path)
         specs.append(ProcessSpec(command, path, [path, *words[1:]], code, os.path.basename(path),

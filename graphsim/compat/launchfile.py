@@ -713,8 +713,9 @@ class _Planner:
         for folder in (here, os.path.dirname(here), os.path.dirname(os.path.dirname(here))):
             if os.path.basename(folder) == package:
                 return folder
-            if os.path.isdir(os.path.join(folder, package)):
-                return os.path.join(folder, package)
+            for inner in (os.path.join(folder, package), os.path.join(folder, "src", package)):  # a workspace's src/
+                if os.path.isdir(inner):
+                    return inner
         raise LaunchFileError(f"{scope.file}: package {package!r} not found beside the launch file; pass "
                               f"--package {package}=DIR")
 
@@ -1039,6 +1040,24 @@ class _LogStep:
 def _delayed(item: Any, delay: float) -> Any:
     item.delay += delay
     return item
+
+
+def ros2_run_package(words: Sequence[str], cwd: str) -> ProcessSpec | None:
+    """`ros2 run PACKAGE EXECUTABLE ARGS` of a package of one's own, found as a launch file's Node finds it from
+    the working directory (a folder PACKAGE there, or in its src/; its setup.py's console_scripts); None if
+    `words` is another command, or names a standard program."""
+    from graphsim.compat.executables import builtin_program
+
+    if len(words) < 4 or os.path.basename(words[0]) != "ros2" or words[1] != "run" \
+            or builtin_program(words[2], words[3]) is not None:
+        return None
+    package, executable = words[2], words[3]
+    try:
+        path, code, folder = _Planner({}).program(package, executable, _Scope(os.path.join(cwd, "ros2 run"), {}))
+    except LaunchFileError as exc:
+        raise LaunchFileError(f"ros2 run: {str(exc).split(': ', 1)[1]}") from None
+    return ProcessSpec(shlex.join(words), path, [path, *words[4:]], code, executable, folder=folder,
+                       exec_name=executable)
 
 
 def ros2_launch(words: Sequence[str], packages: Mapping[str, str] | None = None) -> list[str] | None:
