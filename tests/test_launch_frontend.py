@@ -245,3 +245,26 @@ def test_launch_conditions_and_boolean_substitutions_and_python_processes():
         result = launch_file(str(path), args, until=1.0, echo=False)
         assert [line.split("]: ", 1)[1] for line in result.lines() if "[launch.user]" in line] == expected
         assert [p.name for p in result.programs] == ["hello.py"] and result.programs[0].exit_code == 0
+
+
+def test_hostile_launch_and_parameter_files_are_refused_in_one_line_not_expanded(tmp_path):
+    from graphsim.compat.rosargs import RosArgsError, read_params_file
+
+    bomb = "launch:\n- group: {children: &g0 [{log: {message: hi}}]}\n" + "".join(
+        f"- group: {{children: &g{i} [{{group: {{children: *g{i - 1}}}}}, {{group: {{children: *g{i - 1}}}}}]}}\n"
+        for i in range(1, 40))
+    (tmp_path / "bomb_launch.yaml").write_text(bomb)  # 2^39 groups by aliases, a few lines of text
+    with pytest.raises(LaunchFileError, match="more than 10000 elements"):
+        launch_file(str(tmp_path / "bomb_launch.yaml"), until=1.0, echo=False)
+    (tmp_path / "deep_launch.xml").write_text("<launch>" + "<group>" * 500 + "</group>" * 500 + "</launch>")
+    with pytest.raises(LaunchFileError, match="nested more than 64 deep"):
+        launch_file(str(tmp_path / "deep_launch.xml"), until=1.0, echo=False)
+    (tmp_path / "nested_launch.yaml").write_text("launch:\n- node: {pkg: p, exec: e, param: [{name: a, value: "
+                                                 "[[1, 2], [3]]}]}\n")
+    with pytest.raises(LaunchFileError, match="a parameter's value is a number, a string, a boolean or a flat list"):
+        launch_file(str(tmp_path / "nested_launch.yaml"), until=1.0, echo=False)
+    params = "/**:\n  ros__parameters:\n    p0: &p0 {x: 1, y: 2}\n" + "".join(
+        f"    p{i}: &p{i} {{a: *p{i - 1}, b: *p{i - 1}}}\n" for i in range(1, 40))
+    (tmp_path / "bomb.yaml").write_text(params)
+    with pytest.raises(RosArgsError, match="more than 100000 parameters"):
+        read_params_file(str(tmp_path / "bomb.yaml"))

@@ -23,6 +23,25 @@ class FrontendError(ValueError):
     """A frontend launch file graphsim cannot read (launchfile turns it into a LaunchFileError)."""
 
 
+# A launch file is a page or two of actions: these bounds stop a hostile one (deep nesting, a YAML alias
+# bomb that names one list a billion times) before it exhausts the stack or the machine.
+MAX_ENTITIES = 10_000
+MAX_DEPTH = 64
+
+
+class _Budget:
+    def __init__(self, path: str) -> None:
+        self.path, self.left = path, MAX_ENTITIES
+
+    def spend(self, depth: int) -> None:
+        self.left -= 1
+        if self.left < 0:
+            raise FrontendError(f"{self.path}: more than {MAX_ENTITIES} elements (a YAML alias repeated over and "
+                                "over?); a launch file that large is not one graphsim reads")
+        if depth > MAX_DEPTH:
+            raise FrontendError(f"{self.path}: elements nested more than {MAX_DEPTH} deep; flatten the file")
+
+
 @dataclass
 class Entity:
     """One element of either frontend: its type, its attributes (text, or YAML's scalars), its children."""
@@ -73,12 +92,14 @@ def _xml_entities(data: bytes, path: str) -> list[Entity]:
     if root.tag != "launch":
         raise FrontendError(f"{path}: the root element is <{root.tag}>; a launch file's is <launch>")
 
-    def entity(element: Any) -> Entity:
-        where = f"{path}:{getattr(element, 'sourceline', '')}".rstrip(":")
-        return Entity(_name(element.tag), {_name(k): v for k, v in element.attrib.items()},
-                      [entity(child) for child in element], where)
+    budget = _Budget(path)
 
-    return [entity(child) for child in root]
+    def entity(element: Any, depth: int) -> Entity:
+        budget.spend(depth)
+        return Entity(_name(element.tag), {_name(k): v for k, v in element.attrib.items()},
+                      [entity(child, depth + 1) for child in element], path)
+
+    return [entity(child, 1) for child in root]
 
 
 def _yaml_entities(data: bytes, path: str) -> list[Entity]:
@@ -91,33 +112,36 @@ def _yaml_entities(data: bytes, path: str) -> list[Entity]:
     if not isinstance(doc, dict) or list(doc) != ["launch"] or not isinstance(doc["launch"], list):
         raise FrontendError(f"{path}: a YAML launch file is one key, launch:, holding a list of actions")
 
-    def entities(items: Any, where: str) -> list[Entity]:
+    budget = _Budget(path)
+
+    def entities(items: Any, where: str, depth: int) -> list[Entity]:
         if not isinstance(items, list):
             raise FrontendError(f"{where}: expected a list of actions, got {type(items).__name__}")
         out = []
         for item in items:
             if not isinstance(item, dict) or len(item) != 1:
-                raise FrontendError(f"{where}: each action is a mapping of one key (its type), got {item!r}")
+                raise FrontendError(f"{where}: each action is a mapping of one key (its type), got {item!r}"[:300])
             ((kind, body),) = item.items()
-            out.append(entity(_name(str(kind)), body if body is not None else {}, where))
+            out.append(entity(_name(str(kind)), body if body is not None else {}, where, depth))
         return out
 
-    def entity(kind: str, body: Any, where: str) -> Entity:
+    def entity(kind: str, body: Any, where: str, depth: int) -> Entity:
+        budget.spend(depth)
         if not isinstance(body, dict):
-            raise FrontendError(f"{where}: {kind}: expected a mapping of attributes, got {body!r}")
+            raise FrontendError(f"{where}: {kind}: expected a mapping of attributes, got {body!r}"[:300])
         attrs: dict[str, Any] = {}
         children: list[Entity] = []
         for key, value in body.items():
             key = _name(str(key))
             if key == "children":
-                children += entities(value, f"{where}: {kind}")
+                children += entities(value, f"{where}: {kind}", depth + 1)
             elif isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
-                children += [entity(key, v, f"{where}: {kind}") for v in value]  # param: [...], remap: [...]
+                children += [entity(key, v, f"{where}: {kind}", depth + 1) for v in value]  # param:, remap:
             else:
                 attrs[key] = value
         return Entity(kind, attrs, children, where)
 
-    return entities(doc["launch"], path)
+    return entities(doc["launch"], path, 1)
 
 
 # -- substitutions in attribute values -------------------------------------------------------------
@@ -321,6 +345,9 @@ def _action(e: Entity, lib: Any) -> Any:
 def _value(value: Any, sub: Callable[[Any], Any], lib: Any) -> Any:
     """A parameter's value: YAML's scalars as they are, text as rcl reads `-p name:=value` (YAML)."""
     if not isinstance(value, str):
+        if isinstance(value, dict) or (isinstance(value, list) and any(isinstance(v, (list, dict)) for v in value)):
+            raise FrontendError("a parameter's value is a number, a string, a boolean or a flat list of one of them, "
+                                f"not {type(value).__name__}s within {type(value).__name__}s")
         return value
     parts = sub(value)
     if all(isinstance(p, str) for p in parts):

@@ -99,14 +99,28 @@ def node_pattern(key: str) -> re.Pattern[str]:
     return re.compile("".join(parts) or "/")
 
 
-def _flatten(params: dict[str, Any], prefix: str) -> list[tuple[str, Any]]:
-    out: list[tuple[str, Any]] = []
+# A parameters file names hundreds of parameters, not millions: a YAML alias repeated inside itself (an
+# "alias bomb") would otherwise flatten into more names than the machine holds.
+MAX_PARAMETERS = 100_000
+MAX_NESTING = 64
+
+
+def _flatten(params: dict[str, Any], prefix: str, out: list[tuple[str, Any]] | None = None,
+             depth: int = 0) -> list[tuple[str, Any]]:
+    out = [] if out is None else out
+    if depth > MAX_NESTING:
+        raise RosArgsError(f"parameter names nest more than {MAX_NESTING} deep (at {prefix.rstrip('.')!r})")
     for key, value in params.items():
         name = f"{prefix}{key}"
         if isinstance(value, dict):
-            out += _flatten(value, name + ".")
+            _flatten(value, name + ".", out, depth + 1)
         else:
+            if isinstance(value, list) and any(isinstance(v, (list, dict)) for v in value):
+                raise RosArgsError(f"parameter {name!r} is a list of lists or mappings; a parameter's value is a "
+                                   "number, a string, a boolean or a flat list of one of them")
             out.append((name, _as_rcl_reads(value)))
+            if len(out) > MAX_PARAMETERS:
+                raise RosArgsError(f"more than {MAX_PARAMETERS} parameters (a YAML alias repeated inside itself?)")
     return out
 
 
@@ -151,7 +165,11 @@ def read_params_file(path: str) -> list[tuple[re.Pattern[str], str, Any]]:
                                    f"values: {getattr(exc, 'problem', None) or exc}; write numbers, strings, "
                                    "booleans or lists of them") from None
             pattern = node_pattern("/" + "/".join(k.strip("/") for k in keys))
-            for name, value in _flatten(params, ""):
+            try:
+                flat = _flatten(params, "")
+            except RosArgsError as exc:
+                raise RosArgsError(f"--params-file {path}: {exc}") from None
+            for name, value in flat:
                 if isinstance(value, list) and len({type(v) for v in value}) > 1:
                     # rcl types an array by its first item and refuses the file at any other
                     numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
