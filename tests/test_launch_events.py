@@ -177,3 +177,23 @@ def test_the_cli_runs_the_tutorial_and_prints_the_handlers_lines(capsys, monkeyp
     out = capsys.readouterr().out
     assert "[INFO] [0.000000000] [launch.user]: Spawn finished" in out
     assert out.rstrip().endswith("[INFO] [3.000000000] [launch.user]: Launch was asked to shutdown: Window closed")
+
+
+def test_a_timer_can_shut_the_launch_down_and_a_handler_must_answer_with_actions(tmp_path):
+    path = tmp_path / "timer_launch.py"
+    body = ("from launch import LaunchDescription\n"
+            "from launch.actions import EmitEvent, LogInfo, RegisterEventHandler, TimerAction\n"
+            "from launch.event_handlers import OnProcessStart, OnShutdown\n"
+            "from launch.events import Shutdown\nfrom launch_ros.actions import Node\n"
+            "def generate_launch_description():\n"
+            "    t = Node(package='turtlesim', executable='turtlesim_node')\n"
+            "    return LaunchDescription([t, TimerAction(period=1.5, actions=[EmitEvent(event=Shutdown("
+            "reason='timer'))]),\n"
+            "        RegisterEventHandler(OnShutdown(on_shutdown=[LogInfo(msg='bye')])), EXTRA])\n")
+    path.write_text(body.replace(", EXTRA", ""))
+    result = launch_file(str(path), until=5.0, echo=False)
+    assert result.ended_at == 1.5 and user_lines(result) == ["[INFO] [1.500000000] [launch.user]: bye"]
+    path.write_text(body.replace("EXTRA", "RegisterEventHandler(OnProcessStart(target_action=t, "
+                                          "on_start=lambda event, context: 'not an action'))"))
+    with pytest.raises(LaunchFileError, match=r"unknown launch action builtins\.str"):
+        launch_file(str(path), until=5.0, echo=False)

@@ -1105,15 +1105,10 @@ def launch_file(path: str, arguments: Sequence[str] = (), *, packages: Mapping[s
     """Run a Python launch file in simulated time (options as graphsim.compat.launcher.launch's)."""
     planner, steps = _plan(path, arguments, packages)
     specs = [s for s in steps if isinstance(s, ProcessSpec)]
-    logs = [s for s in steps if not isinstance(s, ProcessSpec)]
     if not specs:
         raise LaunchFileError(f"{path} launches no Node; graphsim runs launch files that start rclpy programs")
-
-    def at_start(world: Any) -> None:
-        for step in logs:
-            world.kernel.call_at(round(step.delay * 1e9), lambda _, step=step: step(world))
-
-    result = launch_processes(specs, on_world=at_start, on_event=planner.on_event, **options)
+    others = [s for s in steps if not isinstance(s, ProcessSpec)]  # log lines, shutdowns, each at its delay
+    result = launch_processes(specs, steps=others, on_event=planner.on_event, **options)
     result.launch_file = {"path": os.path.abspath(path), "sha256": compile_program(path)[1],
                           "arguments": list(arguments), "packages": dict(packages or {})}
     return result
