@@ -169,3 +169,11 @@ def test_ros2_topic_type_and_find_and_service_find_as_the_beginner_tutorials_use
                         "ros2 topic type /nothing", until=1.0)
     assert "geometry_msgs/msg/Twist\n/turtle1/cmd_vel\n/clear\n/reset\n" in out
     assert codes == [0, 0, 0, 0, 1]
+
+
+def test_ros2_topic_bw_prints_the_tutorials_figures_for_the_turtles_pose():
+    # "Understanding topics": ros2 topic bw /turtle1/pose -> 1.51 KB/s from 62 messages (24-byte poses at 62.5 Hz)
+    out, _, _ = run("ros2 topic bw /turtle1/pose", "turtlesim/turtlesim_node", until=2.5)
+    assert "WARNING: topic [/turtle1/pose] does not appear to be published yet\n" in out  # it started first
+    assert ("Subscribed to [/turtle1/pose]\n1.51 KB/s from 62 messages\n\tMessage size mean: 0.02 KB min: 0.02 KB "
+            "max: 0.02 KB\n") in out

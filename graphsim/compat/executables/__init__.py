@@ -15,7 +15,7 @@ from pathlib import Path
 HERE = Path(__file__).parent
 # The ros2 verbs the ros2cli program runs (ros2cli/ros2.py)
 LIVE_VERBS = tuple(tuple(verb.split()) for verb in (
-    "topic pub", "topic echo", "topic hz", "topic list", "topic info", "topic type", "topic find",
+    "topic pub", "topic echo", "topic hz", "topic bw", "topic list", "topic info", "topic type", "topic find",
     "node list", "node info", "service call", "service list", "service type", "service find",
     "action send_goal", "action list", "action info", "param set", "param get", "param list", "param dump",
     "param load", "param describe", "interface show", "lifecycle nodes", "lifecycle get", "lifecycle list",

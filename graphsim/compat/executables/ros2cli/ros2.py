@@ -389,6 +389,58 @@ def topic_hz(args):
     return 0
 
 
+def topic_bw(args):
+    """ros2topic's bw: each second, the bytes a second received over the last --window messages (their CDR
+    size, as a raw subscription measures them)."""
+    if args.window <= 0:
+        print("ros2 topic bw: error: argument --window/-w: value must be a positive integer", file=sys.stderr)
+        return 2
+    n = node()
+    name = args.topic if args.topic.startswith("/") else "/" + args.topic
+    msg_type = None
+    warned = False
+    while msg_type is None and rclpy.ok():  # as ros2cli: wait for the topic to be published
+        types = next((t for found, t in n.get_topic_names_and_types() if found == name), None)
+        if types:
+            msg_type = get_message(types[0])
+            break
+        if not warned:
+            print(f"WARNING: topic [{args.topic}] does not appear to be published yet")
+            warned = True
+        rclpy.spin_once(n, timeout_sec=0.1)
+    clock = n.get_clock()
+    times = deque(maxlen=args.window)
+    sizes = deque(maxlen=args.window)
+
+    def on_message(msg):
+        times.append(clock.now().nanoseconds)
+        sizes.append(msg.serialized_size())
+
+    def show():
+        if len(times) < 2:
+            return
+        span = (clock.now().nanoseconds - times[0]) / 1e9
+        if span <= 0:
+            times.clear()
+            sizes.clear()
+            return
+        total = sum(sizes)
+        per_s, mean = total / span, total / len(sizes)
+        if per_s < 1000:
+            words = [f"{v:.0f} B" for v in (per_s, mean, min(sizes), max(sizes))]
+        else:
+            unit, scale = ("KB", 1e3) if per_s < 1e6 else ("MB", 1e6)
+            words = [f"{v / scale:.2f} {unit}" for v in (per_s, mean, min(sizes), max(sizes))]
+        print(f"{words[0]}/s from {len(sizes)} messages\n\tMessage size mean: {words[1]} min: {words[2]} "
+              f"max: {words[3]}")
+
+    n.create_subscription(msg_type, args.topic, on_message, qos_profile_sensor_data)
+    print(f"Subscribed to [{args.topic}]")
+    n.create_timer(1.0, show)
+    rclpy.spin(n)
+    return 0
+
+
 def names_and_types(args):
     """topic type/find and service find, from the graph as rclpy reports it (hidden names too)."""
     n = node()
@@ -608,6 +660,9 @@ def parser():
     topic_list = topic.add_parser("list")
     topic_list.add_argument("--show-types", "-t", action="store_true")
     topic_list.add_argument("--include-hidden-topics", action="store_true")
+    bw = topic.add_parser("bw")
+    bw.add_argument("topic")
+    bw.add_argument("--window", "-w", type=int, default=100)
     topic.add_parser("type").add_argument("topic_name")
     topic.add_parser("find").add_argument("type_name")
     topic_info = topic.add_parser("info")
@@ -665,7 +720,7 @@ def main():
     args = parser().parse_args(remove_ros_args(sys.argv)[1:])
     rclpy.init()
     verb = {("topic", "pub"): topic_pub, ("topic", "echo"): topic_echo, ("topic", "hz"): topic_hz,
-            ("topic", "type"): names_and_types, ("topic", "find"): names_and_types,
+            ("topic", "bw"): topic_bw, ("topic", "type"): names_and_types, ("topic", "find"): names_and_types,
             ("service", "find"): names_and_types,
             ("service", "call"): service_call, ("action", "send_goal"): action_send_goal,
             ("param", "set"): param_set, ("param", "get"): param_get, ("param", "list"): param_list,
