@@ -6,6 +6,7 @@ Records go to the World's log sink (kept, traced, optionally echoed).
 
 from __future__ import annotations
 
+import re
 import sys
 from dataclasses import dataclass
 from enum import IntEnum
@@ -31,6 +32,24 @@ class LogRecord:
     def line(self) -> str:
         sec, nsec = divmod(self.t_ns, 1_000_000_000)
         return f"[{self.severity.name}] [{sec}.{nsec:09d}] [{self.name}]: {self.text}"
+
+    def formatted(self, fmt: str, caller: tuple[str, str, int] | None = None) -> str:
+        """The line in an RCUTILS_CONSOLE_OUTPUT_FORMAT: {severity} {name} {message} {time}
+        {time_as_nanoseconds} {date_time_with_ms} (UTC, of the simulated clock), and {function_name}
+        {file_name} {line_number} of the call (`caller`); other braces stay as written."""
+        sec, nsec = divmod(self.t_ns, 1_000_000_000)
+        function, file, line = caller or ("", "", 0)
+        values = {"severity": self.severity.name, "name": self.name, "message": self.text,
+                  "time": f"{sec}.{nsec:09d}", "time_as_nanoseconds": str(self.t_ns),
+                  "function_name": function, "file_name": file, "line_number": str(line)}
+        if "{date_time_with_ms}" in fmt:
+            import time
+
+            values["date_time_with_ms"] = time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(sec)) + f".{nsec // 10**6:03d}"
+        return re.sub(r"\{(\w+)\}", lambda m: values.get(m.group(1), m.group(0)), fmt)
+
+
+CALLER_TOKENS = ("{function_name}", "{file_name}", "{line_number}")
 
 
 class LogSink(Protocol):

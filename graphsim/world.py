@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import itertools
+import os
 import random
 import sys
 from collections import deque
@@ -30,7 +31,7 @@ if TYPE_CHECKING:
 from graphsim import eventkinds as kinds
 from graphsim.kernel import Instrument, Kernel, ns_to_seconds, seconds_to_ns
 from graphsim.kernel_errors import InstantLoopError, InvalidArgumentError, NotFoundError
-from graphsim.logs import LoggingSeverity, LogLevels, LogRecord
+from graphsim.logs import CALLER_TOKENS, LoggingSeverity, LogLevels, LogRecord
 from graphsim.node import Node
 from graphsim.qos import MAX_DEPTH
 from graphsim.stats import WorldStatistics
@@ -40,6 +41,19 @@ from graphsim.transport.services import ServiceChannels
 from graphsim.transport.topics import Publisher, Subscription, TopicGraph
 
 STUCK_LOOK_EVENTS = 10_000  # once an instant's budget runs out, this many more show what keeps running
+
+
+_GRAPHSIM = os.path.dirname(os.path.abspath(__file__))
+
+
+def _caller() -> tuple[str, str, int]:
+    """The user code that logged: the innermost frame outside graphsim (rclpy's CallerId)."""
+    frame = sys._getframe(2)
+    while frame is not None and frame.f_code.co_filename.startswith(_GRAPHSIM):
+        frame = frame.f_back  # type: ignore[assignment]
+    if frame is None:
+        return "", "", 0
+    return frame.f_code.co_name, frame.f_code.co_filename, frame.f_lineno
 
 
 class World:
@@ -86,6 +100,8 @@ class World:
         self.logs: deque[LogRecord] = deque(maxlen=log_history)
         self.log_levels = LogLevels()  # the severities of graphsim's own nodes' loggers
         self._log_stream = log_stream
+        # rcutils' console format, read from the environment as rcutils reads it (the printed lines only)
+        self._console_format = os.environ.get("RCUTILS_CONSOLE_OUTPUT_FORMAT") or None
         self._failure: BaseException | None = None
         for inst in instruments:
             self.add_instrument(inst)
@@ -312,7 +328,9 @@ class World:
         if self.kernel.tracing:
             kinds.LOG.emit(self.kernel, name, "rosout", severity.name, text)
         if echo and self._log_stream is not None:
-            print(record.line(), file=self._log_stream)
+            fmt = self._console_format
+            print(record.line() if fmt is None else record.formatted(fmt, _caller() if any(
+                token in fmt for token in CALLER_TOKENS) else None), file=self._log_stream)
 
     def echo_logs(self, stream: IO[str] | None = None) -> None:
         """Print log lines as they happen, rclpy style (to stdout by default)."""

@@ -1282,3 +1282,23 @@ def test_ros2_run_starts_a_workspace_packages_console_script(tmp_path, monkeypat
     result = launch(["ros2 run py_pubsub talker x --ros-args -r __node:=renamed"], until=1.0, stdout=out)
     assert result.exit_code == 0 and [p.name for p in result.programs] == ["talker"]
     assert "[INFO] [0.000000000] [renamed]: args ['x', '--ros-args', '-r', '__node:=renamed']" in out.getvalue()
+
+
+def test_rcutils_console_output_format_shapes_the_printed_lines(tmp_path, monkeypatch):
+    # the logging tutorial's format: severity, time, name, message, and the call site; the kept records and
+    # the trace are not affected
+    import io
+
+    from graphsim.compat.launcher import launch
+
+    monkeypatch.setenv("RCUTILS_CONSOLE_OUTPUT_FORMAT",
+                       "[{severity} {time}] [{name}]: {message} ({function_name}() at {file_name}:{line_number}) "
+                       "{time_as_nanoseconds} {date_time_with_ms} {unknown}")
+    path = tmp_path / "talk.py"
+    path.write_text("import rclpy\nrclpy.init()\nnode = rclpy.create_node('talk')\n\n\ndef speak():\n"
+                    "    node.get_logger().warn('careful')\n\n\nnode.create_timer(1.25, speak)\nrclpy.spin(node)\n")
+    out = io.StringIO()
+    result = launch([str(path)], until=1.5, stdout=out)
+    assert (f"[WARN 1.250000000] [talk]: careful (speak() at {path}:7) 1250000000 1970-01-01 00:00:01.250 "
+            "{unknown}\n") in out.getvalue()
+    assert result.lines()[0] == "[WARN] [1.250000000] [talk]: careful"  # the record keeps rclpy's line
