@@ -147,7 +147,9 @@ def _parser() -> _Parser:
     launch.add_argument("programs", nargs="+", metavar='"prog.py args" | x_launch.py [name:=value]',
                         help="a Python file and its arguments (--ros-args ... included), quoted as one word (a "
                              "standard program as PACKAGE/EXECUTABLE too, e.g. turtlesim/turtlesim_node, as ros2 run "
-                             "runs it); or a ROS 2 launch file (Python, XML or YAML) and its launch arguments")
+                             "runs it, or a ros2 command: \"ros2 run PKG EXE\", \"ros2 topic echo /chatter\", ...); "
+                             "or a ROS 2 launch file (Python, XML or YAML) and its launch arguments, or \"ros2 launch "
+                             "PKG FILE\"")
     launch.add_argument("--package", action="append", type=_param, default=[], metavar="NAME=DIR",
                         help="a launch file's package folder (default: a folder of that name beside the launch "
                              "file or above it)")
