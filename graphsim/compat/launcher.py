@@ -374,7 +374,13 @@ def launch(
             continue
         path, words = parse_command(command, cwd)
         code, _ = compile_program(path)
-        specs.append(ProcessSpec(command, path, [path, *words[1:]], code, os.path.basename(path),
+        typed = shlex.split(command)
+        from graphsim.compat.executables import HERE as standard
+
+        label = (" ".join(typed[:3]) if typed[:1] == ["ros2"]  # "ros2 topic echo", as a launch file names it
+                 else os.path.splitext(os.path.basename(path))[0] if path.startswith(str(standard))  # as ros2 run
+                 else os.path.basename(path))
+        specs.append(ProcessSpec(command, path, [path, *words[1:]], code, label,
                                  folder=os.path.dirname(path)))
     return launch_processes(specs, until=until, seed=seed, stdout=stdout, stderr=stderr, echo=echo,
                             wall_timeout=wall_timeout, hard_exit=hard_exit, recorder=recorder, keep_logs=keep_logs,

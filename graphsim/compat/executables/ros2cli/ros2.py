@@ -357,6 +357,9 @@ def topic_echo(args):
 
 
 def topic_hz(args):
+    if args.window <= 0:
+        print("ros2 topic hz: error: argument --window/-w: value must be a positive integer", file=sys.stderr)
+        return 2
     n = node()
     msg_type = get_message(args.message_type) if args.message_type else topic_type(n, args.topic_name)
     clock = n.get_clock()
