@@ -300,22 +300,16 @@ def echo_qos(n, args):
     infos = n.get_publishers_info_by_topic(args.topic_name)
     if not infos:
         return qos
-    reliable = sum(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
-    latched = sum(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
-    if reliable == len(infos):
-        qos.reliability = ReliabilityPolicy.RELIABLE
-    else:
-        if reliable:
-            print("Some, but not all, publishers are offering QoSReliabilityPolicy.RELIABLE. Falling back to "
-                  "QoSReliabilityPolicy.BEST_EFFORT as it will connect to all publishers")
-        qos.reliability = ReliabilityPolicy.BEST_EFFORT
-    if latched == len(infos):
-        qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
-    else:
-        if latched:
-            print("Some, but not all, publishers are offering QoSDurabilityPolicy.TRANSIENT_LOCAL. Falling back "
-                  "to QoSDurabilityPolicy.VOLATILE as it will connect to all publishers")
-        qos.durability = DurabilityPolicy.VOLATILE
+    for policy, strong, weak in (("Reliability", ReliabilityPolicy.RELIABLE, ReliabilityPolicy.BEST_EFFORT),
+                                 ("Durability", DurabilityPolicy.TRANSIENT_LOCAL, DurabilityPolicy.VOLATILE)):
+        offering = sum(getattr(i.qos_profile, policy.lower()) == strong for i in infos)
+        if offering == len(infos):
+            setattr(qos, policy.lower(), strong)
+            continue
+        if offering:
+            print(f"Some, but not all, publishers are offering QoS{policy}Policy.{strong.name}. Falling back to "
+                  f"QoS{policy}Policy.{weak.name} as it will connect to all publishers")
+        setattr(qos, policy.lower(), weak)
     return qos
 
 
