@@ -715,6 +715,62 @@ def test_thread_pools_and_timers_run_in_simulated_time(tmp_path):
     assert logs == [(2.0, "pool", "results [1, 4, 9]"), (2.3, "pool", "timer fired True")]
 
 
+POOL_LEFT_OPEN = """
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+import rclpy
+from rclpy.executors import Executor
+from std_msgs.msg import String
+
+
+class PoolExecutor(Executor):  # examples_rclpy_executors' pattern: handlers run on a pool never shut down
+    def __init__(self):
+        super().__init__()
+        self.pool = ThreadPoolExecutor(max_workers=2)
+
+    def spin_once(self, timeout_sec=None):
+        try:
+            handler, group, node = self.wait_for_ready_callbacks(timeout_sec=timeout_sec)
+        except StopIteration:
+            pass
+        else:
+            self.pool.submit(handler)
+
+
+rclpy.init()
+node = rclpy.create_node('pooled')
+pub = node.create_publisher(String, 'chatter', 10)
+node.create_timer(1.0, lambda: pub.publish(String(data='hi')))
+node.create_subscription(String, 'chatter', lambda m: node.get_logger().info(f'heard {m.data}'), 10)
+slow = ThreadPoolExecutor(max_workers=1)
+def long_job():
+    time.sleep(2.2)
+    node.get_logger().info('long job done')
+if sys.argv[1:] == ['return']:
+    slow.submit(long_job)
+    time.sleep(0.5)
+    node.get_logger().info('main returns')
+else:
+    executor = PoolExecutor()
+    executor.add_node(node)
+    slow.submit(long_job)
+    executor.spin()
+"""
+
+
+def test_thread_pools_left_open_end_as_at_interpreter_exit(tmp_path):
+    # Python's exit hook shuts a program's pools down and waits for their workers, whose current item
+    # finishes first: no "Exception in worker" traceback at the launch's end (Ctrl-C) nor at a return
+    result, logs, out = run_programs(tmp_path, {"p.py": POOL_LEFT_OPEN}, ["p.py"], until=1.5)
+    assert result.exit_code == 0 and "Exception" not in out, out
+    assert [(t, text) for t, _, text in logs] == [(1.0, "heard hi"), (2.2, "long job done")]
+    result, logs, out = run_programs(tmp_path, {"p.py": POOL_LEFT_OPEN}, ["p.py return"], until=5)
+    assert result.exit_code == 0 and "Exception" not in out, out
+    assert [(t, text) for t, _, text in logs] == [(0.5, "main returns"), (2.2, "long job done")]
+    assert result.programs[0].ended_at == 2.2  # the process lasts until its pool's worker is done
+
+
 SPIN_THREAD_OUTLIVES_MAIN = """
 import sys
 import threading

@@ -1,7 +1,7 @@
 import pytest
 
 from graphsim import World
-from graphsim.msgs.rcl_interfaces import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from graphsim.msgs.rcl_interfaces import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from graphsim.transport.parameters import (
     Parameter,
     ParameterAlreadyDeclaredException,
@@ -36,15 +36,33 @@ def test_static_typing_and_read_only_reasons():  # ROS2-BEHAVIOUR G1
     assert node.get_parameter("speed").value == 1.0 and node.get_parameter("frame").value == "map"
 
 
-def test_dynamic_typing_and_ranges():
+def test_dynamic_typing_and_ranges():  # ROS2-BEHAVIOUR G1: the reasons read as rclpy's
     _, node, _ = node_with_events()
     node.declare_parameter("any", 1, ParameterDescriptor(dynamic_typing=True))
     node.declare_parameter("ratio", 0.5, ParameterDescriptor(
         floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0, step=0.25)]))
-    ok, bad_step, bad_range = node.set_parameters([Parameter("any", value="now a string"),
-                                                   Parameter("ratio", value=0.3), Parameter("ratio", value=2.0)])
-    assert ok.successful and not bad_step.successful
-    assert "outside its range [0.0, 1.0] with step 0.25" in bad_range.reason
+    node.declare_parameter("rate", 10, ParameterDescriptor(
+        integer_range=[IntegerRange(from_value=100, to_value=0, step=5)]))
+    ok, bad_step, bad_range, edge = node.set_parameters([
+        Parameter("any", value="now a string"), Parameter("ratio", value=0.3), Parameter("ratio", value=2.0),
+        Parameter("ratio", value=1.0 - 1e-9)])
+    assert ok.successful and edge.successful
+    assert bad_step.reason == ("The parameter value for ratio is not close enough to a valid step. "
+                               "Min: 0.0, max: 1.0, value: 0.3, step: 0.25")
+    assert bad_range.reason == "Parameter ratio out of range Min: 0.0, Max: 1.0, value: 2.0"
+    int_range, int_step, int_edge = node.set_parameters([
+        Parameter("rate", value=101), Parameter("rate", value=12), Parameter("rate", value=100)])
+    assert int_range.reason == "Parameter rate out of range. Min: 0, Max: 100, value: 101"
+    assert int_step.reason == "The parameter value for rate is not a valid step. Min: 0, max: 100, value: 12, step: 5"
+    assert int_edge.successful and node.get_parameter("rate").value == 100
+
+
+def test_an_on_set_callbacks_own_reason_is_kept_even_empty():  # ROS2-BEHAVIOUR G2
+    _, node, _ = node_with_events()
+    node.declare_parameter("gain", 1)
+    node.add_on_set_parameters_callback(lambda params: SetParametersResult(successful=False))
+    (result,) = node.set_parameters([Parameter("gain", value=2)])
+    assert (result.successful, result.reason) == (False, "")
 
 
 def test_set_order_callbacks_first_failure_wins_no_event():  # ROS2-BEHAVIOUR G2

@@ -136,17 +136,19 @@ def _user_traceback(exc: BaseException) -> str:
 
 
 def _wait_for_threads(prog: Program) -> None:
-    """What Python does once a program's main code ends (returns or raises SystemExit): wait for its
-    non-daemon threads. A concurrent.futures pool's workers are not waited for: Python's exit hook stops
-    those pools first (here, they end with the program)."""
-    from graphsim.compat.threads import Thread
+    """What Python does once a program's main code ends (it returns, or raises SystemExit or
+    KeyboardInterrupt): concurrent.futures' exit hook shuts down its thread pools (their workers return
+    once their current item is done), then it waits for its non-daemon threads, those workers included."""
+    from graphsim.compat.threads import Thread, end_pool_worker
 
-    pools = sys.modules.get("concurrent.futures.thread")
-    pool_worker = getattr(pools, "_worker", None)
+    def threads() -> list[Thread]:
+        return [t.view for t in prog.world.kernel.threads
+                if t.program is prog and t is not prog.thread and not t.dead and isinstance(t.view, Thread)]
+
+    for view in threads():
+        end_pool_worker(view)
     while True:
-        alive = [t.view for t in prog.world.kernel.threads
-                 if t.program is prog and t is not prog.thread and not t.dead and isinstance(t.view, Thread)
-                 and not t.view.daemon and (pool_worker is None or getattr(t.view, "_target", None) is not pool_worker)]
+        alive = [view for view in threads() if not view.daemon]
         if not alive:
             return
         alive[0].join()
@@ -177,6 +179,8 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
             prog.status = "exited"
             prog.exit_code = code if isinstance(code, int) else (0 if code is None else 1)
         except LaunchEnded:  # the launch's end (its Ctrl-C) ended it: a clean end
+            with contextlib.suppress(LaunchEnded):
+                _wait_for_threads(prog)
             prog.status, prog.exit_code = "ended", 0
         except KeyboardInterrupt as exc:  # the program's own: Python dies of it (SIGINT, shell status 130)
             prog.status, prog.exit_code = "failed", EXIT_INTERRUPTED
@@ -239,11 +243,13 @@ def _end_programs(world: World, programs: list[Program], err: IO[str]) -> None:
         for ctx in prog.contexts:
             ctx.ended_by_launch = True
         prog.end_contexts()
-    from graphsim.compat.threads import Thread
+    from graphsim.compat.threads import Thread, is_pool_worker
 
     for prog in running:
-        # Its main thread and the threads it started itself; executors' own threads return as their spins do.
-        threads = [t for t in world.kernel.threads if t.program is prog and isinstance(t.view, Thread)]
+        # Its main thread and the threads it started itself; executors' own threads return as their spins do,
+        # and a thread pool's workers once the program's end shuts their pool down (_wait_for_threads).
+        threads = [t for t in world.kernel.threads if t.program is prog and isinstance(t.view, Thread)
+                   and not is_pool_worker(t.view)]
         for thread in [prog.thread, *threads]:
             if thread is not None and not thread.dead and thread.gr_frame is not None:
                 try:

@@ -321,6 +321,25 @@ class Thread(_REAL_THREAD):
         return not done.triggered
 
 
+def is_pool_worker(thread: Any) -> bool:
+    """Is this a concurrent.futures ThreadPoolExecutor's worker?"""
+    return thread in _futures_thread._threads_queues  # type: ignore[attr-defined]
+
+
+def end_pool_worker(thread: Any) -> None:
+    """The end of a program for a ThreadPoolExecutor's worker, as the end of its interpreter is: its pool
+    shuts down and a None in its work queue lets the workers return once their current item is done
+    (concurrent.futures' exit hook, for this one program's pools: its global flag would refuse every later
+    launch's pools). Nothing for any other thread."""
+    work_queue = _futures_thread._threads_queues.get(thread)  # type: ignore[attr-defined]
+    if work_queue is None:
+        return
+    pool = thread._args[0]()  # the worker's weak reference to its pool
+    if pool is not None:
+        pool._shutdown = True
+    work_queue.put(None)
+
+
 class Timer(Thread):
     """threading.Timer: a thread that calls `function` after `interval` seconds unless cancel()ed first.
     Python's own subclasses the real Thread, so it would start an OS thread; this one is simulated, and

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, ItemsView, Iterator, KeysView, Sequence, ValuesView
 from enum import IntEnum
 from typing import Any
 
@@ -310,6 +310,29 @@ class ParameterStore:
     def names(self) -> list[str]:
         return list(self._values)
 
+    # rclpy's Node keeps its parameters in a dict, `node._parameters`, that programs read: the same reads here
+    # (get() stays the node's get_parameter, whose errors say what is wrong).
+    def __getitem__(self, name: str) -> Parameter:
+        return self._values[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._values
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._values)
+
+    def __len__(self) -> int:
+        return len(self._values)
+
+    def keys(self) -> KeysView[str]:
+        return self._values.keys()
+
+    def values(self) -> ValuesView[Parameter]:
+        return self._values.values()
+
+    def items(self) -> ItemsView[str, Parameter]:
+        return self._values.items()
+
     def type_of(self, name: str) -> Parameter.Type:
         """A declared parameter's type (NOT_SET without a value); NOT_SET for an undeclared one when
         undeclared parameters are allowed, else ParameterNotDeclaredException."""
@@ -434,25 +457,33 @@ class ParameterStore:
                 continue
             r = ranges[0]
             lo, hi, step = min(r.from_value, r.to_value), max(r.from_value, r.to_value), r.step
+            # The reasons read as rclpy's do: a program or `ros2 param set` prints them.
+            bounds = f"Min: {lo}, Max: {hi}, value: {p.value}"
             if kind == Parameter.Type.INTEGER:
                 if p.value in (lo, hi):
                     return ""
-                ok = lo < p.value < hi and (step == 0 or (p.value - lo) % step == 0)
+                if not lo < p.value < hi:
+                    return f"Parameter {p.name} out of range. {bounds}"
+                if step != 0 and (p.value - lo) % step != 0:
+                    return (f"The parameter value for {p.name} is not a valid step. "
+                            f"Min: {lo}, max: {hi}, value: {p.value}, step: {step}")
             else:
                 if math.isclose(p.value, lo, rel_tol=PARAM_REL_TOL) or math.isclose(p.value, hi, rel_tol=PARAM_REL_TOL):
                     return ""
-                ok = lo < p.value < hi and (step == 0 or math.isclose(
-                    lo + round((p.value - lo) / step) * step, p.value, rel_tol=PARAM_REL_TOL))
-            if not ok:
-                return (f"Parameter {p.name!r} value {p.value!r} is outside its range [{lo}, {hi}]"
-                        + (f" with step {step}" if step else ""))
+                if not lo < p.value < hi:
+                    return f"Parameter {p.name} out of range {bounds}"  # no full stop here in rclpy
+                if step != 0 and not math.isclose(lo + round((p.value - lo) / step) * step, p.value,
+                                                  rel_tol=PARAM_REL_TOL):
+                    return (f"The parameter value for {p.name} is not close enough to a valid step. "
+                            f"Min: {lo}, max: {hi}, value: {p.value}, step: {step}")
         return ""
 
     def _run_callbacks(self, params: list[Parameter]) -> Message:
         for callback in self.on_set_callbacks:
             verdict = callback(params)
             if not getattr(verdict, "successful", False):
-                reason = getattr(verdict, "reason", "") or "rejected by an on-set callback"
+                # A result's own reason, empty too, as rclpy returns it; anything else did not say why.
+                reason = verdict.reason if hasattr(verdict, "reason") else "rejected by an on-set callback"
                 return _result(False, reason)
         return _result(True)
 
