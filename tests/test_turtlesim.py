@@ -96,7 +96,7 @@ def test_ros2_commands_drive_a_turtle_from_the_command_line(capsys):
     assert "publishing #1: geometry_msgs.msg.Twist(linear=geometry_msgs.msg.Vector3(x=2.0, y=0.0, z=0.0), " \
            "angular=geometry_msgs.msg.Vector3(x=0.0, y=0.0, z=1.8))" in out
     assert "Boolean value is: False" in out
-    assert main(["launch", "ros2 bag record /chatter"]) == 2
+    assert main(["launch", "ros2 doctor --report"]) == 2
     assert "graphsim runs these ros2 commands: ros2 run PACKAGE EXECUTABLE" in capsys.readouterr().err
 
 

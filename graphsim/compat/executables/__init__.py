@@ -20,12 +20,13 @@ LIVE_VERBS = tuple(tuple(verb.split()) for verb in (
     "action send_goal", "action list", "action info", "param set", "param get", "param list", "param dump",
     "param load", "param describe", "interface show", "lifecycle nodes", "lifecycle get", "lifecycle list",
     "lifecycle set"))
+BAG_VERBS = (("bag", "record"), ("bag", "play"), ("bag", "info"))  # rosbag2's (ros2cli/bag.py)
 
 
 def ros2_verbs() -> str:
     """The ros2 commands graphsim runs, in words for an error message."""
     by_command: dict[str, list[str]] = {}
-    for command, verb in LIVE_VERBS:
+    for command, verb in (*LIVE_VERBS, *BAG_VERBS):
         by_command.setdefault(command, []).append(verb)
     return "ros2 run PACKAGE EXECUTABLE, " + ", ".join(f"ros2 {c} {'/'.join(v)}" for c, v in by_command.items())
 
@@ -42,9 +43,7 @@ def builtin_programs() -> list[str]:
 
 def ros2_command(words: list[str]) -> tuple[Path, list[str]] | None:
     """(program, its arguments) for a `ros2 ...` command line: `ros2 run PACKAGE EXECUTABLE ARGS` runs a
-    standard program, `ros2 topic pub`, `service call`, `action send_goal`, `param set` and `param get` run
-    ros2cli's live verbs;
-    None for anything else."""
+    standard program, the LIVE_VERBS run ros2cli's verbs and the BAG_VERBS rosbag2's; None for anything else."""
     if not words or words[0].rsplit("/", 1)[-1] != "ros2":
         return None
     if len(words) >= 4 and words[1] == "run":
@@ -52,4 +51,6 @@ def ros2_command(words: list[str]) -> tuple[Path, list[str]] | None:
         return (program, words[4:]) if program is not None else None
     if len(words) >= 3 and (words[1], words[2]) in LIVE_VERBS:
         return HERE / "ros2cli" / "ros2.py", words[1:]
+    if len(words) >= 3 and (words[1], words[2]) in BAG_VERBS:
+        return HERE / "ros2cli" / "bag.py", words[1:]
     return None
