@@ -318,9 +318,11 @@ class World:
         self.kernel.close()
 
     # -- the log sink (rosout) ----------------------------------------------------------
-    def log(self, severity: LoggingSeverity, name: str, text: str, *, echo: bool = True) -> None:
+    def log(self, severity: LoggingSeverity, name: str, text: str, *, echo: bool = True,
+            console_format: str | None = None) -> None:
         """A log line: kept, traced, and printed if echo_logs() asked (and `echo`: a program's
-        --disable-stdout-logs says no)."""
+        --disable-stdout-logs says no), in `console_format` (rcutils' RCUTILS_CONSOLE_OUTPUT_FORMAT; "" for
+        rclpy's plain line; None: the one this process's environment had when the world was made)."""
         if self.kernel.closed:
             return  # code unwinding after the end of a run
         record = LogRecord(self.kernel.now, severity, name, text)
@@ -328,8 +330,8 @@ class World:
         if self.kernel.tracing:
             kinds.LOG.emit(self.kernel, name, "rosout", severity.name, text)
         if echo and self._log_stream is not None:
-            fmt = self._console_format
-            print(record.line() if fmt is None else record.formatted(fmt, _caller() if any(
+            fmt = self._console_format if console_format is None else console_format
+            print(record.line() if not fmt else record.formatted(fmt, _caller() if any(
                 token in fmt for token in CALLER_TOKENS) else None), file=self._log_stream)
 
     def echo_logs(self, stream: IO[str] | None = None) -> None:

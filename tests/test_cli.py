@@ -137,6 +137,11 @@ def test_version_and_a_closed_pipe():
     piped = subprocess.run(f"{sys.executable} -m graphsim list | head -1", shell=True, capture_output=True,
                            text=True)
     assert piped.stderr == "" and len(piped.stdout.splitlines()) == 1
+    # a launch's programs printing into a pipe whose reader went away: no program fails of it
+    piped = subprocess.run(f"{sys.executable} -m graphsim launch turtlesim/turtlesim_node 'ros2 topic echo "
+                           "/turtle1/pose' --until 2 | head -1; exit ${PIPESTATUS[0]}", shell=True,
+                           executable="/bin/bash", capture_output=True, text=True)
+    assert (piped.returncode, piped.stderr) == (0, "") and len(piped.stdout.splitlines()) == 1
 
 
 @pytest.mark.parametrize("args, fragment", [

@@ -11,6 +11,7 @@ $(dirname), $(eval) in attribute values. Anything else is one line naming it.
 
 from __future__ import annotations
 
+import os
 import shlex
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -309,8 +310,16 @@ def _action(e: Entity, lib: Any) -> Any:
         action = _node(e, lib, sub)
     elif kind == "executable":
         action = lib.ExecuteProcess(cmd=split_command(sub(e.need("cmd"))), name=sub(e.take("name")),
-                                    output=e.take("output"))
+                                    output=e.take("output"), cwd=sub(e.take("cwd")), additional_env=_envs(e, sub))
         e.take("shell")
+    elif kind == "set_env":
+        action = lib.SetEnvironmentVariable(sub(e.need("name")), sub(e.need("value")))
+    elif kind == "unset_env":
+        action = lib.UnsetEnvironmentVariable(sub(e.need("name")))
+    elif kind == "append_env":
+        action = lib.AppendEnvironmentVariable(sub(e.need("name")), sub(e.need("value")),
+                                               prepend=sub(_truth(e.take("prepend", False))),
+                                               separator=sub(e.take("separator", os.pathsep)))
     elif kind == "include":
         args = []
         for child in e.children:  # its arguments: <arg> or <let> (launch takes both)
@@ -335,11 +344,22 @@ def _action(e: Entity, lib: Any) -> Any:
         action = lib.SetParameter(sub(e.need("name")), _value(e.need("value"), sub, lib))
     else:
         raise FrontendError(f"{e.where}: <{kind}> is not mirrored by graphsim (it has arg, let, node, executable, "
-                            "include, group, push_ros_namespace, timer, log and set_parameter)")
+                            "include, group, push_ros_namespace, timer, log, set_parameter, set_env, unset_env and "
+                            "append_env)")
     e.done()
     if condition is not None:
         action.condition = condition
     return action
+
+
+def _envs(e: Entity, sub: Callable[[Any], Any]) -> dict[Any, Any] | None:
+    """An <executable>'s or <node>'s <env name= value=/> children: its additional_env."""
+    envs = {}
+    for child in [c for c in e.children if c.type == "env"]:
+        envs[tuple(sub(child.need("name")))] = sub(child.need("value"))
+        child.done()
+    e.children = [c for c in e.children if c.type != "env"]
+    return envs or None
 
 
 def _value(value: Any, sub: Callable[[Any], Any], lib: Any) -> Any:
@@ -368,6 +388,7 @@ def _node(e: Entity, lib: Any, sub: Callable[[Any], Any]) -> Any:
     parameters: list[Any] = []
     named = []
     remaps = []
+    additional_env = _envs(e, sub)
     for child in e.children:
         if child.type == "param" and "from" in child.attrs:
             path = sub(child.take("from"))
@@ -381,7 +402,7 @@ def _node(e: Entity, lib: Any, sub: Callable[[Any], Any]) -> Any:
             child.done()
         else:
             raise FrontendError(f"{child.where}: <{child.type}> inside <node> is not mirrored by graphsim (it has "
-                                "param and remap)")
+                                "param, remap and env)")
     if named:
         parameters.append(params(named))
     args = e.take("args")
@@ -392,5 +413,5 @@ def _node(e: Entity, lib: Any, sub: Callable[[Any], Any]) -> Any:
                     arguments=split_command(sub(str(args))) if args is not None else [],
                     ros_arguments=split_command(sub(str(ros_args))) if ros_args is not None else [],
                     respawn=sub(str(respawn).lower()), respawn_delay=sub(e.take("respawn_delay")),
-                    output=e.take("output"), exec_name=sub(e.take("exec_name")))
+                    output=e.take("output"), exec_name=sub(e.take("exec_name")), additional_env=additional_env)
 

@@ -22,7 +22,7 @@ import shlex
 import sys
 import traceback
 import uuid
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import IO, Any, NoReturn, cast
 
@@ -155,9 +155,14 @@ def _wait_for_threads(prog: Program) -> None:
 
 
 def start_program(world: World, name: str, argv: list[str], body: Callable[[], Any],
-                  on_done: Callable[[Program], None] | None = None, stderr: IO[str] | None = None) -> Program:
-    """Run body() as a new simulated program now; record how it ends."""
+                  on_done: Callable[[Program], None] | None = None, stderr: IO[str] | None = None,
+                  environ: Mapping[str, str] | None = None) -> Program:
+    """Run body() as a new simulated program now, in its own copy of `environ` (default: this process's
+    environment as it is now); record how it ends."""
     prog = Program(world, name, argv)
+    prog.environ = ({os.environ.encodekey(k): os.environ.encodevalue(v)  # type: ignore[attr-defined]
+                     for k, v in environ.items()} if environ is not None
+                    else dict(os.environ._data))  # type: ignore[attr-defined]
     err = stderr or sys.stderr
 
     def stamp() -> str:
@@ -315,6 +320,7 @@ class ProcessSpec:
     folder: str = ""  # put on sys.path for its imports
     action: Any = None  # the launch file's action it comes from (what its event handlers name as target)
     exec_name: str = ""  # launch's name for it, before its count: the executable's, or the action's name=
+    env: dict[str, str] | None = None  # its environment (a launch file's making); None: the launch's own
 
 
 @dataclass
@@ -587,7 +593,8 @@ def launch_processes(
 
         state["running"] += 1
         state["started"] += 1
-        prog = start_program(world, spec.name, list(spec.argv), run_module, on_done=finished, stderr=stderr)
+        prog = start_program(world, spec.name, list(spec.argv), run_module, on_done=finished, stderr=stderr,
+                             environ=spec.env)
         # launch's name and a pid: counted in the order processes start, so a run repeats
         process[id(prog)] = (spec, f"{spec.exec_name or os.path.basename(spec.argv[0])}-{state['started']}",
                              1000 + state["started"])
@@ -603,6 +610,7 @@ def launch_processes(
         tell(LaunchEvent("start", *process[id(prog)]))
 
     saved_argv, saved_path = sys.argv, list(sys.path)
+    saved_environ = os.environ._data  # type: ignore[attr-defined]
     for spec in specs:
         list_spec(spec)
 
@@ -612,6 +620,8 @@ def launch_processes(
         if event in ("switch", "throw"):
             prog = getattr(args[1], "program", None)
             sys.argv = prog.argv if prog is not None else saved_argv
+            # Each process has its environment: os.environ reads (and writes) the running program's.
+            os.environ._data = prog.environ if prog is not None else saved_environ  # type: ignore[attr-defined]
             own_modules.switch(prog)
         if previous_trace is not None:  # e.g. an activate() around this launch: its hook keeps working
             previous_trace(event, args)
@@ -685,6 +695,7 @@ def launch_processes(
         os._exit = _REAL_OS_EXIT
         sys.argv = saved_argv
         sys.path[:] = saved_path
+        os.environ._data = saved_environ  # type: ignore[attr-defined]
     return LaunchResult(programs, list(world.logs), recorder, float(until), seed, ended_at,
                         [p.name for p in programs if p.status == "failed"], commands=commands, sources=hashes,
                         statistics=statistics, story=story, faults=given_faults)

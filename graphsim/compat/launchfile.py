@@ -10,7 +10,9 @@ it), and launches them. Mirrored:
 - launch: LaunchDescription, LaunchContext; actions DeclareLaunchArgument, IncludeLaunchDescription,
   TimerAction, GroupAction, LogInfo, RegisterEventHandler, OpaqueFunction (run when the file is planned,
   where it stands), ExecuteProcess of ros2 commands (graphsim.compat.executables.ros2_command) and of
-  Python programs (python3 prog.py), SetLaunchConfiguration;
+  Python programs (python3 prog.py; env= and additional_env= as a Node's too), SetLaunchConfiguration,
+  SetEnvironmentVariable, UnsetEnvironmentVariable, AppendEnvironmentVariable (each process starts with the
+  environment so made, and a scoped GroupAction's changes end with it);
   substitutions LaunchConfiguration, TextSubstitution, PathJoinSubstitution, ThisLaunchFileDir,
   FindExecutable, PythonExpression (math's names, no builtins, no '__' names; each with perform(context));
   EqualsSubstitution, NotEqualsSubstitution, And/Or/Not/All/AnySubstitution;
@@ -184,6 +186,25 @@ class SetLaunchConfiguration(Action):
         self.name, self.value, self.condition = name, value, condition
 
 
+class SetEnvironmentVariable(Action):
+    def __init__(self, name: Any, value: Any, *, condition: Any = None, **_: Any) -> None:
+        self.name, self.value, self.condition = name, value, condition
+
+
+class UnsetEnvironmentVariable(Action):
+    def __init__(self, name: Any, *, condition: Any = None, **_: Any) -> None:
+        self.name, self.condition = name, condition
+
+
+class AppendEnvironmentVariable(Action):
+    """launch's: the value added after (prepend=True: before) the variable's, with `separator` (os.pathsep)
+    between them; the value alone if the variable is unset."""
+
+    def __init__(self, name: Any, value: Any, *, prepend: Any = False, separator: Any = os.pathsep,
+                 condition: Any = None, **_: Any) -> None:
+        self.name, self.value, self.prepend, self.separator, self.condition = name, value, prepend, separator, condition
+
+
 class DeclareLaunchArgument(Action):
     def __init__(self, name: str, *, default_value: Any = None, description: str = "",
                  choices: Sequence[str] | None = None, **_: Any) -> None:
@@ -330,10 +351,13 @@ class Node(Action):
                  parameters: Sequence[Any] | None = None, remappings: Sequence[tuple[Any, Any]] | None = None,
                  arguments: Sequence[Any] | None = None, ros_arguments: Sequence[Any] | None = None,
                  respawn: Any = False, respawn_delay: float | None = None, output: Any = None,
-                 exec_name: Any = None, emulate_tty: Any = None, condition: Any = None, **unknown: Any) -> None:
+                 exec_name: Any = None, emulate_tty: Any = None, condition: Any = None,
+                 env: Mapping[Any, Any] | None = None, additional_env: Mapping[Any, Any] | None = None,
+                 **unknown: Any) -> None:
         if unknown:
             raise LaunchFileError(f"launch_ros.actions.Node: graphsim does not mirror the argument(s) "
                                   f"{', '.join(sorted(unknown))}")
+        self.env, self.additional_env = env, additional_env
         self.executable, self.package, self.name, self.namespace = executable, package, name, namespace
         self.parameters = list(parameters or [])
         self.remappings = list(remappings or [])
@@ -356,10 +380,13 @@ class ExecuteProcess(Action):
     programs (`python3 prog.py args`, relative to cwd=, else the working directory)."""
 
     def __init__(self, *, cmd: Sequence[Any], shell: bool = False, name: Any = None, output: Any = None,
-                 cwd: Any = None, emulate_tty: Any = None, condition: Any = None, **unknown: Any) -> None:
+                 cwd: Any = None, emulate_tty: Any = None, condition: Any = None,
+                 env: Mapping[Any, Any] | None = None, additional_env: Mapping[Any, Any] | None = None,
+                 **unknown: Any) -> None:
         if unknown:
             raise LaunchFileError(f"launch.actions.ExecuteProcess: graphsim does not mirror the argument(s) "
                                   f"{', '.join(sorted(unknown))}")
+        self.env, self.additional_env = env, additional_env
         self.cmd, self.shell, self.name, self.condition = list(cmd), shell, name, condition
         self.cwd = cwd
 
@@ -481,7 +508,9 @@ _MODULES: dict[str, dict[str, Any]] = {
     "launch": {"LaunchDescription": LaunchDescription, "LaunchContext": LaunchContext},
     "launch.actions": {c.__name__: c for c in (DeclareLaunchArgument, IncludeLaunchDescription, TimerAction,
                                                GroupAction, LogInfo, RegisterEventHandler, OpaqueFunction,
-                                               ExecuteProcess, EmitEvent, SetLaunchConfiguration)}
+                                               ExecuteProcess, EmitEvent, SetLaunchConfiguration,
+                                               SetEnvironmentVariable, UnsetEnvironmentVariable,
+                                               AppendEnvironmentVariable)}
                       | {"Shutdown": ShutdownAction},
     "launch.substitutions": {c.__name__: c for c in (LaunchConfiguration, TextSubstitution, PathJoinSubstitution,
                                                      ThisLaunchFileDir, FindExecutable, PythonExpression,
@@ -534,9 +563,12 @@ class _Scope:
     namespace: str = ""
     params: list[tuple[str, Any]] = field(default_factory=list)
     locals: dict[str, Any] = field(default_factory=dict)  # an event handler's: {"event": the event}
+    # The environment its processes start with: the launch's own, as SetEnvironmentVariable and its kin leave it.
+    env: dict[str, str] = field(default_factory=lambda: dict(os.environ))
 
     def child(self, file: str | None = None) -> _Scope:
-        return _Scope(file or self.file, dict(self.configs), self.namespace, list(self.params), dict(self.locals))
+        return _Scope(file or self.file, dict(self.configs), self.namespace, list(self.params), dict(self.locals),
+                      dict(self.env))
 
 
 class _Planner:
@@ -593,7 +625,7 @@ class _Planner:
             return str(all(truths) if value.every else any(truths)).lower()
         if isinstance(value, EnvironmentVariable):
             name = self.text(value.name, scope)
-            found = os.environ.get(name)
+            found = scope.env.get(name)
             if found is None:
                 if value.default_value is None:
                     raise LaunchFileError(f"{scope.file}: environment variable {name!r} does not exist; set it, or "
@@ -843,6 +875,16 @@ class _Planner:
                 scope.namespace = ("/" + ns) if not scope.namespace else f"{scope.namespace}/{ns}"
             elif isinstance(action, SetLaunchConfiguration):
                 scope.configs[self.text(action.name, scope)] = self.text(action.value, scope)
+            elif isinstance(action, SetEnvironmentVariable):
+                scope.env[self.text(action.name, scope)] = self.text(action.value, scope)
+            elif isinstance(action, UnsetEnvironmentVariable):
+                scope.env.pop(self.text(action.name, scope), None)
+            elif isinstance(action, AppendEnvironmentVariable):
+                name, value = self.text(action.name, scope), self.text(action.value, scope)
+                old = scope.env.get(name)
+                separator = self.text(action.separator, scope)
+                scope.env[name] = value if not old else (
+                    f"{value}{separator}{old}" if self.truth(action.prepend, scope) else f"{old}{separator}{value}")
             elif isinstance(action, SetParameter):
                 scope.params.append((self.text(action.name, scope), action.value))
             elif isinstance(action, IncludeLaunchDescription):
@@ -904,7 +946,15 @@ class _Planner:
             path.name if path.suffix == ".py" and words[0] != "ros2" else " ".join(words[:3]))
         exec_name = self.text(action.name, scope) if action.name is not None else os.path.basename(words[0])
         return ProcessSpec(" ".join(words), str(path), [str(path), *args], compile_program(str(path))[0], name,
-                           delay=delay, folder=str(path.parent), action=action, exec_name=exec_name)
+                           delay=delay, folder=str(path.parent), action=action, exec_name=exec_name,
+                           env=self.environment(action, scope))
+
+    def environment(self, action: Node | ExecuteProcess, scope: _Scope) -> dict[str, str]:
+        """A process's environment, as launch gives it: env= replaces the launch's, additional_env= adds to it."""
+        env = dict(scope.env) if action.env is None else {self.text(k, scope): self.text(v, scope)
+                                                          for k, v in action.env.items()}
+        env.update({self.text(k, scope): self.text(v, scope) for k, v in (action.additional_env or {}).items()})
+        return env
 
     def python_program(self, words: list[str], action: ExecuteProcess, scope: _Scope) -> tuple[Any, list[str]] | None:
         """`python3 prog.py args` (python, or a path ending in python3): the program and its arguments."""
@@ -953,7 +1003,7 @@ class _Planner:
         label = name or executable
         return ProcessSpec(f"{package}/{executable}", path, argv, code, label, delay=delay, respawn=respawn,
                            respawn_delay=respawn_delay, folder=folder, action=action,
-                           exec_name=executable)
+                           exec_name=executable, env=self.environment(action, scope))
 
 
 def _flatten(values: Mapping[Any, Any], scope: _Scope, planner: _Planner, prefix: str = "") -> list[tuple[str, Any]]:

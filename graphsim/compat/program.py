@@ -8,12 +8,13 @@ program's context, as separate processes would.
 from __future__ import annotations
 
 import os
+import weakref
 from typing import Any
 
 from graphsim.compat.rosargs import RosArgs, parse_ros_args
 from graphsim.errors import GraphsimError
 from graphsim.kernel import current_thread
-from graphsim.logs import LogLevels
+from graphsim.logs import LoggingSeverity, LogLevels
 from graphsim.world import World
 
 # rmw's upper bound for a domain id (DDS maps it to ports: 232 is the largest that fits).
@@ -72,6 +73,9 @@ class Context:
             program.rosout_logs = self.ros_args.rosout_logs
             if not self.ros_args.stdout_logs:
                 program.log_sink = _KeptNotPrinted(program.world)
+            else:  # rcutils reads its console format from the process's environment, once
+                program.log_sink = _Printed(program.world, os.environ.get("RCUTILS_CONSOLE_OUTPUT_FORMAT") or "")
+            _one_domain(program, domain_id)
 
     def get_domain_id(self) -> int:
         """The ROS domain id given to init() (or ROS_DOMAIN_ID, or 0); graphsim runs one domain per launch."""
@@ -123,6 +127,37 @@ class Context:
         self.try_shutdown()
 
 
+# The first ROS domain a world's programs joined, and the program that did: graphsim runs one domain.
+_domains: weakref.WeakKeyDictionary[Any, tuple[int, str]] = weakref.WeakKeyDictionary()
+
+
+def _one_domain(program: Program, domain_id: int) -> None:
+    """Say so, once, when a program joins another ROS domain than the first: in ROS its nodes would not see the
+    others' (and theirs not its); graphsim's graph has one domain, where all of them meet."""
+    world = program.world
+    first = _domains.setdefault(world, (domain_id, program.name))
+    if first[0] != domain_id and first[1] != "":
+        world.log(LoggingSeverity.WARN, "graphsim", f"program {program.name} joined ROS domain {domain_id} and "
+                  f"{first[1]} domain {first[0]}: graphsim runs one domain, so their nodes see each other, where in "
+                  "ROS they would not; give them one ROS_DOMAIN_ID")
+        _domains[world] = (first[0], "")  # said once
+
+
+class _Printed:
+    """A program's log sink: its lines printed in the console format its environment gave rcutils."""
+
+    def __init__(self, world: World, console_format: str) -> None:
+        self._world = world
+        self._format = console_format
+
+    @property
+    def now_ns(self) -> int:
+        return self._world.now_ns
+
+    def log(self, severity: Any, name: str, text: str) -> None:
+        self._world.log(severity, name, text, console_format=self._format)
+
+
 class _KeptNotPrinted:
     """A program's log sink under --disable-stdout-logs: its lines are kept and traced, not printed."""
 
@@ -162,6 +197,8 @@ class Program:
         self.ended_at: float | None = None
         self.thread: Any = None
         self.killed_by_fault = False  # ended by a fault's crash (graphsim.faults): not respawned for it
+        # Its environment, as os.environ keeps one (encoded): the launcher swaps it in while the program runs.
+        self.environ: dict[Any, Any] = dict(os.environ._data)  # type: ignore[attr-defined]
 
     @property
     def nodes(self) -> list[Any]:

@@ -6,6 +6,7 @@ Bad input gets one line on stderr and exit status 2, never a traceback.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -888,6 +889,40 @@ def _graph(args: argparse.Namespace) -> int:
     return 0
 
 
+class _OutputToAGoneReader:
+    """The launch's standard output, for its programs: once the reader has gone (`graphsim launch ... | head`),
+    what they print goes nowhere, as a filter's output does, instead of failing the program that printed
+    with BrokenPipeError; the launch runs to its end (bounded as ever) and exits as it would have."""
+
+    def __init__(self, stream: Any) -> None:
+        self._stream = stream
+        self.gone = False
+
+    def write(self, text: str) -> int:
+        if not self.gone:
+            try:
+                return int(self._stream.write(text))
+            except BrokenPipeError:
+                self._went()
+        return len(text)
+
+    def flush(self) -> None:
+        if not self.gone:
+            try:
+                self._stream.flush()
+            except BrokenPipeError:
+                self._went()
+
+    def _went(self) -> None:
+        self.gone = True
+        with contextlib.suppress(OSError, ValueError):  # later flushes of the real stream (at exit) succeed
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self._stream.fileno())
+
+    def __getattr__(self, name: str) -> Any:  # isatty(), fileno(), encoding, ... of the real stream
+        return getattr(self._stream, name)
+
+
 def _launch(args: argparse.Namespace) -> int:
     from graphsim.compat.launcher import launch
     from graphsim.compat.launchfile import is_launch_file, launch_file, ros2_launch
@@ -907,7 +942,7 @@ def _launch(args: argparse.Namespace) -> int:
         raise GraphsimError(f"--mcap {args.mcap}: name a .mcap file")
     options: dict[str, Any] = dict(until=args.until, seed=args.seed, wall_timeout=args.wall_timeout, hard_exit=True,
                                    stdin=stdin, trace_messages=args.trace_messages or bool(args.mcap),
-                                   faults=_faults(args))
+                                   faults=_faults(args), stdout=_OutputToAGoneReader(sys.stdout))
     if is_launch_file(args.programs[0]):
         result = launch_file(args.programs[0], args.programs[1:], packages=dict(args.package), **options)
     else:

@@ -1,0 +1,134 @@
+"""Each launched process has its own environment, as launch gives it: SetEnvironmentVariable and its kin,
+scoped groups, a Node's or ExecuteProcess's env= and additional_env=, and the XML and YAML tags for them."""
+
+from __future__ import annotations
+
+import io
+import os
+import textwrap
+
+from graphsim.compat.launcher import launch
+from graphsim.compat.launchfile import launch_file
+
+SHOW = """
+import os, sys
+import rclpy
+rclpy.init()
+node = rclpy.create_node('env_' + sys.argv[1])
+node.get_logger().info(' '.join(f"{k}={os.environ.get(k)}" for k in ('ROBOT', 'PATHS', 'EXTRA', 'HOME_SET')))
+"""
+
+
+def lines(tmp_path, launch_text: str, name: str = "env_launch.py", **options) -> tuple[dict[str, str], str]:
+    (tmp_path / "show.py").write_text(SHOW)
+    (tmp_path / name).write_text(textwrap.dedent(launch_text))
+    out = io.StringIO()
+    cwd = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        result = launch_file(str(tmp_path / name), until=1, stdout=out, stderr=out, **options)
+    finally:
+        os.chdir(cwd)
+    return {r.name: r.text for r in result.logs if r.name.startswith("env_")}, out.getvalue()
+
+
+def test_environment_actions_scoped_groups_and_per_process_additions(tmp_path, monkeypatch):
+    monkeypatch.setenv("PATHS", "/base")
+    monkeypatch.delenv("ROBOT", raising=False)
+    seen, _ = lines(tmp_path, """
+        from launch import LaunchDescription
+        from launch.actions import (AppendEnvironmentVariable, ExecuteProcess, GroupAction, LogInfo,
+                                    SetEnvironmentVariable, UnsetEnvironmentVariable)
+        from launch.substitutions import EnvironmentVariable
+
+        def show(tag, **kwargs):
+            return ExecuteProcess(cmd=['python3', 'show.py', tag], **kwargs)
+
+        def generate_launch_description():
+            return LaunchDescription([
+                SetEnvironmentVariable('ROBOT', 'r2d2'),
+                AppendEnvironmentVariable('PATHS', '/first', prepend=True),
+                AppendEnvironmentVariable('PATHS', '/last', separator=';'),
+                show('a'),
+                GroupAction([SetEnvironmentVariable('ROBOT', 'inner'), UnsetEnvironmentVariable('PATHS'),
+                             show('b')]),
+                show('c', additional_env={'EXTRA': EnvironmentVariable('ROBOT')}),
+                show('d', env={'ROBOT': 'alone'}),
+            ])
+        """)
+    assert seen == {
+        "env_a": "ROBOT=r2d2 PATHS=/first:/base;/last EXTRA=None HOME_SET=None",
+        "env_b": "ROBOT=inner PATHS=None EXTRA=None HOME_SET=None",
+        "env_c": "ROBOT=r2d2 PATHS=/first:/base;/last EXTRA=r2d2 HOME_SET=None",  # the group's changes ended with it
+        "env_d": "ROBOT=alone PATHS=None EXTRA=None HOME_SET=None",  # env= is the whole environment
+    }
+    assert "ROBOT" not in os.environ and os.environ["PATHS"] == "/base"  # the launch's own is as it was
+
+
+def test_xml_and_yaml_environment_tags(tmp_path):
+    xml = """
+        <launch>
+          <set_env name="ROBOT" value="xml"/>
+          <append_env name="ROBOT" value="more" separator="+"/>
+          <executable cmd="python3 show.py x"><env name="EXTRA" value="$(env ROBOT)"/></executable>
+          <group><unset_env name="ROBOT"/><executable cmd="python3 show.py y"/></group>
+        </launch>
+        """
+    seen, _ = lines(tmp_path, xml, "env.launch.xml")
+    assert seen == {"env_x": "ROBOT=xml+more PATHS=None EXTRA=xml+more HOME_SET=None",
+                    "env_y": "ROBOT=None PATHS=None EXTRA=None HOME_SET=None"}
+    yaml = """
+        launch:
+        - set_env: {name: ROBOT, value: yaml}
+        - executable: {cmd: python3 show.py z, env: [{name: EXTRA, value: "1"}]}
+        """
+    seen, _ = lines(tmp_path, yaml, "env.launch.yaml")
+    assert seen == {"env_z": "ROBOT=yaml PATHS=None EXTRA=1 HOME_SET=None"}
+
+
+def test_a_programs_environment_is_its_own(tmp_path):
+    # two processes: what one sets in os.environ the other never sees, nor does the launch afterwards
+    (tmp_path / "setter.py").write_text(
+        "import os, time\nos.environ['HOME_SET'] = 'mine'\ntime.sleep(0.5)\n"
+        "import rclpy\nrclpy.init()\nrclpy.create_node('env_setter').get_logger().info(os.environ['HOME_SET'])\n")
+    (tmp_path / "show.py").write_text("import time\ntime.sleep(0.2)\n" + SHOW)
+    out = io.StringIO()
+    cwd = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        result = launch(["setter.py", "show.py reader"], until=1, stdout=out, stderr=out)
+    finally:
+        os.chdir(cwd)
+    seen = {r.name: r.text for r in result.logs if r.name.startswith("env_")}
+    assert seen["env_setter"] == "mine" and "HOME_SET=None" in seen["env_reader"]
+    assert "HOME_SET" not in os.environ
+
+
+def test_a_programs_console_format_comes_from_its_environment(tmp_path):
+    _, out = lines(tmp_path, """
+        from launch import LaunchDescription
+        from launch.actions import ExecuteProcess, SetEnvironmentVariable
+
+        def generate_launch_description():
+            return LaunchDescription([
+                SetEnvironmentVariable('RCUTILS_CONSOLE_OUTPUT_FORMAT', '{severity} {name}: {message}'),
+                ExecuteProcess(cmd=['python3', 'show.py', 'a']),
+                ExecuteProcess(cmd=['python3', 'show.py', 'b'],
+                               additional_env={'RCUTILS_CONSOLE_OUTPUT_FORMAT': '<{name}> {message}'}),
+            ])
+        """)
+    assert "INFO env_a: ROBOT=" in out and "<env_b> ROBOT=" in out
+
+
+def test_programs_in_two_ros_domains_are_told_they_meet(tmp_path):
+    _, out = lines(tmp_path, """
+        from launch import LaunchDescription
+        from launch.actions import ExecuteProcess
+
+        def generate_launch_description():
+            return LaunchDescription([
+                ExecuteProcess(cmd=['python3', 'show.py', 'a'], additional_env={'ROS_DOMAIN_ID': '3'}),
+                ExecuteProcess(cmd=['python3', 'show.py', 'b'], additional_env={'ROS_DOMAIN_ID': '4'}),
+            ])
+        """)
+    assert out.count("graphsim runs one domain") == 1 and "joined ROS domain 4" in out
