@@ -164,3 +164,55 @@ def test_a_malformed_bag_is_one_error_line(tmp_path):
                     "ros2 bag info fake.mcap"):
         out, codes, _ = run(tmp_path, command, until=0.5)
         assert codes == [1] and "[ERROR] [ros2bag]:" in out and "Traceback" not in out, (command, out)
+
+
+PROGRAMS = os.path.join(os.path.dirname(__file__), "programs", "bags")
+
+
+def test_rosbag2_py_records_from_a_node_and_reads_back(tmp_path):
+    # the tutorials "Recording a bag from a node" and "Reading from a bag file": the writer closes (metadata.yaml)
+    # when its process ends, as rosbag2's does
+    out, codes, _ = run(tmp_path, os.path.join(PROGRAMS, "bag_recorder.py"), "demo_nodes_py/talker", until=3.5)
+    assert codes == [0, 0], out
+    assert sorted(os.listdir(tmp_path / "my_bag")) == ["metadata.yaml", "my_bag_0.mcap"]
+    assert messages(tmp_path / "my_bag") == [("chatter", "std_msgs/msg/String", t * 10**9) for t in (1, 2, 3)]
+    out, codes, result = run(tmp_path, f"{os.path.join(PROGRAMS, 'bag_reader.py')} my_bag", until=1)
+    assert [r.text for r in result.logs if r.name == "bag_reader"] == [
+        "topics {'chatter': 'std_msgs/msg/String'}", "chatter at 1.0: Hello World: 0",
+        "chatter at 2.0: Hello World: 1", "chatter at 3.0: Hello World: 2", "bag done"]
+    assert codes == [0], out
+
+
+def test_rosbag2_py_reader_seeks_filters_and_says_what_is_wrong(tmp_path):
+    import pytest
+
+    from graphsim.compat import rosbag2_py
+    from graphsim.msgs.cdr import serialize
+    from graphsim.msgs.std_msgs import String
+
+    writer = rosbag2_py.SequentialWriter()
+    with pytest.raises(RuntimeError, match="not open"):
+        writer.write("a", b"", 0)
+    writer.open(rosbag2_py.StorageOptions(uri=str(tmp_path / "b")), rosbag2_py.ConverterOptions())
+    for name in ("/a", "/b"):
+        writer.create_topic(rosbag2_py.TopicMetadata(name=name, type="std_msgs/msg/String"))
+    with pytest.raises(RuntimeError, match=r"Failed to write on topic '/c'\. Call create_topic"):
+        writer.write("/c", b"", 0)
+    with pytest.raises(TypeError, match="time_stamp is nanoseconds"):
+        writer.write("/a", b"", -1)
+    for t in range(6):
+        writer.write("/a" if t % 2 else "/b", serialize(String(data=str(t))), t * 10)
+    writer.close()
+    with pytest.raises(RuntimeError, match="already exists"):
+        rosbag2_py.SequentialWriter().open(rosbag2_py.StorageOptions(uri=str(tmp_path / "b")))
+    reader = rosbag2_py.SequentialReader()
+    reader.open(rosbag2_py.StorageOptions(uri=str(tmp_path / "b"), storage_id="mcap"), rosbag2_py.ConverterOptions())
+    assert reader.get_metadata().message_count == 6 and reader.get_metadata().duration_ns == 50
+    reader.set_filter(rosbag2_py.StorageFilter(topics=["/a"]))
+    assert [reader.read_next()[2] for _ in range(3)] == [10, 30, 50] and not reader.has_next()
+    reader.reset_filter()
+    reader.seek(20)
+    topic, data, stamp = reader.read_next()
+    assert (topic, stamp) == ("/b", 20) and data == serialize(String(data="2"))
+    with pytest.raises(RuntimeError, match="not found"):
+        rosbag2_py.SequentialReader().open(rosbag2_py.StorageOptions(uri=str(tmp_path / "nothing")))

@@ -56,7 +56,7 @@ INTERFACES: dict[str, str] = {
 _ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
 # Python packages of ROS that graphsim mirrors as packages of its own (graphsim.compat.<name>).
 MIRRORED = ("rclpy", "rosidl_runtime_py", "tf2_ros", "tf2_py", "tf2_geometry_msgs", "message_filters",
-            "sensor_msgs_py", "tf_transformations")
+            "sensor_msgs_py", "tf_transformations", "rosbag2_py")
 _KINDS = ("msg", "srv", "action")
 _USER: dict[str, types.ModuleType] = {}  # 'pkg.msg' -> module of user-defined types
 

@@ -213,6 +213,14 @@ def start_program(world: World, name: str, argv: list[str], body: Callable[[], A
                 node.crash(f"its program {name} raised {type(exc).__name__}")
         finally:
             prog.ended_at = world.now
+            for closing in prog.at_exit:  # as objects are at the end of a process (a bag's writer closes)
+                try:
+                    closing()
+                except Exception as exc:
+                    with launch_speaks():
+                        print(f"[ERROR] [{stamp()}] [launch]: program {name}: at its end, "
+                              f"{type(exc).__name__}: {exc}", file=err)
+            prog.at_exit.clear()
             if prog.exit_code and prog.status not in ("failed", "killed"):  # those have said so already
                 with launch_speaks():
                     print(f"[ERROR] [{stamp()}] [launch]: program {name} exited with code {prog.exit_code}", file=err)

@@ -197,6 +197,7 @@ class Program:
         self.ended_at: float | None = None
         self.thread: Any = None
         self.killed_by_fault = False  # ended by a fault's crash (graphsim.faults): not respawned for it
+        self.at_exit: list[Any] = []  # what ends with the process (rosbag2_py's writers close then), in order
         # Its environment, as os.environ keeps one (encoded): the launcher swaps it in while the program runs.
         self.environ: dict[Any, Any] = dict(os.environ._data)  # type: ignore[attr-defined]
 

@@ -1,5 +1,5 @@
 """`ros2 bag record`, `play` and `info`, as a program: rosbag2's verbs, with its arguments, defaults and
-output, writing and reading real rosbag2 bags through rosbags (the `mcap` extra).
+output, built on rosbag2_py as ros2bag is (graphsim's, over rosbags: the `mcap` extra).
 
 `record` is a node /rosbag2_recorder that looks for the topics asked for every --polling-interval ms
 (100) until it has them all (with -a, --all-topics or -e, for as long as it runs), subscribes to each with
@@ -65,41 +65,6 @@ def adapted_qos(offers):
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
-def bag_qos(profile):
-    """A QoS profile as rosbags writes it in metadata.yaml (offered_qos_profiles)."""
-    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
-
-    def span(duration):
-        sec, nsec = divmod(duration.nanoseconds, 1_000_000_000)
-        return QosTime(sec=sec, nsec=nsec)
-
-    return Qos(history=QosHistory(int(profile.history)), depth=profile.depth,
-               reliability=QosReliability(int(profile.reliability)), durability=QosDurability(int(profile.durability)),
-               deadline=span(profile.deadline), lifespan=span(profile.lifespan),
-               liveliness=QosLiveliness(int(profile.liveliness)),
-               liveliness_lease_duration=span(profile.liveliness_lease_duration),
-               avoid_ros_namespace_conventions=profile.avoid_ros_namespace_conventions)
-
-
-class TypeDefinitions:
-    """Each type's definition and RIHS01 hash, for the bag: ROS 2 Jazzy's standard types from rosbags' type
-    store, others registered from graphsim's definition of them."""
-
-    def __init__(self):
-        from rosbags.typesys import Stores, get_typestore
-
-        self.store = get_typestore(Stores.ROS2_JAZZY)
-
-    def known(self, type_name):
-        if type_name not in self.store.fielddefs:
-            from rosbags.typesys import get_types_from_msg
-
-            from graphsim.tools.mcap_export import definition
-
-            self.store.register(get_types_from_msg(definition(get_message(type_name)), type_name))
-        return self.store
-
-
 def check_record_arguments(args):
     if args.topics_positional:
         args.topics = args.topics_positional
@@ -154,25 +119,23 @@ def record(args):
     uri = args.output or datetime.datetime.now().strftime("rosbag2_%Y_%m_%d-%H_%M_%S")
     if os.path.isdir(uri):
         return print_error(f"Output folder '{uri}' already exists.")
-    from rosbags.rosbag2 import StoragePlugin, Writer
+    import rosbag2_py
 
     node = rclpy.create_node(args.node_name)
     log = node.get_logger()
-    storage = StoragePlugin.MCAP if args.storage == "mcap" else StoragePlugin.SQLITE3
-    writer = Writer(uri, version=9, storage_plugin=storage)
-    writer.open()
-    definitions = TypeDefinitions()
+    writer = rosbag2_py.SequentialWriter()
+    writer.open(rosbag2_py.StorageOptions(uri=uri, storage_id=args.storage), rosbag2_py.ConverterOptions("", ""))
     subscribed = {}
     requested = {absolute(t) for t in args.topics} if not (args.all or args.all_topics or args.regex
                                                            or args.topic_types) else None
 
     def subscribe(name, type_name):
         offers = [info.qos_profile for info in node.get_publishers_info_by_topic(name)]
-        connection = writer.add_connection(name, type_name, typestore=definitions.known(type_name),
-                                           offered_qos_profiles=[bag_qos(q) for q in offers])
+        writer.create_topic(rosbag2_py.TopicMetadata(name=name, type=type_name, serialization_format="cdr",
+                                                     offered_qos_profiles=offers))
 
-        def write(raw, connection=connection):
-            writer.write(connection, node.get_clock().now().nanoseconds, raw)
+        def write(raw, name=name):
+            writer.write(name, raw, node.get_clock().now().nanoseconds)
 
         subscribed[name] = node.create_subscription(get_message(type_name), name, write, adapted_qos(offers), raw=True)
         log.info(f"Subscribed to topic '{name}'")
@@ -205,26 +168,8 @@ def record(args):
         pass
     finally:
         writer.close()  # writes metadata.yaml
-        first_file(uri)
     return 0
 
-
-def first_file(uri):
-    """rosbag2 names a bag's first file NAME_0.mcap (or .db3); rosbags NAME.mcap: renamed, as rosbag2 has it."""
-    meta = os.path.join(uri, "metadata.yaml")
-    with open(meta) as f:
-        data = yaml.safe_load(f)
-    info = data["rosbag2_bagfile_information"]
-    for old in list(info["relative_file_paths"]):
-        stem, _, ext = old.rpartition(".")
-        new = f"{stem}_0.{ext}"
-        os.replace(os.path.join(uri, old), os.path.join(uri, new))
-        info["relative_file_paths"] = [new if p == old else p for p in info["relative_file_paths"]]
-        for entry in info.get("files", []):
-            if entry.get("path") == old:
-                entry["path"] = new
-    with open(meta, "w") as f:
-        yaml.safe_dump(data, f, sort_keys=False)
 
 
 # -- play ------------------------------------------------------------------------------------------
@@ -304,16 +249,18 @@ def play(args):
 
         node.create_timer(1.0 / args.clock, tick)
         threading.Thread(target=rclpy.spin, args=(node,), daemon=True).start()
+    import rosbag2_py
+
     try:  # rosbag2 makes its publishers before it plays: subscribers can match (and learn the type) at once
-        listed = summary_of(args.bag_path)[6]
-    except (OSError, KeyError, TypeError, ValueError, yaml.YAMLError) as exc:
+        listed = rosbag2_py.Info().read_metadata(args.bag_path, args.storage).topics_with_message_count
+    except ValueError as exc:
         if not args.bag_path.endswith(".db3"):
-            return print_error(f"could not read the bag {args.bag_path}: {exc}")
+            return print_error(str(exc))
         listed = []  # a .db3 without its metadata.yaml: each publisher is made at its topic's first message
     offered = offered_profiles(args.bag_path)
-    for topic, type_name, _, _ in sorted(listed):
-        if topics is None or topic in topics:
-            make_publisher(topic, type_name)
+    for entry in sorted(listed, key=lambda e: e.topic_metadata.name):
+        if topics is None or entry.topic_metadata.name in topics:
+            make_publisher(entry.topic_metadata.name, entry.topic_metadata.type)
     time.sleep(args.delay)
     try:
         while True:
@@ -362,46 +309,23 @@ def time_point(ns):
     return f"{time.strftime('%b %e %Y', local)} {time.strftime('%H:%M:%S', local)}.{ms % 1000} ({seconds_text(ns)})"
 
 
-def summary_of(path):
-    """(files, storage id, ros distro, start ns, duration ns, messages, [(topic, type, count, format)])."""
-    if os.path.isfile(path) and path.endswith(".mcap"):
-        from mcap.reader import make_reader
-
-        with open(path, "rb") as f:
-            summary = make_reader(f).get_summary()
-        stats = summary.statistics if summary is not None else None
-        if stats is None:
-            raise ValueError(f"{path} has no summary section")
-        topics = [(c.topic, summary.schemas[c.schema_id].name if c.schema_id in summary.schemas else "",
-                   stats.channel_message_counts.get(c.id, 0), c.message_encoding) for c in summary.channels.values()]
-        return ([os.path.basename(path)], "mcap", "", stats.message_start_time,
-                stats.message_end_time - stats.message_start_time, stats.message_count, topics)
-    folder = os.path.dirname(path) if os.path.isfile(path) else path
-    with open(os.path.join(folder, "metadata.yaml")) as f:
-        info = yaml.safe_load(f)["rosbag2_bagfile_information"]
-    topics = [(e["topic_metadata"]["name"], e["topic_metadata"]["type"], e["message_count"],
-               e["topic_metadata"]["serialization_format"]) for e in info.get("topics_with_message_count", [])]
-    count = info.get("message_count", 0)
-    start = info["starting_time"]["nanoseconds_since_epoch"] if count else 0
-    return (info.get("relative_file_paths", []), info.get("storage_identifier", ""), info.get("ros_distro", ""),
-            start, info["duration"]["nanoseconds"] if count else 0, count, topics)
-
-
 def info(args):
+    import rosbag2_py
+
     try:
-        files, storage, distro, start, duration, count, topics = summary_of(args.bag_path)
-    except (OSError, KeyError, TypeError, ValueError, yaml.YAMLError) as exc:
-        return print_error(f"could not read the bag {args.bag_path}: {exc}")
-    folder = args.bag_path if os.path.isdir(args.bag_path) else None
-    size = (sum(os.path.getsize(os.path.join(folder, n)) for n in os.listdir(folder)
-                if os.path.isfile(os.path.join(folder, n))) if folder else os.path.getsize(args.bag_path))
+        m = rosbag2_py.Info().read_metadata(args.bag_path, args.storage)
+    except ValueError as exc:
+        return print_error(str(exc))
     pad = " " * 19
-    lines = ["", f"Files:             {f'{chr(10)}{pad}'.join(files)}", f"Bag size:          {file_size(size)}",
-             f"Storage id:        {storage}", f"ROS Distro:        {distro or 'unknown'}",
-             f"Duration:          {seconds_text(duration)}s", f"Start:             {time_point(start)}",
-             f"End:               {time_point(start + duration)}", f"Messages:          {count}"]
-    described = [f"Topic: {name} | Type: {type_name} | Count: {n} | Serialization Format: {fmt}"
-                 for name, type_name, n, fmt in sorted(topics)]
+    lines = ["", f"Files:             {f'{chr(10)}{pad}'.join(m.relative_file_paths)}",
+             f"Bag size:          {file_size(m.bag_size)}", f"Storage id:        {m.storage_identifier}",
+             f"ROS Distro:        {m.ros_distro or 'unknown'}", f"Duration:          {seconds_text(m.duration_ns)}s",
+             f"Start:             {time_point(m.starting_time_ns)}",
+             f"End:               {time_point(m.starting_time_ns + m.duration_ns)}",
+             f"Messages:          {m.message_count}"]
+    described = sorted(f"Topic: {t.topic_metadata.name} | Type: {t.topic_metadata.type} | Count: {t.message_count} | "
+                       f"Serialization Format: {t.topic_metadata.serialization_format}"
+                       for t in m.topics_with_message_count)
     lines.append("Topic information: " + f"\n{pad}".join(described))
     lines += ["Service:           0", "Service information: "]
     print("\n".join(lines))
