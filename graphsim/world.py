@@ -46,6 +46,9 @@ STUCK_LOOK_EVENTS = 10_000  # once an instant's budget runs out, this many more 
 _GRAPHSIM = os.path.dirname(os.path.abspath(__file__))
 
 
+# rmw's upper bound for a domain id (ROS_DOMAIN_ID; DDS maps it to ports: 232 is the largest that fits).
+MAX_DOMAIN_ID = 232
+
 def _caller() -> tuple[str, str, int]:
     """The user code that logged: the innermost frame outside graphsim (rclpy's CallerId)."""
     frame = sys._getframe(2)
@@ -147,13 +150,19 @@ class World:
         on_exception: str = "raise",
         remappings: Iterable[tuple[str, str]] | Sequence[str] = (),
         ros_endpoints: bool = False,
+        domain_id: int = 0,
     ) -> Node:
         """A node; by default spun by an executor of its own, like one `ros2 run` process.
 
         `ros_endpoints=True` gives it what every rclpy node has (G5): use_sim_time, /parameter_events,
-        /rosout and the parameter services.
+        /rosout and the parameter services. `domain_id` is its ROS domain (ROS_DOMAIN_ID): nodes of two
+        domains never see each other.
         """
-        node = Node(self, node_name, namespace, on_exception=on_exception, remappings=remappings)
+        if isinstance(domain_id, bool) or not isinstance(domain_id, int) or not 0 <= domain_id <= MAX_DOMAIN_ID:
+            raise InvalidArgumentError(f"domain_id must be an int from 0 to {MAX_DOMAIN_ID} (ROS_DOMAIN_ID), got "
+                                       f"{domain_id!r}")
+        node = Node(self, node_name, namespace, on_exception=on_exception, remappings=remappings,
+                    domain_id=domain_id)
         self._register_node(node)
         if ros_endpoints:
             node._setup_ros_endpoints()

@@ -120,15 +120,47 @@ def test_a_programs_console_format_comes_from_its_environment(tmp_path):
     assert "INFO env_a: ROBOT=" in out and "<env_b> ROBOT=" in out
 
 
-def test_programs_in_two_ros_domains_are_told_they_meet(tmp_path):
-    _, out = lines(tmp_path, """
+def test_ros_domains_keep_their_nodes_apart(tmp_path):
+    # ROS_DOMAIN_ID per process: a talker and a listener in domain 3 talk, a listener in domain 4 hears nothing
+    # and sees only its own domain's graph, and the run says why
+    (tmp_path / "domains_launch.py").write_text(textwrap.dedent("""
         from launch import LaunchDescription
         from launch.actions import ExecuteProcess
+        from launch_ros.actions import Node
 
         def generate_launch_description():
+            three, four = {'ROS_DOMAIN_ID': '3'}, {'ROS_DOMAIN_ID': '4'}
             return LaunchDescription([
-                ExecuteProcess(cmd=['python3', 'show.py', 'a'], additional_env={'ROS_DOMAIN_ID': '3'}),
-                ExecuteProcess(cmd=['python3', 'show.py', 'b'], additional_env={'ROS_DOMAIN_ID': '4'}),
+                Node(package='demo_nodes_py', executable='talker', additional_env=three),
+                Node(package='demo_nodes_py', executable='listener', name='same', additional_env=three),
+                Node(package='demo_nodes_py', executable='listener', name='other', additional_env=four),
+                ExecuteProcess(cmd=['ros2', 'node', 'list'], additional_env=four),
+                ExecuteProcess(cmd=['ros2', 'topic', 'info', '/chatter'], additional_env=three),
             ])
-        """)
-    assert out.count("graphsim runs one domain") == 1 and "joined ROS domain 4" in out
+        """))
+    out = io.StringIO()
+    result = launch_file(str(tmp_path / "domains_launch.py"), until=2.5, stdout=out, stderr=out)
+    heard = [(r.name, r.text) for r in result.logs if r.name in ("same", "other")]
+    assert heard == [("same", "I heard: [Hello World: 0]"), ("same", "I heard: [Hello World: 1]")]
+    text = out.getvalue()
+    assert text.startswith("/other\n")  # ros2 node list in domain 4: its node alone
+    assert "Publisher count: 1\nSubscription count: 1\n" in text  # domain 3's /chatter
+    assert ("lint other-domain: /other (ROS domain 4) subscribes to /chatter, which only /talker publish(es), "
+            "in ROS domain 3: nodes of two domains never see each other; give them one ROS_DOMAIN_ID") in result.story
+
+
+def test_a_node_sees_only_its_domains_graph():
+    from graphsim.msgs.std_msgs import Int32
+    from graphsim.node import Node
+    from graphsim.world import World
+
+    world = World()
+    a = world.create_node("a")
+    b = Node(world, "b", domain_id=7)
+    world._register_node(b)
+    a.create_publisher(Int32, "x", 10)
+    sub = b.create_subscription(Int32, "x", lambda m: None, 10)
+    assert sub.get_publisher_count() == 0 and b.count_publishers("x") == 0 and a.count_subscribers("x") == 0
+    assert b.get_node_names() == ["b"] and sorted(a.get_node_names()) == ["a"]
+    b.create_subscription(Int32, "y", lambda m: None, 10)
+    assert "/y" in dict(b.get_topic_names_and_types()) and "/y" not in dict(a.get_topic_names_and_types())

@@ -8,17 +8,13 @@ program's context, as separate processes would.
 from __future__ import annotations
 
 import os
-import weakref
 from typing import Any
 
 from graphsim.compat.rosargs import RosArgs, parse_ros_args
 from graphsim.errors import GraphsimError
 from graphsim.kernel import current_thread
-from graphsim.logs import LoggingSeverity, LogLevels
-from graphsim.world import World
-
-# rmw's upper bound for a domain id (DDS maps it to ports: 232 is the largest that fits).
-MAX_DOMAIN_ID = 232
+from graphsim.logs import LogLevels
+from graphsim.world import MAX_DOMAIN_ID, World
 
 
 class ContextError(GraphsimError, RuntimeError):
@@ -75,10 +71,9 @@ class Context:
                 program.log_sink = _KeptNotPrinted(program.world)
             else:  # rcutils reads its console format from the process's environment, once
                 program.log_sink = _Printed(program.world, os.environ.get("RCUTILS_CONSOLE_OUTPUT_FORMAT") or "")
-            _one_domain(program, domain_id)
 
     def get_domain_id(self) -> int:
-        """The ROS domain id given to init() (or ROS_DOMAIN_ID, or 0); graphsim runs one domain per launch."""
+        """The ROS domain id given to init() (or ROS_DOMAIN_ID, or 0): its nodes see only that domain's graph."""
         if not self._was_init:
             raise ContextError("the context is not initialized: call rclpy.init(context=...) first")
         return self._domain_id
@@ -125,22 +120,6 @@ class Context:
 
     def __exit__(self, *exc: object) -> None:
         self.try_shutdown()
-
-
-# The first ROS domain a world's programs joined, and the program that did: graphsim runs one domain.
-_domains: weakref.WeakKeyDictionary[Any, tuple[int, str]] = weakref.WeakKeyDictionary()
-
-
-def _one_domain(program: Program, domain_id: int) -> None:
-    """Say so, once, when a program joins another ROS domain than the first: in ROS its nodes would not see the
-    others' (and theirs not its); graphsim's graph has one domain, where all of them meet."""
-    world = program.world
-    first = _domains.setdefault(world, (domain_id, program.name))
-    if first[0] != domain_id and first[1] != "":
-        world.log(LoggingSeverity.WARN, "graphsim", f"program {program.name} joined ROS domain {domain_id} and "
-                  f"{first[1]} domain {first[0]}: graphsim runs one domain, so their nodes see each other, where in "
-                  "ROS they would not; give them one ROS_DOMAIN_ID")
-        _domains[world] = (first[0], "")  # said once
 
 
 class _Printed:

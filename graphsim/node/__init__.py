@@ -118,6 +118,7 @@ class Node(NodeParameters, NodeGraphQueries):
         "_world",
         "crashed",
         "default_callback_group",
+        "domain_id",
         "fqn",
         "gone",
         "paused",
@@ -131,9 +132,13 @@ class Node(NodeParameters, NodeGraphQueries):
         *,
         on_exception: str = "raise",
         remappings: Iterable[tuple[str, str]] | Sequence[str] = (),
+        domain_id: int = 0,
     ) -> None:
         if on_exception not in ON_EXCEPTION:
             raise GraphsimError(f"on_exception must be 'raise' or 'crash', got {on_exception!r}")
+        # Its ROS domain: endpoints in two domains never match, and the graph it sees is its domain's (rclpy's
+        # ROS_DOMAIN_ID; a World's own nodes are all in domain 0).
+        self.domain_id = domain_id
         self._world = world
         self._graph: GraphView = world.graph
         self._topic_graph: TopicGraph = world.topics  # where its endpoints live (its actions' too)

@@ -56,27 +56,37 @@ class _Builder:
         self.g.add_edge(a, b, kind=kind, **data)
 
 
-def to_networkx(world: World, *, expand: bool = False) -> nx.MultiDiGraph:
-    """The World's graph; a subscription edge says how many publishers it is connected to and how many it
-    is not (incompatible QoS or type)."""
+def to_networkx(world: World, *, expand: bool = False, domain: int | None = None) -> nx.MultiDiGraph:
+    """The World's graph (with `domain`, only that ROS domain's nodes and endpoints, as a node in it sees the
+    graph); a subscription edge says how many publishers it is connected to and how many it is not
+    (incompatible QoS or type)."""
+    def seen(owner: Any) -> bool:
+        return domain is None or owner.domain_id == domain
+
     b = _Builder(expand)
     for node in world.nodes:
-        if not node.gone:  # a crashed node is dropped by discovery after its participant lease
+        if not node.gone and seen(node):  # a crashed node is dropped by discovery after its participant lease
             b.node(node.fqn, crashed=node.crashed)
     for name, topic in world.topics.topics.items():
         for pub in topic.publishers:
-            b.endpoint("publisher", pub.owner.fqn, name, topic.type_name, qos=pub.qos_profile.short(),
-                       matched=pub.get_subscription_count(), type=pub.type_name)
+            if seen(pub.owner):
+                b.endpoint("publisher", pub.owner.fqn, name, topic.type_name, qos=pub.qos_profile.short(),
+                           matched=pub.get_subscription_count(), type=pub.type_name)
         for sub in topic.subscriptions:
-            unmatched = sum(1 for p in topic.publishers for s, _ in p.incompatible_readers if s is sub)
-            b.endpoint("subscription", sub.owner.fqn, name, topic.type_name, qos=sub.qos_profile.short(),
-                       matched=sub.get_publisher_count(), unmatched=unmatched, type=sub.type_name)
+            if seen(sub.owner):
+                unmatched = sum(1 for p in topic.publishers for s, _ in p.incompatible_readers if s is sub)
+                b.endpoint("subscription", sub.owner.fqn, name, topic.type_name, qos=sub.qos_profile.short(),
+                           matched=sub.get_publisher_count(), unmatched=unmatched, type=sub.type_name)
     for name, channel in world.services.requests.topics.items():
         for client in channel.publishers:
-            b.endpoint("client", client.owner.fqn, name, channel.type_name)
+            if seen(client.owner):
+                b.endpoint("client", client.owner.fqn, name, channel.type_name)
         for server in channel.subscriptions:
-            b.endpoint("server", server.owner.fqn, name, channel.type_name)
+            if seen(server.owner):
+                b.endpoint("server", server.owner.fqn, name, channel.type_name)
     for node in world.nodes:
+        if not seen(node):
+            continue
         for waitable in node.actions:
             kind = "action_server" if isinstance(waitable, ActionServer) else "action_client"
             b.endpoint(kind, node.fqn, waitable.action_name, _type_name(waitable.action_type))

@@ -24,7 +24,7 @@ from graphsim.transport.topics import OFFERED_INCOMPATIBLE_WARNING
 
 @dataclass(frozen=True)
 class Lint:
-    code: str  # a short stable name: no-subscriber, no-publisher, two-types, no-server, duplicate-node, ...
+    code: str  # a short stable name: no-subscriber, no-publisher, two-types, no-server, other-domain, ...
     where: str  # the topic, service, node or timer it is about
     text: str
 
@@ -79,6 +79,7 @@ def lint_world(world: Any) -> list[Lint]:
 
     creates = [fqn for fqn, n in world.node_name_counts().items() for _ in range(n)]
     out = [item for item in lint_graph(to_networkx(world), creates) if not _contradicted(world, item)]
+    out += _other_domains(world)
     for node in world.nodes:
         for timer in node.timers:
             cost, period = timer.cost, timer.timer_period_ns
@@ -86,6 +87,26 @@ def lint_world(world: Any) -> list[Lint]:
                 out.append(Lint("cost-above-period", f"{node.fqn}/{timer.entity_id}",
                                 f"{node.fqn}'s timer every {period / 1e9:g} s costs {cost / 1e9:g} s a call: ticks "
                                 "will be missed and collapse into late calls (D1)"))
+    return out
+
+
+def _other_domains(world: Any) -> list[Lint]:
+    """A subscription (or client) whose topic (service) has publishers (servers) in other ROS domains only:
+    in ROS, nodes of two domains never discover each other, so it hears nothing."""
+    out: list[Lint] = []
+    for graph, readers, writers, what, done in (
+            (world.topics, "subscriptions", "publishers", "subscribes to", "publish(es)"),
+            (world.services.requests, "publishers", "subscriptions", "calls", "serve(s)")):
+        for name, topic in sorted(graph.topics.items()):
+            for reader in getattr(topic, readers):
+                mine = reader.owner.domain_id
+                others = [w for w in getattr(topic, writers) if w.owner.domain_id != mine]
+                if others and not any(w.owner.domain_id == mine for w in getattr(topic, writers)):
+                    domains = ", ".join(str(d) for d in sorted({w.owner.domain_id for w in others}))
+                    out.append(Lint("other-domain", name, f"{reader.owner.fqn} (ROS domain {mine}) {what} {name}, "
+                                    f"which only {_names(sorted({w.owner.fqn for w in others}))} {done}, in ROS "
+                                    f"domain {domains}: nodes of two domains never see each other; give them one "
+                                    "ROS_DOMAIN_ID"))
     return out
 
 

@@ -134,13 +134,17 @@ class TopicEndpointInfo:
         ])
 
 
-def names_and_types(graph: TopicGraph, sides: tuple[str, ...], owner: Any = None) -> NamesAndTypes:
-    """(name, [type]) of each topic of `graph` with an endpoint on `sides` (of `owner`, if given), by name."""
+def names_and_types(graph: TopicGraph, sides: tuple[str, ...], owner: Any = None,
+                    domain: int | None = None) -> NamesAndTypes:
+    """(name, [type]) of each topic of `graph` with an endpoint on `sides` (of `owner`, if given; in ROS domain
+    `domain`, if given), by name."""
     out = []
     for name, topic in sorted(graph.topics.items()):
         ends = [e for side in sides for e in getattr(topic, side)]
         if owner is not None:
             ends = [e for e in ends if e.owner is owner]
+        if domain is not None:
+            ends = [e for e in ends if e.owner.domain_id == domain]
         if ends:
             out.append((name, [topic.type_name]))
     return out
@@ -154,41 +158,43 @@ class GraphView:
         self.requests = requests
         self._nodes = nodes
 
-    # -- names and types ------------------------------------------------------------------
-    def topic_names_and_types(self) -> NamesAndTypes:
-        return names_and_types(self.topics, ("publishers", "subscriptions"))
+    # -- names and types (each as seen from ROS domain `domain`; None: every domain) -------------------------
+    def topic_names_and_types(self, domain: int | None = None) -> NamesAndTypes:
+        return names_and_types(self.topics, ("publishers", "subscriptions"), domain=domain)
 
-    def service_names_and_types(self) -> NamesAndTypes:
-        return names_and_types(self.requests, ("subscriptions",))
+    def service_names_and_types(self, domain: int | None = None) -> NamesAndTypes:
+        return names_and_types(self.requests, ("subscriptions",), domain=domain)
 
-    def by_node(self, what: str, node_name: str, node_namespace: str) -> NamesAndTypes:
+    def by_node(self, what: str, node_name: str, node_namespace: str, domain: int | None = None) -> NamesAndTypes:
         """A remote node's publishers, subscriptions, services or clients, by name."""
         graph, side = {"publishers": (self.topics, "publishers"), "subscriptions": (self.topics, "subscriptions"),
                        "services": (self.requests, "subscriptions"), "clients": (self.requests, "publishers")}[what]
-        return names_and_types(graph, (side,), self.node(node_name, node_namespace))
+        return names_and_types(graph, (side,), self.node(node_name, node_namespace, domain))
 
     # -- counts and endpoint infos ---------------------------------------------------------
-    def count(self, graph: TopicGraph, name: str, side: str) -> int:
+    def count(self, graph: TopicGraph, name: str, side: str, domain: int | None = None) -> int:
         topic = graph.topics.get(name)
-        return len(getattr(topic, side)) if topic else 0
+        return len([e for e in getattr(topic, side) if domain is None or e.owner.domain_id == domain]) if topic else 0
 
-    def endpoints_info(self, topic_name: str, side: str) -> list[TopicEndpointInfo]:
+    def endpoints_info(self, topic_name: str, side: str, domain: int | None = None) -> list[TopicEndpointInfo]:
         topic = self.topics.topics.get(topic_name)
         kind = TopicEndpointTypeEnum.PUBLISHER if side == "publishers" else TopicEndpointTypeEnum.SUBSCRIPTION
-        return [TopicEndpointInfo.of(e, kind) for e in getattr(topic, side)] if topic else []
+        return [TopicEndpointInfo.of(e, kind) for e in getattr(topic, side)
+                if domain is None or e.owner.domain_id == domain] if topic else []
 
     # -- nodes ---------------------------------------------------------------------------
-    def nodes(self) -> Sequence[Any]:
-        return self._nodes()
+    def nodes(self, domain: int | None = None) -> Sequence[Any]:
+        every = self._nodes()
+        return every if domain is None else [n for n in every if n.domain_id == domain]
 
-    def node(self, node_name: str, node_namespace: str) -> Any:
+    def node(self, node_name: str, node_namespace: str, domain: int | None = None) -> Any:
         """The node a by-node graph query names."""
         namespace = node_namespace if node_namespace.startswith("/") else "/" + node_namespace
-        for node in self._nodes():
+        for node in self.nodes(domain):
             if node.get_name() == node_name and node.get_namespace() == namespace and not node.gone:
                 return node
-        known = ", ".join(n.fqn for n in self._nodes()) or "none"
+        known = ", ".join(n.fqn for n in self.nodes(domain)) or "none"
         raise NodeNotFoundError(f"node {node_name!r} in namespace {namespace!r} is not in the graph (nodes: {known})")
 
-    def fully_qualified_node_names(self) -> list[str]:
-        return [n.fqn for n in self._nodes() if not n.gone]
+    def fully_qualified_node_names(self, domain: int | None = None) -> list[str]:
+        return [n.fqn for n in self.nodes(domain) if not n.gone]

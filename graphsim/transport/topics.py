@@ -79,6 +79,7 @@ class EndpointOwner(Protocol):
     @property
     def fqn(self) -> str: ...
 
+    domain_id: int  # its ROS domain: endpoints of two domains never discover each other
     _waker: Waker  # its line to its executor: every entity that may have work tells it through this
 
     def _endpoint_warning(self, text: str) -> None: ...
@@ -415,6 +416,8 @@ class TopicGraph:
 
     def _match(self, pub: Publisher, sub: Subscription, *, late_subscriber: bool) -> None:
         k = self.kernel
+        if pub.owner.domain_id != sub.owner.domain_id:
+            return  # DDS participants of two domains never discover each other: not a mismatch, nothing at all
         if pub.type_name != sub.type_name:
             pub._incompatible.append((sub, "incompatible_type"))
             text = (

@@ -46,7 +46,7 @@ class Node(_CoreNode):
         name = (local.node_name if local and local.node_name else None) or args.node_name or node_name
         ns = (local.namespace if local and local.namespace else None) or args.namespace or namespace or ""
         remaps = [*(local.remaps_for(name) if local else []), *args.remaps_for(name)]
-        super().__init__(ctx.world, name, ns, on_exception="raise", remappings=remaps)
+        super().__init__(ctx.world, name, ns, on_exception="raise", remappings=remaps, domain_id=ctx._domain_id)
         # rclpy's node clock is a ROSClock (jump callbacks, sleeps that end at shutdown); it reads simulated
         # time, and follows /clock only if a TimeSource the program makes is attached to it (D3).
         self._clock = ROSClock(_kernel=ctx.world.kernel)

@@ -466,7 +466,8 @@ def snapshot(args):
     from graphsim.observe.graph import to_networkx
     from graphsim.tools import ros2 as views
 
-    g = to_networkx(current_program().world, expand=True)  # as `graphsim ros2` reads a graph: ROS's own too
+    # as `graphsim ros2` reads a graph (ROS's own too), as seen from this command's ROS domain
+    g = to_networkx(current_program().world, expand=True, domain=rclpy.get_default_context().get_domain_id())
     hidden = getattr(args, "include_hidden_topics", False) or getattr(args, "include_hidden_services", False)
     show = {
         ("node", "list"): lambda: views.node_list(g, args.all),
