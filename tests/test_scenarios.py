@@ -18,6 +18,7 @@ GOLDEN = {
     "slow-subscriber": "a2abdce48dbd9a997a596ef3ccd71e1fb6137d2e06970bbf135d184ac04b1436",
     "no-subscriber": "16dc9e7b40084da436d361a7a2ceb72bd236edcc79f0ba540fe2e8cf4dbd2bf4",
     "qos-mismatch": "27bac64e9d27b1305f109577e371ea60fc7c5d5ebe335ccbe4ec8639d1f1fa1a",
+    "wrong-domain": "13b392e69f1c71dc40598bec26704c2d1ee2830ba04e977d4458fb977fed61f6",
     "late-joiner": "25155125d48ec85e14d411352529e5855d761403a32d84193a64349a5eea7252",
     "node-isolation": "fc11cb25ba5fa21f8ae7a8926ada6d13e1b8a646b463b847e208ff1fcc16b226",
     "queue-size": "3d4be6a72e270aec6fd8818151948d53f74596d079f91718cfdabcf9a95d6835",
@@ -75,6 +76,8 @@ VARIANTS = [
     ("slow-subscriber", {"history": "keep_all"}),  # backs up instead
     ("slow-subscriber", {"depth": 1, "rate_hz": 50.0, "cost_s": 0.1}),
     ("no-subscriber", {"durability": "transient_local"}),
+    ("wrong-domain", {"listener_domain": 0}),  # one domain: they talk
+    ("wrong-domain", {"talker_domain": 232, "listener_domain": 7}),
     ("qos-mismatch", {"pub_reliability": "reliable"}),  # reliable pub serves a reliable sub
     ("executor-starvation", {"executor": "multi"}),  # threads and groups keep the control timer on time
     ("timer-overrun", {"first_cost_s": 0.0}),  # no overrun: every tick on the grid

@@ -195,7 +195,7 @@ def scenario_names() -> list[str]:
 
 # The chapter's concepts, in the order it teaches them, and the scenarios that show each.
 CONCEPTS: dict[str, tuple[str, ...]] = {
-    "Nodes": ("greeting", "node-isolation", "humanoid"),
+    "Nodes": ("greeting", "node-isolation", "wrong-domain", "humanoid"),
     "Topics": ("no-subscriber", "one-to-many", "many-to-one", "slow-subscriber", "queue-size"),
     "Quality of service": ("qos-mismatch", "late-joiner", "sensor-data-loss", "emergency-stop"),
     "Services": ("add-two-ints", "server-gone", "sync-call-deadlock"),
