@@ -177,3 +177,55 @@ def test_ros2_topic_bw_prints_the_tutorials_figures_for_the_turtles_pose():
     assert "WARNING: topic [/turtle1/pose] does not appear to be published yet\n" in out  # it started first
     assert ("Subscribed to [/turtle1/pose]\n1.51 KB/s from 62 messages\n\tMessage size mean: 0.02 KB min: 0.02 KB "
             "max: 0.02 KB\n") in out
+
+
+def test_the_managed_nodes_demo_runs_as_its_launch_file_has_it():
+    # lifecycle's demo: the service client takes lc_talker through its states 10 s apart, the listener hears
+    # only while it is active, and on_exit=Shutdown() ends the launch when the client is done
+    from graphsim.compat.launchfile import ros2_launch
+
+    out, err = io.StringIO(), io.StringIO()
+    commands = ros2_launch(["ros2 launch lifecycle lifecycle_demo_launch.py"], {})
+    from graphsim.compat.launchfile import launch_file
+
+    result = launch_file(commands[0], commands[1:], until=100, stdout=out, stderr=err)
+    lines = [(r.t_ns / 1e9, r.name, r.text) for r in result.logs]
+    client = [(t, text) for t, name, text in lines if name == "lc_client"]
+    steps = [(0.0, 1, "inactive"), (12.0, 3, "active"), (22.0, 4, "inactive"), (34.0, 3, "active"),
+             (44.0, 4, "inactive"), (54.0, 2, "unconfigured"), (64.0, 5, "finalized")]
+    assert client == [line for t, transition, state in steps for line in (
+        (t, f"Transition {transition} successfully triggered."), (t, f"Node lc_talker has current state {state}."))]
+    heard = [text for _, name, text in lines if name == "lc_listener" and text.startswith("data_callback")]
+    assert heard[0] == "data_callback: Lifecycle HelloWorld #11" and len(heard) == 22  # active 12-22 s and 34-44 s
+    assert (10.0, "lc_talker", "on_activate() is called.") in lines  # and 2 s of work before it is active
+    assert (12.0, "lc_listener", "notify callback: Transition from state activating to active") in lines
+    warned = [t for t, name, _ in lines if name == "LifecyclePublisher"]
+    assert warned == [1.0, 23.0, 45.0]  # rclcpp's warning: once each time it is asked to publish inactive
+    assert result.ended_at == 64.0 and [p.exit_code for p in result.programs] == [0, 0, 0]
+
+
+def test_subclasses_may_use_any_helper_names(tmp_path):
+    # a program's own _run, _move, _call, _release, _adopt, _check_alive: graphsim's internals are not theirs
+    path = tmp_path / "helpers.py"
+    path.write_text(
+        "import rclpy\nfrom rclpy.lifecycle import Node as LifecycleNode, TransitionCallbackReturn\n"
+        "from std_msgs.msg import String\n"
+        "class Busy(LifecycleNode):\n"
+        "    def __init__(self):\n        super().__init__('busy')\n        self.pub = None\n"
+        "    def _run(self, *a): raise AssertionError('graphsim called the program\\'s _run')\n"
+        "    def _move(self, *a): raise AssertionError('graphsim called the program\\'s _move')\n"
+        "    def _call(self, *a): raise AssertionError('graphsim called the program\\'s _call')\n"
+        "    def _release(self, *a): raise AssertionError('graphsim called the program\\'s _release')\n"
+        "    def _adopt(self, *a): raise AssertionError('graphsim called the program\\'s _adopt')\n"
+        "    def _check_alive(self, *a): raise AssertionError('graphsim called the program\\'s _check_alive')\n"
+        "    def on_configure(self, state):\n"
+        "        self.pub = self.create_lifecycle_publisher(String, 'x', 10)\n"
+        "        self.t = self.create_timer(0.5, lambda: None)\n"
+        "        return TransitionCallbackReturn.SUCCESS\n"
+        "    def on_cleanup(self, state):\n"
+        "        self.destroy_timer(self.t)\n        self.destroy_lifecycle_publisher(self.pub)\n"
+        "        self.get_logger().info('cleaned up')\n        return TransitionCallbackReturn.SUCCESS\n"
+        "rclpy.init()\nnode = Busy()\nnode.trigger_configure()\nnode.trigger_cleanup()\nnode.destroy_node()\n")
+    out, err, codes = run(str(path), until=1)
+    assert codes == [0], out + err
+    assert "cleaned up" in out

@@ -10,7 +10,7 @@ it), and launches them. Mirrored:
 - launch: LaunchDescription, LaunchContext; actions DeclareLaunchArgument, IncludeLaunchDescription,
   TimerAction, GroupAction, LogInfo, RegisterEventHandler, OpaqueFunction (run when the file is planned,
   where it stands), ExecuteProcess of ros2 commands (graphsim.compat.executables.ros2_command) and of
-  Python programs (python3 prog.py; env= and additional_env= as a Node's too), SetLaunchConfiguration,
+  Python programs (python3 prog.py; env=, additional_env= and on_exit= as a Node's too), SetLaunchConfiguration,
   SetEnvironmentVariable, UnsetEnvironmentVariable, AppendEnvironmentVariable (each process starts with the
   environment so made, and a scoped GroupAction's changes end with it);
   substitutions LaunchConfiguration, TextSubstitution, PathJoinSubstitution, ThisLaunchFileDir,
@@ -353,11 +353,11 @@ class Node(Action):
                  respawn: Any = False, respawn_delay: float | None = None, output: Any = None,
                  exec_name: Any = None, emulate_tty: Any = None, condition: Any = None,
                  env: Mapping[Any, Any] | None = None, additional_env: Mapping[Any, Any] | None = None,
-                 **unknown: Any) -> None:
+                 on_exit: Any = None, **unknown: Any) -> None:
         if unknown:
             raise LaunchFileError(f"launch_ros.actions.Node: graphsim does not mirror the argument(s) "
                                   f"{', '.join(sorted(unknown))}")
-        self.env, self.additional_env = env, additional_env
+        self.env, self.additional_env, self.on_exit = env, additional_env, on_exit
         self.executable, self.package, self.name, self.namespace = executable, package, name, namespace
         self.parameters = list(parameters or [])
         self.remappings = list(remappings or [])
@@ -382,11 +382,11 @@ class ExecuteProcess(Action):
     def __init__(self, *, cmd: Sequence[Any], shell: bool = False, name: Any = None, output: Any = None,
                  cwd: Any = None, emulate_tty: Any = None, condition: Any = None,
                  env: Mapping[Any, Any] | None = None, additional_env: Mapping[Any, Any] | None = None,
-                 **unknown: Any) -> None:
+                 on_exit: Any = None, **unknown: Any) -> None:
         if unknown:
             raise LaunchFileError(f"launch.actions.ExecuteProcess: graphsim does not mirror the argument(s) "
                                   f"{', '.join(sorted(unknown))}")
-        self.env, self.additional_env = env, additional_env
+        self.env, self.additional_env, self.on_exit = env, additional_env, on_exit
         self.cmd, self.shell, self.name, self.condition = list(cmd), shell, name, condition
         self.cwd = cwd
 
@@ -859,10 +859,12 @@ class _Planner:
                 if action.choices and scope.configs[action.name] not in action.choices:
                     raise LaunchFileError(f"{scope.file}: launch argument {action.name}:={scope.configs[action.name]} "
                                           f"is not one of {', '.join(action.choices)}")
-            elif isinstance(action, Node):
-                out.append(self.node(action, scope, delay))
-            elif isinstance(action, ExecuteProcess):
-                out.append(self.process(action, scope, delay))
+            elif isinstance(action, (Node, ExecuteProcess)):
+                out.append(self.node(action, scope, delay) if isinstance(action, Node)
+                           else self.process(action, scope, delay))
+                if action.on_exit is not None:  # launch's on_exit=: an OnProcessExit handler of this process
+                    self.reactions.append((OnProcessExit(target_action=action, on_exit=action.on_exit),
+                                           scope.child()))
             elif isinstance(action, TimerAction):
                 out += self.visit(action.actions, scope, delay + float(self.text(action.period, scope)))
             elif isinstance(action, GroupAction):

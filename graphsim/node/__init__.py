@@ -231,7 +231,7 @@ class Node(NodeParameters, NodeGraphQueries):
     ) -> Publisher:
         """rclpy's signature; `publisher_class` (a Publisher subclass, e.g. a lifecycle publisher) is what
         is made. qos_overriding_options is accepted and ignored."""
-        self._check_alive()
+        self._check_node_alive()
         check_interface(msg_type, "message", f"the publisher on {topic!r}")
         name = self.resolve_topic_name(topic)
         qos = qos_from(qos_profile)
@@ -262,7 +262,7 @@ class Node(NodeParameters, NodeGraphQueries):
         """rclpy's signature plus `cost`. The callback takes the message, or the message and its message
         info (a dict: source_timestamp, received_timestamp, publication_sequence_number,
         reception_sequence_number); raw=True hands it each message's CDR bytes instead of the message."""
-        self._check_alive()
+        self._check_node_alive()
         check_interface(msg_type, "message", f"the subscription on {topic!r}")
         if not callable(callback):
             raise InvalidArgumentTypeError(f"subscription callback on {topic!r} must be callable, got {callback!r}")
@@ -283,7 +283,7 @@ class Node(NodeParameters, NodeGraphQueries):
                            callback_group=callback_group or self.default_callback_group, cost=compiled,
                            event_callbacks=event_callbacks, with_message_info=with_info)
         sub.given_name = topic
-        self._adopt(self._subscriptions, sub)
+        self._adopt_entity(self._subscriptions, sub)
         self._add_events(sub.events)
         self._topic_graph.resolve_subscription(sub)
         self._trace_create(sub.entity_id, "subscription", sub.type_name, sub.qos_profile, sub.gid)
@@ -300,7 +300,7 @@ class Node(NodeParameters, NodeGraphQueries):
         autostart: bool = True,
         cost: CostSpec = None,
     ) -> Timer:
-        self._check_alive()
+        self._check_node_alive()
         if callback is not None and not callable(callback):  # rclpy takes None: its calls then raise TypeError
             raise InvalidArgumentTypeError(f"timer callback must be callable or None, got {callback!r}")
         period = seconds_to_ns(timer_period_sec, what="timer period")
@@ -309,7 +309,7 @@ class Node(NodeParameters, NodeGraphQueries):
         timer = Timer(self._kernel, self, period, callback, entity_id,
                       callback_group=callback_group or self.default_callback_group,
                       autostart=autostart, cost=compiled, clock=clock if clock is not None else self.get_clock())
-        self._adopt(self._timers, timer)
+        self._adopt_entity(self._timers, timer)
         if self._kernel.tracing:
             kinds.CREATE_TIMER.emit(self._kernel, self._fqn, entity_id, "timer", period)
         return timer
@@ -326,7 +326,7 @@ class Node(NodeParameters, NodeGraphQueries):
         qos: QoSProfile | int | None = None,
     ) -> Service:
         """A server: callback(request, response) -> response (ROS2-BEHAVIOUR E1). `qos` = rclpy's qos_profile."""
-        self._check_alive()
+        self._check_node_alive()
         check_interface(srv_type, "service", f"the service {srv_name!r}")
         qos_profile = _one_qos(qos_profile, qos)
         if not callable(callback):
@@ -336,7 +336,7 @@ class Node(NodeParameters, NodeGraphQueries):
         compiled = self._cost_model(cost, entity_id)
         srv = Service(self._service_channels, self, srv_type, name, callback, qos_from(qos_profile), entity_id,
                       callback_group=callback_group or self.default_callback_group, cost=compiled)
-        self._adopt(self._services, srv)
+        self._adopt_entity(self._services, srv)
         if self._kernel.tracing:
             kinds.CREATE_TYPED.emit(self._kernel, self._fqn, entity_id, "service", srv_type._type)
         srv._attach()
@@ -351,28 +351,28 @@ class Node(NodeParameters, NodeGraphQueries):
         callback_group: CallbackGroup | None = None,
         qos: QoSProfile | int | None = None,
     ) -> Client:
-        self._check_alive()
+        self._check_node_alive()
         check_interface(srv_type, "service", f"the client of {srv_name!r}")
         qos_profile = _one_qos(qos_profile, qos)
         name = self.resolve_topic_name(srv_name, what="service name")
         entity_id = self._entity_id("client", name)
         client = Client(self._service_channels, self, srv_type, name, qos_from(qos_profile), entity_id,
                         callback_group=callback_group or self.default_callback_group)
-        self._adopt(self._clients, client)
+        self._adopt_entity(self._clients, client)
         if self._kernel.tracing:
             kinds.CREATE_TYPED.emit(self._kernel, self._fqn, entity_id, "client", srv_type._type)
         client._attach()
         return client
 
     def destroy_service(self, service: Service) -> bool:
-        if not self._release(self._services, service):
+        if not self._release_entity(self._services, service):
             return False
         service._destroy()
         self._trace_destroy(service.entity_id)
         return True
 
     def destroy_client(self, client: Client) -> bool:
-        if not self._release(self._clients, client):
+        if not self._release_entity(self._clients, client):
             return False
         client._destroy()
         self._trace_destroy(client.entity_id)
@@ -380,14 +380,14 @@ class Node(NodeParameters, NodeGraphQueries):
 
     def create_guard_condition(self, callback: Callable[[], Any] | None,
                                callback_group: CallbackGroup | None = None) -> GuardCondition:
-        self._check_alive()
+        self._check_node_alive()
         guard = GuardCondition(self, callback, self._entity_id("guard", str(len(self._guards))),
                                callback_group=callback_group or self.default_callback_group)
-        self._adopt(self._guards, guard)
+        self._adopt_entity(self._guards, guard)
         return guard
 
     def destroy_guard_condition(self, guard: GuardCondition) -> bool:
-        if not self._release(self._guards, guard):
+        if not self._release_entity(self._guards, guard):
             return False
         guard._destroy()
         return True
@@ -416,7 +416,7 @@ class Node(NodeParameters, NodeGraphQueries):
         return True
 
     def destroy_subscription(self, subscription: Subscription) -> bool:
-        if not self._release(self._subscriptions, subscription):
+        if not self._release_entity(self._subscriptions, subscription):
             return False
         subscription._kill("destroyed")
         self._remove_events(subscription.events)
@@ -425,7 +425,7 @@ class Node(NodeParameters, NodeGraphQueries):
         return True
 
     def destroy_timer(self, timer: Timer) -> bool:
-        if not self._release(self._timers, timer):
+        if not self._release_entity(self._timers, timer):
             return False
         timer._destroy()
         self._trace_destroy(timer.entity_id)
@@ -527,7 +527,7 @@ class Node(NodeParameters, NodeGraphQueries):
         return ws
 
     def _add_waitable(self, waitable: Any) -> None:
-        self._check_alive()
+        self._check_node_alive()
         self._action_waitables.append(waitable)
         self._entities_changed()
         self._waker.executor.notify()
@@ -648,13 +648,13 @@ class Node(NodeParameters, NodeGraphQueries):
         return compile_cost(cost, what=f"{entity_id} on {self._fqn}",
                             rng=lambda: self._world.rng(f"cost {self._fqn}/{entity_id}"))
 
-    def _adopt(self, entities: list[Any], entity: Dispatchable) -> None:
+    def _adopt_entity(self, entities: list[Any], entity: Dispatchable) -> None:
         """An executable entity joins the node: its list, its callback group and the node's wait set."""
         entities.append(entity)
         entity.callback_group.add_entity(entity)
         self._entities_changed()
 
-    def _release(self, entities: list[Any], entity: Dispatchable) -> bool:
+    def _release_entity(self, entities: list[Any], entity: Dispatchable) -> bool:
         """An executable entity leaves them (False if it was not the node's, or had left already)."""
         if entity not in entities:
             return False
@@ -663,7 +663,7 @@ class Node(NodeParameters, NodeGraphQueries):
         entity.callback_group.remove_entity(entity)
         return True
 
-    def _check_alive(self) -> None:
+    def _check_node_alive(self) -> None:
         if self._destroyed:
             raise InvalidHandleError(f"node {self._fqn} was destroyed; create a new node")
 

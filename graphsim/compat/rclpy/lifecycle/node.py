@@ -121,40 +121,40 @@ class LifecycleNodeMixin(ManagedEntity):
     def _trigger_by_label(self, label: str) -> TransitionCallbackReturn:
         for row in _PRIMARY:
             if row[1] == label and row[2] == self._state_machine.state:
-                return self._run(row)
+                return self.__run_transition(row)
         raise RclError(f"lifecycle node {self.get_name()}: no transition {label!r} from state "
                        f"{_LABELS[self._state_machine.state]!r}; available: {self._available_labels()}")
 
     def _trigger_by_id(self, transition_id: int) -> TransitionCallbackReturn | None:
         for row in _PRIMARY:
             if row[0] == transition_id and row[2] == self._state_machine.state:
-                return self._run(row)
+                return self.__run_transition(row)
         return None
 
     def _available_labels(self) -> list[str]:
         return [row[1] for row in _PRIMARY if row[2] == self._state_machine.state]
 
-    def _run(self, row: tuple[Any, ...]) -> TransitionCallbackReturn:
+    def __run_transition(self, row: tuple[Any, ...]) -> TransitionCallbackReturn:
         transition_id, label, start, via, callback, ok, back = row
-        self._move(transition_id, label, via)
-        verdict = self._call(callback, LifecycleState(start, _LABELS[start]))
+        self.__move_to(transition_id, label, via)
+        verdict = self.__call_back(callback, LifecycleState(start, _LABELS[start]))
         base = _RESULT_IDS[via]
         if verdict == TransitionCallbackReturn.SUCCESS:
-            self._move(base, _RESULT_LABELS[0], ok)
+            self.__move_to(base, _RESULT_LABELS[0], ok)
         elif verdict == TransitionCallbackReturn.FAILURE:
-            self._move(base + 1, _RESULT_LABELS[1], back)
+            self.__move_to(base + 1, _RESULT_LABELS[1], back)
         else:
-            self._move(base + 2, _RESULT_LABELS[2], ERRORPROCESSING)
-            handled = self._call("on_error", LifecycleState(via, _LABELS[via]))
+            self.__move_to(base + 2, _RESULT_LABELS[2], ERRORPROCESSING)
+            handled = self.__call_back("on_error", LifecycleState(via, _LABELS[via]))
             base = _RESULT_IDS[ERRORPROCESSING]
             if handled == TransitionCallbackReturn.SUCCESS:
-                self._move(base, _RESULT_LABELS[0], UNCONFIGURED)
+                self.__move_to(base, _RESULT_LABELS[0], UNCONFIGURED)
             else:
-                self._move(base + 1 if handled == TransitionCallbackReturn.FAILURE else base + 2,
+                self.__move_to(base + 1 if handled == TransitionCallbackReturn.FAILURE else base + 2,
                            _RESULT_LABELS[1 if handled == TransitionCallbackReturn.FAILURE else 2], FINALIZED)
         return verdict
 
-    def _call(self, name: str, state: LifecycleState) -> TransitionCallbackReturn:
+    def __call_back(self, name: str, state: LifecycleState) -> TransitionCallbackReturn:
         """A transition callback's verdict; one that raises, or returns something else, is an ERROR."""
         try:
             verdict = getattr(self, name)(state)
@@ -167,7 +167,7 @@ class LifecycleNodeMixin(ManagedEntity):
             return TransitionCallbackReturn.ERROR
         return TransitionCallbackReturn(verdict)
 
-    def _move(self, transition_id: int, label: str, goal: int) -> None:
+    def __move_to(self, transition_id: int, label: str, goal: int) -> None:
         start = self._state_machine.state
         self._state_machine.state = goal
         if self._transition_events is not None:
