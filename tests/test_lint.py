@@ -22,7 +22,7 @@ def bad_world() -> World:
     a.create_subscription(String, "scan", lambda m: None, 5)
     b.create_timer(0.1, lambda: None, cost=0.25)
     world.create_node("c", namespace="/ns")
-    ns = world.node("/ns/c")._world  # the same world
+    ns = world.node("/ns/c")._sim_world  # the same world
     from graphsim.node import Node
 
     twin = Node(ns, "c", "/ns")  # a second node with the same name, as two programs could make

@@ -128,8 +128,8 @@ def test_every_rclpy_node_has_use_sim_time_services_and_standard_topics():  # RO
                                                         "set_parameters_atomically")]
         assert {"/parameter_events", "/rosout"} <= {n for n, _ in node.get_topic_names_and_types()}
         node.get_logger().info("hello rosout")
-        rosout = node._rosout
-        assert rosout is not None and rosout.published == 1 and sim.world.logs[-1].text == "hello rosout"
+        rosout = next(p for p in node.publishers if p.topic_name == "/rosout")
+        assert rosout.published == 1 and sim.world.logs[-1].text == "hello rosout"
 
 
 def test_parameter_type_inference():

@@ -205,13 +205,15 @@ def test_the_managed_nodes_demo_runs_as_its_launch_file_has_it():
 
 
 def test_subclasses_may_use_any_helper_names(tmp_path):
-    # a program's own _run, _move, _call, _release, _adopt, _check_alive: graphsim's internals are not theirs
+    # a program's own _run, _move, _call, _release, _adopt, _check_alive, and attributes _graph, _world, _ids,
+    # _remap, _rosout: graphsim's internals are not theirs
     path = tmp_path / "helpers.py"
     path.write_text(
         "import rclpy\nfrom rclpy.lifecycle import Node as LifecycleNode, TransitionCallbackReturn\n"
         "from std_msgs.msg import String\n"
         "class Busy(LifecycleNode):\n"
         "    def __init__(self):\n        super().__init__('busy')\n        self.pub = None\n"
+        "        self._graph, self._world, self._ids, self._remap, self._rosout = {}, 'mars', set(), None, 'x'\n"
         "    def _run(self, *a): raise AssertionError('graphsim called the program\\'s _run')\n"
         "    def _move(self, *a): raise AssertionError('graphsim called the program\\'s _move')\n"
         "    def _call(self, *a): raise AssertionError('graphsim called the program\\'s _call')\n"
@@ -225,7 +227,9 @@ def test_subclasses_may_use_any_helper_names(tmp_path):
         "    def on_cleanup(self, state):\n"
         "        self.destroy_timer(self.t)\n        self.destroy_lifecycle_publisher(self.pub)\n"
         "        self.get_logger().info('cleaned up')\n        return TransitionCallbackReturn.SUCCESS\n"
-        "rclpy.init()\nnode = Busy()\nnode.trigger_configure()\nnode.trigger_cleanup()\nnode.destroy_node()\n")
+        "rclpy.init()\nnode = Busy()\nnode.trigger_configure()\n"
+        "node.get_logger().info(f\"{node.count_publishers('x')} {node.get_node_names()} {node._world}\")\n"
+        "node.trigger_cleanup()\nnode.destroy_node()\n")
     out, err, codes = run(str(path), until=1)
     assert codes == [0], out + err
-    assert "cleaned up" in out
+    assert "cleaned up" in out and "1 ['busy'] mars" in out

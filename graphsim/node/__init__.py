@@ -75,7 +75,7 @@ class _RosoutSink:
 
     def log(self, severity: Any, name: str, text: str) -> None:
         self._inner.log(severity, name, text)
-        pub = self._node._rosout
+        pub = self._node._rosout_publisher
         if pub is not None and not pub._blocked and not self._node._kernel.closed:
             from graphsim.msgs.rcl_interfaces import Log
 
@@ -89,15 +89,16 @@ class Node(NodeParameters, NodeGraphQueries):
     __slots__ = (
         "__weakref__",
         "_action_waitables",
+        "_cached_wait_set",
         "_clients",
         "_clock",
         "_destroyed",
+        "_entity_counts",
         "_event_queues",
         "_executor",
         "_fqn",
-        "_graph",
+        "_graph_view",
         "_guards",
-        "_ids",
         "_kernel",
         "_logger",
         "_node_name",
@@ -106,16 +107,15 @@ class Node(NodeParameters, NodeGraphQueries):
         "_parameters",
         "_private_executor",
         "_publishers",
-        "_remap",
-        "_rosout",
+        "_remapping",
+        "_rosout_publisher",
         "_service_channels",
         "_services",
+        "_sim_world",
         "_subscriptions",
         "_timers",
         "_topic_graph",
-        "_wait_set",
         "_waker",
-        "_world",
         "crashed",
         "default_callback_group",
         "domain_id",
@@ -139,8 +139,8 @@ class Node(NodeParameters, NodeGraphQueries):
         # Its ROS domain: endpoints in two domains never match, and the graph it sees is its domain's (rclpy's
         # ROS_DOMAIN_ID; a World's own nodes are all in domain 0).
         self.domain_id = domain_id
-        self._world = world
-        self._graph: GraphView = world.graph
+        self._sim_world = world
+        self._graph_view: GraphView = world.graph
         self._topic_graph: TopicGraph = world.topics  # where its endpoints live (its actions' too)
         self._service_channels: ServiceChannels = world.services
         self._kernel = world.kernel
@@ -148,7 +148,7 @@ class Node(NodeParameters, NodeGraphQueries):
         self._node_namespace = validate_namespace(namespace)
         self._fqn = fully_qualified_node_name(self._node_name, self._node_namespace)
         self.fqn = self._fqn  # "/ns/name"; an attribute, as the trace reads it on every event
-        self._remap = Remapping(remappings)
+        self._remapping = Remapping(remappings)
         self._on_exception = on_exception
         self.crashed = False
         self.paused = False  # stopped by a fault (SIGSTOP): no callback of it starts until resume()
@@ -171,12 +171,12 @@ class Node(NodeParameters, NodeGraphQueries):
         self._services: list[Service] = []
         self._event_queues: list[EventQueue] = []
         self._action_waitables: list[Any] = []  # action servers and clients
-        self._wait_set: WaitSet | None = None  # see wait_set()
-        self._ids: dict[str, int] = {}
+        self._cached_wait_set: WaitSet | None = None  # see wait_set()
+        self._entity_counts: dict[str, int] = {}
         self._parameters = ParameterStore(self._fqn, now=lambda: self._clock.now().to_msg())
         if self._kernel.tracing:
             self._parameters.trace = self._trace_parameter
-        self._rosout: Publisher | None = None
+        self._rosout_publisher: Publisher | None = None
 
     # -- identity --------------------------------------------------------------------
     def get_name(self) -> str:
@@ -203,7 +203,9 @@ class Node(NodeParameters, NodeGraphQueries):
 
     def resolve_topic_name(self, topic: str, *, only_expand: bool = False, what: str = "topic name") -> str:
         fqn = expand_topic_name(topic, self._node_name, self._node_namespace, what=what)
-        return fqn if only_expand or not self._remap else self._remap.apply(fqn, self._node_name, self._node_namespace)
+        if only_expand or not self._remapping:
+            return fqn
+        return self._remapping.apply(fqn, self._node_name, self._node_namespace)
 
     def _trace_parameter(self, change: str, param: Parameter) -> None:
         """A parameter's declare, set or delete, as a trace event (what `graphsim ros2 ... param` reads)."""
@@ -444,7 +446,7 @@ class Node(NodeParameters, NodeGraphQueries):
         if self._executor is not None:
             self._executor.remove_node(self)
         self._destroyed = True
-        self._world._forget_node(self)
+        self._sim_world._forget_node(self)
         if self._kernel.tracing:
             kinds.DESTROY.emit(self._kernel, self._fqn, "node")
 
@@ -458,8 +460,8 @@ class Node(NodeParameters, NodeGraphQueries):
         events.hand_over_fresh_messages()  # built afresh for each change
         self._parameters.publish_event = events.publish
         if rosout:
-            self._rosout = self.create_publisher(rcl.Log, "/rosout", qos_profile_rosout_default)
-            self._rosout.hand_over_fresh_messages()  # built afresh for each log line
+            self._rosout_publisher = self.create_publisher(rcl.Log, "/rosout", qos_profile_rosout_default)
+            self._rosout_publisher.hand_over_fresh_messages()  # built afresh for each log line
             self._logger = self._logger.with_sink(_RosoutSink(self._logger.sink, self))
         store = self._parameters
         if not store.has("use_sim_time"):
@@ -511,17 +513,17 @@ class Node(NodeParameters, NodeGraphQueries):
         self._logger.warn(text)
 
     def _entities_changed(self) -> None:
-        self._wait_set = None
+        self._cached_wait_set = None
         if self._executor is not None:
             self._executor._forget_order()
 
     def wait_set(self) -> WaitSet:
         """Its entities by kind, as its executor's dispatch policy orders them (none while paused)."""
-        ws = self._wait_set
+        ws = self._cached_wait_set
         if ws is None:
             if self.paused:
                 return WaitSet()
-            ws = self._wait_set = WaitSet(tuple(self._timers), tuple(self._subscriptions), tuple(self._guards),
+            ws = self._cached_wait_set = WaitSet(tuple(self._timers), tuple(self._subscriptions), tuple(self._guards),
                                           tuple(self._clients), tuple(self._services),
                                           (*self._action_waitables, *self._event_queues))
         return ws
@@ -569,7 +571,7 @@ class Node(NodeParameters, NodeGraphQueries):
         if self.crashed:
             return
         self.crashed = True
-        self._world._node_died(self)  # its name is free for a restarted process
+        self._sim_world._node_died(self)  # its name is free for a restarted process
         if self._kernel.tracing:
             kinds.NODE_CRASHED.emit(self._kernel, self._fqn, entity, error or reason)
         self._logger.error(f"node crashed: {reason}")
@@ -591,7 +593,7 @@ class Node(NodeParameters, NodeGraphQueries):
             waitable._crash()
         # Peers' discovery notices a dead participant only when its lease runs out: until then its endpoints
         # still match and count (nothing reaches them, nothing leaves them); then they leave the graph.
-        self._kernel.call_at(self._kernel.now + self._world.participant_lease_ns, self._participant_lost)
+        self._kernel.call_at(self._kernel.now + self._sim_world.participant_lease_ns, self._participant_lost)
 
     def pause(self) -> None:
         """Fault injection: the node's process is stopped (as by SIGSTOP) until resume().
@@ -625,7 +627,7 @@ class Node(NodeParameters, NodeGraphQueries):
             return
         self.gone = True
         if self._kernel.tracing:
-            kinds.PARTICIPANT_LOST.emit(self._kernel, self._fqn, "node", self._world.participant_lease_ns)
+            kinds.PARTICIPANT_LOST.emit(self._kernel, self._fqn, "node", self._sim_world.participant_lease_ns)
         self._destroy_entities()  # the node stays in the World's statistics, marked gone
 
     def _destroy_entities(self) -> None:
@@ -646,7 +648,7 @@ class Node(NodeParameters, NodeGraphQueries):
     def _cost_model(self, cost: CostSpec, entity_id: str) -> int | Callable[[Any], int]:
         """An entity's callback cost (graphsim.executor.costs), its random ones on a stream of their own."""
         return compile_cost(cost, what=f"{entity_id} on {self._fqn}",
-                            rng=lambda: self._world.rng(f"cost {self._fqn}/{entity_id}"))
+                            rng=lambda: self._sim_world.rng(f"cost {self._fqn}/{entity_id}"))
 
     def _adopt_entity(self, entities: list[Any], entity: Dispatchable) -> None:
         """An executable entity joins the node: its list, its callback group and the node's wait set."""
@@ -669,8 +671,8 @@ class Node(NodeParameters, NodeGraphQueries):
 
     def _entity_id(self, kind: str, name: str) -> str:
         base = f"{kind}:{name}"
-        n = self._ids.get(base, 0) + 1
-        self._ids[base] = n
+        n = self._entity_counts.get(base, 0) + 1
+        self._entity_counts[base] = n
         return base if n == 1 else f"{base}#{n}"
 
     def _add_events(self, q: EventQueue | None) -> None:

@@ -27,7 +27,8 @@ def get_action_server_names_and_types_by_node(node: Any, remote_node_name: str,
 
 def get_action_names_and_types(node: Any) -> list[tuple[str, list[str]]]:
     """Every action with a server or a client."""
-    return _actions(names_and_types(node._graph.requests, ("publishers", "subscriptions")))
+    return _actions(names_and_types(node._graph_view.requests, ("publishers", "subscriptions"),
+                                    domain=node.domain_id))
 
 
 __all__ = ["get_action_client_names_and_types_by_node", "get_action_names_and_types",
