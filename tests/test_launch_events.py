@@ -124,7 +124,8 @@ def test_a_respawned_node_starts_again_and_completes_only_at_the_end(tmp_path):
      r"LocalSubstitution\('event.reason'\): there is no local 'event' outside an event handler's actions"),
     ("[RegisterEventHandler(OnExecutionComplete(target_action=LogInfo(msg='x'), on_completion=[]))]",
      "OnExecutionComplete's target_action is a LogInfo; graphsim's event handlers watch processes"),
-    ("[EmitEvent(event=object())]", "EmitEvent of object: graphsim's launch files emit launch.events.Shutdown only"),
+    ("[EmitEvent(event=object())]", "EmitEvent of object: graphsim's launch files emit launch.events.Shutdown and "
+     "launch_ros's ChangeState"),
     ("[LogInfo(msg=EnvironmentVariable('GRAPHSIM_SURELY_UNSET'))]",
      "environment variable 'GRAPHSIM_SURELY_UNSET' does not exist; set it, or give EnvironmentVariable a default"),
 ])
@@ -197,3 +198,36 @@ def test_a_timer_can_shut_the_launch_down_and_a_handler_must_answer_with_actions
                                           "on_start=lambda event, context: 'not an action'))"))
     with pytest.raises(LaunchFileError, match=r"unknown launch action builtins\.str"):
         launch_file(str(path), until=5.0, echo=False)
+
+
+LIFECYCLE = PROGRAMS / "launch_events" / "lifecycle_pub_sub_launch.py"
+
+
+def test_on_state_transition_and_change_state_drive_a_lifecycle_node():
+    # launch_ros's lifecycle example: ChangeState(configure) at the start (sent once the node's change_state
+    # service is up), OnStateTransition(goal_state='inactive') asks for activate, and the transition
+    # activating -> active starts the listener
+    result = launch_file(str(LIFECYCLE), until=5.0, echo=False)
+    lines = [(r.t_ns / 1e9, r.name, r.text) for r in result.logs]
+    assert user_lines(result) == [
+        "[INFO] [0.250000000] [launch.user]: node 'talker' reached the 'inactive' state, 'activating'.",
+        "[INFO] [2.250000000] [launch.user]: node 'talker' reached the 'active' state, launching 'listener'."]
+    assert (0.25, "lc_talker", "on_configure() is called.") in lines  # wait_for_service found it at 0.25 s
+    assert (2.25, "lc_talker", "Lifecycle publisher is active. Publishing: [Lifecycle HelloWorld #1]") in lines
+    assert [t for t, name, _ in lines if name == "lc_listener"] == [3.25, 4.25]  # started at 2.25 s
+    clients = result.statistics.clients
+    assert [(c.node, c.service, c.sent) for c in clients] == [("/launch_ros_1000", "/lc_talker/change_state", 2)]
+
+
+def test_lifecycle_launch_events_refuse_what_launch_ros_refuses(tmp_path):
+    path = tmp_path / "bad_launch.py"
+    for body, message in [
+        ("launch_ros.events.lifecycle.ChangeState(lifecycle_node_matcher=lambda a: True, transition_id=42)",
+         "given transition_id of '42', expected one of"),
+        ("launch_ros.event_handlers.OnStateTransition(target_lifecycle_node=launch_ros.actions.Node("
+         "package='demo_nodes_py', executable='talker'), entities=[])", "requires a \"LifecycleNode\" action"),
+    ]:
+        path.write_text("import launch_ros.actions, launch_ros.events.lifecycle, launch_ros.event_handlers\n"
+                        f"def generate_launch_description():\n    {body}\n")
+        with pytest.raises(LaunchFileError, match=message):
+            launch_file(str(path), until=1.0, echo=False)

@@ -127,7 +127,7 @@ def test_ros2_lifecycle_verbs_drive_a_managed_node_through_its_states(capsys):
 
     from graphsim.compat.launchfile import launch_file
 
-    here = Path(__file__).parent / "programs" / "lifecycle"
+    here = Path(__file__).parent / "programs" / "managed"
     result = launch_file(str(here / "lc_launch.py"), until=6.0)
     out, err = capsys.readouterr()
     assert ("/lc_talker\nunconfigured [1]\n- configure [1]\n\tStart: unconfigured\n\tGoal: configuring\n"

@@ -463,13 +463,15 @@ def launch_processes(
     on_world: Callable[[World], None] | None = None,
     on_event: Callable[[LaunchEvent], Sequence[Any]] | None = None,
     steps: Sequence[Any] = (),
+    watch: Callable[[World, Callable[[LaunchEvent], None]], None] | None = None,
 ) -> LaunchResult:
     """launch(), for processes planned beforehand (a launch file's): each starts after its delay and
     respawns if asked; the launch ends at `until` (its Ctrl-C), once no program runs and none is due to
     start (idle), or when a step asks (LaunchShutdown). `on_event` (a launch file's handlers) is told each
     LaunchEvent, each program's output through its pipe included, and answers with more steps:
     ProcessSpecs, LaunchShutdowns, or callables of the World with a `delay`; `steps` are such steps to take
-    from the start (each at its delay)."""
+    from the start (each at its delay); `watch(world, tell)` may tell the handlers events of its own (a
+    LifecycleNode's state transitions)."""
     if isinstance(until, bool) or not isinstance(until, (int, float)) or not until > 0:
         raise LaunchError(f"until must be seconds > 0, got {until!r}")
     if wall_timeout is not None and (isinstance(wall_timeout, bool) or not isinstance(wall_timeout, (int, float))
@@ -662,6 +664,8 @@ def launch_processes(
             sys.meta_path.insert(1, own_modules)  # after the mirror's finder: rclpy and interfaces are shared
             if on_world is not None:
                 on_world(world)
+            if watch is not None:
+                watch(world, tell)
             for item in steps:  # what a launch file does besides its processes (a LogInfo, a Shutdown)
                 schedule(item, 0.0)
             for spec in specs:

@@ -25,7 +25,8 @@ it), and launches them. Mirrored:
 - launch_ros: actions Node (package, executable, name, namespace, parameters as dicts and YAML files,
   remappings, arguments, ros_arguments, respawn, respawn_delay), LifecycleNode, PushRosNamespace,
   SetParameter; substitutions FindPackageShare; parameter_descriptions ParameterValue, ParameterFile;
-  ament_index_python's get_package_share_directory.
+  event handler OnStateTransition and events lifecycle.ChangeState and StateTransition (with
+  launch.events.matches_action); ament_index_python's get_package_share_directory.
 
 Anything else fails with one line naming it. A Node's program is found in its package's folder:
 `--package NAME=DIR`, or a folder NAME beside the launch file (or above it); in it a setup.py's
@@ -276,6 +277,20 @@ class OnShutdown(EventHandler):
         super().__init__(None, {"shutdown": on_shutdown})
 
 
+class OnStateTransition(EventHandler):
+    """launch_ros's: the entities, when a LifecycleNode's process changes state (each of transition, start_state
+    and goal_state that is given, a label such as 'configure' or 'inactive', must match; or a matcher of the
+    event decides)."""
+
+    def __init__(self, *, entities: Any, target_lifecycle_node: Any = None, transition: Any = None,
+                 start_state: Any = None, goal_state: Any = None, matcher: Any = None, **_: Any) -> None:
+        if target_lifecycle_node is not None and not isinstance(target_lifecycle_node, LifecycleNode):
+            raise LaunchFileError("OnStateTransition requires a \"LifecycleNode\" action as the target, "
+                                  "target_lifecycle_node is not a node type.")
+        super().__init__(target_lifecycle_node, {"state_transition": entities})
+        self.transition, self.start_state, self.goal_state, self.matcher = transition, start_state, goal_state, matcher
+
+
 class RegisterEventHandler(Action):
     def __init__(self, event_handler: Any, **_: Any) -> None:
         self.handler = event_handler
@@ -325,6 +340,33 @@ class EmitEvent(Action):
 
     def __init__(self, *, event: Any, condition: Any = None, **_: Any) -> None:
         self.event, self.condition = event, condition
+
+
+class StateTransition(RunningProcessEvent):
+    """launch_ros.events.lifecycle.StateTransition: a LifecycleNode's transition, from its ~/transition_event."""
+
+    def __init__(self, event: LaunchEvent) -> None:
+        super().__init__(event)
+        msg = event.transition
+        self.msg, self.timestamp = msg, msg.timestamp
+        self.transition, self.start_state, self.goal_state = msg.transition.label, msg.start_state.label, \
+            msg.goal_state.label
+
+
+class ChangeState(Event):
+    """launch_ros.events.lifecycle.ChangeState: ask the matching LifecycleNodes for a transition (launch_ros
+    calls each one's ~/change_state, once its service is there)."""
+
+    def __init__(self, *, lifecycle_node_matcher: Callable[[Any], bool], transition_id: int) -> None:
+        if transition_id not in _TRANSITION_LABELS:
+            raise LaunchFileError(f"ChangeState: given transition_id of '{transition_id}', expected one of "
+                                  f"{{{', '.join(map(str, _TRANSITION_LABELS))}}} (lifecycle_msgs.msg.Transition's)")
+        self.lifecycle_node_matcher, self.transition_id = lifecycle_node_matcher, transition_id
+
+
+def matches_action(target_action: Any) -> Callable[[Any], bool]:
+    """launch.events.matches_action: a matcher of that very action."""
+    return lambda action: action is target_action
 
 
 class ShutdownAction(EmitEvent):
@@ -478,6 +520,7 @@ class SetParameter(Action):
 _EVENTS: dict[str, Callable[[LaunchEvent], Event]] = {
     "start": ProcessStarted, "exit": ProcessExited, "complete": ProcessExited, "stdout": ProcessIO,
     "stderr": ProcessIO, "shutdown": lambda event: Shutdown(reason=event.reason, due_to_sigint=event.due_to_sigint),
+    "state_transition": StateTransition,
 }
 
 # What to do instead, for what users reach for most
@@ -528,11 +571,14 @@ _MODULES: dict[str, dict[str, Any]] = {
     "launch_yaml.launch_description_sources": {"YAMLLaunchDescriptionSource": YAMLLaunchDescriptionSource},
     "launch.event_handlers": {c.__name__: c for c in (OnProcessStart, OnProcessExit, OnExecutionComplete, OnProcessIO,
                                                       OnShutdown)},
-    "launch.events": {"Shutdown": Shutdown},
+    "launch.events": {"Shutdown": Shutdown, "matches_action": matches_action},
     "launch.events.process": {c.__name__: c for c in (ProcessStarted, ProcessExited, ProcessIO)},
     "launch_ros": {},
     "launch_ros.actions": {c.__name__: c for c in (Node, LifecycleNode, PushRosNamespace, SetParameter)},
     "launch_ros.substitutions": {"FindPackageShare": FindPackageShare},
+    "launch_ros.event_handlers": {"OnStateTransition": OnStateTransition},
+    "launch_ros.events": {},
+    "launch_ros.events.lifecycle": {"ChangeState": ChangeState, "StateTransition": StateTransition},
     "launch_ros.parameter_descriptions": {"ParameterValue": ParameterValue, "ParameterFile": ParameterFile},
     "ament_index_python": {},
     "ament_index_python.packages": {},
@@ -577,6 +623,9 @@ class _Planner:
         self.top: list[Any] = []  # what the launch starts: ProcessSpecs and callables, with their delays
         self.reactions: list[tuple[EventHandler, _Scope]] = []  # every registered handler, in order
         self.depth = 0
+        self.lifecycle: list[tuple[LifecycleNode, str, ProcessSpec]] = []  # each LifecycleNode: its node's fqn
+        self._launch_node: Any = None  # launch_ros's own node (made at the first lifecycle event it needs)
+        self.change_state_clients: dict[str, Any] = {}  # a LifecycleNode's fqn -> the launch's client of it
 
     def text(self, value: Any, scope: _Scope) -> str:
         if value is None:
@@ -660,6 +709,8 @@ class _Planner:
             if then is None or not self._targets(handler, event):
                 continue
             launch_event = _EVENTS[event.kind](event)
+            if isinstance(handler, OnStateTransition) and not self._transition_matches(handler, launch_event, scope):
+                continue
             inner = scope.child()
             inner.locals["event"] = launch_event
             if callable(then) and not isinstance(then, Action):
@@ -675,6 +726,13 @@ class _Planner:
             actions = [] if then is None else list(then) if isinstance(then, (list, tuple)) else [then]
             steps += self.visit(actions, inner, 0.0)
         return steps
+
+    def _transition_matches(self, handler: OnStateTransition, event: Any, scope: _Scope) -> bool:
+        if handler.matcher is not None:
+            return bool(handler.matcher(event))
+        return all(want is None or self.text(want, scope) == got for want, got in (
+            (handler.transition, event.transition), (handler.start_state, event.start_state),
+            (handler.goal_state, event.goal_state)))
 
     @staticmethod
     def _targets(handler: EventHandler, event: LaunchEvent) -> bool:
@@ -827,12 +885,23 @@ class _Planner:
         sys.modules["ament_index_python.packages"].get_package_share_directory = (  # type: ignore[attr-defined]
             lambda package: self.package_dir(package, _Scope(path, {})))
         g: dict[str, Any] = {"__name__": "__launch__", "__file__": path}
+        from graphsim.compat import mirror
+
         try:
-            exec(code, g)
-            make = g.get("generate_launch_description")
-            if not callable(make):
-                raise LaunchFileError(f"{path} defines no generate_launch_description()")
-            description = make()
+            with mirror():  # its imports of interface packages (lifecycle_msgs.msg, ...) are graphsim's
+                exec(code, g)
+                make = g.get("generate_launch_description")
+                if not callable(make):
+                    raise LaunchFileError(f"{path} defines no generate_launch_description()")
+                description = make()
+        except ModuleNotFoundError as exc:
+            raise LaunchFileError(f"{path} imports {exc.name!r}, which graphsim does not have: it mirrors launch, "
+                                  "launch_ros, ament_index_python and the interface packages (std_msgs, "
+                                  "lifecycle_msgs, ...); see graphsim.compat.launchfile") from None
+        except LaunchFileError:
+            raise
+        except Exception as exc:  # the launch file's own mistake: one line naming it
+            raise LaunchFileError(f"{path}: generate_launch_description() raised {type(exc).__name__}: {exc}") from exc
         finally:
             for name, previous in saved.items():
                 if previous is None:
@@ -922,9 +991,12 @@ class _Planner:
                                           "processes (a Node or an ExecuteProcess)")
                 self.reactions.append((handler, scope.child()))
             elif isinstance(action, EmitEvent):
+                if isinstance(action.event, ChangeState):
+                    out.append(_ChangeStateStep(self, action.event, delay))
+                    continue
                 if not isinstance(action.event, Shutdown):
                     raise LaunchFileError(f"{scope.file}: EmitEvent of {type(action.event).__name__}: graphsim's "
-                                          "launch files emit launch.events.Shutdown only")
+                                          "launch files emit launch.events.Shutdown and launch_ros's ChangeState")
                 out.append(LaunchShutdown(self.text(action.event.reason, scope), delay))
             else:
                 raise LaunchFileError(f"{scope.file}: unknown launch action {type(action).__module__}."
@@ -1003,9 +1075,28 @@ class _Planner:
         respawn = self.text(action.respawn, scope).lower() in ("true", "1", "yes")
         respawn_delay = float(self.text(action.respawn_delay, scope) or 0.0)
         label = name or executable
-        return ProcessSpec(f"{package}/{executable}", path, argv, code, label, delay=delay, respawn=respawn,
+        spec = ProcessSpec(f"{package}/{executable}", path, argv, code, label, delay=delay, respawn=respawn,
                            respawn_delay=respawn_delay, folder=folder, action=action,
                            exec_name=executable, env=self.environment(action, scope))
+        if isinstance(action, LifecycleNode):  # launch_ros follows its transitions and asks for them
+            self.lifecycle.append((action, f"{'/' + full_ns.lstrip('/') if full_ns else ''}/{name}", spec))
+        return spec
+
+    # -- launch_ros's lifecycle side: one node of the launch's own, as launch_ros has -------------------------
+    def launch_node(self, world: Any) -> Any:
+        if self._launch_node is None:
+            self._launch_node = world.create_node("launch_ros_1000")  # launch_ros_<pid>: the launch is 1000
+        return self._launch_node
+
+    def watch(self, world: Any, tell: Callable[[LaunchEvent], None]) -> None:
+        """Each LifecycleNode's ~/transition_event, told to the handlers as a state_transition event."""
+        from graphsim.msgs.lifecycle_msgs import TransitionEvent
+
+        for _, fqn, spec in self.lifecycle:
+            def heard(msg: Any, spec: ProcessSpec = spec) -> None:
+                tell(LaunchEvent("state_transition", spec, transition=msg))
+
+            self.launch_node(world).create_subscription(TransitionEvent, f"{fqn}/transition_event", heard, 10)
 
 
 def _flatten(values: Mapping[Any, Any], scope: _Scope, planner: _Planner, prefix: str = "") -> list[tuple[str, Any]]:
@@ -1076,6 +1167,46 @@ def _yaml(value: Any) -> str:
 
     text: str = yaml.safe_dump(value, default_flow_style=True, width=10_000).strip()
     return text[:-4].strip() if text.endswith("\n...") or text.endswith(" ...") else text.removesuffix("...").strip()
+
+
+class _ChangeStateStep:
+    """EmitEvent(ChangeState(...)): each matching LifecycleNode asked for the transition through its
+    ~/change_state, once the service is there (launch_ros waits for it a second at a time), from a thread of
+    the launch's own; a refused transition is logged, as launch_ros logs it."""
+
+    def __init__(self, planner: _Planner, event: ChangeState, delay: float) -> None:
+        self.planner, self.event, self.delay = planner, event, delay
+
+    def __call__(self, world: Any) -> None:
+        from graphsim.logs import LoggingSeverity
+        from graphsim.msgs.lifecycle_msgs import ChangeState as ChangeStateSrv
+
+        transition_id = self.event.transition_id
+        for action, fqn, _ in self.planner.lifecycle:
+            if not self.event.lifecycle_node_matcher(action):
+                continue
+            clients = self.planner.change_state_clients
+            if fqn not in clients:  # one per LifecycleNode, as launch_ros has
+                clients[fqn] = self.planner.launch_node(world).create_client(ChangeStateSrv, f"{fqn}/change_state")
+            client = clients[fqn]
+
+            def ask(client: Any = client, fqn: str = fqn) -> None:
+                while not client.wait_for_service(timeout_sec=1.0):
+                    pass
+                request = ChangeStateSrv.Request()
+                request.transition.id = transition_id
+                if not client.call(request).success:
+                    world.log(LoggingSeverity.ERROR, "launch_ros.actions.lifecycle_node",
+                              f"Failed to make transition '{_TRANSITION_LABELS[transition_id]}' "
+                              f"for LifecycleNode '{fqn.rsplit('/', 1)[-1]}'")
+
+            world.kernel.spawn(f"launch_ros change_state {fqn}", ask)
+
+
+# launch_ros's ChangeState.valid_transitions: lifecycle_msgs' Transition ids and their constants' names
+_TRANSITION_LABELS = {i: f"TRANSITION_{name}" for i, name in enumerate((
+    "CREATE", "CONFIGURE", "CLEANUP", "ACTIVATE", "DEACTIVATE", "UNCONFIGURED_SHUTDOWN", "INACTIVE_SHUTDOWN",
+    "ACTIVE_SHUTDOWN", "DESTROY"))}
 
 
 @dataclass
@@ -1160,7 +1291,8 @@ def launch_file(path: str, arguments: Sequence[str] = (), *, packages: Mapping[s
     if not specs:
         raise LaunchFileError(f"{path} launches no Node; graphsim runs launch files that start rclpy programs")
     others = [s for s in steps if not isinstance(s, ProcessSpec)]  # log lines, shutdowns, each at its delay
-    result = launch_processes(specs, steps=others, on_event=planner.on_event, **options)
+    result = launch_processes(specs, steps=others, on_event=planner.on_event,
+                              watch=planner.watch if planner.lifecycle else None, **options)
     result.launch_file = {"path": os.path.abspath(path), "sha256": compile_program(path)[1],
                           "arguments": list(arguments), "packages": dict(packages or {})}
     return result

@@ -26,7 +26,8 @@ class LaunchEvent:
 
     kind: "start" (the process started), "stdout" or "stderr" (a chunk of its
     output), "exit" (it exited), "complete" (its action is over: it exited and
-    will not respawn), or "shutdown" (the launch shuts down; no process).
+    will not respawn), "state_transition" (a LifecycleNode's process changed state: launch_ros's
+    StateTransition), or "shutdown" (the launch shuts down; no process).
     """
 
     kind: str
@@ -37,6 +38,7 @@ class LaunchEvent:
     text: bytes = b""
     reason: str = ""
     due_to_sigint: bool = False
+    transition: Any = None  # "state_transition" (a LifecycleNode's): the lifecycle_msgs TransitionEvent
 
 
 class Pipes:
