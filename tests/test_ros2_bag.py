@@ -216,3 +216,18 @@ def test_rosbag2_py_reader_seeks_filters_and_says_what_is_wrong(tmp_path):
     assert (topic, stamp) == ("/b", 20) and data == serialize(String(data="2"))
     with pytest.raises(RuntimeError, match="not found"):
         rosbag2_py.SequentialReader().open(rosbag2_py.StorageOptions(uri=str(tmp_path / "nothing")))
+
+
+def test_a_message_that_is_not_its_type_is_skipped_and_said(tmp_path):
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with Writer(tmp_path / "bad", version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        chatter = writer.add_connection("/chatter", "std_msgs/msg/String", typestore=store)
+        writer.write(chatter, 10**9, b"\x00\x01\x00\x00\xff\xff\xff\x7fjunk")  # a string 2**31 - 1 bytes long
+        writer.write(chatter, 2 * 10**9, store.serialize_cdr(store.types["std_msgs/msg/String"](data="fine"),
+                                                             "std_msgs/msg/String"))
+    out, codes, _ = run(tmp_path, "ros2 bag play bad", "ros2 topic echo /chatter --once", until=3)
+    assert "[rosbag2_player]: skipped the message on '/chatter' recorded at 1.000000000: Failed to deserialize" in out
+    assert "data: fine\n---\n" in out and codes == [0, 0]

@@ -278,7 +278,11 @@ def play(args):
                     time.sleep(wait / 1e9)
                 pub = publishers.get(topic) or make_publisher(topic, type_name)
                 if pub is not None:
-                    pub.publish(raw)  # the recorded CDR bytes, as rosbag2 publishes them
+                    try:
+                        pub.publish(raw)  # the recorded CDR bytes, as rosbag2 publishes them
+                    except (RuntimeError, ValueError) as exc:  # bytes that are no such message: said, skipped
+                        sec, nsec = divmod(stamp, 1_000_000_000)
+                        log.error(f"skipped the message on '{topic}' recorded at {sec}.{nsec:09d}: {exc}")
             if not args.loop or first is None:
                 return 0
     except KeyboardInterrupt:  # the launch's end
