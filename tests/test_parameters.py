@@ -17,13 +17,52 @@ def node_with_events():
     return world, node, events
 
 
-def test_declare_twice_and_get_undeclared():  # ROS2-BEHAVIOUR G1
+def test_declare_twice_and_get_undeclared():  # ROS2-BEHAVIOUR G1, in rclpy's words (programs print them)
     _, node, _ = node_with_events()
     node.declare_parameter("speed", 1.0)
-    with pytest.raises(ParameterAlreadyDeclaredException):
+    with pytest.raises(ParameterAlreadyDeclaredException) as twice:
         node.declare_parameter("speed", 2.0)
-    with pytest.raises(ParameterNotDeclaredException, match="declare_parameter\\('nope', default\\)"):
+    assert str(twice.value) == "Parameter(s) already declared: ['speed']"
+    with pytest.raises(ParameterNotDeclaredException) as undeclared:
         node.get_parameter("nope")
+    assert str(undeclared.value) == "Invalid access to undeclared parameter(s): nope"
+    with pytest.raises(ParameterNotDeclaredException) as unset:  # rclpy's own list loses the first name
+        node.set_parameters_atomically([Parameter("nope", value=1), Parameter("speed", value=2.0),
+                                        Parameter("nor", value=2)])
+    assert str(unset.value) == "Invalid access to undeclared parameter(s): ['nope', 'nor']"
+    assert node.get_parameter("speed").value == 1.0  # atomically: none is set
+
+
+def test_declare_failures_in_rclpys_words():  # ROS2-BEHAVIOUR G1
+    from graphsim.transport.parameters import (
+        InvalidParameterException,
+        InvalidParameterTypeException,
+        InvalidParameterValueException,
+        ParameterImmutableException,
+        ParameterUninitializedException,
+    )
+
+    _, node, _ = node_with_events()
+    node._parameters.overrides["mode"] = 3
+    with pytest.raises(InvalidParameterTypeException) as typed:
+        node.declare_parameter("mode", "auto")  # the override is an integer
+    assert str(typed.value) == ("Trying to set parameter 'mode' to '3' of type 'INTEGER', expecting type "
+                                "'Type.STRING': mode")
+    ranged = ParameterDescriptor(integer_range=[IntegerRange(from_value=0, to_value=10, step=1)])
+    with pytest.raises(InvalidParameterValueException) as value:
+        node.declare_parameter("hi", 20, ranged)
+    assert str(value.value) == ("Invalid parameter value (20) for parameter. Reason: Parameter hi out of range. "
+                                "Min: 0, Max: 10, value: 20: hi")
+    with pytest.raises(InvalidParameterException, match=r"^Invalid parameter name: $"):
+        node.declare_parameter("", 1)
+    node.declare_parameter("rate", Parameter.Type.INTEGER)
+    with pytest.raises(ParameterUninitializedException, match=r"^The parameter 'rate' is not initialized: rate$"):
+        node.get_parameter("rate")
+    node.declare_parameter("frame", "map", ParameterDescriptor(read_only=True))
+    with pytest.raises(ParameterImmutableException, match=r"^Attempted to modify read-only parameter: frame$"):
+        node.undeclare_parameter("frame")
+    with pytest.raises(TypeError, match="not one of the allowed types"):
+        Parameter("x", value=object())
 
 
 def test_static_typing_and_read_only_reasons():  # ROS2-BEHAVIOUR G1
@@ -128,8 +167,10 @@ def test_every_rclpy_node_has_use_sim_time_services_and_standard_topics():  # RO
                                                         "set_parameters_atomically")]
         assert {"/parameter_events", "/rosout"} <= {n for n, _ in node.get_topic_names_and_types()}
         node.get_logger().info("hello rosout")
-        rosout = next(p for p in node.publishers if p.topic_name == "/rosout")
+        rosout = next(p for p in sim.world.publishers() if p.topic_name == "/rosout")
         assert rosout.published == 1 and sim.world.logs[-1].text == "hello rosout"
+        # rclpy lists the node's own publishers: /parameter_events', not rcl's /rosout one
+        assert [p.topic_name for p in node.publishers] == ["/parameter_events"]
 
 
 def test_parameter_type_inference():

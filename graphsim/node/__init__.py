@@ -476,7 +476,8 @@ class Node(NodeParameters, NodeGraphQueries):
     # -- its entities, for observers ---------------------------------------------------------
     @property
     def publishers(self) -> list[Publisher]:
-        return list(self._publishers)
+        # /rosout's publisher is rcl's own in ROS, not one of the node's (rclpy lists /parameter_events')
+        return [pub for pub in self._publishers if pub is not self._rosout_publisher]
 
     @property
     def subscriptions(self) -> list[Subscription]:

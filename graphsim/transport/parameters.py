@@ -28,35 +28,47 @@ from graphsim.msgs.rcl_interfaces import (
 from graphsim.msgs.rcl_interfaces import Parameter as ParameterMsg
 
 
+# rclpy's parameter exceptions, with its constructors and its texts ("WHAT: NAMES"): programs print them.
 class ParameterException(GraphsimError):
-    pass
+    def __init__(self, error_msg: str, parameters: str | list[str]) -> None:
+        super().__init__(f"{error_msg}: {parameters}")
 
 
 class ParameterNotDeclaredException(ParameterException):
-    def __init__(self, name: str) -> None:
-        super().__init__(f"parameter {name!r} is not declared; call declare_parameter({name!r}, default) first")
+    def __init__(self, parameters: str | list[str]) -> None:
+        super().__init__("Invalid access to undeclared parameter(s)", parameters)
 
 
 class ParameterAlreadyDeclaredException(ParameterException):
-    def __init__(self, name: str) -> None:
-        super().__init__(f"parameter {name!r} has already been declared")
+    def __init__(self, parameters: str | list[str]) -> None:
+        super().__init__("Parameter(s) already declared", parameters)
+
+
+class InvalidParameterException(ParameterException):
+    def __init__(self, parameter_name: str) -> None:
+        super().__init__("Invalid parameter name", parameter_name)
 
 
 class ParameterUninitializedException(ParameterException):
-    def __init__(self, name: str) -> None:
-        super().__init__(f"parameter {name!r} is declared without a value; set it, or declare it with a default")
+    def __init__(self, parameter_name: str) -> None:
+        super().__init__(f"The parameter '{parameter_name}' is not initialized", parameter_name)
 
 
 class InvalidParameterTypeException(ParameterException, TypeError):
-    pass
+    def __init__(self, desired_parameter: Parameter, expected_type: Parameter.Type) -> None:
+        got = Parameter.Type.from_parameter_value(desired_parameter.value).name
+        super().__init__(f"Trying to set parameter '{desired_parameter.name}' to '{desired_parameter.value}' of "
+                         f"type '{got}', expecting type '{expected_type}'", desired_parameter.name)
 
 
 class InvalidParameterValueException(ParameterException, ValueError):
-    pass
+    def __init__(self, parameter: str, value: Any, reason: str) -> None:
+        super().__init__(f"Invalid parameter value ({value}) for parameter. Reason: {reason}", parameter)
 
 
 class ParameterImmutableException(ParameterException):
-    pass
+    def __init__(self, parameter_name: str) -> None:
+        super().__init__("Attempted to modify read-only parameter", parameter_name)
 
 
 class Parameter:
@@ -101,14 +113,12 @@ class Parameter:
                     return T.DOUBLE_ARRAY
                 if all(isinstance(v, str) for v in items):
                     return T.STRING_ARRAY
-            raise InvalidParameterTypeException(
-                f"parameter value {value!r} has no parameter type; use bool, int, float, str, bytes or a list of one "
-                "of those")
+            raise TypeError(f"The given value is not one of the allowed types '{value}'.")  # rclpy's words
 
         def check(self, value: Any) -> bool:
             try:
                 return Parameter.Type.from_parameter_value(value) == self
-            except InvalidParameterTypeException:
+            except TypeError:
                 return False
 
         def __str__(self) -> str:
@@ -229,7 +239,7 @@ class ParameterStore:
                 raise TypeError(f"parameter name at index {index} must be a str, got {name!r}")
             name = f"{namespace}.{name}" if namespace else name
             if not name:
-                raise ParameterException("a parameter name must not be empty; give the parameter a name")
+                raise InvalidParameterException(name)
             second = spec[1] if len(spec) > 1 else None
             descriptor = spec[2] if len(spec) > 2 else ParameterDescriptor()
             if not isinstance(descriptor, ParameterDescriptor):
@@ -263,24 +273,20 @@ class ParameterStore:
             descriptors[name] = descriptor
         declared = [p.name for p in params if p.name in self._values]
         if declared:
-            raise ParameterAlreadyDeclaredException(", ".join(declared))
+            raise ParameterAlreadyDeclaredException(declared)
         for param in params:
             verdict = self._apply([param], descriptors, allow_not_set=True)
             if not verdict.successful:
                 if verdict.reason.startswith("Wrong parameter type"):
-                    raise InvalidParameterTypeException(
-                        f"parameter {param.name!r} must be of type "
-                        f"{Parameter.Type(descriptors[param.name].type).name}, got {param.type_.name}: "
-                        f"{param.value!r}")
-                raise InvalidParameterValueException(
-                    f"parameter {param.name!r} cannot be {param.value!r}: {verdict.reason}")
+                    raise InvalidParameterTypeException(param, Parameter.Type(descriptors[param.name].type))
+                raise InvalidParameterValueException(param.name, param.value, verdict.reason)
         return [self._values[p.name] for p in params]
 
     def undeclare(self, name: str) -> None:
         if name not in self._values:
             raise ParameterNotDeclaredException(name)
         if self._descriptors[name].read_only:
-            raise ParameterImmutableException(f"parameter {name!r} is read-only and cannot be undeclared")
+            raise ParameterImmutableException(name)
         param = self._values.pop(name)
         del self._descriptors[name]
         if self.trace is not None:
@@ -402,7 +408,7 @@ class ParameterStore:
             raise TypeError(f"set_parameters takes Parameter objects, got {params!r}")
         undeclared = [p.name for p in params if p.name not in self._values]
         if undeclared and not self.allow_undeclared:
-            raise ParameterNotDeclaredException(", ".join(undeclared))
+            raise ParameterNotDeclaredException(undeclared)
         return self._apply(params, None, allow_not_set=False)
 
     def _apply(self, params: list[Parameter], descriptors: dict[str, Any] | None, *, allow_not_set: bool) -> Message:
@@ -537,7 +543,7 @@ class ParameterStore:
                 raise ParameterNotDeclaredException(name)
             return self.get(name).get_parameter_value()
         if self._descriptors[name].read_only:
-            raise ParameterImmutableException(f"parameter {name!r} is read-only: its descriptor cannot change")
+            raise ParameterImmutableException(name)
         current = self.get(name)
         candidates = [current]
         if alternative_value is not None:
@@ -549,8 +555,7 @@ class ParameterStore:
                 self._values[name] = candidate
                 break
         else:
-            raise InvalidParameterValueException(
-                f"parameter {name!r}: neither its value nor the alternative fits the new descriptor: {problem}")
+            raise InvalidParameterValueException(name, candidates[-1].value, problem)
         self._descriptors[name] = descriptor
         return self.get(name).get_parameter_value()
 

@@ -28,6 +28,7 @@ ROSInterruptException = SleepInterruptedError
 
 
 from graphsim.transport.parameters import (  # noqa: E402
+    InvalidParameterException,
     InvalidParameterTypeException,
     InvalidParameterValueException,
     ParameterAlreadyDeclaredException,
@@ -36,8 +37,6 @@ from graphsim.transport.parameters import (  # noqa: E402
     ParameterNotDeclaredException,
     ParameterUninitializedException,
 )
-
-InvalidParameterException = ParameterException
 
 __all__ = ["InvalidHandle", "InvalidNamespaceException", "InvalidNodeNameException", "InvalidParameterException",
            "InvalidParameterTypeException", "InvalidParameterValueException", "InvalidServiceNameException",
