@@ -197,6 +197,21 @@ def test_a_launch_ends_with_a_summary_in_launch_log_lines(tmp_path, monkeypatch,
     assert "[launch]" not in capsys.readouterr().out
 
 
+def test_a_launch_program_may_be_written_as_its_python_command(tmp_path, monkeypatch, capsys):
+    import shutil
+    from pathlib import Path
+
+    from graphsim.tools.cli import main
+
+    shutil.copy(Path(__file__).parent / "programs" / "seed" / "greeting_publisher.py", tmp_path / "pub.py")
+    monkeypatch.chdir(tmp_path)
+    assert main(["launch", "--until", "1.5", "python3 -u pub.py", "python pub.py --ros-args -r __node:=other"]) == 0
+    summary = capsys.readouterr().out
+    assert "summary (seed 0): pub.py exited (0), pub.py exited (0)" in summary  # named by the file, as without
+    assert main(["launch", "--until", "1", "python3 -m pub"]) == 2
+    assert "graphsim launch runs a Python file (python [-u] FILE ARGS)" in capsys.readouterr().err
+
+
 def test_graph_shows_services_and_actions_folded_or_expanded(capsys):
     assert main(["graph", "fibonacci"]) == 0
     folded = capsys.readouterr().out

@@ -150,5 +150,8 @@ def test_ros2_launch_runs_a_packages_launch_file_as_the_cli_tutorial_does(capsys
     monkeypatch.chdir(tmp_path)
     assert main(["launch", "ros2", "launch", "mine", "two_launch.py", "who:=you", "--until", "1", "--quiet"]) == 0
     assert "[launch.user]: hi you" in capsys.readouterr().out
+    # ros2launch's single-file mode: a launch file's path, with no package
+    assert main(["launch", "ros2 launch mine/launch/two_launch.py who:=me", "--until", "1", "--quiet"]) == 0
+    assert "[launch.user]: hi me" in capsys.readouterr().out
     assert main(["launch", "ros2 launch mine nothing.launch.py"]) == 2
     assert "ros2 launch: no launch file 'nothing.launch.py' in package 'mine'" in capsys.readouterr().err

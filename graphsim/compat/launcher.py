@@ -18,6 +18,7 @@ import hashlib
 import io
 import os
 import random
+import re
 import shlex
 import sys
 import traceback
@@ -287,6 +288,21 @@ def _end_programs(world: World, programs: list[Program], err: IO[str]) -> None:
               f"of the launch's end (ros2 launch would now SIGTERM it): it is at {where or 'graphsim'}", file=err)
 
 
+_INTERPRETER = re.compile(r"python(3(\.\d+)?)?")
+_PLAIN_FLAGS = frozenset(("-u", "-B", "-O", "-OO", "-s", "-E", "-I", "-b", "-bb", "-d", "-q", "-v"))
+
+
+def _without_interpreter(words: list[str], command: str) -> list[str]:
+    """`python3 [-u ...] FILE ARGS` as FILE ARGS: each program runs in graphsim's own interpreter."""
+    rest = words[1:]
+    while rest and (rest[0] in _PLAIN_FLAGS or rest[0] in ("-W", "-X")):
+        rest = rest[2:] if rest[0] in ("-W", "-X") else rest[1:]
+    if not rest or rest[0].startswith("-"):
+        raise LaunchError(f"cannot run {command!r}: graphsim launch runs a Python file (python [-u] FILE ARGS); "
+                          "for -m or -c, write the code in a file and pass that file")
+    return rest
+
+
 def parse_command(command: str, cwd: str) -> tuple[str, list[str]]:
     try:
         words = shlex.split(command)
@@ -295,6 +311,9 @@ def parse_command(command: str, cwd: str) -> tuple[str, list[str]]:
     if not words:
         raise LaunchError("an empty program; pass e.g. \"talker.py --ros-args -p rate:=2\"")
     path = os.path.abspath(os.path.join(cwd, words[0]))
+    if not os.path.isfile(path) and _INTERPRETER.fullmatch(os.path.basename(words[0])):
+        words = _without_interpreter(words, command)  # "python3 talker.py": the file is what runs
+        path = os.path.abspath(os.path.join(cwd, words[0]))
     if not os.path.isfile(path):
         from graphsim.compat.executables import builtin_program, builtin_programs, ros2_command, ros2_verbs
 

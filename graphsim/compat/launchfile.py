@@ -1244,15 +1244,19 @@ def ros2_run_package(words: Sequence[str], cwd: str) -> ProcessSpec | None:
 
 
 def ros2_launch(words: Sequence[str], packages: Mapping[str, str] | None = None) -> list[str] | None:
-    """`ros2 launch PACKAGE FILE [name:=value ...]` as [the launch file's path, its arguments]; None if `words`
-    is not that command. The package is a --package folder, a folder of that name in the working directory
-    (or its src/), or a standard package graphsim ships a launch file for (turtlesim's multisim.launch.py)."""
+    """`ros2 launch PACKAGE FILE [name:=value ...]` (or `ros2 launch PATH ...`) as [the launch file's path, its
+    arguments]; None if `words` is not that command. The package is a --package folder, a folder of that name
+    in the working directory (or its src/), or a standard package graphsim ships a launch file for
+    (turtlesim's multisim.launch.py)."""
     if len(words) == 1 and " " in words[0]:
         words = shlex.split(words[0])
     if len(words) < 2 or os.path.basename(words[0]) != "ros2" or words[1] != "launch":
         return None
+    if len(words) >= 3 and os.path.isfile(words[2]):  # ros2launch's single-file mode: a path, no package
+        return [os.path.abspath(words[2]), *words[3:]]
     if len(words) < 4:
-        raise LaunchFileError("ros2 launch needs a package and a launch file: ros2 launch PACKAGE FILE [name:=value]")
+        raise LaunchFileError("ros2 launch needs a package and a launch file, or a launch file's path: "
+                              "ros2 launch PACKAGE FILE [name:=value], ros2 launch PATH [name:=value]")
     package, file, rest = words[2], words[3], list(words[4:])
     from graphsim.compat.executables import HERE
 
