@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import re
 import sys
-from dataclasses import dataclass
 from enum import IntEnum
 from typing import Any, Protocol
+
+from graphsim.records import record
 
 
 class LoggingSeverity(IntEnum):
@@ -22,7 +23,7 @@ class LoggingSeverity(IntEnum):
     FATAL = 50
 
 
-@dataclass(frozen=True)
+@record
 class LogRecord:
     t_ns: int
     severity: LoggingSeverity

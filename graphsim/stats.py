@@ -14,10 +14,11 @@ import dataclasses
 from array import array
 from collections import Counter
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 from graphsim.kernel_errors import GraphsimError, NotFoundError
+from graphsim.records import record
 
 # Why a sample was discarded. Every drop is counted and traced with one of these.
 DROP_REASONS = (
@@ -102,7 +103,7 @@ def percentile(sorted_values: Sequence[int], q: float) -> int | None:
     return sorted_values[k]
 
 
-@dataclass(frozen=True)
+@record
 class PublisherStatistics:
     node: str
     topic: str
@@ -118,7 +119,7 @@ class PublisherStatistics:
         return sum(self.dropped_by_reason.values())
 
 
-@dataclass(frozen=True)
+@record
 class SubscriptionStatistics:
     node: str
     topic: str
@@ -145,7 +146,7 @@ class SubscriptionStatistics:
         return self.sent == self.taken + self.dropped + self.queued + self.in_flight
 
 
-@dataclass(frozen=True)
+@record
 class ServiceStatistics:
     node: str
     service: str
@@ -155,7 +156,7 @@ class ServiceStatistics:
     dropped_by_reason: dict[str, int]
 
 
-@dataclass(frozen=True)
+@record
 class ClientStatistics:
     node: str
     service: str
@@ -167,7 +168,7 @@ class ClientStatistics:
     round_trip_p99_ns: int | None
 
 
-@dataclass(frozen=True)
+@record
 class TimerStatistics:
     node: str
     period_ns: int
@@ -175,7 +176,7 @@ class TimerStatistics:
     busy_ns: int
 
 
-@dataclass(frozen=True)
+@record
 class TopicStatistics:
     topic: str
     type: str
@@ -192,7 +193,7 @@ class TopicStatistics:
         return sum(self.dropped_by_reason.values())
 
 
-@dataclass(frozen=True)
+@record
 class NodeStatistics:
     node: str
     crashed: bool
@@ -202,7 +203,7 @@ class NodeStatistics:
     taken: int
 
 
-@dataclass(frozen=True)
+@record
 class ExecutorStatistics:
     name: str
     threads: int
@@ -216,7 +217,7 @@ def merge_counts(into: dict[str, int], more: dict[str, int]) -> None:
         into[k] = into.get(k, 0) + v
 
 
-@dataclass(frozen=True)
+@record
 class WorldStatistics:
     now_ns: int
     topics: dict[str, TopicStatistics]

@@ -5,7 +5,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1] / "graphsim"
 LAYERS = [
-    ("kernel", "kernel_errors", "simthread", "eventkinds"),
+    ("kernel", "kernel_errors", "simthread", "eventkinds", "records"),
     ("errors", "qos", "names", "msgs", "logs", "stats", "timebase", "theory", "_version"),
     ("transport",),
     ("executor",),

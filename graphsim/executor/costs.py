@@ -14,12 +14,12 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 from graphsim.errors import GraphsimError
 from graphsim.kernel import MAX_SECONDS, NS_PER_S, seconds_to_ns
 from graphsim.kernel_errors import InvalidArgumentTypeError
+from graphsim.records import record
 
 
 class CostError(GraphsimError, ValueError):
@@ -42,7 +42,7 @@ class Distribution:
         raise NotImplementedError
 
 
-@dataclass(frozen=True)
+@record
 class Uniform(Distribution):
     low: float
     high: float
@@ -57,7 +57,7 @@ class Uniform(Distribution):
         return lambda: rng.uniform(self.low, self.high)
 
 
-@dataclass(frozen=True)
+@record
 class Exponential(Distribution):
     mean: float
 
@@ -69,7 +69,7 @@ class Exponential(Distribution):
         return lambda: rng.expovariate(rate)
 
 
-@dataclass(frozen=True)
+@record
 class Normal(Distribution):
     """Normal, truncated at zero (a callback cannot take negative time)."""
 

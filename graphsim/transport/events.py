@@ -11,45 +11,46 @@ adding them up and its counts as they are now.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, fields, replace
+from dataclasses import fields, replace
 from typing import Any
 
+from graphsim.records import record
 from graphsim.transport.entity import Dispatchable, Job
 
 
-@dataclass(frozen=True)
+@record
 class QoSRequestedDeadlineMissedInfo:
     total_count: int
     total_count_change: int
 
 
-@dataclass(frozen=True)
+@record
 class QoSOfferedDeadlineMissedInfo:
     total_count: int
     total_count_change: int
 
 
-@dataclass(frozen=True)
+@record
 class QoSRequestedIncompatibleQoSInfo:
     total_count: int
     total_count_change: int
     last_policy_kind: str
 
 
-@dataclass(frozen=True)
+@record
 class QoSOfferedIncompatibleQoSInfo:
     total_count: int
     total_count_change: int
     last_policy_kind: str
 
 
-@dataclass(frozen=True)
+@record
 class QoSMessageLostInfo:
     total_count: int
     total_count_change: int
 
 
-@dataclass(frozen=True)
+@record
 class QoSPublisherMatchedInfo:
     total_count: int  # subscriptions ever matched
     total_count_change: int
@@ -57,7 +58,7 @@ class QoSPublisherMatchedInfo:
     current_count_change: int
 
 
-@dataclass(frozen=True)
+@record
 class QoSSubscriptionMatchedInfo:
     total_count: int  # publishers ever matched
     total_count_change: int
@@ -65,13 +66,13 @@ class QoSSubscriptionMatchedInfo:
     current_count_change: int
 
 
-@dataclass(frozen=True)
+@record
 class QoSLivelinessLostInfo:
     total_count: int
     total_count_change: int
 
 
-@dataclass(frozen=True)
+@record
 class QoSLivelinessChangedInfo:
     alive_count: int
     not_alive_count: int

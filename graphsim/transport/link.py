@@ -32,10 +32,10 @@ from __future__ import annotations
 import fnmatch
 import math
 import random
-from dataclasses import dataclass
 
 from graphsim.errors import GraphsimError
 from graphsim.kernel import NS_PER_S, seconds_to_ns
+from graphsim.records import record
 
 
 class LinkError(GraphsimError, ValueError):
@@ -49,7 +49,7 @@ def _probability(what: str, value: object, *, below_one: bool) -> None:
         raise LinkError(f"{what} must be a probability in {bound}, got {value!r}; use e.g. 0.1")
 
 
-@dataclass(frozen=True)
+@record
 class GilbertElliott:
     """Bursty loss: a two-state Markov chain per connection (starting good), stepped per transmission."""
 
@@ -74,7 +74,7 @@ class GilbertElliott:
         return bad * self.loss_bad + (1 - bad) * self.loss_good
 
 
-@dataclass(frozen=True)
+@record
 class Link:
     latency: float = 0.0
     jitter: float = 0.0
@@ -107,7 +107,7 @@ class Link:
 IDEAL = Link()
 
 
-@dataclass(frozen=True)
+@record
 class LinkRule:
     """Applies `link` to connections whose topic / publisher node / subscriber node match.
 
