@@ -233,3 +233,26 @@ def test_subclasses_may_use_any_helper_names(tmp_path):
     out, err, codes = run(str(path), until=1)
     assert codes == [0], out + err
     assert "cleaned up" in out and "1 ['busy'] mars" in out
+
+
+def test_param_delete_undeclares_through_set_parameters_as_ros2param_does():
+    # turtlesim's background_r is statically typed: rclpy refuses to undeclare it, in its words
+    _, err, codes = run("turtlesim/turtlesim_node", "ros2 param delete /turtlesim background_r",
+                        "ros2 param delete /turtlesim never_declared", "ros2 param delete /nobody x", until=2.0)
+    assert "Deleting parameter failed: Static parameter cannot be undeclared\n" in err
+    assert "Deleting parameter failed: Invalid access to undeclared parameter(s): ['never_declared']\n" in err
+    assert "Node not found\n" in err and codes[1:] == [1, 1, 1]
+
+
+def test_action_type_and_the_interface_catalogue_verbs():
+    out, err, codes = run("turtlesim/turtlesim_node", "ros2 action type /turtle1/rotate_absolute",
+                          "ros2 action type /nothing", "ros2 interface package turtlesim -s",
+                          "ros2 interface proto geometry_msgs/msg/Twist", "ros2 interface list -a",
+                          "ros2 interface package no_such_pkg", until=1.0)
+    assert "turtlesim/action/RotateAbsolute\n" in out and codes[2] == 1  # an unknown action prints nothing
+    assert ("turtlesim/srv/Kill\nturtlesim/srv/SetPen\nturtlesim/srv/Spawn\nturtlesim/srv/TeleportAbsolute\n"
+            "turtlesim/srv/TeleportRelative\n") in out and "turtlesim/msg/Pose" not in out  # -s: services only
+    assert '"linear:\n  x: 0.0\n  y: 0.0\n  z: 0.0\nangular:\n  x: 0.0\n  y: 0.0\n  z: 0.0\n"\n' in out
+    assert "Actions:\n    action_tutorials_interfaces/action/Fibonacci\n    example_interfaces/action/Fibonacci\n" \
+        in out
+    assert "Messages:" not in out and "Unknown package 'no_such_pkg'\n" in err and codes[-1] == 1

@@ -190,4 +190,24 @@ def test_interface_show_loads_a_package_no_one_imported_yet():
         [sys.executable, "-m", "graphsim", "ros2", "greeting", "interface", "show",
          "diagnostic_msgs/msg/DiagnosticStatus"], capture_output=True, text=True, timeout=60).stdout.splitlines()
     assert shown[:5] == ["byte ERROR=2", "byte OK=0", "byte STALE=3", "byte WARN=1", "byte level"]
-    assert shown[-1] == "diagnostic_msgs/msg/KeyValue[] values"
+    # a field of a message type: as the package's own file names it, that type's fields under it, a tab in
+    assert shown[-3:] == ["KeyValue[] values", "\tstring key", "\tstring value"]
+    imu = subprocess.run(
+        [sys.executable, "-m", "graphsim", "ros2", "greeting", "interface", "show", "sensor_msgs/msg/Imu"],
+        capture_output=True, text=True, timeout=60).stdout.splitlines()
+    assert imu[:6] == ["std_msgs/Header header", "\tbuiltin_interfaces/Time stamp", "\t\tint32 sec",
+                         "\t\tuint32 nanosec", "\tstring frame_id", "geometry_msgs/Quaternion orientation"]
+    assert "float64[9] orientation_covariance" in imu
+
+
+def test_interface_catalogue_from_the_command_line(capsys):
+    assert lines(capsys, "greeting", "interface", "package", "std_srvs") == [
+        "std_srvs/srv/Empty", "std_srvs/srv/SetBool", "std_srvs/srv/Trigger"]
+    assert lines(capsys, "greeting", "interface", "proto", "example_interfaces/srv/AddTwoInts") == [
+        '"a: 0', "b: 0", '"']  # a service's request
+    listed = lines(capsys, "greeting", "interface", "list")
+    assert listed[0] == "Messages:" and "    geometry_msgs/msg/Twist" in listed
+    assert listed.index("Services:") < listed.index("    turtlesim/srv/Spawn") < listed.index("Actions:")
+    assert "turtlesim" in lines(capsys, "greeting", "interface", "packages")
+    assert main(["ros2", "greeting", "interface", "package", "no_such_pkg"]) == 2
+    assert "Unknown package 'no_such_pkg'" in capsys.readouterr().err

@@ -723,9 +723,24 @@ def _ros2(args: argparse.Namespace) -> int:
     verb, command, target = args.verb, args.sub, args.target
     events = _events_of(args)
     if verb == "interface":
-        if command != "show" or not target:
-            raise GraphsimError("use: graphsim ros2 SOURCE interface show pkg/msg/Name")
-        lines = ros2.interface_show(target)
+        if command == "list":
+            found = ros2.interfaces()
+            lines = [line for kind, title in (("msg", "Messages:"), ("srv", "Services:"), ("action", "Actions:"))
+                     for line in (title, *(f"    {p}/{n}" for p, names in found.items() for n in names
+                                           if n.startswith(kind + "/")))]
+        elif command == "packages":
+            lines = list(ros2.interfaces())
+        elif command in ("show", "proto", "package") and target:
+            if command == "package":
+                try:
+                    lines = [f"{target}/{name}" for name in ros2.interfaces([target])[target]]
+                except LookupError as exc:
+                    raise GraphsimError(str(exc)) from None
+            else:
+                lines = ros2.interface_show(target) if command == "show" else [f'"{ros2.interface_proto(target)}"']
+        else:
+            raise GraphsimError("use: graphsim ros2 SOURCE interface show|proto pkg/msg/Name, interface list, "
+                                "interface packages, interface package PKG")
     elif verb == "param":
         params = ros2.parameters_from_events(events)
         if command == "list":

@@ -108,25 +108,22 @@ def action_info(g: Any, action: str, show_types: bool = False) -> list[str]:
             f"Action servers: {len(servers)}", *(f"    {s}{kind}" for s in servers)]
 
 
+def action_type(g: Any, action: str) -> list[str] | None:
+    """ros2 action type: the action's type; None (nothing printed, exit 1) for an unknown action."""
+    if action not in g or g.nodes[action]["kind"] != "action":
+        return None
+    return [g.nodes[action]["type"]]
+
+
 def interface_show(type_name: str) -> list[str]:
-    """A message, service or action type's fields, as its interface file lists them."""
-    from graphsim.msgs import _REGISTRY, Message, import_package_of
+    """A message, service or action type's definition, as ros2 interface show prints it: each field as its
+    interface file writes it (a type of the same package by its short name), and under a field of a message
+    type that type's fields, one tab deeper, all the way down. (graphsim keeps no comments to show.)"""
+    from graphsim.msgs import _REGISTRY, import_package_of
 
     import_package_of(type_name)
-
-    def fields(cls: type[Message]) -> list[str]:
-        lines = []
-        for name in dir(cls):
-            value = getattr(cls, name)
-            if name.isupper() and isinstance(value, bytes) and len(value) == 1:
-                lines.append(f"byte {name}={value[0]}")
-            elif name.isupper() and isinstance(value, (int, float, str, bool)):
-                lines.append(f"{type(value).__name__} {name}={value!r}")
-        lines += [f"{_ros(t)} {n}" for n, t in cls._fields_and_field_types.items()]
-        return lines
-
     if type_name in _REGISTRY:
-        return fields(_REGISTRY[type_name])
+        return _definition_lines(_REGISTRY[type_name], 0)
     parts = {"srv": ("_Request", "_Response"), "action": ("_Goal", "_Result", "_Feedback")}
     kind = type_name.split("/")[1] if type_name.count("/") == 2 else ""
     if kind in parts and all(f"{type_name}{p}" in _REGISTRY for p in parts[kind]):
@@ -134,16 +131,82 @@ def interface_show(type_name: str) -> list[str]:
         for i, part in enumerate(parts[kind]):
             if i:
                 out.append("---")
-            out += fields(_REGISTRY[f"{type_name}{part}"])
+            out += _definition_lines(_REGISTRY[f"{type_name}{part}"], 0)
         return out
     raise GraphsimError(f"unknown interface {type_name!r}; give it as pkg/msg/Name, pkg/srv/Name or pkg/action/Name")
 
 
-def _ros(spec: str) -> str:
-    seq = re.match(r"^sequence<(.+?)(?:, ?(\d+))?>$", spec)
-    if seq:
-        return f"{seq.group(1)}[<={seq.group(2)}]" if seq.group(2) else f"{seq.group(1)}[]"
-    return spec
+def interfaces(packages: list[str] | None = None) -> dict[str, list[str]]:
+    """Each interface package graphsim knows (its own, and those a program registered) -> its interfaces
+    as 'msg/Name', 'srv/Name' and 'action/Name', messages first; only `packages` if given (LookupError,
+    in rosidl_runtime_py's words, for one it does not know)."""
+    import importlib
+
+    from graphsim.compat import _USER, INTERFACES
+
+    modules: dict[str, list[Any]] = {}
+    for ros_module, ours in INTERFACES.items():
+        modules.setdefault(ros_module.split(".")[0], []).append(ours)
+    for ros_module, module in _USER.items():
+        modules.setdefault(ros_module.split(".")[0], []).append(module)
+    for package in packages or ():
+        if package not in modules:
+            raise LookupError(f"Unknown package '{package}'")
+    found: dict[str, list[str]] = {}
+    for package in sorted(packages or modules):
+        names: set[str] = set()
+        for module in modules[package]:
+            loaded = importlib.import_module(module) if isinstance(module, str) else module
+            for value in vars(loaded).values():
+                name = getattr(value, "_type", None)
+                if isinstance(name, str) and name.startswith(package + "/") and name.count("/") == 2:
+                    names.add(name.split("/", 1)[1])
+        kinds = ("msg", "srv", "action")
+        found[package] = sorted(names, key=lambda n: (kinds.index(n.split("/")[0]), n))
+    return found
+
+
+def interface_proto(type_name: str) -> str:
+    """ros2 interface proto's YAML: a default message of the type (a service's request, an action's goal)."""
+    from graphsim.compat.rosidl_runtime_py import message_to_yaml
+    from graphsim.msgs import _REGISTRY, import_package_of
+
+    import_package_of(type_name)
+    kind = type_name.split("/")[1] if type_name.count("/") == 2 else ""
+    cls = _REGISTRY.get({"srv": f"{type_name}_Request", "action": f"{type_name}_Goal"}.get(kind, type_name))
+    if cls is None:
+        raise GraphsimError(f"unknown interface {type_name!r}; give it as pkg/msg/Name, pkg/srv/Name or "
+                            "pkg/action/Name")
+    return str(message_to_yaml(cls()))
+
+
+def _definition_lines(cls: Any, depth: int) -> list[str]:
+    from graphsim.msgs import _ARRAY, _SEQ, lookup_type
+
+    indent = "\t" * depth
+    lines = []
+    for name in dir(cls):
+        value = getattr(cls, name)
+        if name.isupper() and isinstance(value, bytes) and len(value) == 1:
+            lines.append(f"{indent}byte {name}={value[0]}")
+        elif name.isupper() and isinstance(value, (int, float, str, bool)):
+            lines.append(f"{indent}{type(value).__name__} {name}={value!r}")
+    package = cls._type.split("/")[0]
+    for field, ros in cls._fields_and_field_types.items():
+        seq, arr = _SEQ.match(ros), _ARRAY.match(ros)
+        inner = seq.group(1) if seq else arr.group(1) if arr else ros
+        spelled = inner.replace("/msg/", "/")
+        if spelled.startswith(package + "/"):
+            spelled = spelled[len(package) + 1:]  # as the package's own file names it
+        if seq:
+            bound = ros[len("sequence<"):-1].partition(",")[2].strip()
+            spelled += f"[<={bound}]" if bound else "[]"
+        elif arr:
+            spelled += ros[len(inner):]
+        lines.append(f"{indent}{spelled} {field}")
+        if "/" in inner:
+            lines += _definition_lines(lookup_type(inner), depth + 1)
+    return lines
 
 
 def parameters_from_events(events: Any, at_ns: int | None = None) -> dict[str, dict[str, tuple[str, Any]]]:

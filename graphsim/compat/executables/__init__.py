@@ -18,8 +18,9 @@ LIVE_VERBS = tuple(tuple(verb.split()) for verb in (
     "topic pub", "topic echo", "topic hz", "topic bw", "topic list", "topic info", "topic type", "topic find",
     "node list", "node info", "service call", "service list", "service type", "service find",
     "action send_goal", "action list", "action info", "param set", "param get", "param list", "param dump",
-    "param load", "param describe", "interface show", "lifecycle nodes", "lifecycle get", "lifecycle list",
-    "lifecycle set"))
+    "param load", "param describe", "param delete", "action type", "interface show", "interface list",
+    "interface packages", "interface package", "interface proto", "lifecycle nodes", "lifecycle get",
+    "lifecycle list", "lifecycle set"))
 BAG_VERBS = (("bag", "record"), ("bag", "play"), ("bag", "info"))  # rosbag2's (ros2cli/bag.py)
 
 

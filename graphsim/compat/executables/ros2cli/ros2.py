@@ -194,6 +194,21 @@ def param_set(args):
     return 1
 
 
+def param_delete(args):
+    """ros2param's delete: the parameter set to NOT_SET through the node's set_parameters."""
+    request = SetParameters.Request(parameters=[ParameterMsg(
+        name=args.parameter_name, value=ParameterValue(type=ParameterType.PARAMETER_NOT_SET))])
+    response = call_parameter_service(args.node_name, SetParameters, "set_parameters", request)
+    if response is None:
+        return 1
+    result = response.results[0]
+    if result.successful:
+        print("Deleted parameter successfully" + (f": {result.reason}" if result.reason else ""))
+        return 0
+    print("Deleting parameter failed" + (f": {result.reason}" if result.reason else ""), file=sys.stderr)
+    return 1
+
+
 # each parameter type: ros2 param dump's word, ros2 param get's words, and its field in ParameterValue
 PARAMETER_FIELDS = {ParameterType.PARAMETER_BOOL: ("BOOL", "Boolean", "bool_value"),
                     ParameterType.PARAMETER_INTEGER: ("INTEGER", "Integer", "integer_value"),
@@ -478,16 +493,55 @@ def snapshot(args):
         ("service", "type"): lambda: views.service_type(g, args.service_name),
         ("action", "list"): lambda: views.action_list(g, args.show_types),
         ("action", "info"): lambda: views.action_info(g, args.action_name, args.show_types),
+        ("action", "type"): lambda: views.action_type(g, args.action_name),
         ("interface", "show"): lambda: views.interface_show(args.type_name),
+        ("interface", "list"): lambda: interface_list(args),
+        ("interface", "packages"): lambda: interface_packages(args),
+        ("interface", "package"): lambda: interface_package(args),
+        ("interface", "proto"): lambda: [views.interface_proto(args.type_name) if args.no_quotes
+                                         else f'"{views.interface_proto(args.type_name)}"'],
     }[(args.command, args.verb)]
     try:
         lines = show()
-    except GraphsimError as exc:
+    except (GraphsimError, LookupError) as exc:
         print(str(exc), file=sys.stderr)
+        return 1
+    if lines is None:  # as ros2cli: an unknown name prints nothing
         return 1
     for line in lines:
         print(line)
     return 0
+
+
+def interface_list(args):
+    from graphsim.tools import ros2 as views
+
+    found = views.interfaces()
+    chosen = [kind for kind, flag in (("msg", args.only_msgs), ("srv", args.only_srvs), ("action", args.only_actions))
+              if flag] or ["msg", "srv", "action"]
+    lines = []
+    for kind, title in (("msg", "Messages:"), ("srv", "Services:"), ("action", "Actions:")):
+        if kind in chosen:
+            lines.append(title)
+            lines += [f"    {package}/{name}" for package, names in found.items() for name in names
+                      if name.startswith(kind + "/")]
+    return lines
+
+
+def interface_packages(args):
+    from graphsim.tools import ros2 as views
+
+    kind = "msg/" if args.only_msgs else "srv/" if args.only_srvs else ""
+    return [package for package, names in views.interfaces().items() if any(n.startswith(kind) for n in names)]
+
+
+def interface_package(args):
+    from graphsim.tools import ros2 as views
+
+    wanted = [kind for kind, flag in (("msg", args.only_msgs), ("srv", args.only_srvs), ("action", args.only_actions))
+              if flag]
+    names = views.interfaces([args.package_name])[args.package_name]
+    return [f"{args.package_name}/{name}" for name in names if not wanted or name.split("/")[0] in wanted]
 
 
 def node_parameters(fqn):
@@ -680,8 +734,26 @@ def parser():
     action_info = action.add_parser("info")
     action_info.add_argument("action_name")
     action_info.add_argument("--show-types", "-t", action="store_true")
+    action.add_parser("type").add_argument("action_name")
     interface = verbs.add_parser("interface").add_subparsers(dest="verb", required=True)
-    interface.add_parser("show").add_argument("type_name")
+    show = interface.add_parser("show")
+    show.add_argument("type_name")
+    comments = show.add_mutually_exclusive_group()  # graphsim keeps no comments: both print the fields alone
+    comments.add_argument("--all-comments", action="store_true")
+    comments.add_argument("--no-comments", action="store_true")
+    for verb in ("list", "package"):
+        only = interface.add_parser(verb)
+        if verb == "package":
+            only.add_argument("package_name")
+        only.add_argument("-m", "--only-msgs", action="store_true")
+        only.add_argument("-s", "--only-srvs", action="store_true")
+        only.add_argument("-a", "--only-actions", action="store_true")
+    packages = interface.add_parser("packages")
+    packages.add_argument("-m", "--only-msgs", action="store_true")
+    packages.add_argument("-s", "--only-srvs", action="store_true")
+    proto = interface.add_parser("proto")
+    proto.add_argument("type_name")
+    proto.add_argument("--no-quotes", action="store_true")
     lifecycle = verbs.add_parser("lifecycle").add_subparsers(dest="verb", required=True)
     lifecycle.add_parser("nodes").add_argument("--all", "-a", action="store_true")
     lifecycle.add_parser("get").add_argument("node_name")
@@ -705,6 +777,9 @@ def parser():
     describe = param.add_parser("describe")
     describe.add_argument("node_name")
     describe.add_argument("parameter_names", nargs="+")
+    delete = param.add_parser("delete")
+    delete.add_argument("node_name")
+    delete.add_argument("parameter_name")
     load = param.add_parser("load")
     load.add_argument("node_name")
     load.add_argument("parameter_file")
@@ -723,6 +798,7 @@ def main():
             ("service", "call"): service_call, ("action", "send_goal"): action_send_goal,
             ("param", "set"): param_set, ("param", "get"): param_get, ("param", "list"): param_list,
             ("param", "dump"): param_dump, ("param", "load"): param_load, ("param", "describe"): param_describe,
+            ("param", "delete"): param_delete,
             ("lifecycle", "nodes"): lifecycle_nodes, ("lifecycle", "get"): lifecycle_get,
             ("lifecycle", "list"): lifecycle_list, ("lifecycle", "set"): lifecycle_set,
             }.get((args.command, args.verb), snapshot)
