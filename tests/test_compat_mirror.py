@@ -1302,3 +1302,29 @@ def test_rcutils_console_output_format_shapes_the_printed_lines(tmp_path, monkey
     assert (f"[WARN 1.250000000] [talk]: careful (speak() at {path}:7) 1250000000 1970-01-01 00:00:01.250 "
             "{unknown}\n") in out.getvalue()
     assert result.lines()[0] == "[WARN] [1.250000000] [talk]: careful"  # the record keeps rclpy's line
+
+
+def test_a_program_finds_its_packages_share_directory_as_its_source_folder(tmp_path):
+    # ament_index_python: graphsim runs packages unbuilt, so share/PACKAGE is the package's source folder
+    from tests.compat_helpers import run_programs
+
+    pkg = tmp_path / "src" / "my_robot"
+    (pkg / "config").mkdir(parents=True)
+    (pkg / "package.xml").write_text("<package format='3'><name>my_robot</name></package>")
+    (pkg / "config" / "robot.yaml").write_text("speed: 2.5\n")
+    _, logs, _ = run_programs(tmp_path, {"reader.py": """
+        import os
+        import rclpy
+        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+        rclpy.init()
+        node = rclpy.create_node('reader')
+        share = get_package_share_directory('my_robot')
+        with open(os.path.join(share, 'config', 'robot.yaml')) as f:
+            node.get_logger().info(f.read().strip())
+        try:
+            get_package_share_directory('no_such_pkg')
+        except PackageNotFoundError as exc:
+            node.get_logger().info(f"{isinstance(exc, KeyError)} {exc.args[0].split(',')[0]}")
+        node.get_logger().info(os.path.basename(get_package_share_directory('turtlesim')))  # a shipped one
+    """}, ["reader.py"], until=1.0)
+    assert [text for _, _, text in logs] == ["speed: 2.5", "True package 'no_such_pkg' not found", "turtlesim"]

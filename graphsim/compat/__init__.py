@@ -56,7 +56,7 @@ INTERFACES: dict[str, str] = {
 _ROOTS = sorted({name.split(".")[0] for name in INTERFACES})
 # Python packages of ROS that graphsim mirrors as packages of its own (graphsim.compat.<name>).
 MIRRORED = ("rclpy", "rosidl_runtime_py", "tf2_ros", "tf2_py", "tf2_geometry_msgs", "message_filters",
-            "sensor_msgs_py", "tf_transformations", "rosbag2_py")
+            "sensor_msgs_py", "tf_transformations", "rosbag2_py", "ament_index_python")
 _KINDS = ("msg", "srv", "action")
 _USER: dict[str, types.ModuleType] = {}  # 'pkg.msg' -> module of user-defined types
 
@@ -161,8 +161,7 @@ class _AliasLoader(importlib.abc.Loader):
 
 
 # ROS packages a program may import that graphsim does not simulate: a clear word instead of a bare ImportError.
-UNSUPPORTED = ("cv_bridge", "launch", "launch_ros",
-               "ament_index_python", "rosbag2_py", "rclpy_components", "image_transport", "shape_msgs",
+UNSUPPORTED = ("cv_bridge", "launch", "launch_ros", "rclpy_components", "image_transport", "shape_msgs",
                "stereo_msgs")
 
 
