@@ -180,33 +180,29 @@ def call_parameter_service(node_name, srv_type, verb, request):
     return future.result()
 
 
-def param_set(args):
-    request = SetParameters.Request(parameters=[ParameterMsg(name=args.parameter_name,
-                                                             value=parameter_value(args.value))])
+def set_one_parameter(args, value, succeeded, failed):
+    """Set NODE's parameter through its set_parameters service; ros2param's words for the outcome."""
+    request = SetParameters.Request(parameters=[ParameterMsg(name=args.parameter_name, value=value)])
     response = call_parameter_service(args.node_name, SetParameters, "set_parameters", request)
     if response is None:
         return 1
     result = response.results[0]
+    reason = f": {result.reason}" if result.reason else ""
     if result.successful:
-        print("Set parameter successful" + (f": {result.reason}" if result.reason else ""))
+        print(succeeded + reason)
         return 0
-    print("Setting parameter failed" + (f": {result.reason}" if result.reason else ""), file=sys.stderr)
+    print(failed + reason, file=sys.stderr)
     return 1
+
+
+def param_set(args):
+    return set_one_parameter(args, parameter_value(args.value), "Set parameter successful", "Setting parameter failed")
 
 
 def param_delete(args):
-    """ros2param's delete: the parameter set to NOT_SET through the node's set_parameters."""
-    request = SetParameters.Request(parameters=[ParameterMsg(
-        name=args.parameter_name, value=ParameterValue(type=ParameterType.PARAMETER_NOT_SET))])
-    response = call_parameter_service(args.node_name, SetParameters, "set_parameters", request)
-    if response is None:
-        return 1
-    result = response.results[0]
-    if result.successful:
-        print("Deleted parameter successfully" + (f": {result.reason}" if result.reason else ""))
-        return 0
-    print("Deleting parameter failed" + (f": {result.reason}" if result.reason else ""), file=sys.stderr)
-    return 1
+    """ros2param's delete: the parameter set to NOT_SET."""
+    return set_one_parameter(args, ParameterValue(type=ParameterType.PARAMETER_NOT_SET),
+                             "Deleted parameter successfully", "Deleting parameter failed")
 
 
 # each parameter type: ros2 param dump's word, ros2 param get's words, and its field in ParameterValue
