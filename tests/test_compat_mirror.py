@@ -1328,3 +1328,22 @@ def test_a_program_finds_its_packages_share_directory_as_its_source_folder(tmp_p
         node.get_logger().info(os.path.basename(get_package_share_directory('turtlesim')))  # a shipped one
     """}, ["reader.py"], until=1.0)
     assert [text for _, _, text in logs] == ["speed: 2.5", "True package 'no_such_pkg' not found", "turtlesim"]
+
+
+def test_rclpy_type_support_checks_the_kind_of_interface():
+    from graphsim.compat import activate
+
+    with activate():
+        from example_interfaces.srv import AddTwoInts
+        from rclpy.type_support import check_for_type_support, check_is_valid_msg_type, check_is_valid_srv_type
+        from std_msgs.msg import String
+
+        check_for_type_support(String)
+        check_is_valid_msg_type(String)
+        check_is_valid_srv_type(AddTwoInts)
+        with pytest.raises(RuntimeError, match=r"message type provided is not valid .*might be a service or action"):
+            check_is_valid_msg_type(AddTwoInts)
+        with pytest.raises(RuntimeError, match="service type provided is not valid"):
+            check_is_valid_srv_type(String)
+        with pytest.raises(AttributeError, match=r"has no attribute '_TYPE_SUPPORT'\. This might be a ROS 1"):
+            check_for_type_support(dict)

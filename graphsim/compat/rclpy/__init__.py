@@ -124,8 +124,8 @@ _SUBMODULES = ("action", "callback_groups", "client", "clock", "clock_type", "co
                "logging", "node", "parameter", "parameter_client", "publisher", "qos", "qos_event",
                "qos_overriding_options", "serialization", "service", "service_introspection", "signals",
                "subscription", "task", "time", "time_source", "timer", "topic_or_service_is_hidden",
-               "type_description_service", "utilities", "validate_full_topic_name", "validate_namespace",
-               "validate_node_name", "validate_topic_name", "wait_for_message")
+               "type_description_service", "type_support", "utilities", "validate_full_topic_name",
+               "validate_namespace", "validate_node_name", "validate_topic_name", "wait_for_message")
 
 
 def __getattr__(name: str) -> Any:
