@@ -180,11 +180,13 @@ def _parser() -> _Parser:
                              "from moving for this many wall seconds; 0 never does (default 60)")
     ros2 = sub.add_parser("ros2", help="ros2cli's introspection verbs over a scenario or a trace",
                           description="node list|info NODE, topic list|info TOPIC, service list|type SERVICE, "
-                                      "action list|info ACTION, interface show TYPE; in ros2cli's formats")
+                                      "action list|info ACTION, interface show|proto TYPE, interface "
+                                      "list|packages, interface package PKG; in ros2cli's formats")
     ros2.add_argument("name", metavar="SOURCE", help="a scenario name, or a trace file written by run or launch")
     ros2.add_argument("verb", choices=("node", "topic", "service", "action", "interface", "param"))
-    ros2.add_argument("sub", metavar="COMMAND", help="list, info, type, show, hz, get or dump")
-    ros2.add_argument("target", nargs="?", metavar="NAME", help="the node, topic, service, action or type")
+    ros2.add_argument("sub", metavar="COMMAND", help="list, info, type, show, proto, packages, package, hz, get "
+                                                     "or dump")
+    ros2.add_argument("target", nargs="?", metavar="NAME", help="the node, topic, service, action, type or package")
     ros2.add_argument("extra", nargs="?", metavar="PARAMETER", help="param get: the parameter's name")
     ros2.add_argument("-p", "--param", action="append", type=_param, default=[], metavar="KEY=VALUE",
                       help="a scenario parameter (default: the scenario's own)")
