@@ -3,7 +3,6 @@
 import pytest
 
 from graphsim.compat import activate
-from graphsim.errors import GraphsimError
 
 
 def test_names_validate_and_expand_with_rcls_words():  # ROS2-BEHAVIOUR H8
@@ -1009,9 +1008,8 @@ def test_waitables_guards_and_the_waitable_module():
     with activate():
         import rclpy
         from rclpy.action import ActionServer
-        from rclpy.callback_groups import ReentrantCallbackGroup
         from rclpy.node import Node
-        from rclpy.waitable import NumberOfEntities, Waitable
+        from rclpy.waitable import NumberOfEntities
 
         from graphsim.msgs.example_interfaces import Fibonacci
 
@@ -1024,13 +1022,70 @@ def test_waitables_guards_and_the_waitable_module():
         assert node.guards == [guard] and node.waitables == [server]
         node.add_waitable(server)  # already the node's: nothing to do
 
-        class Mine(Waitable):
-            def __init__(self):
-                super().__init__(ReentrantCallbackGroup())
-
-        with pytest.raises(GraphsimError, match=r"add_waitable\(Mine\) needs rcl's wait set .* guard condition"):
-            node.add_waitable(Mine())
+        with pytest.raises(TypeError, match=r"add_waitable needs an rclpy\.waitable\.Waitable"):
+            node.add_waitable(object())
         rclpy.shutdown()
+
+
+def test_a_programs_own_waitable_runs_as_rclpys_executor_runs_one():
+    # each wait cycle: add_to_wait_set, is_ready(wait_set); when ready: take_data, then execute (a coroutine)
+    # in the waitable's group. Its guard condition wakes the executor; a state of its own does not.
+    seen: list[tuple[float, str]] = []
+    with activate() as sim:
+        import rclpy
+        from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.waitable import NumberOfEntities, Waitable
+
+        class GuardWaitable(Waitable):
+            def __init__(self, node):
+                super().__init__(MutuallyExclusiveCallbackGroup())
+                self.guard = node.create_guard_condition(lambda: seen.append((now(), "guard's own callback")))
+                self.index = None
+                self.ready = False
+
+            def add_to_wait_set(self, wait_set):
+                self.index = wait_set.add_guard_condition(self.guard.handle)
+
+            def is_ready(self, wait_set):
+                self.ready = wait_set.is_ready("guard_condition", self.index)
+                return self.ready
+
+            def take_data(self):
+                return "fired" if self.ready else None
+
+            async def execute(self, taken_data):
+                seen.append((now(), f"execute {taken_data}"))
+
+            def get_num_entities(self):
+                return NumberOfEntities(0, 1, 0, 0, 0)
+
+        def now():
+            return node.get_clock().now().nanoseconds / 1e9
+
+        def main():
+            nonlocal node
+            rclpy.init()
+            node = rclpy.create_node("hosting")
+            waitable = GuardWaitable(node)
+            node.add_waitable(waitable)
+            node.add_waitable(waitable)  # twice is once
+            assert node.waitables == [waitable]
+            node.create_timer(1.0, lambda: waitable.guard.trigger() if now() < 2.5 else None)
+            executor = SingleThreadedExecutor()
+            executor.add_node(node)
+            executor.spin_until_future_complete(rclpy.task.Future(), timeout_sec=3.5)
+            node.remove_waitable(waitable)
+            assert node.waitables == []
+            waitable.guard.trigger()
+            executor.spin_once(timeout_sec=0.5)  # the guard runs; the removed waitable does not
+            rclpy.shutdown()
+
+        node = None
+        sim.program(main)
+        sim.run(until=10.0)
+    assert seen == [(1.0, "guard's own callback"), (1.0, "execute fired"), (2.0, "guard's own callback"),
+                    (2.0, "execute fired"), (3.5, "guard's own callback")]
 
 
 def test_a_timer_may_be_made_without_a_callback_and_fails_when_it_fires():

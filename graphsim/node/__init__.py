@@ -497,8 +497,9 @@ class Node(NodeParameters, NodeGraphQueries):
 
     @property
     def actions(self) -> list[Any]:
-        """Its action servers and clients (graphsim.transport.actions), in creation order."""
-        return list(self._action_waitables)
+        """Its action servers and clients (graphsim.transport.actions), in creation order: the waitables
+        that have an action name (a program's own waitables share the list, see compat.rclpy.waitable)."""
+        return [w for w in self._action_waitables if hasattr(w, "action_name")]
 
     @property
     def guards(self) -> list[GuardCondition]:

@@ -8,6 +8,7 @@ from graphsim.compat.program import Context, current_context
 from graphsim.compat.rclpy.clock import ROSClock
 from graphsim.compat.rosargs import parse_ros_args
 from graphsim.errors import GraphsimError
+from graphsim.kernel_errors import InvalidArgumentTypeError
 from graphsim.logs import Logger, LoggingSeverity
 from graphsim.node import Node as _CoreNode
 from graphsim.transport.entity import EntityHandle
@@ -164,17 +165,29 @@ class Node(_CoreNode):
         return self._parameters.post_set_callbacks
 
     def add_waitable(self, waitable: Any) -> None:
-        """graphsim's own waitables are the node's already; a Waitable of your own is refused (see
-        rclpy.waitable): it needs rcl's wait set, which graphsim does not model."""
-        if waitable in self._action_waitables or waitable in self._event_queues:
+        """graphsim's own waitables are the node's already; a Waitable of a program's own runs as rclpy's
+        executor runs one (rclpy.waitable)."""
+        from graphsim.compat.rclpy.waitable import ProgramWaitable
+
+        if waitable in self._action_waitables or waitable in self._event_queues or self._adapter_of(waitable):
             return
-        raise GraphsimError(
-            f"node {self.fqn}: add_waitable({type(waitable).__name__}) needs rcl's wait set (add_to_wait_set, "
-            "is_ready(wait_set)), which graphsim does not simulate; wake the executor with a guard condition "
-            "(node.create_guard_condition) or a timer instead")
+        for method in ("add_to_wait_set", "is_ready", "take_data", "execute"):
+            if not callable(getattr(waitable, method, None)):
+                raise InvalidArgumentTypeError(f"node {self.fqn}: add_waitable needs an rclpy.waitable.Waitable "
+                                               f"(it has no {method}()), got {waitable!r}")
+        self._add_waitable(ProgramWaitable(self, waitable))
 
     def remove_waitable(self, waitable: Any) -> None:
-        self._remove_waitable(waitable)
+        self._remove_waitable(self._adapter_of(waitable) or waitable)
+
+    def _adapter_of(self, waitable: Any) -> Any:
+        return next((w for w in self._action_waitables if getattr(w, "program_waitable", None) is waitable), None)
+
+    @property
+    def waitables(self) -> list[Any]:
+        """rclpy's: its action servers and clients and the program's own waitables, then its QoS event
+        handlers."""
+        return [getattr(w, "program_waitable", w) for w in super().waitables]
 
     def destroy_node(self) -> None:
         super().destroy_node()
