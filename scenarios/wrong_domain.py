@@ -7,12 +7,13 @@ from typing import Any
 from graphsim import World
 from graphsim.msgs.std_msgs import String
 from graphsim.tools.scenario import Param, ScenarioResult
+from graphsim.world import MAX_DOMAIN_ID
 
 description = ("Wrong ROS domain: a talker and a listener with different ROS_DOMAIN_IDs never discover each "
                "other; nothing warns, the listener just hears nothing.")
 params = {
-    "talker_domain": Param(0, "the talker's ROS_DOMAIN_ID", minimum=0, maximum=232),
-    "listener_domain": Param(1, "the listener's ROS_DOMAIN_ID", minimum=0, maximum=232),
+    "talker_domain": Param(0, "the talker's ROS_DOMAIN_ID", minimum=0, maximum=MAX_DOMAIN_ID),
+    "listener_domain": Param(1, "the listener's ROS_DOMAIN_ID", minimum=0, maximum=MAX_DOMAIN_ID),
     "rate_hz": Param(2.0, "talker rate", minimum=0.01, maximum=100_000),
 }
 until = 5.0
