@@ -127,6 +127,29 @@ def test_call_inside_a_single_threaded_callback_is_detected():  # ROS2-BEHAVIOUR
     assert isinstance(e.value.__cause__, ServiceDeadlockError)
 
 
+def test_a_timed_call_inside_a_single_threaded_callback_stalls_then_returns_none():  # ROS2-BEHAVIOUR E4
+    # rclpy's call(timeout_sec=...) gives up after the timeout: the executor it blocks cannot take the
+    # response meanwhile, so it always returns None; graphsim does the same and says why, once.
+    world = World()
+    adder(world)
+    node = world.create_node("c")
+    client = node.create_client(AddTwoInts, "add_two_ints")
+    got, ticks = [], []
+
+    def ask():
+        asker.cancel()
+        got.append((client.call(AddTwoInts.Request(a=1, b=2), timeout_sec=0.5), world.now))
+
+    asker = node.create_timer(0.1, ask)
+    node.create_timer(0.2, lambda: ticks.append(world.now))  # stalled while the call waits
+    world.run(until=1.0)
+    assert got == [(None, pytest.approx(0.6))]
+    assert ticks == [pytest.approx(0.6), pytest.approx(0.8)]  # due at 0.2, 0.4 and 0.6: one call at 0.6
+    warnings = [r.text for r in world.logs if r.name == "c" and "stalls the executor" in r.text]
+    assert len(warnings) == 1 and "timeout_sec=0.5 and returns None" in warnings[0]
+    assert client.responses_dropped == {"unmatched_response": 1}  # the answer came, after it was given up
+
+
 def test_call_blocks_in_sim_time_with_the_client_in_another_group():  # ROS2-BEHAVIOUR E4, C4
     world = World()
     adder(world, cost=0.3)

@@ -274,6 +274,7 @@ class Client(_ServiceEndpoint, NodeEntity):
         self._pending: dict[int, tuple[Future, int]] = {}  # seq -> (future, sent at)
         self.latencies = LatencySketch()  # request -> response round trips, streamed
         self.timed_out = 0
+        self._warned_blocked_call = False
 
     @property
     def servers(self) -> list[Service]:
@@ -375,12 +376,19 @@ class Client(_ServiceEndpoint, NodeEntity):
             or (running is not None and running.callback_group is self.callback_group
                 and not self.callback_group.can_execute(self))
         ):
-            raise ServiceDeadlockError(
-                f"client.call() on {self.srv_name} inside a callback of {self.owner_fqn}'s executor would never "
-                "return: that executor must run the client to deliver the response (ROS2-BEHAVIOUR E4). Use "
-                "call_async() with a done callback, or a MultiThreadedExecutor with the client in another "
-                "callback group"
-            )
+            fix = ("Use call_async() with a done callback, or a MultiThreadedExecutor with the client in another "
+                   "callback group")
+            if timeout_sec is None:
+                raise ServiceDeadlockError(
+                    f"client.call() on {self.srv_name} inside a callback of {self.owner_fqn}'s executor would never "
+                    "return: that executor must run the client to deliver the response (ROS2-BEHAVIOUR E4). "
+                    + fix)
+            if not self._warned_blocked_call:  # as in ROS, it stalls for its timeout, then returns None
+                self._warned_blocked_call = True
+                self.owner._endpoint_warning(
+                    f"client.call() on {self.srv_name} inside a callback of {self.owner_fqn}'s executor cannot get "
+                    "its response, since that executor must run the client to deliver it (ROS2-BEHAVIOUR E4): it "
+                    f"stalls the executor for its timeout_sec={timeout_sec:g} and returns None. " + fix)
         future = self.call_async(request)
         timeout_ns = None if timeout_sec is None else seconds_to_ns(max(0.0, timeout_sec), what="timeout_sec")
         if not future.wait(self._kernel, timeout_ns):
