@@ -314,6 +314,22 @@ def _resolve(qos: QoSProfile, best_rel: ReliabilityPolicy, best_dur: DurabilityP
 
 
 # -- compatibility (ROS2-BEHAVIOUR A7) ---------------------------------------
+class QoSPolicyKind(IntEnum):
+    """rmw_qos_policy_kind_t (rclpy.qos.QoSPolicyKind): which policy made a pair incompatible, an
+    incompatible-QoS event's last_policy_kind."""
+
+    INVALID = 1 << 0
+    DURABILITY = 1 << 1
+    DEADLINE = 1 << 2
+    LIVELINESS = 1 << 3
+    RELIABILITY = 1 << 4
+    HISTORY = 1 << 5
+    LIFESPAN = 1 << 6
+    DEPTH = 1 << 7
+    LIVELINESS_LEASE_DURATION = 1 << 8
+    AVOID_ROS_NAMESPACE_CONVENTIONS = 1 << 9
+
+
 class Compatibility(NamedTuple):
     compatible: bool
     reason: str  # "" when compatible

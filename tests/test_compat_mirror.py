@@ -1402,3 +1402,162 @@ def test_rclpy_type_support_checks_the_kind_of_interface():
             check_is_valid_srv_type(String)
         with pytest.raises(AttributeError, match=r"has no attribute '_TYPE_SUPPORT'\. This might be a ROS 1"):
             check_for_type_support(dict)
+
+
+def test_the_c_apis_entities_serve_a_programs_waitable():
+    # rclpy's C extension: _rclpy.Subscription/Client/Service/Timer/GuardCondition, taken from a Waitable's
+    # take_data; nobody else dispatches them. A C-level guard condition's trigger is consumed by the wait.
+    seen: list[tuple[float, str]] = []
+    with activate() as sim:
+        import rclpy
+        from rclpy.callback_groups import ReentrantCallbackGroup
+        from rclpy.clock import Clock
+        from rclpy.clock_type import ClockType
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+        from rclpy.qos import QoSProfile
+        from rclpy.waitable import Waitable
+        from std_msgs.msg import Int32
+        from std_srvs.srv import Trigger
+
+        def now():
+            return sim.world.now
+
+        class Everything(Waitable):
+            def __init__(self, node):
+                super().__init__(ReentrantCallbackGroup())
+                qos = QoSProfile(depth=10).get_c_qos_profile()
+                with node.handle:
+                    self.sub = _rclpy.Subscription(node.handle, Int32, "numbers", qos)
+                    self.client = _rclpy.Client(node.handle, Trigger, "ask", qos)
+                    self.server = _rclpy.Service(node.handle, Trigger, "ask", qos)
+                clock = Clock(clock_type=ClockType.STEADY_TIME)
+                with clock.handle, node.context.handle:
+                    self.timer = _rclpy.Timer(clock.handle, node.context.handle, 1_500_000_000, True)
+                    self.guard = _rclpy.GuardCondition(node.context.handle)
+
+            def add_to_wait_set(self, wait_set):
+                self.index = {"subscription": wait_set.add_subscription(self.sub),
+                              "client": wait_set.add_client(self.client),
+                              "service": wait_set.add_service(self.server),
+                              "timer": wait_set.add_timer(self.timer),
+                              "guard_condition": wait_set.add_guard_condition(self.guard)}
+
+            def is_ready(self, wait_set):
+                self.ready = [kind for kind, i in self.index.items() if wait_set.is_ready(kind, i)]
+                return bool(self.ready)
+
+            def take_data(self):
+                taken = []
+                for kind in self.ready:
+                    if kind == "subscription":
+                        msg, info = self.sub.take_message(Int32, False)
+                        taken.append(f"msg {msg.data} sent {info['source_timestamp'] / 1e9:g}")
+                    elif kind == "service":
+                        request, header = self.server.service_take_request(Trigger.Request)
+                        assert isinstance(request, Trigger.Request)
+                        self.server.send_response(Trigger.Response(success=True, message="yes"), header)
+                        taken.append(f"request {header.request_id.sequence_number}")
+                    elif kind == "client":
+                        header, response = self.client.take_response(Trigger.Response)
+                        taken.append(f"response {header.request_id.sequence_number} {response.message}")
+                    elif kind == "timer":
+                        self.timer.call_timer()
+                        taken.append("timer")
+                    else:
+                        taken.append("guard")
+                return taken
+
+            async def execute(self, taken):
+                seen.extend((now(), t) for t in taken)
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("host")
+            waitable = Everything(node)
+            node.add_waitable(waitable)
+            pub = node.create_publisher(Int32, "numbers", 10)
+            assert node.count_subscribers("numbers") == 1  # the C-level subscription is in the graph
+            node.create_timer(1.0, lambda: pub.publish(Int32(data=int(now()))))
+            node.create_timer(2.0, lambda: waitable.client.send_request(Trigger.Request()))
+            node.create_timer(2.5, waitable.guard.trigger_guard_condition)
+            executor = SingleThreadedExecutor()
+            executor.add_node(node)
+            executor.spin_until_future_complete(rclpy.task.Future(), timeout_sec=3.2)
+            waitable.sub.destroy_when_not_in_use()
+            assert node.count_subscribers("numbers") == 0
+            rclpy.shutdown()
+
+        sim.program(main)
+        sim.run(until=10.0)
+    assert seen == [(1.0, "msg 1 sent 1"), (1.5, "timer"), (2.0, "msg 2 sent 2"), (2.0, "request 1"),
+                    (2.0, "response 1 yes"), (2.5, "guard"), (3.0, "timer"), (3.0, "msg 3 sent 3")]
+    # at 3.0 the wait saw the timer due; the message came after it, from a timer the same cycle ran first
+
+
+def test_a_c_level_wait_set_waits_in_sim_time_for_an_event_handle():
+    # _rclpy.WaitSet(..., context.handle).wait(timeout_ns) and _rclpy.EventHandle(endpoint.handle, type):
+    # the matched status with rmw's counts; take_event() before anything happened gives zeros.
+    with activate() as sim:
+        import rclpy
+        from rclpy.event_handler import QoSPublisherEventType, QoSSubscriptionEventType
+        from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+        from rclpy.qos import QoSPolicyKind, QoSProfile, ReliabilityPolicy
+        from std_msgs.msg import Empty
+
+        out = {}
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("watcher")
+            pub = node.create_publisher(Empty, "t", 10)
+            matched = _rclpy.EventHandle(pub.handle, QoSPublisherEventType.RCL_PUBLISHER_MATCHED)
+            wait_set = _rclpy.WaitSet(0, 0, 0, 0, 0, 1, node.context.handle)
+            index = wait_set.add_event(matched)
+            wait_set.wait(0)
+            out["idle"] = wait_set.is_ready("event", index)
+            out["zeros"] = matched.take_event()
+            other = rclpy.create_node("joiner")
+            sim.world.call_at(0.7, lambda: other.create_subscription(Empty, "t", lambda m: None, 10))
+            wait_set.clear_entities()
+            index = wait_set.add_event(matched)
+            wait_set.wait(2_000_000_000)  # returns at 0.7 s, when the subscription matches
+            out["woke"] = (sim.world.now, wait_set.is_ready("event", index))
+            status = matched.take_event()
+            out["matched"] = (status.total_count, status.total_count_change, status.current_count,
+                              status.current_count_change)
+            wait_set.wait(500_000_000)  # nothing more: the timeout
+            out["timeout"] = sim.world.now
+            reader = node.create_subscription(Empty, "t", lambda m: None,
+                                              QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
+            incompatible = _rclpy.EventHandle(
+                reader.handle, QoSSubscriptionEventType.RCL_SUBSCRIPTION_REQUESTED_INCOMPATIBLE_QOS)
+            out["no_policy"] = incompatible.take_event().last_policy_kind
+            rclpy.shutdown()
+
+        sim.program(main)
+        sim.run(until=10.0)
+    assert out["idle"] is False
+    assert (out["zeros"].total_count, out["zeros"].current_count) == (0, 0)
+    assert out["woke"] == (pytest.approx(0.7), True)
+    assert out["matched"] == (1, 1, 1, 1)
+    assert out["timeout"] == pytest.approx(1.2)
+    assert out["no_policy"] == QoSPolicyKind.INVALID
+
+
+def test_action_servers_and_clients_count_their_rcl_entities():  # rclpy's Waitable.get_num_entities
+    with activate():
+        import rclpy
+        from example_interfaces.action import Fibonacci
+        from rclpy.action import ActionClient, ActionServer
+
+        rclpy.init()
+        node = rclpy.create_node("counted")
+        server = ActionServer(node, Fibonacci, "fib", lambda gh: Fibonacci.Result())
+        client = ActionClient(node, Fibonacci, "fib")
+        s, c = server.get_num_entities(), client.get_num_entities()
+        assert (s.num_subscriptions, s.num_guard_conditions, s.num_timers, s.num_clients, s.num_services) == (
+            0, 0, 1, 0, 3)
+        assert (c.num_subscriptions, c.num_guard_conditions, c.num_timers, c.num_clients, c.num_services) == (
+            2, 0, 0, 3, 0)
+        rclpy.shutdown()

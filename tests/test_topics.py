@@ -13,6 +13,7 @@ from graphsim import (
     World,
 )
 from graphsim.msgs.std_msgs import Int32, String
+from graphsim.qos import QoSPolicyKind
 from graphsim.transport.link import Link, LinkError
 from tests.helpers import block_node_until, publish_at, traced_world
 
@@ -162,7 +163,8 @@ def test_incompatible_qos_event_callback_replaces_the_warning():  # ROS2-BEHAVIO
         event_callbacks=SubscriptionEventCallbacks(incompatible_qos=events.append))
     world.create_node("pub").create_publisher(String, "x", 1)
     world.run(until=0.1)
-    assert [(e.total_count, e.last_policy_kind) for e in events] == [(1, "DURABILITY")]
+    assert [(e.total_count, e.last_policy_kind) for e in events] == [(1, QoSPolicyKind.DURABILITY)]
+    assert events[0].last_policy_kind.name == "DURABILITY"  # rclpy's enum, as rclpy.qos.QoSPolicyKind
     assert [r.name for r in world.logs] == ["pub"]  # only the side without a callback logs
 
 
@@ -378,7 +380,8 @@ def test_incompatible_events_coalesce_into_one_status():  # ROS2-BEHAVIOUR A7
     for i in range(3):
         world.create_node(f"pub{i}").create_publisher(String, "x", 1)
     world.run(until=0.1)
-    assert [(e.total_count, e.total_count_change, e.last_policy_kind) for e in events] == [(3, 3, "DURABILITY")]
+    assert [(e.total_count, e.total_count_change, e.last_policy_kind) for e in events] == [
+        (3, 3, QoSPolicyKind.DURABILITY)]
 
 
 def test_use_default_callbacks_false_silences_the_warning():

@@ -14,6 +14,7 @@ from graphsim.compat.rosargs import RosArgs, parse_ros_args
 from graphsim.errors import GraphsimError
 from graphsim.kernel import current_thread
 from graphsim.logs import LogLevels
+from graphsim.transport.entity import EntityHandle
 from graphsim.world import MAX_DOMAIN_ID, World
 
 
@@ -44,6 +45,12 @@ class Context:
             # Forget contexts that are over and hold no nodes, so a program making contexts in a loop stays flat.
             program.contexts = [c for c in program.contexts if c._ok or not c._was_init or c.nodes]
             program.contexts.append(self)
+
+    @property
+    def handle(self) -> EntityHandle:
+        """rclpy's C handle of the context: `with context.handle:`, and what the C API's timers and guard
+        conditions are made on (InvalidHandle once destroyed)."""
+        return EntityHandle(self, lambda: self.destroyed)
 
     def init(self, args: list[str] | None = None, *, domain_id: int | None = None) -> None:
         if self._was_init:

@@ -29,6 +29,7 @@ from graphsim.msgs.builtin_interfaces import Time as TimeMsg
 from graphsim.msgs.unique_identifier_msgs import UUID
 from graphsim.qos import QoSProfile, qos_profile_action_status_default, qos_profile_services_default
 from graphsim.transport.entity import Dispatchable, Job
+from graphsim.transport.entity_counts import NumberOfEntities
 from graphsim.transport.futures import Future
 from graphsim.transport.services import Client, Envelope, Service, ServiceChannels
 from graphsim.transport.topics import EndpointOwner, Publisher, TopicGraph
@@ -283,6 +284,10 @@ class ActionServer(Dispatchable):
         node._add_waitable(self)
 
     # -- the waitable ------------------------------------------------------------------
+    def get_num_entities(self) -> NumberOfEntities:
+        """rcl's count: its three services and the timer that expires results."""
+        return NumberOfEntities(num_timers=1, num_services=3)
+
     def is_ready(self, now: int) -> bool:
         return bool(self._expired) or any(s.is_ready(now) for s in (self._goal_srv, self._cancel_srv, self._result_srv))
 
@@ -549,6 +554,10 @@ class ActionClient(Dispatchable):
     # responses, feedback, status, then the result. rclpy runs the result before feedback; with no latency
     # a goal's last feedback and its result arrive at one instant, and that order would lose the feedback
     # (the result forgets the goal's feedback callback), which on a network happens only to a busy client.
+    def get_num_entities(self) -> NumberOfEntities:
+        """rcl's count: its feedback and status subscriptions and its three clients."""
+        return NumberOfEntities(num_subs=2, num_clients=3)
+
     def _parts(self) -> tuple[Any, ...]:
         return (self._goal_client, self._cancel_client, self._feedback_sub, self._status_sub, self._result_client)
 

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from dataclasses import fields, replace
 from typing import Any
 
+from graphsim.qos import QoSPolicyKind
 from graphsim.records import record
 from graphsim.transport.entity import Dispatchable, Job
 
@@ -34,14 +35,14 @@ class QoSOfferedDeadlineMissedInfo:
 class QoSRequestedIncompatibleQoSInfo:
     total_count: int
     total_count_change: int
-    last_policy_kind: str
+    last_policy_kind: QoSPolicyKind  # rclpy's enum (an IntEnum; .name is the policy's name)
 
 
 @record
 class QoSOfferedIncompatibleQoSInfo:
     total_count: int
     total_count_change: int
-    last_policy_kind: str
+    last_policy_kind: QoSPolicyKind  # rclpy's enum (an IntEnum; .name is the policy's name)
 
 
 @record
@@ -140,7 +141,7 @@ EVENT_KINDS = ("deadline", "incompatible_qos", "liveliness", "message_lost", "in
 class EventQueue(Dispatchable):
     """The QoS event handlers of one endpoint: a waitable its executor runs (C1)."""
 
-    __slots__ = ("_handlers", "_pending", "callbacks", "matched_total")
+    __slots__ = ("_handlers", "_pending", "_taps", "callbacks", "matched_total")
 
     def __init__(
         self,
@@ -157,18 +158,39 @@ class EventQueue(Dispatchable):
         self._handlers: dict[str, Callable[[Any], None]] = {
             kind: cb for kind in EVENT_KINDS if (cb := getattr(callbacks, kind, None)) is not None}
         self._pending: dict[str, Any] = {}  # kind -> its status not yet taken (in the order they first happened)
+        self._taps: dict[str, list[EventTap]] = {}  # kind -> the C API's event handles that take it themselves
         self.matched_total = 0  # the matched event's total_count
         self.runs = 0
         self.busy_ns = 0
 
     def wants(self, kind: str) -> bool:
+        return kind in self._handlers or kind in self._taps
+
+    def handles(self, kind: str) -> bool:
+        """Does a handler run for `kind` (a tap aside)?"""
         return kind in self._handlers
+
+    def tap(self, kind: str) -> EventTap:
+        """A status of `kind` that its holder takes itself (rclpy's C-level EventHandle), besides any handler."""
+        tap = EventTap(self, kind)
+        self._taps.setdefault(kind, []).append(tap)
+        return tap
+
+    def untap(self, tap: EventTap) -> None:
+        taps = self._taps.get(tap.kind, [])
+        if tap in taps:
+            taps.remove(tap)
+        if not taps:
+            self._taps.pop(tap.kind, None)
 
     def handle(self, kind: str, callback: Callable[[Any], None]) -> None:
         """Add a handler for a kind the user gave none for (rclpy's default incompatible-QoS warning)."""
         self._handlers.setdefault(kind, callback)
 
     def push(self, kind: str, info: Any) -> None:
+        for tap in self._taps.get(kind, ()):
+            tap.pending = info if tap.pending is None else coalesce(tap.pending, info)
+            self.owner._waker.executor.notify()
         if kind not in self._handlers:
             return
         pending = self._pending.get(kind)
@@ -190,3 +212,28 @@ class EventQueue(Dispatchable):
             return None
         kind = next(iter(self._pending))
         return self._handlers[kind], (self._pending.pop(kind),), 0
+
+
+class EventTap:
+    """One kind of an endpoint's QoS status, taken by its holder (take()), not by a handler; ready while a
+    status came since the last take."""
+
+    __slots__ = ("kind", "last", "pending", "queue")
+
+    def __init__(self, queue: EventQueue, kind: str) -> None:
+        self.queue = queue
+        self.kind = kind
+        self.pending: Any = None
+        self.last: Any = None  # the status last taken
+
+    def is_ready(self, now: int) -> bool:
+        return self.pending is not None
+
+    def take(self) -> Any:
+        """The status since the last take, or the last one with nothing changed (None before any)."""
+        if self.pending is not None:
+            self.last, self.pending = self.pending, None
+            return self.last
+        if self.last is None:
+            return None
+        return replace(self.last, **{f.name: 0 for f in fields(self.last) if f.name.endswith("_change")})

@@ -82,6 +82,28 @@ class ServiceChannels:
         return [s.service for s in topic.subscriptions if isinstance(s, _RequestReader)] if topic else []
 
 
+class rmw_request_id_t:
+    """Which request a response answers: the client's writer gid and the request's sequence number."""
+
+    __slots__ = ("sequence_number", "writer_guid")
+
+    def __init__(self, writer_guid: int = 0, sequence_number: int = 0) -> None:
+        self.writer_guid = writer_guid
+        self.sequence_number = sequence_number
+
+
+class rmw_service_info_t:
+    """The header of a request or response taken: when it was sent and taken, and its request id."""
+
+    __slots__ = ("_envelope", "received_timestamp", "request_id", "source_timestamp")
+
+    def __init__(self, envelope: Envelope, received_ns: int) -> None:
+        self._envelope = envelope
+        self.source_timestamp = envelope.sent_at
+        self.received_timestamp = received_ns
+        self.request_id = rmw_request_id_t(envelope.client, envelope.seq)
+
+
 class _ServiceEndpoint:
     """What a server and a client of one service name both carry."""
 
@@ -231,6 +253,23 @@ class Service(_ServiceEndpoint, NodeEntity):
         self._replies.send_to(env.client, Envelope(env.client, env.seq, response, self._kernel.now))
         if self._introspection is not None:
             self._introspect(2, env.client, env.seq, response=response)  # RESPONSE_SENT
+
+    # -- rcl's calls on its handle (srv.handle; a program's own Waitable takes requests so) -----------------
+    def service_take_request(self, request_type: Any) -> tuple[Any, rmw_service_info_t | None]:
+        """(request, header) of the oldest request come, or (None, None): taken so, the callback does not
+        run for it; answer it with send_response(response, header)."""
+        job = self._requests.take()
+        if job is None:
+            return None, None
+        env: Envelope = job[1][0]
+        self.received += 1
+        return env.body, rmw_service_info_t(env, self._kernel.now)
+
+    def send_response(self, response: Any, header: rmw_service_info_t) -> None:
+        if not isinstance(response, self.srv_type.Response):
+            raise TypeError(f"send_response expects a {type_name_of(self.srv_type.Response)}, got "
+                            f"{type(response).__name__}")
+        self.respond(header._envelope, response)
 
     def _destroy(self) -> None:
         self._destroyed = True

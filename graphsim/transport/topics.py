@@ -43,6 +43,7 @@ from graphsim.qos import (
     DurabilityPolicy,
     HistoryPolicy,
     LivelinessPolicy,
+    QoSPolicyKind,
     QoSProfile,
     ReliabilityPolicy,
     check_compatibility,
@@ -130,7 +131,7 @@ def _incompatible_event(endpoint: Publisher | Subscription, info: Any, warning: 
     handler's waitable is made only now, when first needed: one that is never ready changes nothing."""
     events = endpoint.events
     user = endpoint._event_callbacks
-    if events is None or not events.wants("incompatible_qos"):
+    if events is None or not events.handles("incompatible_qos"):
         if user is not None and not user.use_default_callbacks:
             return
         if events is None:
@@ -139,7 +140,7 @@ def _incompatible_event(endpoint: Publisher | Subscription, info: Any, warning: 
             endpoint.owner._add_events(events)
         owner = endpoint.owner
         events.handle("incompatible_qos", lambda status: owner._endpoint_warning(warning.format(
-            topic=endpoint.given_name, policy=status.last_policy_kind)))
+            topic=endpoint.given_name, policy=status.last_policy_kind.name)))
     events.push("incompatible_qos", info)
 
 
@@ -838,7 +839,7 @@ class Publisher(NodeEntity):
 
     def _on_incompatible(self, policy: str) -> None:
         self._incompatible_count += 1
-        _incompatible_event(self, QoSOfferedIncompatibleQoSInfo(self._incompatible_count, 1, policy),
+        _incompatible_event(self, QoSOfferedIncompatibleQoSInfo(self._incompatible_count, 1, QoSPolicyKind[policy]),
                             OFFERED_INCOMPATIBLE_WARNING)
 
     def _on_deadline_missed(self, total: int) -> None:
@@ -1200,7 +1201,8 @@ class Subscription(NodeEntity):
     # -- events and lifecycle ------------------------------------------------------
     def _on_incompatible(self, policy: str) -> None:
         self._incompatible_count += 1
-        _incompatible_event(self, QoSRequestedIncompatibleQoSInfo(self._incompatible_count, 1, policy),
+        _incompatible_event(self, QoSRequestedIncompatibleQoSInfo(self._incompatible_count, 1,
+                                                                  QoSPolicyKind[policy]),
                             REQUESTED_INCOMPATIBLE_WARNING)
 
     def _on_deadline_missed(self, total: int) -> None:

@@ -16,6 +16,7 @@ from graphsim.compat.rclpy.clock_type import ClockType
 from graphsim.compat.rclpy.exceptions import NotInitializedException
 from graphsim.timebase import Clock as _SimClock
 from graphsim.timebase import Duration, Time
+from graphsim.transport.entity import EntityHandle
 
 
 class ClockChange(IntEnum):
@@ -102,6 +103,11 @@ class Clock(_SimClock):
 
     def __repr__(self) -> str:
         return f"Clock(clock_type={ClockType(self.clock_type).name})"
+
+    @property
+    def handle(self) -> EntityHandle:
+        """rclpy's C handle of the clock: `with clock.handle:`, and what the C API's timers are made on."""
+        return EntityHandle(self, lambda: False)
 
     def create_jump_callback(self, threshold: JumpThreshold, *, pre_callback: Callable[[], Any] | None = None,
                              post_callback: Callable[[TimeJump], Any] | None = None) -> JumpHandle:

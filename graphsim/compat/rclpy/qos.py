@@ -1,12 +1,13 @@
 """rclpy.qos."""
 
-from enum import Enum, IntEnum
+from enum import Enum
 
 from graphsim.errors import QoSError
 from graphsim.qos import (
     DurabilityPolicy,
     HistoryPolicy,
     LivelinessPolicy,
+    QoSPolicyKind,
     QoSProfile,
     ReliabilityPolicy,
     check_compatibility,
@@ -25,23 +26,8 @@ from graphsim.qos import qos_profile_default as _default
 InvalidQoSProfileException = QoSError
 
 
-class QoSPolicyKind(IntEnum):
-    """rmw_qos_policy_kind_t: which policy made a pair incompatible (an event's last_policy_kind)."""
-
-    INVALID = 1 << 0
-    DURABILITY = 1 << 1
-    DEADLINE = 1 << 2
-    LIVELINESS = 1 << 3
-    RELIABILITY = 1 << 4
-    HISTORY = 1 << 5
-    LIFESPAN = 1 << 6
-    DEPTH = 1 << 7
-    LIVELINESS_LEASE_DURATION = 1 << 8
-    AVOID_ROS_NAMESPACE_CONVENTIONS = 1 << 9
-
-
 def qos_policy_name_from_kind(policy_kind: QoSPolicyKind | int | str) -> str:
-    """The policy's name as rclpy's warnings spell it (graphsim's events carry the name already)."""
+    """The policy's name as rclpy's warnings spell it."""
     if isinstance(policy_kind, str):
         return policy_kind
     return QoSPolicyKind(policy_kind).name
@@ -108,6 +94,7 @@ __all__ = [
     "QoSDurabilityPolicy",
     "QoSHistoryPolicy",
     "QoSLivelinessPolicy",
+    "QoSPolicyKind",
     "QoSPresetProfiles",
     "QoSProfile",
     "QoSReliabilityPolicy",

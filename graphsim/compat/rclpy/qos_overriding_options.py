@@ -11,9 +11,8 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from graphsim.compat.rclpy.qos import QoSPolicyKind
 from graphsim.msgs.rcl_interfaces import ParameterDescriptor, SetParametersResult
-from graphsim.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
+from graphsim.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSPolicyKind, QoSProfile, ReliabilityPolicy
 from graphsim.timebase import Duration
 
 QosCallbackResult = SetParametersResult

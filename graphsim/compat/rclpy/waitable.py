@@ -16,39 +16,7 @@ from __future__ import annotations
 from typing import Any
 
 from graphsim.transport.entity import Dispatchable, Job
-
-
-class NumberOfEntities:
-    """How many of each rcl entity a waitable adds to a wait set."""
-
-    __slots__ = ("num_clients", "num_events", "num_guard_conditions", "num_services", "num_subscriptions",
-                 "num_timers")
-    _ORDER = ("num_subscriptions", "num_guard_conditions", "num_timers", "num_clients", "num_services",
-              "num_events")  # rclpy's, the constructor's
-
-    def __init__(self, num_subs: int = 0, num_gcs: int = 0, num_timers: int = 0, num_clients: int = 0,
-                 num_services: int = 0, num_events: int = 0) -> None:
-        self.num_subscriptions = num_subs
-        self.num_guard_conditions = num_gcs
-        self.num_timers = num_timers
-        self.num_clients = num_clients
-        self.num_services = num_services
-        self.num_events = num_events
-
-    def __add__(self, other: NumberOfEntities) -> NumberOfEntities:
-        return NumberOfEntities(*(getattr(self, s) + getattr(other, s) for s in self._ORDER))
-
-    def __iadd__(self, other: NumberOfEntities) -> NumberOfEntities:
-        for s in self.__slots__:
-            setattr(self, s, getattr(self, s) + getattr(other, s))
-        return self
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, NumberOfEntities) and all(getattr(self, s) == getattr(other, s)
-                                                            for s in self.__slots__)
-
-    def __repr__(self) -> str:
-        return f"<NumberOfEntities({', '.join(f'{s}={getattr(self, s)}' for s in self._ORDER)})>"
+from graphsim.transport.entity_counts import NumberOfEntities
 
 
 class Waitable:
@@ -92,17 +60,28 @@ class Waitable:
 class WaitSet:
     """The wait set a Waitable fills (add_subscription, add_guard_condition, add_timer, add_client,
     add_service, add_event: each returns the entity's index) and reads (is_ready(kind, index)): whether that
-    entity had work when the executor built this wait cycle."""
+    entity had work when the executor waited, at the start of this wait cycle. A guard condition of the C
+    API's that a wait sees triggered is reset by it, as rcl_wait resets it."""
 
     _KINDS = ("subscription", "guard_condition", "timer", "client", "service", "event")
 
-    def __init__(self, now: int) -> None:
+    def __init__(self, now: int, node_waker: Any = None) -> None:
         self._now = now
+        self._node_waker = node_waker  # the waker of the node whose executor waits on this set
         self._entities: dict[str, list[Any]] = {kind: [] for kind in self._KINDS}
+        self._consumed: list[Any] = []  # guard conditions a wait resets
+        self._ready: dict[str, list[bool]] | None = None
 
     def _add(self, kind: str, entity: Any) -> int:
         entities = self._entities[kind]
-        entities.append(getattr(entity, "_entity", entity))  # an entity's .handle stands for it
+        inner = getattr(entity, "_entity", entity)  # an entity's .handle, or a C-level entity, stands for it
+        entities.append(inner)
+        if getattr(entity, "consumed_by_wait", False):
+            self._consumed.append(inner)
+        owner: Any = getattr(inner, "owner", None)
+        if self._node_waker is not None and getattr(owner, "follows_wait_sets", False):
+            owner._waker.executor = self._node_waker.executor  # a context's entity tells this executor
+        self._ready = None
         return len(entities) - 1
 
     def add_subscription(self, subscription: Any) -> int:
@@ -123,14 +102,31 @@ class WaitSet:
     def add_event(self, event: Any) -> int:
         return self._add("event", event)
 
+    def _wait(self) -> None:
+        """What rcl_wait does once the set is filled: note what is ready now; reset the guard conditions
+        it saw triggered."""
+        now = self._now
+        ready: dict[str, list[bool]] = {}
+        for kind, entities in self._entities.items():
+            flags = []
+            for entity in entities:
+                is_ready = getattr(entity, "is_ready", None)
+                flags.append(bool(is_ready(now)) if callable(is_ready) else False)
+            ready[kind] = flags
+        for guard in self._consumed:
+            guard._triggered = False
+        self._ready = ready
+
     def is_ready(self, entity_type: str, index: int) -> bool:
         if entity_type not in self._entities:
             raise ValueError(f"unknown entity type {entity_type!r}; one of {', '.join(self._KINDS)}")
         entities = self._entities[entity_type]
         if not 0 <= index < len(entities):
             raise IndexError(f"no {entity_type} {index} in this wait set (it has {len(entities)})")
-        ready = getattr(entities[index], "is_ready", None)
-        return bool(ready(self._now)) if callable(ready) else False
+        if self._ready is None:
+            self._wait()
+        assert self._ready is not None
+        return self._ready[entity_type][index]
 
     def get_ready_entities(self, entity_type: str) -> list[int]:
         return [i for i in range(len(self._entities.get(entity_type, ()))) if self.is_ready(entity_type, i)]
@@ -138,6 +134,8 @@ class WaitSet:
     def clear_entities(self) -> None:
         for entities in self._entities.values():
             entities.clear()
+        self._consumed.clear()
+        self._ready = None
 
 
 class ProgramWaitable(Dispatchable):
@@ -157,8 +155,9 @@ class ProgramWaitable(Dispatchable):
 
     def is_ready(self, now: int) -> bool:
         if not self._ready:
-            wait_set = WaitSet(now)
+            wait_set = WaitSet(now, self.owner._waker)
             self.program_waitable.add_to_wait_set(wait_set)
+            wait_set._wait()
             self._ready = bool(self.program_waitable.is_ready(wait_set))
         return self._ready
 
