@@ -1561,3 +1561,14 @@ def test_action_servers_and_clients_count_their_rcl_entities():  # rclpy's Waita
         assert (c.num_subscriptions, c.num_guard_conditions, c.num_timers, c.num_clients, c.num_services) == (
             2, 0, 0, 3, 0)
         rclpy.shutdown()
+
+
+def test_rmw_predefined_profiles_come_back_as_qos_profiles():  # rclpy's _rclpy.rmw_qos_profile_t
+    with activate():
+        from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+        from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+
+        profile = QoSProfile(**_rclpy.rmw_qos_profile_t.predefined("qos_profile_sensor_data").to_dict())
+        assert profile == qos_profile_sensor_data and profile.reliability == ReliabilityPolicy.BEST_EFFORT
+        with pytest.raises(ValueError, match=r"unknown predefined QoS profile 'nope'; one of qos_profile_default"):
+            _rclpy.rmw_qos_profile_t.predefined("nope")
