@@ -16,7 +16,7 @@ from graphsim.compat.rclpy.waitable import WaitSet as _WaitSet
 from graphsim.errors import GraphsimError, InvalidHandleError
 from graphsim.kernel_errors import InvalidArgumentTypeError
 from graphsim.qos import QoSProfile
-from graphsim.transport.entity import Waker
+from graphsim.transport.entity import Notifiable, Waker
 from graphsim.transport.guards import GuardCondition as _GuardCondition
 from graphsim.transport.services import Client as _Client
 from graphsim.transport.services import Envelope, rmw_service_info_t
@@ -298,7 +298,7 @@ class EventHandle(_Entity):
         self._entity.queue.untap(self._entity)
 
 
-class _WaitRelay:
+class _WaitRelay(Notifiable):
     """An executor line that also wakes a wait set's wait (set on a waker for the wait's length)."""
 
     def __init__(self, executor: Any, wake: Any) -> None:
