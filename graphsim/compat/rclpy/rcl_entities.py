@@ -1,11 +1,14 @@
-"""The entities of rclpy's C extension (`_rclpy.Subscription`, `Client`, `Service`, `Timer`, `GuardCondition`)
-that a program's own Waitable makes and puts in its wait set, as rclpy's entity classes do inside.
+"""The entities of rclpy's C extension (`_rclpy.Subscription`, `Client`, `Service`, `Timer`, `GuardCondition`,
+`EventHandle`, `WaitSet`) that a program's own Waitable makes and puts in its wait set, as rclpy's entity
+classes do inside.
 
 Each is a graphsim entity of its node (or, for a timer or guard condition, of its context) that no executor
 dispatches by itself: it joins the graph (so its node's peers see and reach it) and tells its node's
 executor when it may have work, and the program takes that work through the C API's calls (take_message,
 take_response, service_take_request, call_timer), from a Waitable's take_data. A timer's or guard
 condition's executor is whichever builds a wait cycle with it in its wait set (see rclpy.waitable).
+An EventHandle takes one QoS status of a publisher or subscription itself; a WaitSet of a program's own
+waits on any of these in simulated time.
 """
 
 from __future__ import annotations
