@@ -1528,6 +1528,8 @@ def test_a_c_level_wait_set_waits_in_sim_time_for_an_event_handle():
                               status.current_count_change)
             wait_set.wait(500_000_000)  # nothing more: the timeout
             out["timeout"] = sim.world.now
+            with pytest.raises(TypeError, match=r"int64 nanoseconds \(negative: none, 0: only look\), got 0\.5"):
+                wait_set.wait(0.5)
             reader = node.create_subscription(Empty, "t", lambda m: None,
                                               QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
             incompatible = _rclpy.EventHandle(

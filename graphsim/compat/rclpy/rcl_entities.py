@@ -335,8 +335,11 @@ class WaitSet(_WaitSet):
     def wait(self, timeout: int = -1) -> None:
         from graphsim.kernel import current_thread
 
+        if isinstance(timeout, bool) or not isinstance(timeout, int) or not -2**63 <= timeout < 2**63:
+            raise TypeError(f"WaitSet.wait() takes a timeout in int64 nanoseconds (negative: none, 0: only look), "
+                            f"got {timeout!r}")
         kernel = self._kernel
-        deadline = None if timeout < 0 else kernel.now + int(timeout)
+        deadline = None if timeout < 0 else kernel.now + timeout
         while True:
             self._now = kernel.now
             self._wait()
