@@ -550,14 +550,14 @@ class ActionClient(Dispatchable):
         node._add_waitable(self)
 
     # -- the waitable ------------------------------------------------------------------------------------
-    # Everything ready is taken at once and run in the order a server sends it: the goal and cancel
-    # responses, feedback, status, then the result. rclpy runs the result before feedback; with no latency
-    # a goal's last feedback and its result arrive at one instant, and that order would lose the feedback
-    # (the result forgets the goal's feedback callback), which on a network happens only to a busy client.
     def get_num_entities(self) -> NumberOfEntities:
         """rcl's count: its feedback and status subscriptions and its three clients."""
         return NumberOfEntities(num_subs=2, num_clients=3)
 
+    # Everything ready is taken at once and run in the order a server sends it: the goal and cancel
+    # responses, feedback, status, then the result. rclpy runs the result before feedback; with no latency
+    # a goal's last feedback and its result arrive at one instant, and that order would lose the feedback
+    # (the result forgets the goal's feedback callback), which on a network happens only to a busy client.
     def _parts(self) -> tuple[Any, ...]:
         return (self._goal_client, self._cancel_client, self._feedback_sub, self._status_sub, self._result_client)
 
