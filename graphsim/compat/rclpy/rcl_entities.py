@@ -18,6 +18,7 @@ from typing import Any
 from graphsim.compat.rclpy.waitable import WaitSet as _WaitSet
 from graphsim.errors import GraphsimError, InvalidHandleError
 from graphsim.kernel_errors import InvalidArgumentTypeError
+from graphsim.msgs import check_interface
 from graphsim.qos import QoSProfile
 from graphsim.transport.entity import Notifiable, Waker
 from graphsim.transport.guards import GuardCondition as _GuardCondition
@@ -82,6 +83,7 @@ class Subscription(_Entity):
 
     def __init__(self, node_handle: Any, msg_type: type, topic: str, qos_profile: Any) -> None:
         node = self._node = _node_of(node_handle)
+        check_interface(msg_type, "message", f"the subscription on {topic!r}")
         name = node.resolve_topic_name(topic)
         graph = node._topic_graph
         self._entity = _Subscription(graph, node, msg_type, name, _ignore, _qos(qos_profile),
@@ -116,6 +118,7 @@ class Client(_Entity):
 
     def __init__(self, node_handle: Any, srv_type: type, srv_name: str, qos_profile: Any) -> None:
         node = _node_of(node_handle)
+        check_interface(srv_type, "service", f"the client of {srv_name!r}")
         name = node.resolve_topic_name(srv_name, what="service name")
         self._entity = _Client(node._service_channels, node, srv_type, name, _qos(qos_profile),
                                node._entity_id("rcl_client", name), callback_group=node.default_callback_group)
@@ -150,6 +153,7 @@ class Service(_Entity):
 
     def __init__(self, node_handle: Any, srv_type: type, srv_name: str, qos_profile: Any) -> None:
         node = _node_of(node_handle)
+        check_interface(srv_type, "service", f"the service {srv_name!r}")
         name = node.resolve_topic_name(srv_name, what="service name")
         self._entity = _Service(node._service_channels, node, srv_type, name, _ignore, _qos(qos_profile),
                                 node._entity_id("rcl_service", name), callback_group=node.default_callback_group)
