@@ -1574,3 +1574,37 @@ def test_rmw_predefined_profiles_come_back_as_qos_profiles():  # rclpy's _rclpy.
         assert profile == qos_profile_sensor_data and profile.reliability == ReliabilityPolicy.BEST_EFFORT
         with pytest.raises(ValueError, match=r"unknown predefined QoS profile 'nope'; one of qos_profile_default"):
             _rclpy.rmw_qos_profile_t.predefined("nope")
+
+
+def test_a_spin_call_with_other_arguments_runs_the_ready_tasks_first():
+    # rclpy keeps one generator of wait cycles while spin calls wait with the same arguments; a call with
+    # others (spin_once(0) after spin_until_future_complete) starts a new one: the ready tasks, then a wait.
+    seen: list[str] = []
+    with activate() as sim:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.task import Future
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("tasks")
+            executor = SingleThreadedExecutor()
+            executor.add_node(node)
+            ready = Future()
+            node.create_timer(0.3, lambda: ready.done() or ready.set_result(5))
+
+            async def work():
+                return await ready
+
+            task = executor.create_task(work)
+            task.add_done_callback(lambda f: seen.append(f"done callback {f.result()}"))  # a task of its own
+            executor.spin_until_future_complete(task)
+            guard = node.create_guard_condition(lambda: seen.append("guard"))
+            guard.trigger()
+            executor.spin_once(timeout_sec=0)
+            executor.spin_once(timeout_sec=0)
+            rclpy.shutdown()
+
+        sim.program(main)
+        sim.run(until=2.0)
+    assert seen == ["done callback 5", "guard"]

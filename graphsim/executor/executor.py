@@ -338,8 +338,8 @@ class Executor(Notifiable):
     """
 
     __slots__ = ("_autostart", "_cycle", "_deferred", "_idle_more", "_idle_worker", "_is_shutdown", "_kernel", "_nodes",
-                 "_num_threads", "_ok", "_policy", "_scan", "_started", "_tasks", "_tasks_ran", "_wake_event",
-                 "busy_ns", "callbacks", "name")
+                 "_num_threads", "_ok", "_policy", "_scan", "_started", "_tasks", "_tasks_ran", "_wait_key",
+                 "_wake_event", "busy_ns", "callbacks", "name")
 
     def __init__(
         self,
@@ -378,6 +378,7 @@ class Executor(Notifiable):
         self._cycle: deque[Dispatchable] = deque()
         self._tasks: list[Task] = []
         self._tasks_ran = False  # the last wait cycle was the tasks' turn (see _pick)
+        self._wait_key: object = None  # what the last spin call waited with (see _wait_with)
         self._num_threads = num_threads
         self.callbacks = 0
         self.busy_ns = 0
@@ -649,10 +650,21 @@ class Executor(Notifiable):
             raise self._deferred.pop(0)
         return thread
 
+    def _wait_with(self, key: object) -> None:
+        """A spin call that waits with `key` (its timeout, the future it waits for). rclpy keeps one
+        generator of wait cycles while successive calls wait with the same arguments; a call with others
+        starts a new one, which runs the ready tasks first, then waits afresh: so do we."""
+        if key != self._wait_key:
+            self._wait_key = key
+            self._cycle.clear()
+            self._tasks_ran = False
+
     def spin_once(self, timeout_sec: float | None = None) -> None:
         """Run at most one callback on the calling thread; None waits forever, 0 does not wait (C2)."""
         self._caller("spin_once")
-        self._spin_once(spin_timeout_ns(timeout_sec))
+        timeout = spin_timeout_ns(timeout_sec)
+        self._wait_with(("once", timeout))
+        self._spin_once(timeout)
 
     def _spin_once(self, timeout: int | None, until: Callable[[], bool] | None = None) -> Dispatchable | None:
         """One wait (at most `timeout` ns, or until `until()` holds) and the callback it finds, on this thread;
@@ -676,7 +688,7 @@ class Executor(Notifiable):
                 self._idle()
             return
         while self._running():
-            self.spin_once()
+            self.spin_once()  # the arguments of spin_once(): the same wait cycles go on
 
     def spin_until_future_complete(self, future: Future, timeout_sec: float | None = None) -> None:
         """Return when the future is done, at the timeout or at shutdown; raises nothing (C3)."""
@@ -688,6 +700,8 @@ class Executor(Notifiable):
         def done() -> bool:
             return future._done
 
+        # rclpy's arguments: the future's done, and with a timeout an object of this call's
+        self._wait_with(("until", future, None if timeout is None else object()))
         while self._running() and not future._done:
             left = None if deadline is None else deadline - kernel.now
             if left is not None and left <= 0:

@@ -65,6 +65,7 @@ class Executor(_CoreExecutor):
         thread. Raises ShutdownException, ExternalShutdownException, TimeoutException or
         ConditionReachedException when there is none, as rclpy does."""
         self._caller("wait_for_ready_callbacks")
+        self._wait_with(("wait_for_ready_callbacks", spin_timeout_ns(timeout_sec), nodes, condition))
         if not self._is_shutdown and self._context.ok():
             entity = self._next_ready(spin_timeout_ns(timeout_sec), condition)
             if entity is not None:
