@@ -1608,3 +1608,30 @@ def test_a_spin_call_with_other_arguments_runs_the_ready_tasks_first():
         sim.program(main)
         sim.run(until=2.0)
     assert seen == ["done callback 5", "guard"]
+
+
+def test_spin_until_future_complete_with_timeout_zero_spins_once_without_waiting():  # ROS2-BEHAVIOUR C3
+    # rclpy's loop spins, then checks the deadline: a timeout of 0 runs what is ready now, and waits for nothing
+    seen: list[tuple[str, float]] = []
+    with activate() as sim:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.task import Future
+
+        def main():
+            rclpy.init()
+            node = rclpy.create_node("looker")
+            executor = SingleThreadedExecutor()
+            executor.add_node(node)
+            guard = node.create_guard_condition(lambda: seen.append(("guard", sim.world.now)))
+            node.create_timer(0.5, lambda: seen.append(("timer", sim.world.now)))
+            guard.trigger()
+            never = Future()
+            executor.spin_until_future_complete(never, timeout_sec=0)
+            executor.spin_until_future_complete(never, timeout_sec=0)  # nothing ready: returns at once
+            seen.append(("returned", sim.world.now))
+            rclpy.shutdown()
+
+        sim.program(main)
+        sim.run(until=2.0)
+    assert seen == [("guard", 0.0), ("returned", 0.0)]

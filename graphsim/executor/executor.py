@@ -702,12 +702,11 @@ class Executor(Notifiable):
 
         # rclpy's arguments: the future's done, and with a timeout an object of this call's
         self._wait_with(("until", future, None if timeout is None else object()))
-        while self._running() and not future._done:
-            left = None if deadline is None else deadline - kernel.now
-            if left is not None and left <= 0:
-                return
+        while self._running() and not future._done:  # as rclpy's: a spin, then the deadline (a timeout 0 looks once)
             self._caller("spin_until_future_complete")
-            self._spin_once(left, done)
+            self._spin_once(None if deadline is None else max(0, deadline - kernel.now), done)
+            if deadline is not None and kernel.now >= deadline:
+                return
 
     def spin_once_until_future_complete(self, future: Future, timeout_sec: float | None = None) -> None:
         self.spin_until_future_complete(future, timeout_sec)
