@@ -434,6 +434,23 @@ class Client(_ServiceEndpoint, NodeEntity):
             self.remove_pending_request(future)
         return future.result()
 
+    # -- rcl's calls on its handle (a program's own Waitable takes responses so) -------------------------------
+    def send_request(self, request: Any) -> int:
+        """Send `request` with no future of its own to wait on: its sequence number (take_response's
+        request_id.sequence_number)."""
+        self.call_async(request)
+        return self._seq
+
+    def take_response(self, response_type: Any) -> tuple[rmw_service_info_t | None, Any]:
+        """(header, response) of the oldest response come, or (None, None): taken so, it completes no
+        future."""
+        job = self._replies.take()
+        if job is None:
+            return None, None
+        env: Envelope = job[1][0]
+        self._pending.pop(env.seq, None)
+        return rmw_service_info_t(env, self._kernel.now), env.body
+
     def remove_pending_request(self, future: Future) -> None:
         for seq, (f, _) in list(self._pending.items()):
             if f is future:

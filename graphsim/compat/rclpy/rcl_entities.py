@@ -23,8 +23,8 @@ from graphsim.qos import QoSProfile
 from graphsim.transport.entity import Notifiable, Waker
 from graphsim.transport.guards import GuardCondition as _GuardCondition
 from graphsim.transport.services import Client as _Client
-from graphsim.transport.services import Envelope, rmw_service_info_t
 from graphsim.transport.services import Service as _Service
+from graphsim.transport.services import rmw_service_info_t
 from graphsim.transport.timers import Timer as _Timer
 from graphsim.transport.topics import Subscription as _Subscription
 
@@ -130,19 +130,12 @@ class Client(_Entity):
     def send_request(self, request: Any) -> int:
         """Send `request`: its sequence number (the response's request_id.sequence_number)."""
         self._check()
-        self._entity.call_async(request)
-        return int(self._entity._seq)
+        return int(self._entity.send_request(request))
 
     def take_response(self, response_type: type) -> tuple[rmw_service_info_t | None, Any]:
         """(header, response) of the oldest response come, or (None, None)."""
         self._check()
-        replies = self._entity._replies
-        job = replies.take()
-        if job is None:
-            return None, None
-        env: Envelope = job[1][0]
-        self._entity._pending.pop(env.seq, None)  # answered: no future of ours waits for it
-        return rmw_service_info_t(env, replies._kernel.now), env.body
+        return self._entity.take_response(response_type)  # type: ignore[no-any-return]
 
     def _destroy(self) -> None:
         self._entity._destroy()

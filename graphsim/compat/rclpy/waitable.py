@@ -114,7 +114,7 @@ class WaitSet:
                 flags.append(bool(is_ready(now)) if callable(is_ready) else False)
             ready[kind] = flags
         for guard in self._consumed:
-            guard._triggered = False
+            guard.take()  # its trigger, taken: nothing runs for it
         self._ready = ready
 
     def is_ready(self, entity_type: str, index: int) -> bool:
